@@ -1,0 +1,10 @@
+# One libFuzzer target per parser: fuzz/<name>_fuzz.cpp, seeds in fuzz/corpus/<name>_fuzz/.
+file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
+foreach(source IN LISTS fuzz_sources)
+    get_filename_component(name ${source} NAME_WE)
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE floorscan_io floorscan_depth)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    floorscan_warnings(${name})
+    set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+endforeach()

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian packages floorscan needs, only when one is missing (a second run is instant).
+#   scripts/setup-deps.sh          build + run dependencies
+#   scripts/setup-deps.sh --test   also what the tests, fuzzers and sanitizer build need
+set -euo pipefail
+
+build=(cmake g++ make pkg-config libeigen3-dev libnanoflann-dev libopencv-core-dev
+       libopencv-imgproc-dev libcairo2-dev fonts-dejavu-core nlohmann-json3-dev libcli11-dev
+       liblzf-dev liblz4-dev zlib1g-dev libpng-dev libfreenect-dev)
+test=(python3 libgtest-dev libbenchmark-dev clang libclang-rt-14-dev libfreenect-bin)
+
+want=("${build[@]}")
+[ "${1:-}" = "--test" ] && want+=("${test[@]}")
+
+missing=()
+for pkg in "${want[@]}"; do
+    status=$(dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null || true)
+    [ "$status" = "install ok installed" ] || missing+=("$pkg")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "setup: installing ${missing[*]}"
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

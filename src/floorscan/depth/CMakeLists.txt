@@ -1,0 +1,1 @@
+floorscan_stage(depth DEPS core LIBS ZLIB::ZLIB PkgConfig::PNG PkgConfig::LZ4)

@@ -1,0 +1,1 @@
+floorscan_stage(eval DEPS core model)

@@ -1,0 +1,1 @@
+floorscan_stage(export DEPS core model)

@@ -1,0 +1,10 @@
+#include "floorscan/core/error.h"
+#include "floorscan/io/formats.h"
+
+namespace floorscan::io::detail {
+
+void read_ply(const std::string& path, PointSink&, const ReadOptions&, FileInfo&) {
+    throw FormatError("io", path, "", "the ply reader is not built yet");
+}
+
+}  // namespace floorscan::io::detail

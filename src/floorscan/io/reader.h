@@ -1,0 +1,68 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "floorscan/core/point_cloud.h"
+
+namespace floorscan::io {
+
+enum class Format { kUnknown, kPly, kPcd, kObj, kXyz, kLas, kLaz, kE57 };
+const char* format_name(Format format);
+
+// What a reader learned from a file. Coordinates stay in the file's own units and axes here;
+// cloud/ converts to metres and levels the scan.
+struct FileInfo {
+    std::string path;
+    Format format = Format::kUnknown;
+    std::string encoding;                // "ascii", "binary_little_endian", "binary_compressed", ...
+    bool gzip = false;                   // the file was gzip-compressed
+    std::uint64_t points = 0;            // points (or mesh vertices) delivered
+    std::uint64_t faces = 0;             // polygons in the file (before triangulation)
+    std::uint64_t dropped_invalid = 0;   // points dropped for NaN/Inf coordinates
+    std::vector<std::string> fields;     // per-point fields as named in the file
+    std::vector<std::string> comments;   // header comments (PLY comment/obj_info, PCD #)
+    std::uint32_t width = 0, height = 0; // organised clouds (PCD WIDTH x HEIGHT), else 0
+    std::optional<double> unit_to_m;     // scale declared by the file itself, if any
+    std::string unit_evidence;           // why unit_to_m was set
+};
+
+struct ReadOptions {
+    std::size_t chunk_points = 1u << 16;  // points per chunk delivered to a PointSink
+    bool keep_normals = true;
+    bool keep_colors = true;
+    bool keep_intensities = true;
+    void validate() const;
+};
+
+// Receives points in chunks while a file is read, so that a caller can filter or downsample
+// without holding the whole file. Chunks share the attribute layout announced by begin().
+class PointSink {
+public:
+    virtual ~PointSink() = default;
+    virtual void begin(const FileInfo& /*info*/) {}
+    virtual void consume(const PointCloud& chunk) = 0;
+    // Meshes are delivered whole after their vertices have been streamed through consume().
+    virtual void mesh(TriangleMesh&& /*mesh*/) {}
+    // Called once at the end with the final counts.
+    virtual void end(const FileInfo& /*info*/) {}
+};
+
+// Chooses the format by content (magic bytes, header), falling back to the extension only for
+// headerless text. Throws InputError for unreadable files, FormatError for unknown content.
+Format detect_format(const std::string& path);
+
+// Streams the points of any supported file into `sink`.
+FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions& options = {});
+
+// A whole file in memory.
+struct Scan {
+    FileInfo info;
+    PointCloud cloud;                  // points, or a mesh's vertices
+    std::optional<TriangleMesh> mesh;  // set when the file has faces
+};
+Scan read_scan(const std::string& path, const ReadOptions& options = {});
+
+}  // namespace floorscan::io

@@ -1,0 +1,1 @@
+floorscan_stage(model DEPS core)

@@ -1,0 +1,307 @@
+#include "floorscan/model/floor_plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "floorscan/core/atomic_file.h"
+#include "floorscan/core/error.h"
+
+namespace floorscan::model {
+
+using nlohmann::json;
+
+const char* opening_type_name(OpeningType type) {
+    switch (type) {
+        case OpeningType::kDoor: return "door";
+        case OpeningType::kWindow: return "window";
+        case OpeningType::kOpening: return "opening";
+    }
+    return "opening";
+}
+
+OpeningType opening_type_from_name(const std::string& name) {
+    if (name == "door") return OpeningType::kDoor;
+    if (name == "window") return OpeningType::kWindow;
+    return OpeningType::kOpening;
+}
+
+double polygon_area(const std::vector<Vec2>& polygon) {
+    double twice = 0;
+    for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
+        const Vec2& a = polygon[i];
+        const Vec2& b = polygon[(i + 1) % n];
+        twice += a.x() * b.y() - b.x() * a.y();
+    }
+    return 0.5 * twice;
+}
+
+double polygon_perimeter(const std::vector<Vec2>& polygon) {
+    double sum = 0;
+    for (std::size_t i = 0, n = polygon.size(); i < n; ++i) sum += (polygon[(i + 1) % n] - polygon[i]).norm();
+    return sum;
+}
+
+namespace {
+double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
+    std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
+        return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+    });
+    if (pts.size() < 3) return pts;
+    std::vector<Vec2> hull(2 * pts.size());
+    std::size_t k = 0;
+    for (const auto& p : pts) {
+        while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
+        hull[k++] = p;
+    }
+    for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+        while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+        hull[k++] = pts[i];
+    }
+    hull.resize(k - 1);
+    return hull;
+}
+}  // namespace
+
+std::pair<double, double> min_area_rect_size(const std::vector<Vec2>& polygon) {
+    auto hull = convex_hull(polygon);
+    if (hull.size() < 3) return {0.0, 0.0};
+    double best_area = std::numeric_limits<double>::infinity();
+    std::pair<double, double> best{0.0, 0.0};
+    // The minimum-area rectangle has one side collinear with a hull edge (Freeman & Shapira 1975).
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+        Vec2 u = (hull[(i + 1) % hull.size()] - hull[i]);
+        double len = u.norm();
+        if (len <= 0) continue;
+        u /= len;
+        Vec2 v(-u.y(), u.x());
+        double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
+        for (const auto& p : hull) {
+            umin = std::min(umin, p.dot(u));
+            umax = std::max(umax, p.dot(u));
+            vmin = std::min(vmin, p.dot(v));
+            vmax = std::max(vmax, p.dot(v));
+        }
+        double a = (umax - umin) * (vmax - vmin);
+        if (a < best_area) {
+            best_area = a;
+            best = {std::min(umax - umin, vmax - vmin), std::max(umax - umin, vmax - vmin)};
+        }
+    }
+    return best;
+}
+
+void finish_room_geometry(Room& room) {
+    if (polygon_area(room.polygon) < 0) std::reverse(room.polygon.begin(), room.polygon.end());
+    room.area_m2 = polygon_area(room.polygon);
+    room.perimeter_m = polygon_perimeter(room.polygon);
+    std::tie(room.width_m, room.length_m) = min_area_rect_size(room.polygon);
+}
+
+namespace {
+json point(const Vec2& p) { return json::array({p.x(), p.y()}); }
+
+json matrix(const Mat3& m) {
+    json rows = json::array();
+    for (int r = 0; r < 3; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2)});
+    return rows;
+}
+
+[[noreturn]] void missing(const std::string& source, const std::string& where, const std::string& what) {
+    throw FormatError("model", source, where, what);
+}
+
+const json& field(const json& j, const char* key, const std::string& source, const std::string& where) {
+    if (!j.is_object() || !j.contains(key)) missing(source, where, std::string("missing field \"") + key + "\"");
+    return j.at(key);
+}
+
+double number(const json& j, const char* key, const std::string& source, const std::string& where) {
+    const json& v = field(j, key, source, where);
+    if (!v.is_number()) missing(source, where + "." + key, "expected a number");
+    return v.get<double>();
+}
+
+Vec2 read_point(const json& v, const std::string& source, const std::string& where) {
+    if (!v.is_array() || v.size() < 2 || !v[0].is_number() || !v[1].is_number()) {
+        missing(source, where, "expected a point [x, y]");
+    }
+    return {v[0].get<double>(), v[1].get<double>()};
+}
+
+std::string text(const json& j, const char* key, const std::string& fallback = "") {
+    return j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>() : fallback;
+}
+}  // namespace
+
+json to_json(const FloorPlan& plan) {
+    json levels = json::array();
+    for (const auto& level : plan.levels) {
+        json rooms = json::array();
+        for (const auto& r : level.rooms) {
+            json poly = json::array();
+            for (const auto& p : r.polygon) poly.push_back(point(p));
+            rooms.push_back({{"id", r.id}, {"name", r.name}, {"polygon", poly}, {"area_m2", r.area_m2},
+                             {"perimeter_m", r.perimeter_m}, {"width_m", r.width_m},
+                             {"length_m", r.length_m}, {"ceiling_height_m", r.ceiling_height_m},
+                             {"ceiling_min_m", r.ceiling_min_m}, {"ceiling_max_m", r.ceiling_max_m}});
+        }
+        json walls = json::array();
+        for (const auto& w : level.walls) {
+            walls.push_back({{"id", w.id}, {"start", point(w.start)}, {"end", point(w.end)},
+                             {"length_m", w.length_m()},
+                             {"thickness_m", w.thickness_m ? json(*w.thickness_m) : json(nullptr)},
+                             {"height_m", w.height_m}, {"observed_fraction", w.observed_fraction}});
+        }
+        json openings = json::array();
+        for (const auto& o : level.openings) {
+            openings.push_back({{"id", o.id}, {"type", opening_type_name(o.type)}, {"wall", o.wall},
+                                {"center", point(o.center)}, {"width_m", o.width_m},
+                                {"bottom_m", o.bottom_m}, {"top_m", o.top_m}});
+        }
+        levels.push_back({{"name", level.name}, {"floor_z", level.floor_z}, {"ceiling_z", level.ceiling_z},
+                          {"rooms", rooms}, {"walls", walls}, {"openings", openings}});
+    }
+    json seconds = json::object();
+    for (const auto& [name, s] : plan.seconds) seconds[name] = s;
+    const auto& t = plan.frame.translation;
+    json out = {{"schema", plan.schema},
+                {"units", "m"},
+                {"input", plan.input},
+                {"frame", {{"rotation", matrix(plan.frame.rotation)},
+                           {"scale_to_m", plan.frame.scale_to_m},
+                           {"translation", {t.x(), t.y(), t.z()}}}},
+                {"levels", levels},
+                {"stats", {{"points_in", plan.points_in}, {"points_used", plan.points_used},
+                           {"seconds", seconds}}}};
+    for (const auto& [key, value] : plan.extra.items()) out[key] = value;
+    return out;
+}
+
+FloorPlan plan_from_json(const json& j, const std::string& source) {
+    FloorPlan plan;
+    if (!j.is_object()) missing(source, "", "expected a JSON object");
+    plan.schema = text(j, "schema", "floorscan.plan/1");
+    if (j.contains("input")) plan.input = j.at("input");
+    if (j.contains("frame")) {
+        const json& f = j.at("frame");
+        if (f.contains("rotation")) {
+            const json& r = f.at("rotation");
+            if (!r.is_array() || r.size() != 3) missing(source, "frame.rotation", "expected a 3x3 matrix");
+            for (int row = 0; row < 3; ++row) {
+                if (!r[row].is_array() || r[row].size() != 3) missing(source, "frame.rotation", "expected a 3x3 matrix");
+                for (int col = 0; col < 3; ++col) plan.frame.rotation(row, col) = r[row][col].get<double>();
+            }
+        }
+        if (f.contains("scale_to_m")) plan.frame.scale_to_m = number(f, "scale_to_m", source, "frame");
+        if (f.contains("translation") && f.at("translation").is_array() && f.at("translation").size() == 3) {
+            for (int i = 0; i < 3; ++i) plan.frame.translation[i] = f.at("translation")[i].get<double>();
+        }
+    }
+    const json& levels = field(j, "levels", source, "");
+    if (!levels.is_array()) missing(source, "levels", "expected an array");
+    for (std::size_t li = 0; li < levels.size(); ++li) {
+        const json& lj = levels[li];
+        std::string where = "levels[" + std::to_string(li) + "]";
+        Level level;
+        level.name = text(lj, "name", "Level " + std::to_string(li));
+        level.floor_z = lj.contains("floor_z") ? number(lj, "floor_z", source, where) : 0.0;
+        level.ceiling_z = lj.contains("ceiling_z") ? number(lj, "ceiling_z", source, where) : 0.0;
+        if (lj.contains("rooms")) {
+            const json& rooms = lj.at("rooms");
+            for (std::size_t ri = 0; ri < rooms.size(); ++ri) {
+                std::string rw = where + ".rooms[" + std::to_string(ri) + "]";
+                const json& rj = rooms[ri];
+                Room room;
+                room.id = text(rj, "id", "r" + std::to_string(ri));
+                room.name = text(rj, "name", room.id);
+                const json& poly = field(rj, "polygon", source, rw);
+                for (std::size_t k = 0; k < poly.size(); ++k) {
+                    room.polygon.push_back(read_point(poly[k], source, rw + ".polygon[" + std::to_string(k) + "]"));
+                }
+                if (room.polygon.size() < 3) missing(source, rw, "a room polygon needs at least 3 points");
+                finish_room_geometry(room);
+                room.ceiling_height_m = rj.value("ceiling_height_m", 0.0);
+                room.ceiling_min_m = rj.value("ceiling_min_m", room.ceiling_height_m);
+                room.ceiling_max_m = rj.value("ceiling_max_m", room.ceiling_height_m);
+                level.rooms.push_back(std::move(room));
+            }
+        }
+        if (lj.contains("walls")) {
+            const json& walls = lj.at("walls");
+            for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+                std::string ww = where + ".walls[" + std::to_string(wi) + "]";
+                const json& wj = walls[wi];
+                Wall wall;
+                wall.id = text(wj, "id", "w" + std::to_string(wi));
+                wall.start = read_point(field(wj, "start", source, ww), source, ww + ".start");
+                wall.end = read_point(field(wj, "end", source, ww), source, ww + ".end");
+                if (wj.contains("thickness_m") && wj.at("thickness_m").is_number()) {
+                    wall.thickness_m = wj.at("thickness_m").get<double>();
+                }
+                wall.height_m = wj.value("height_m", 0.0);
+                wall.observed_fraction = wj.value("observed_fraction", 1.0);
+                level.walls.push_back(std::move(wall));
+            }
+        }
+        if (lj.contains("openings")) {
+            const json& openings = lj.at("openings");
+            for (std::size_t oi = 0; oi < openings.size(); ++oi) {
+                std::string ow = where + ".openings[" + std::to_string(oi) + "]";
+                const json& oj = openings[oi];
+                Opening o;
+                o.id = text(oj, "id", "o" + std::to_string(oi));
+                o.type = opening_type_from_name(text(oj, "type", "opening"));
+                o.wall = text(oj, "wall");
+                o.center = read_point(field(oj, "center", source, ow), source, ow + ".center");
+                o.width_m = number(oj, "width_m", source, ow);
+                o.bottom_m = oj.value("bottom_m", 0.0);
+                o.top_m = oj.value("top_m", 0.0);
+                level.openings.push_back(std::move(o));
+            }
+        }
+        plan.levels.push_back(std::move(level));
+    }
+    if (j.contains("stats")) {
+        const json& s = j.at("stats");
+        plan.points_in = s.value("points_in", std::uint64_t{0});
+        plan.points_used = s.value("points_used", std::uint64_t{0});
+        if (s.contains("seconds") && s.at("seconds").is_object()) {
+            for (const auto& [k, v] : s.at("seconds").items()) {
+                if (v.is_number()) plan.seconds.emplace_back(k, v.get<double>());
+            }
+        }
+    }
+    static const char* kKnown[] = {"schema", "units", "input", "frame", "levels", "stats"};
+    for (const auto& [key, value] : j.items()) {
+        if (std::find(std::begin(kKnown), std::end(kKnown), key) == std::end(kKnown)) plan.extra[key] = value;
+    }
+    return plan;
+}
+
+FloorPlan load_plan(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw InputError("model", path, "", "cannot open file");
+    json j;
+    try {
+        j = json::parse(in);
+    } catch (const json::parse_error& e) {
+        throw FormatError("model", path, at_byte(e.byte), "invalid JSON");
+    }
+    try {
+        return plan_from_json(j, path);
+    } catch (const json::exception& e) {
+        throw FormatError("model", path, "", std::string("unexpected JSON content: ") + e.what());
+    }
+}
+
+void save_plan(const FloorPlan& plan, const std::string& path) {
+    write_file_atomic(path, to_json(plan).dump(2) + "\n");
+}
+
+}  // namespace floorscan::model

@@ -1,0 +1,1 @@
+floorscan_stage(render DEPS core model LIBS PkgConfig::CAIRO)

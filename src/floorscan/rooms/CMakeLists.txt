@@ -1,0 +1,1 @@
+floorscan_stage(rooms DEPS core cloud walls model LIBS opencv::imgproc)

@@ -1,0 +1,1 @@
+floorscan_stage(sensor DEPS core depth sim LIBS PkgConfig::CAIRO)

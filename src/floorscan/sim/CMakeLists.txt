@@ -1,0 +1,1 @@
+floorscan_stage(sim DEPS core io model LIBS OpenMP::OpenMP_CXX)

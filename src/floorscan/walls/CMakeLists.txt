@@ -1,0 +1,1 @@
+floorscan_stage(walls DEPS core cloud model LIBS opencv::imgproc)

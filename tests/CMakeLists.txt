@@ -1,0 +1,23 @@
+add_library(floorscan_test_support INTERFACE)
+target_include_directories(floorscan_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(floorscan_test_support INTERFACE
+    FLOORSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FLOORSCAN_BINARY="$<TARGET_FILE:floorscan>")
+
+# End-to-end tests of the floorscan command (tests/*_test.cpp).
+file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(cli_tests)
+    add_executable(floorscan_cli_tests ${cli_tests})
+    target_link_libraries(floorscan_cli_tests PRIVATE floorscan_test_support floorscan_model
+                          floorscan_io GTest::gtest_main)
+    add_dependencies(floorscan_cli_tests floorscan)
+    floorscan_warnings(floorscan_cli_tests)
+    gtest_discover_tests(floorscan_cli_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli)
+endif()
+
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+    add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
