@@ -66,6 +66,10 @@ namespace {
 class CollectSink : public PointSink {
 public:
     explicit CollectSink(Scan& scan) : scan_(scan) {}
+    // Reserving the declared count keeps peak memory at the final cloud (no doubling on growth).
+    void begin(const FileInfo& info) override {
+        if (info.declared_points > 0) scan_.cloud.positions.reserve(info.declared_points);
+    }
     void consume(const PointCloud& chunk) override {
         auto& c = scan_.cloud;
         if (c.empty()) c.origin = chunk.origin;

@@ -19,6 +19,7 @@ struct FileInfo {
     Format format = Format::kUnknown;
     std::string encoding;                // "ascii", "binary_little_endian", "binary_compressed", ...
     bool gzip = false;                   // the file was gzip-compressed
+    std::uint64_t declared_points = 0;   // count from the header, known at begin() (0 = unknown)
     std::uint64_t points = 0;            // points (or mesh vertices) delivered
     std::uint64_t faces = 0;             // polygons in the file (before triangulation)
     std::uint64_t dropped_invalid = 0;   // points dropped for NaN/Inf coordinates
