@@ -1,0 +1,172 @@
+#include <png.h>
+
+#include <csetjmp>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "floorscan/core/atomic_file.h"
+#include "floorscan/core/error.h"
+#include "floorscan/depth/file_bytes.h"
+#include "floorscan/depth/readers.h"
+
+namespace floorscan::depth {
+
+namespace {
+// libpng reports errors by longjmp; nothing with a destructor may live between setjmp and the
+// libpng calls, so the decoder is plain C and the caller turns its status into an exception.
+struct PngSource {
+    const unsigned char* data;
+    std::size_t size;
+    std::size_t pos;
+    char message[200];
+};
+
+void png_read_from_memory(png_structp png, png_bytep out, png_size_t length) {
+    auto* src = static_cast<PngSource*>(png_get_io_ptr(png));
+    if (length > src->size - src->pos) png_error(png, "truncated PNG data");
+    std::memcpy(out, src->data + src->pos, length);
+    src->pos += length;
+}
+
+void png_on_error(png_structp png, png_const_charp message) {
+    auto* src = static_cast<PngSource*>(png_get_io_ptr(png));
+    std::snprintf(src->message, sizeof src->message, "%s", message);
+    png_longjmp(png, 1);
+}
+
+void png_on_warning(png_structp, png_const_charp) {}
+
+// 8192 x 8192 is far beyond any depth sensor and keeps a hostile header from asking for
+// gigabytes.
+constexpr png_uint_32 kMaxSide = 1 << 13;
+
+// Returns 0 on success; 1 for a libpng error (message in src), 2 for a non-16-bit-grey image,
+// 3 for an implausible size. `pixels` must be sized by the caller after `query` returns.
+int decode_png(PngSource* src, std::vector<unsigned short>* pixels, png_uint_32* width,
+               png_uint_32* height) {
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, src, png_on_error,
+                                             png_on_warning);
+    if (!png) return 1;
+    png_infop info = png_create_info_struct(png);
+    png_bytep* rows = nullptr;
+    int status = 0;
+    if (!info) {
+        png_destroy_read_struct(&png, nullptr, nullptr);
+        return 1;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        std::free(rows);
+        png_destroy_read_struct(&png, &info, nullptr);
+        return 1;
+    }
+    png_set_read_fn(png, src, png_read_from_memory);
+    png_set_user_limits(png, kMaxSide, kMaxSide);
+    png_read_info(png, info);
+    *width = png_get_image_width(png, info);
+    *height = png_get_image_height(png, info);
+    int depth = png_get_bit_depth(png, info);
+    int color = png_get_color_type(png, info);
+    if (depth != 16 || (color != PNG_COLOR_TYPE_GRAY && color != PNG_COLOR_TYPE_GRAY_ALPHA)) {
+        status = 2;
+    } else if (*width == 0 || *height == 0 || *width > kMaxSide || *height > kMaxSide) {
+        status = 3;
+    } else {
+        if (color == PNG_COLOR_TYPE_GRAY_ALPHA) png_set_strip_alpha(png);
+        png_set_swap(png);  // PNG stores 16-bit samples big-endian; we read native order
+        png_set_interlace_handling(png);
+        png_read_update_info(png, info);
+        pixels->resize(static_cast<std::size_t>(*width) * *height);
+        rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * *height));
+        if (!rows) png_error(png, "out of memory");
+        for (png_uint_32 y = 0; y < *height; ++y) {
+            rows[y] = reinterpret_cast<png_bytep>(pixels->data() + static_cast<std::size_t>(y) * *width);
+        }
+        png_read_image(png, rows);
+        png_read_end(png, nullptr);
+    }
+    std::free(rows);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return status;
+}
+}  // namespace
+
+DepthFrame read_png_frame(const std::string& path, PngScale scale) {
+    const std::string bytes = read_file_bytes(path);
+    if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8)) {
+        throw FormatError("depth", path, at_byte(0), "not a PNG file");
+    }
+    PngSource src{reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), 0, {0}};
+    std::vector<unsigned short> pixels;
+    png_uint_32 width = 0, height = 0;
+    int status = decode_png(&src, &pixels, &width, &height);
+    if (status == 1) throw FormatError("depth", path, "", std::string("bad PNG: ") + src.message);
+    if (status == 2) {
+        throw FormatError("depth", path, "", "depth PNGs must be 16-bit greyscale");
+    }
+    if (status == 3) throw FormatError("depth", path, "", "implausible PNG size");
+    DepthFrame frame;
+    frame.source = path;
+    frame.width = static_cast<int>(width);
+    frame.height = static_cast<int>(height);
+    frame.mm.resize(pixels.size());
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+        unsigned v = pixels[i];
+        switch (scale) {
+            case PngScale::kMillimetres: frame.mm[i] = static_cast<float>(v); break;
+            case PngScale::kTum: frame.mm[i] = static_cast<float>(v / 5.0); break;
+            case PngScale::kSun:
+                frame.mm[i] = static_cast<float>(((v >> 3) | (v << 13)) & 0xFFFFu);
+                break;
+        }
+    }
+    return frame;
+}
+
+namespace {
+void png_write_to_string(png_structp png, png_bytep data, png_size_t length) {
+    auto* out = static_cast<std::string*>(png_get_io_ptr(png));
+    out->append(reinterpret_cast<const char*>(data), length);
+}
+void png_flush_noop(png_structp) {}
+
+int encode_png(const std::vector<unsigned char>& be16, int width, int height, std::string* out) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    if (!png) return 1;
+    png_infop info = png_create_info_struct(png);
+    if (!info || setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return 1;
+    }
+    png_set_write_fn(png, out, png_write_to_string, png_flush_noop);
+    png_set_IHDR(png, info, width, height, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    for (int y = 0; y < height; ++y) {
+        png_write_row(png, const_cast<png_bytep>(be16.data() + static_cast<std::size_t>(y) * width * 2));
+    }
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    return 0;
+}
+}  // namespace
+
+void write_png_frame(const std::string& path, const DepthFrame& frame) {
+    std::vector<unsigned char> be16(frame.mm.size() * 2);
+    for (std::size_t i = 0; i < frame.mm.size(); ++i) {
+        float v = frame.mm[i];
+        unsigned u = v > 0 ? static_cast<unsigned>(std::min(65535.0f, v + 0.5f)) : 0u;
+        be16[2 * i] = static_cast<unsigned char>(u >> 8);
+        be16[2 * i + 1] = static_cast<unsigned char>(u & 0xFF);
+    }
+    std::string out;
+    if (encode_png(be16, frame.width, frame.height, &out) != 0) {
+        throw OutputError("depth", path, "", "cannot encode PNG");
+    }
+    write_file_atomic(path, out);
+}
+
+}  // namespace floorscan::depth
