@@ -28,6 +28,9 @@ struct FileInfo {
     std::uint32_t width = 0, height = 0; // organised clouds (PCD WIDTH x HEIGHT), else 0
     std::optional<double> unit_to_m;     // scale declared by the file itself, if any
     std::string unit_evidence;           // why unit_to_m was set
+    // The file's axes form a left-handed frame (3DTK .3d scans: x right, y up, z forward), so
+    // cloud/ mirrors one axis before levelling to keep plans unmirrored.
+    bool left_handed = false;
 };
 
 struct ReadOptions {

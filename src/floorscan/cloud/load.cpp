@@ -1,0 +1,193 @@
+#include "floorscan/cloud/load.h"
+
+#include <cmath>
+#include <optional>
+
+#include "floorscan/cloud/spacing.h"
+#include "floorscan/cloud/units.h"
+#include "floorscan/cloud/up_axis.h"
+#include "floorscan/cloud/voxel.h"
+#include "floorscan/core/error.h"
+#include "floorscan/core/log.h"
+#include "floorscan/core/timing.h"
+#include "floorscan/io/mesh_sampling.h"
+
+namespace floorscan::cloud {
+
+namespace {
+
+// Points buffered before the units of a scan with unknown units are guessed, so that the
+// voxel edge can be set in file units for the rest of the stream.
+constexpr std::size_t kProbePoints = 2'000'000;
+
+void append(PointCloud& to, const PointCloud& chunk) {
+    if (to.empty()) to.origin = chunk.origin;
+    Vec3d shift = chunk.origin - to.origin;
+    if (shift.isZero()) {
+        to.positions.insert(to.positions.end(), chunk.positions.begin(), chunk.positions.end());
+    } else {
+        for (const auto& p : chunk.positions) to.positions.push_back(p + shift.cast<float>());
+    }
+    to.normals.insert(to.normals.end(), chunk.normals.begin(), chunk.normals.end());
+    to.colors.insert(to.colors.end(), chunk.colors.begin(), chunk.colors.end());
+    to.intensities.insert(to.intensities.end(), chunk.intensities.begin(), chunk.intensities.end());
+}
+
+class LoadSink : public io::PointSink {
+public:
+    LoadSink(double voxel_m, double known_scale) : voxel_m_(voxel_m), scale_(known_scale) {}
+
+    void begin(const io::FileInfo& info) override {
+        if (scale_ <= 0 && info.unit_to_m && *info.unit_to_m > 0) scale_ = *info.unit_to_m;
+        if (voxel_m_ > 0 && scale_ > 0) grid_.emplace(voxel_m_ / scale_);
+        if (voxel_m_ <= 0 && info.declared_points > 0 && info.declared_points < (1ull << 32)) {
+            buffer_.positions.reserve(info.declared_points);
+        }
+    }
+    void consume(const PointCloud& chunk) override {
+        if (grid_) {
+            grid_->add(chunk);
+            return;
+        }
+        append(buffer_, chunk);
+        if (voxel_m_ > 0 && buffer_.size() >= kProbePoints) {
+            UnitsGuess guess = detect_units(buffer_, 0.0);
+            provisional_ = guess.scale_to_m;
+            log::verbose(log::str("voxel grid: units look like ", guess.units, " (", guess.evidence,
+                                  ") after ", buffer_.size(), " points"));
+            grid_.emplace(voxel_m_ / provisional_);
+            grid_->add(buffer_);
+            buffer_ = PointCloud{};
+        }
+    }
+    void mesh(TriangleMesh&& mesh) override { mesh_ = std::move(mesh); }
+
+    double scale() const { return scale_; }
+    double provisional() const { return provisional_; }
+    bool voxelized() const { return grid_.has_value(); }
+    PointCloud take_points() { return grid_ ? grid_->take() : std::move(buffer_); }
+    std::optional<TriangleMesh>& mesh_data() { return mesh_; }
+
+private:
+    double voxel_m_;
+    double scale_;
+    double provisional_ = 0;
+    std::optional<VoxelGrid> grid_;
+    PointCloud buffer_;
+    std::optional<TriangleMesh> mesh_;
+};
+
+}  // namespace
+
+void LoadOptions::validate() const {
+    if (units != "auto") unit_scale(units);
+    if (up != "auto") up_rotation(up);
+    if (!(mesh_spacing_m > 0) || !std::isfinite(mesh_spacing_m) || mesh_spacing_m > 10) {
+        throw UsageError("cloud", "", "", "mesh spacing must be in (0, 10] m");
+    }
+    if (!(voxel_m >= 0) || !std::isfinite(voxel_m) || voxel_m > 10) {
+        throw UsageError("cloud", "", "", "voxel size must be in [0, 10] m (0 = off)");
+    }
+}
+
+LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
+    options.validate();
+    Stopwatch watch;
+    LoadedScan out;
+    double known = options.units == "auto" ? 0.0 : unit_scale(options.units);
+    LoadSink sink(options.voxel_m, known);
+    out.info = io::read_points(path, sink, {});
+
+    std::string units_evidence;
+    if (known > 0) {
+        out.units = options.units;
+        units_evidence = "set by the caller";
+    } else if (out.info.unit_to_m && *out.info.unit_to_m > 0) {
+        known = *out.info.unit_to_m;
+        out.units = "declared";
+        units_evidence = out.info.unit_evidence.empty() ? "declared by the file" : out.info.unit_evidence;
+        for (const char* u : {"m", "cm", "mm", "in", "ft"}) {
+            if (std::abs(unit_scale(u) - known) < 1e-12) out.units = u;
+        }
+    }
+
+    PointCloud cloud;
+    double spacing = 0;  // file units
+    auto& mesh = sink.mesh_data();
+    if (mesh && !mesh->triangles.empty()) {
+        out.from_mesh = true;
+        PointCloud vertices;
+        vertices.positions = mesh->vertices;
+        if (known <= 0) {
+            UnitsGuess guess = detect_units(vertices, 0.0);
+            known = guess.scale_to_m;
+            out.units = guess.units;
+            units_evidence = guess.evidence + " (mesh vertices)";
+        }
+        io::MeshSamplingOptions sampling;
+        sampling.spacing = options.mesh_spacing_m / known;
+        cloud = io::sample_mesh(*mesh, sampling);
+        if (options.voxel_m > 0) cloud = voxel_downsample(cloud, options.voxel_m / known);
+        out.info.fields.push_back("nx");
+        out.info.fields.push_back("ny");
+        out.info.fields.push_back("nz");
+        mesh.reset();
+    } else {
+        bool voxelized = sink.voxelized();
+        cloud = sink.take_points();
+        if (!voxelized) spacing = median_spacing(cloud.positions, 20000, 1000000);
+        if (known <= 0) {
+            UnitsGuess guess = detect_units(cloud, spacing);
+            known = guess.scale_to_m;
+            out.units = guess.units;
+            units_evidence = guess.evidence;
+            if (sink.provisional() > 0 && std::abs(sink.provisional() - known) > 1e-12) {
+                log::warn(log::str(path, ": the voxel grid was sized for other units than the "
+                                         "ones finally detected (", out.units, "); voxel size is off by ",
+                                   known / sink.provisional()));
+            }
+        }
+        if (options.voxel_m > 0 && !voxelized) {
+            cloud = voxel_downsample(cloud, options.voxel_m / known);
+            spacing = 0;
+        }
+    }
+    if (cloud.empty()) {
+        throw InputError("cloud", path, "", "no valid points (" +
+                                                std::to_string(out.info.dropped_invalid) +
+                                                " dropped as NaN/Inf)");
+    }
+    out.scale_to_m = known;
+    out.units_evidence = units_evidence;
+
+    if (out.info.left_handed) out.handedness.diagonal() << 1, 1, -1;
+    Eigen::Matrix3f pre = (out.handedness * known).cast<float>();
+    for (auto& p : cloud.positions) p = pre * p;
+    for (auto& n : cloud.normals) n = out.handedness.cast<float>() * n;
+    cloud.origin = out.handedness * known * cloud.origin;
+
+    if (options.up == "auto") {
+        UpGuess up = detect_up_axis(cloud);
+        out.up_axis = up.axis;
+        out.up_rotation = up.rotation;
+        out.up_evidence = up.evidence;
+    } else {
+        out.up_axis = options.up;
+        out.up_rotation = up_rotation(options.up);
+        out.up_evidence = "set by the caller";
+    }
+    if (out.info.left_handed) out.up_evidence += "; left-handed input: third axis negated first";
+    Eigen::Matrix3f rot = out.up_rotation.cast<float>();
+    for (auto& p : cloud.positions) p = rot * p;
+    for (auto& n : cloud.normals) n = rot * n;
+    cloud.origin = out.up_rotation * cloud.origin;
+    out.plan_from_input = out.up_rotation * known * out.handedness;
+
+    if (spacing <= 0) spacing = median_spacing(cloud.positions, 20000, 1000000) / known;
+    out.spacing_m = spacing * known;
+    out.cloud = std::move(cloud);
+    out.read_seconds = watch.seconds();
+    return out;
+}
+
+}  // namespace floorscan::cloud

@@ -1,0 +1,113 @@
+#include "floorscan/cloud/units.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "floorscan/core/error.h"
+
+namespace floorscan::cloud {
+
+namespace {
+
+struct Unit {
+    const char* name;
+    double scale;
+    double prior;  // extra cost: imperial units are the exception in scan files
+};
+constexpr Unit kUnits[] = {
+    {"m", 1.0, 0.0}, {"cm", 0.01, 0.05}, {"mm", 0.001, 0.05},
+    {"ft", 0.3048, 0.6}, {"in", 0.0254, 0.6},
+};
+
+// How far (natural log) `value` lies outside [lo, hi]; 0 inside.
+double outside(double value, double lo, double hi) {
+    if (!(value > 0)) return 5.0;
+    if (value < lo) return std::log(lo / value);
+    if (value > hi) return std::log(value / hi);
+    return 0.0;
+}
+
+std::string fmt(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+}
+
+}  // namespace
+
+double unit_scale(const std::string& units) {
+    for (const auto& u : kUnits) {
+        if (units == u.name) return u.scale;
+    }
+    throw UsageError("cloud", "", "", "unknown units '" + units + "' (expected m, cm, mm, in, ft or auto)");
+}
+
+Bounds3 robust_bounds(const PointCloud& cloud, double low_fraction, double high_fraction) {
+    Bounds3 b;
+    if (cloud.empty()) return b;
+    constexpr std::size_t kMaxSamples = 200000;
+    std::size_t step = std::max<std::size_t>(1, cloud.size() / kMaxSamples);
+    std::vector<float> v;
+    v.reserve(cloud.size() / step + 1);
+    for (int axis = 0; axis < 3; ++axis) {
+        v.clear();
+        for (std::size_t i = 0; i < cloud.size(); i += step) {
+            float c = cloud.positions[i][axis];
+            if (std::isfinite(c)) v.push_back(c);
+        }
+        if (v.empty()) return Bounds3{};
+        auto at = [&](double f) {
+            auto k = static_cast<std::size_t>(std::clamp(f, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+            std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+            return static_cast<double>(v[k]);
+        };
+        b.min[axis] = at(low_fraction) + cloud.origin[axis];
+        b.max[axis] = at(high_fraction) + cloud.origin[axis];
+    }
+    return b;
+}
+
+UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
+    Bounds3 rb = robust_bounds(cloud);
+    if (!rb.valid()) {
+        return {"m", 1.0, "no valid points: assuming metres"};
+    }
+    Vec3d e = rb.extent();
+    double largest = e.maxCoeff();
+    double smallest = e.minCoeff();
+    double magnitude = std::max(rb.min.cwiseAbs().maxCoeff(), rb.max.cwiseAbs().maxCoeff());
+    const Unit* best = &kUnits[0];
+    double best_cost = 1e300;
+    double second_cost = 1e300;
+    for (const auto& u : kUnits) {
+        // A room or building spans 2-100 m; its thinnest robust extent (usually the height) is
+        // a storey or a few, 1.5-12 m; scan spacing is 0.5 mm to 15 cm.
+        double cost = 2.0 * outside(largest * u.scale, 2.0, 100.0) +
+                      outside(smallest * u.scale, 1.5, 12.0) + u.prior;
+        if (spacing > 0) cost += outside(spacing * u.scale, 0.0005, 0.15);
+        if (cost < best_cost) {
+            second_cost = best_cost;
+            best_cost = cost;
+            best = &u;
+        } else if (cost < second_cost) {
+            second_cost = cost;
+        }
+    }
+    UnitsGuess g;
+    g.units = best->name;
+    g.scale_to_m = best->scale;
+    g.evidence = "robust extent " + fmt(e.x()) + " x " + fmt(e.y()) + " x " + fmt(e.z()) +
+                 " file units";
+    if (spacing > 0) g.evidence += ", spacing " + fmt(spacing);
+    if (magnitude >= 250 && magnitude <= 1e4) g.evidence += ", values up to " + fmt(magnitude);
+    g.evidence += std::string("; as ") + best->name + ": " + fmt(largest * best->scale) +
+                  " m across, " + fmt(smallest * best->scale) + " m thinnest";
+    if (spacing > 0) g.evidence += ", spacing " + fmt(spacing * best->scale) + " m";
+    if (best_cost > 1.0) g.evidence += " (poor fit for every unit)";
+    else if (second_cost - best_cost < 0.3) g.evidence += " (close call)";
+    return g;
+}
+
+}  // namespace floorscan::cloud
