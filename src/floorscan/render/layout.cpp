@@ -157,6 +157,7 @@ private:
     void collect_walls();
     void collect_openings();
     void build_shapes();
+    bool faces_room(const PlanWall& wall, int side) const;
     int preferred_side(const PlanWall& wall) const;
     bool inside_any_room(const Vec2& p) const;
     bool place_dimension(const Vec2& from, const Vec2& to, const Vec2& page_normal_a,
@@ -248,13 +249,24 @@ bool LevelLayouter::inside_any_room(const Vec2& p) const {
     return false;
 }
 
+// Whether the wall's left (side = 1) or right (-1) side faces a room along most of its length;
+// probing several points keeps a wall whose middle meets a cross wall from looking exterior.
+bool LevelLayouter::faces_room(const PlanWall& wall, int side) const {
+    double probe = wall.thickness / 2 + 0.25;
+    int inside = 0, probes = 0;
+    for (double t : {0.2, 0.35, 0.5, 0.65, 0.8}) {
+        ++probes;
+        inside += inside_any_room(wall.a + (wall.b - wall.a) * t + wall.n * (side * probe));
+    }
+    return 2 * inside > probes;
+}
+
 // +1 when the wall's left side (n) faces out of the rooms, -1 for its right side.
 int LevelLayouter::preferred_side(const PlanWall& wall) const {
-    Vec2 mid = 0.5 * (wall.a + wall.b);
-    double probe = wall.thickness / 2 + 0.25;
-    bool left_in = inside_any_room(mid + wall.n * probe);
-    bool right_in = inside_any_room(mid - wall.n * probe);
+    bool left_in = faces_room(wall, 1);
+    bool right_in = faces_room(wall, -1);
     if (left_in != right_in) return left_in ? -1 : 1;
+    Vec2 mid = 0.5 * (wall.a + wall.b);
     return (mid - centroid_).dot(wall.n) >= 0 ? 1 : -1;
 }
 
@@ -368,12 +380,18 @@ bool LevelLayouter::place_dimension(const Vec2& from, const Vec2& to, const Vec2
 }
 
 void LevelLayouter::place_wall_dimensions(bool exterior) {
-    for (std::size_t i = 0; i < walls_.size(); ++i) {
+    // Inside rooms the short walls go first: a long wall's dimension line spans more of the
+    // room and has more places to go.
+    std::vector<std::size_t> order(walls_.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    if (!exterior) {
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+            return walls_[a].length < walls_[b].length;
+        });
+    }
+    for (std::size_t i : order) {
         const PlanWall& w = walls_[i];
-        Vec2 mid = 0.5 * (w.a + w.b);
-        double probe = w.thickness / 2 + 0.25;
-        bool is_exterior = !inside_any_room(mid + w.n * probe) ||
-                           !inside_any_room(mid - w.n * probe);
+        bool is_exterior = !faces_room(w, 1) || !faces_room(w, -1);
         if (is_exterior != exterior) continue;
         int side = preferred_side(w);
         double base = w.thickness / 2 * transform_.points_per_metre;
