@@ -20,13 +20,21 @@ inline std::uint64_t byteswap(std::uint64_t v) { return __builtin_bswap64(v); }
 template <std::size_t N>
 struct UintOfSize;
 template <>
-struct UintOfSize<1> { using type = std::uint8_t; };
+struct UintOfSize<1> {
+    using type = std::uint8_t;
+};
 template <>
-struct UintOfSize<2> { using type = std::uint16_t; };
+struct UintOfSize<2> {
+    using type = std::uint16_t;
+};
 template <>
-struct UintOfSize<4> { using type = std::uint32_t; };
+struct UintOfSize<4> {
+    using type = std::uint32_t;
+};
 template <>
-struct UintOfSize<8> { using type = std::uint64_t; };
+struct UintOfSize<8> {
+    using type = std::uint64_t;
+};
 
 // Reads a T from possibly unaligned memory; `swap` reverses its bytes (big-endian data).
 template <typename T>
@@ -46,7 +54,9 @@ inline T load(const char* p, bool swap) {
 // Appends values to a buffer and hands it to the stream in blocks of about 1 MiB.
 class BlockWriter {
 public:
-    BlockWriter(std::ostream& out, bool swap) : out_(out), swap_(swap) { buf_.reserve(kBlock + 64); }
+    BlockWriter(std::ostream& out, bool swap) : out_(out), swap_(swap) {
+        buf_.reserve(kBlock + 64);
+    }
     ~BlockWriter() = default;
     BlockWriter(const BlockWriter&) = delete;
     BlockWriter& operator=(const BlockWriter&) = delete;

@@ -1,10 +1,414 @@
+#include <lzf.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
 #include "floorscan/core/error.h"
+#include "floorscan/core/log.h"
+#include "floorscan/io/binary_io.h"
 #include "floorscan/io/formats.h"
+#include "floorscan/io/mapped_file.h"
+#include "floorscan/io/pcd_header.h"
+#include "floorscan/io/ply_pcd_support.h"
 
 namespace floorscan::io::detail {
 
-void read_pcd(const std::string& path, PointSink&, const ReadOptions&, FileInfo&) {
-    throw FormatError("io", path, "", "the pcd reader is not built yet");
+namespace {
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "PCD binary data is little-endian");
+
+enum Role : std::uint8_t { kNone, kX, kY, kZ, kNx, kNy, kNz, kRgb, kIntensity, kRoles };
+
+Role role_of(const PcdField& f) {
+    const std::string n = lower(f.name);
+    if (n == "x") return kX;
+    if (n == "y") return kY;
+    if (n == "z") return kZ;
+    if (n == "normal_x" || n == "nx") return kNx;
+    if (n == "normal_y" || n == "ny") return kNy;
+    if (n == "normal_z" || n == "nz") return kNz;
+    if ((n == "rgb" || n == "rgba") && f.size == 4) return kRgb;
+    if (n == "intensity") return kIntensity;
+    return kNone;
+}
+
+// One value of a field at p (little-endian), as double.
+double load_value(const char* p, char type, std::size_t size) {
+    using binary::load;
+    if (type == 'F') return size == 8 ? load<double>(p, false) : load<float>(p, false);
+    if (type == 'U') {
+        switch (size) {
+            case 1:
+                return load<std::uint8_t>(p, false);
+            case 2:
+                return load<std::uint16_t>(p, false);
+            case 4:
+                return load<std::uint32_t>(p, false);
+            default:
+                return static_cast<double>(load<std::uint64_t>(p, false));
+        }
+    }
+    switch (size) {
+        case 1:
+            return load<std::int8_t>(p, false);
+        case 2:
+            return load<std::int16_t>(p, false);
+        case 4:
+            return load<std::int32_t>(p, false);
+        default:
+            return static_cast<double>(load<std::int64_t>(p, false));
+    }
+}
+
+// Where the values of one field live: row-major data has stride = point size, column-major
+// (binary_compressed) data has one block per field.
+struct Column {
+    const char* base = nullptr;
+    std::size_t stride = 0;
+    char type = 'F';
+    std::size_t size = 4;
+};
+
+constexpr double kOriginThreshold = 1e4;
+
+class PcdReader {
+public:
+    PcdReader(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info)
+        : path_(path), sink_(sink), options_(options), info_(info), file_(path) {}
+
+    void run() {
+        if (file_.size() == 0) throw InputError("io", path_, "", "the file is empty");
+        data_ = file_.data();
+        size_ = file_.size();
+        header_ = parse_pcd_header(path_, data_, size_);
+        info_.encoding = header_.data == PcdData::kAscii    ? "ascii"
+                         : header_.data == PcdData::kBinary ? "binary"
+                                                            : "binary_compressed";
+        info_.comments = header_.comments;
+        for (const auto& f : header_.fields) info_.fields.push_back(f.name);
+        if (header_.height > 1) {
+            info_.width = header_.width;
+            info_.height = header_.height;
+        }
+        info_.declared_points = header_.points;
+        plan();
+        check_sizes();
+        sink_.begin(info_);
+
+        PointEmitter emitter(sink_, options_, info_, attributes_);
+        emitter_ = &emitter;
+        if (!transform_.translation().isZero() &&
+            transform_.translation().cwiseAbs().maxCoeff() > kOriginThreshold) {
+            emitter.set_origin(transform_.translation());
+        }
+        switch (header_.data) {
+            case PcdData::kAscii:
+                read_ascii();
+                break;
+            case PcdData::kBinary:
+                read_binary();
+                break;
+            case PcdData::kBinaryCompressed:
+                read_compressed();
+                break;
+        }
+        emitter.flush();
+        emitter_ = nullptr;
+        if (info_.points == 0) {
+            throw InputError("io", path_, "",
+                             "no valid points (" + std::to_string(info_.dropped_invalid) +
+                                 " dropped for NaN/Inf coordinates, " +
+                                 std::to_string(header_.points) + " declared)");
+        }
+        if (info_.dropped_invalid > 0) {
+            log::verbose(log::str(path_, ": dropped ", info_.dropped_invalid,
+                                  " points with NaN/Inf coordinates"));
+        }
+        sink_.end(info_);
+    }
+
+private:
+    [[noreturn]] void fail_byte(std::size_t off, const std::string& what) const {
+        throw FormatError("io", path_, at_byte(off), what);
+    }
+
+    void plan() {
+        const auto& fields = header_.fields;
+        for (std::size_t k = 0; k < fields.size(); ++k) {
+            Role r = role_of(fields[k]);
+            if (r != kNone && field_of_[r] < 0) field_of_[r] = static_cast<int>(k);
+        }
+        if (field_of_[kX] < 0 || field_of_[kY] < 0 || field_of_[kZ] < 0) {
+            throw FormatError("io", path_, at_line(header_.fields_line),
+                              "FIELDS has no x, y and z");
+        }
+        auto has = [&](Role a) { return field_of_[a] >= 0; };
+        attributes_.normals = options_.keep_normals && has(kNx) && has(kNy) && has(kNz);
+        attributes_.colors = options_.keep_colors && has(kRgb);
+        attributes_.intensities = options_.keep_intensities && has(kIntensity);
+        if (!attributes_.normals) field_of_[kNx] = field_of_[kNy] = field_of_[kNz] = -1;
+        if (!attributes_.colors) field_of_[kRgb] = -1;
+        if (!attributes_.intensities) field_of_[kIntensity] = -1;
+        role_of_field_.assign(fields.size(), kNone);
+        for (int r = kX; r < kRoles; ++r) {
+            if (field_of_[r] >= 0)
+                role_of_field_[static_cast<std::size_t>(field_of_[r])] = static_cast<Role>(r);
+        }
+
+        const auto& v = header_.viewpoint;
+        Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
+        if (q.norm() < 1e-12) {
+            log::warn(path_ + ": VIEWPOINT has a zero quaternion; using no rotation");
+            q = Eigen::Quaterniond::Identity();
+        }
+        q.normalize();
+        transform_ = Eigen::Isometry3d::Identity();
+        transform_.linear() = q.toRotationMatrix();
+        transform_.translation() = Vec3d(v[0], v[1], v[2]);
+        identity_ = transform_.isApprox(Eigen::Isometry3d::Identity(), 0.0) ||
+                    (transform_.matrix() - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff() == 0;
+        rotation_f_ = transform_.linear().cast<float>();
+    }
+
+    // Declared counts must fit in the file before anything is reserved or decompressed.
+    void check_sizes() const {
+        const std::uint64_t available = size_ - header_.data_offset;
+        const std::uint64_t n = header_.points;
+        const std::uint64_t pb = header_.point_bytes();
+        if (header_.data == PcdData::kAscii) {
+            std::uint64_t values = 0;
+            for (const auto& f : header_.fields) values += f.count;
+            if (n > (available + 1) / (2 * values)) {
+                fail_byte(header_.data_offset,
+                          "the header declares " + std::to_string(n) + " points of " +
+                              std::to_string(values) + " values, but only " +
+                              std::to_string(available) + " bytes of ASCII data follow");
+            }
+        } else if (header_.data == PcdData::kBinary) {
+            if (n > available / pb) {
+                fail_byte(size_, "the file ends after " + std::to_string(available / pb) + " of " +
+                                     std::to_string(n) + " points (DATA binary needs " +
+                                     std::to_string(pb) + " bytes per point, " +
+                                     std::to_string(available) + " bytes follow the header)");
+            }
+        }
+    }
+
+    void emit(const double* v, std::uint32_t rgb) {
+        Vec3d p(v[kX], v[kY], v[kZ]);
+        if (!identity_) p = transform_ * p;
+        p -= emitter_->origin();
+        Vec3f pf(to_float(p.x()), to_float(p.y()), to_float(p.z()));
+        Vec3f n = Vec3f::Zero();
+        if (attributes_.normals) {
+            n = Vec3f(to_float(v[kNx]), to_float(v[kNy]), to_float(v[kNz]));
+            if (!identity_) n = rotation_f_ * n;
+        }
+        Rgb8 c{static_cast<std::uint8_t>(rgb >> 16), static_cast<std::uint8_t>(rgb >> 8),
+               static_cast<std::uint8_t>(rgb)};
+        emitter_->add(pf, n, c, attributes_.intensities ? to_float(v[kIntensity]) : 0.0f);
+    }
+
+    // Binary, either layout ----------------------------------------------------------------------
+
+    void read_columns(const Column* cols, std::uint64_t n) {
+        const Column& cx = cols[kX];
+        const Column& cy = cols[kY];
+        const Column& cz = cols[kZ];
+        const bool float_xyz = cx.type == 'F' && cx.size == 4 && cy.type == 'F' && cy.size == 4 &&
+                               cz.type == 'F' && cz.size == 4;
+        const bool only_xyz =
+            !attributes_.normals && !attributes_.colors && !attributes_.intensities;
+        if (float_xyz && only_xyz && identity_) {
+            if (cx.stride == 12 && cy.base == cx.base + 4 && cz.base == cx.base + 8) {
+                emitter_->add_packed_xyz(cx.base, n);
+                return;
+            }
+            const Vec3f zero = Vec3f::Zero();
+            for (std::uint64_t i = 0; i < n; ++i) {
+                float x, y, z;
+                std::memcpy(&x, cx.base + i * cx.stride, 4);
+                std::memcpy(&y, cy.base + i * cy.stride, 4);
+                std::memcpy(&z, cz.base + i * cz.stride, 4);
+                emitter_->add(Vec3f(x, y, z), zero, Rgb8{0, 0, 0}, 0.0f);
+            }
+            return;
+        }
+        double v[kRoles] = {};
+        for (std::uint64_t i = 0; i < n; ++i) {
+            std::uint32_t rgb = 0;
+            for (int r = kX; r < kRoles; ++r) {
+                const Column& c = cols[r];
+                if (!c.base) continue;
+                const char* p = c.base + i * c.stride;
+                if (r == kRgb) {
+                    std::memcpy(&rgb, p, 4);
+                } else {
+                    v[r] = load_value(p, c.type, c.size);
+                }
+            }
+            emit(v, rgb);
+        }
+    }
+
+    void read_binary() {
+        const std::size_t pb = header_.point_bytes();
+        const char* base = data_ + header_.data_offset;
+        Column cols[kRoles];
+        std::size_t offset = 0;
+        for (std::size_t k = 0; k < header_.fields.size(); ++k) {
+            const auto& f = header_.fields[k];
+            Role r = role_of_field_[k];
+            if (r != kNone) cols[r] = Column{base + offset, pb, f.type, f.size};
+            offset += f.bytes();
+        }
+        read_columns(cols, header_.points);
+        const std::size_t end = header_.data_offset + header_.points * pb;
+        if (end < size_) {
+            log::warn(
+                log::str(path_, ": ", size_ - end, " bytes after the last PCD point ignored"));
+        }
+    }
+
+    void read_compressed() {
+        const std::size_t off = header_.data_offset;
+        if (size_ - off < 8) {
+            fail_byte(size_, "the file ends before the binary_compressed sizes (8 bytes expected)");
+        }
+        const auto packed = binary::load<std::uint32_t>(data_ + off, false);
+        const auto raw = binary::load<std::uint32_t>(data_ + off + 4, false);
+        const std::uint64_t pb = header_.point_bytes();
+        const std::uint64_t want = header_.points * pb;
+        if (header_.points > std::numeric_limits<std::uint32_t>::max() / pb || raw != want) {
+            fail_byte(off + 4, "binary_compressed declares " + std::to_string(raw) +
+                                   " uncompressed bytes, but " + std::to_string(header_.points) +
+                                   " points of " + std::to_string(pb) + " bytes need " +
+                                   std::to_string(want));
+        }
+        if (packed > size_ - off - 8) {
+            fail_byte(off, "binary_compressed declares " + std::to_string(packed) +
+                               " compressed bytes, but only " + std::to_string(size_ - off - 8) +
+                               " follow (truncated file)");
+        }
+        // An LZF back-reference yields at most 264 bytes from 3, so a larger ratio is corrupt.
+        if (raw > 0 && std::uint64_t{raw} > std::uint64_t{packed} * 90 + 64) {
+            fail_byte(off, "binary_compressed declares " + std::to_string(raw) + " bytes from " +
+                               std::to_string(packed) +
+                               " compressed bytes, more than LZF can encode");
+        }
+        std::vector<char> buf(raw);
+        if (raw > 0) {
+            unsigned got = lzf_decompress(data_ + off + 8, packed, buf.data(), raw);
+            if (got != raw) {
+                fail_byte(off + 8, "corrupt LZF data: decompressed " + std::to_string(got) +
+                                       " of " + std::to_string(raw) + " bytes");
+            }
+        }
+        const std::size_t end = off + 8 + packed;
+        if (end < size_) {
+            // PCL's own writer leaves such padding (room_scan1.pcd from PCL's data repository
+            // does).
+            log::verbose(
+                log::str(path_, ": ", size_ - end, " bytes after the compressed PCD data ignored"));
+        }
+        Column cols[kRoles];
+        std::size_t block = 0;
+        for (std::size_t k = 0; k < header_.fields.size(); ++k) {
+            const auto& f = header_.fields[k];
+            Role r = role_of_field_[k];
+            if (r != kNone) cols[r] = Column{buf.data() + block, f.bytes(), f.type, f.size};
+            block += f.bytes() * header_.points;
+        }
+        read_columns(cols, header_.points);
+    }
+
+    // Ascii -------------------------------------------------------------------------------------
+
+    void read_ascii() {
+        TextCursor cur(data_ + header_.data_offset, data_ + size_, header_.data_line);
+        const auto& fields = header_.fields;
+        double v[kRoles] = {};
+        for (std::uint64_t i = 0; i < header_.points; ++i) {
+            std::uint32_t rgb = 0;
+            for (std::size_t k = 0; k < fields.size(); ++k) {
+                const auto& f = fields[k];
+                for (std::size_t c = 0; c < f.count; ++c) {
+                    if (!cur.skip_space()) {
+                        throw FormatError("io", path_, at_line(cur.end_line()),
+                                          "the file ends in point " + std::to_string(i) + " of " +
+                                              std::to_string(header_.points) + " (expected field " +
+                                              f.name + ")");
+                    }
+                    Role r = c == 0 ? role_of_field_[k] : kNone;
+                    if (r == kNone) {
+                        cur.skip_token();
+                    } else if (r == kRgb) {
+                        rgb = parse_rgb(cur, f, i);
+                    } else if (!cur.parse_real(v[r])) {
+                        bad_value(cur, f, i);
+                    }
+                }
+            }
+            emit(v, rgb);
+        }
+        if (cur.skip_space()) {
+            throw FormatError("io", path_, at_line(cur.line()),
+                              "more data than the header declares (found \"" + cur.token_text() +
+                                  "\" after point " + std::to_string(header_.points) + ")");
+        }
+    }
+
+    [[noreturn]] void bad_value(const TextCursor& cur, const PcdField& f, std::uint64_t i) const {
+        throw FormatError("io", path_, at_line(cur.line()),
+                          "expected a number for field " + f.name + " of point " +
+                              std::to_string(i) + ", found \"" + cur.token_text() + "\"");
+    }
+
+    // Packed colour in ASCII: PCL writes the integer of the bits; older files print the float
+    // whose bits are the colour.
+    std::uint32_t parse_rgb(TextCursor& cur, const PcdField& f, std::uint64_t i) const {
+        const std::string tok = cur.token_text();
+        const bool is_float = tok.find_first_of(".eEnNiI") != std::string::npos;
+        if (is_float) {
+            float value;
+            if (!cur.parse_real(value)) bad_value(cur, f, i);
+            std::uint32_t bits;
+            std::memcpy(&bits, &value, 4);
+            return bits;
+        }
+        std::int64_t value;
+        if (!cur.parse_int(value)) bad_value(cur, f, i);
+        return static_cast<std::uint32_t>(value);
+    }
+
+    const std::string& path_;
+    PointSink& sink_;
+    const ReadOptions& options_;
+    FileInfo& info_;
+    MappedFile file_;
+    const char* data_ = nullptr;
+    std::size_t size_ = 0;
+    PcdHeader header_;
+    int field_of_[kRoles] = {-1, -1, -1, -1, -1, -1, -1, -1, -1};
+    std::vector<Role> role_of_field_;
+    Attributes attributes_;
+    Eigen::Isometry3d transform_ = Eigen::Isometry3d::Identity();
+    Eigen::Matrix3f rotation_f_ = Eigen::Matrix3f::Identity();
+    bool identity_ = true;
+    PointEmitter* emitter_ = nullptr;
+};
+
+}  // namespace
+
+void read_pcd(const std::string& path, PointSink& sink, const ReadOptions& options,
+              FileInfo& info) {
+    info.format = Format::kPcd;
+    PcdReader reader(path, sink, options, info);
+    reader.run();
 }
 
 }  // namespace floorscan::io::detail

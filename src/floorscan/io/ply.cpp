@@ -18,7 +18,20 @@ namespace {
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the readers assume a little-endian host");
 
 // What a vertex property means to us.
-enum Role : std::uint8_t { kNone, kX, kY, kZ, kNx, kNy, kNz, kRed, kGreen, kBlue, kIntensity, kRoles };
+enum Role : std::uint8_t {
+    kNone,
+    kX,
+    kY,
+    kZ,
+    kNx,
+    kNy,
+    kNz,
+    kRed,
+    kGreen,
+    kBlue,
+    kIntensity,
+    kRoles
+};
 
 Role role_of(const std::string& name) {
     const std::string n = lower(name);
@@ -39,12 +52,16 @@ Role role_of(const std::string& name) {
 std::uint8_t color_value(double v, PlyType t) {
     switch (t) {
         case PlyType::kUint8:
-        case PlyType::kInt8: return clamp_u8(v);
+        case PlyType::kInt8:
+            return clamp_u8(v);
         case PlyType::kUint16:
-        case PlyType::kInt16: return clamp_u8(v / 257.0);
+        case PlyType::kInt16:
+            return clamp_u8(v / 257.0);
         case PlyType::kFloat32:
-        case PlyType::kFloat64: return clamp_u8(v * 255.0);
-        default: return clamp_u8(v);
+        case PlyType::kFloat64:
+            return clamp_u8(v * 255.0);
+        default:
+            return clamp_u8(v);
     }
 }
 
@@ -64,9 +81,7 @@ public:
         header_ = parse_ply_header(path_, data_, size_);
         ascii_ = header_.encoding == PlyEncodingKind::kAscii;
         swap_ = header_.encoding == PlyEncodingKind::kBinaryBigEndian;
-        info_.encoding = ascii_ ? "ascii"
-                         : swap_ ? "binary_big_endian"
-                                 : "binary_little_endian";
+        info_.encoding = ascii_ ? "ascii" : swap_ ? "binary_big_endian" : "binary_little_endian";
         info_.comments = header_.comments;
         plan();
         check_sizes();
@@ -83,12 +98,13 @@ public:
             for (std::size_t e = 0; e < header_.elements.size(); ++e) read_ascii_element(e, cur);
             if (cur.skip_space()) {
                 throw FormatError("io", path_, at_line(cur.line()),
-                                  "more data than the header declares (found \"" + cur.token_text() +
-                                      "\" after the last element)");
+                                  "more data than the header declares (found \"" +
+                                      cur.token_text() + "\" after the last element)");
             }
         } else {
             std::size_t off = header_.data_offset;
-            for (std::size_t e = 0; e < header_.elements.size(); ++e) off = read_binary_element(e, off);
+            for (std::size_t e = 0; e < header_.elements.size(); ++e)
+                off = read_binary_element(e, off);
             if (off < size_) {
                 log::warn(log::str(path_, ": ", size_ - off,
                                    " bytes after the last PLY element ignored"));
@@ -161,10 +177,12 @@ private:
         if (!attributes_.colors) role_prop_[kRed] = role_prop_[kGreen] = role_prop_[kBlue] = -1;
         if (!attributes_.intensities) role_prop_[kIntensity] = -1;
         for (std::size_t k = 0; k < roles_.size(); ++k) {
-            if (roles_[k] != kNone && role_prop_[roles_[k]] != static_cast<int>(k)) roles_[k] = kNone;
+            if (roles_[k] != kNone && role_prop_[roles_[k]] != static_cast<int>(k))
+                roles_[k] = kNone;
         }
         for (int r = kRed; r <= kBlue; ++r) {
-            if (role_prop_[r] >= 0) color_type_[r - kRed] = v.properties[static_cast<std::size_t>(role_prop_[r])].type;
+            if (role_prop_[r] >= 0)
+                color_type_[r - kRed] = v.properties[static_cast<std::size_t>(role_prop_[r])].type;
         }
 
         info_.declared_points = v.count;
@@ -213,7 +231,8 @@ private:
             origin_set_ = true;
             const double m = std::max({std::abs(v[kX]), std::abs(v[kY]), std::abs(v[kZ])});
             if (m > kOriginThreshold) {
-                emitter_->set_origin(Vec3d(std::round(v[kX]), std::round(v[kY]), std::round(v[kZ])));
+                emitter_->set_origin(
+                    Vec3d(std::round(v[kX]), std::round(v[kY]), std::round(v[kZ])));
             }
         }
         const Vec3d& o = emitter_->origin();
@@ -248,9 +267,10 @@ private:
             for (std::size_t k = 0; k < el.properties.size(); ++k) {
                 const auto& prop = el.properties[k];
                 if (!cur.skip_space()) {
-                    fail_line(cur.end_line(), "the file ends in " + el.name + " " + std::to_string(row) +
-                                              " of " + std::to_string(el.count) +
-                                              " (expected property " + prop.name + ")");
+                    fail_line(cur.end_line(), "the file ends in " + el.name + " " +
+                                                  std::to_string(row) + " of " +
+                                                  std::to_string(el.count) +
+                                                  " (expected property " + prop.name + ")");
                 }
                 if (prop.is_list) {
                     read_ascii_list(el, row, prop, is_face && k == face_prop_, cur);
@@ -270,9 +290,9 @@ private:
                     ok = cur.parse_real(values[r]);
                 }
                 if (!ok) {
-                    fail_line(cur.line(), "expected a number for " + el.name + " " + std::to_string(row) +
-                                              " property " + prop.name + ", found \"" +
-                                              cur.token_text() + "\"");
+                    fail_line(cur.line(), "expected a number for " + el.name + " " +
+                                              std::to_string(row) + " property " + prop.name +
+                                              ", found \"" + cur.token_text() + "\"");
                 }
             }
             if (is_vertex) emit_vertex(values);
@@ -283,15 +303,16 @@ private:
                          bool indices, TextCursor& cur) {
         std::uint64_t n = 0;
         if (!cur.parse_int(n)) {
-            fail_line(cur.line(), "expected a list length for " + el.name + " " + std::to_string(row) +
-                                      " property " + prop.name + ", found \"" + cur.token_text() + "\"");
+            fail_line(cur.line(), "expected a list length for " + el.name + " " +
+                                      std::to_string(row) + " property " + prop.name +
+                                      ", found \"" + cur.token_text() + "\"");
         }
         polygon_.clear();
         for (std::uint64_t i = 0; i < n; ++i) {
             if (!cur.skip_space()) {
-                fail_line(cur.end_line(), "the file ends inside the list " + prop.name + " of " + el.name +
-                                          " " + std::to_string(row) + " (" + std::to_string(n) +
-                                          " items declared)");
+                fail_line(cur.end_line(), "the file ends inside the list " + prop.name + " of " +
+                                              el.name + " " + std::to_string(row) + " (" +
+                                              std::to_string(n) + " items declared)");
             }
             if (!indices) {
                 cur.skip_token();
@@ -299,8 +320,9 @@ private:
             }
             double v;
             if (!cur.parse_real(v)) {
-                fail_line(cur.line(), "expected a vertex index in " + el.name + " " + std::to_string(row) +
-                                          ", found \"" + cur.token_text() + "\"");
+                fail_line(cur.line(), "expected a vertex index in " + el.name + " " +
+                                          std::to_string(row) + ", found \"" + cur.token_text() +
+                                          "\"");
             }
             add_index(v, [&](const std::string& what) { fail_line(cur.line(), what); });
         }
@@ -314,7 +336,8 @@ private:
         if (el.properties.empty() || el.count == 0) return off;
         if (e == vertex_index_) return read_binary_vertices(el, off);
         if (e != face_index_ && !el.has_lists()) {
-            if (el.count > (size_ - off) / el.min_row_bytes()) truncated(el, (size_ - off) / el.min_row_bytes(), size_);
+            if (el.count > (size_ - off) / el.min_row_bytes())
+                truncated(el, (size_ - off) / el.min_row_bytes(), size_);
             return off + el.count * el.min_row_bytes();
         }
         const bool is_face = e == face_index_;
@@ -353,7 +376,8 @@ private:
         const auto n = static_cast<std::uint64_t>(count);
         if (n > (size_ - off) / is) {
             fail_byte(start, "list " + prop.name + " of " + el.name + " " + std::to_string(row) +
-                                 " declares " + std::to_string(n) + " items, beyond the end of the file");
+                                 " declares " + std::to_string(n) +
+                                 " items, beyond the end of the file");
         }
         if (!indices) return off + n * is;
         polygon_.clear();
@@ -377,11 +401,10 @@ private:
                 offsets[k] = o;
                 o += ply_type_size(props[k].type);
             }
-            const bool plain_xyz = !swap_ && row == 12 && !need_mesh_ && role_prop_[kX] == 0 &&
-                                   role_prop_[kY] == 1 && role_prop_[kZ] == 2 &&
-                                   props[0].type == PlyType::kFloat32 &&
-                                   props[1].type == PlyType::kFloat32 &&
-                                   props[2].type == PlyType::kFloat32;
+            const bool plain_xyz =
+                !swap_ && row == 12 && !need_mesh_ && role_prop_[kX] == 0 && role_prop_[kY] == 1 &&
+                role_prop_[kZ] == 2 && props[0].type == PlyType::kFloat32 &&
+                props[1].type == PlyType::kFloat32 && props[2].type == PlyType::kFloat32;
             if (plain_xyz) {
                 emitter_->add_packed_xyz(data_ + off, el.count);
                 return off + el.count * row;
@@ -458,7 +481,8 @@ private:
         mesh.triangles.reserve(triangles_.size());
         for (const auto& t : triangles_) {
             std::array<std::uint32_t, 3> m{remap[t[0]], remap[t[1]], remap[t[2]]};
-            if (m[0] != kDropped && m[1] != kDropped && m[2] != kDropped) mesh.triangles.push_back(m);
+            if (m[0] != kDropped && m[1] != kDropped && m[2] != kDropped)
+                mesh.triangles.push_back(m);
         }
         triangles_.clear();
         triangles_.shrink_to_fit();
@@ -499,7 +523,8 @@ private:
 
 }  // namespace
 
-void read_ply(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info) {
+void read_ply(const std::string& path, PointSink& sink, const ReadOptions& options,
+              FileInfo& info) {
     info.format = Format::kPly;
     PlyReader reader(path, sink, options, info);
     reader.run();

@@ -16,12 +16,14 @@ bool parse_type(std::string_view name, PlyType& out) {
         PlyType type;
     };
     static const Entry kTypes[] = {
-        {"char", PlyType::kInt8},      {"int8", PlyType::kInt8},       {"uchar", PlyType::kUint8},
-        {"uint8", PlyType::kUint8},    {"short", PlyType::kInt16},     {"int16", PlyType::kInt16},
-        {"ushort", PlyType::kUint16},  {"uint16", PlyType::kUint16},   {"int", PlyType::kInt32},
-        {"int32", PlyType::kInt32},    {"uint", PlyType::kUint32},     {"uint32", PlyType::kUint32},
-        {"float", PlyType::kFloat32},  {"float32", PlyType::kFloat32}, {"double", PlyType::kFloat64},
-        {"float64", PlyType::kFloat64},
+        {"char", PlyType::kInt8},      {"int8", PlyType::kInt8},
+        {"uchar", PlyType::kUint8},    {"uint8", PlyType::kUint8},
+        {"short", PlyType::kInt16},    {"int16", PlyType::kInt16},
+        {"ushort", PlyType::kUint16},  {"uint16", PlyType::kUint16},
+        {"int", PlyType::kInt32},      {"int32", PlyType::kInt32},
+        {"uint", PlyType::kUint32},    {"uint32", PlyType::kUint32},
+        {"float", PlyType::kFloat32},  {"float32", PlyType::kFloat32},
+        {"double", PlyType::kFloat64}, {"float64", PlyType::kFloat64},
     };
     for (const auto& e : kTypes) {
         if (name == e.name) {
@@ -66,7 +68,8 @@ PlyHeader parse_ply_header(const std::string& path, const char* data, std::size_
         }
         ++line_no;
         const void* nl = std::memchr(data + pos, '\n', size - pos);
-        std::size_t line_end = nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - data) : size;
+        std::size_t line_end =
+            nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - data) : size;
         std::string_view line(data + pos, line_end - pos);
         pos = nl ? line_end + 1 : size;
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
@@ -115,17 +118,21 @@ PlyHeader parse_ply_header(const std::string& path, const char* data, std::size_
             if (header.elements.empty()) fail("property before any element");
             PlyProperty p;
             if (tokens.size() >= 2 && tokens[1] == "list") {
-                if (tokens.size() != 5) fail("expected \"property list <count type> <item type> <name>\"");
+                if (tokens.size() != 5)
+                    fail("expected \"property list <count type> <item type> <name>\"");
                 if (!parse_type(tokens[2], p.count_type)) {
                     fail("unknown PLY type \"" + std::string(tokens[2]) + "\"");
                 }
-                if (!ply_type_is_integer(p.count_type)) fail("a list count type must be an integer type");
-                if (!parse_type(tokens[3], p.type)) fail("unknown PLY type \"" + std::string(tokens[3]) + "\"");
+                if (!ply_type_is_integer(p.count_type))
+                    fail("a list count type must be an integer type");
+                if (!parse_type(tokens[3], p.type))
+                    fail("unknown PLY type \"" + std::string(tokens[3]) + "\"");
                 p.is_list = true;
                 p.name = std::string(tokens[4]);
             } else {
                 if (tokens.size() != 3) fail("expected \"property <type> <name>\"");
-                if (!parse_type(tokens[1], p.type)) fail("unknown PLY type \"" + std::string(tokens[1]) + "\"");
+                if (!parse_type(tokens[1], p.type))
+                    fail("unknown PLY type \"" + std::string(tokens[1]) + "\"");
                 p.name = std::string(tokens[2]);
             }
             header.elements.back().properties.push_back(std::move(p));

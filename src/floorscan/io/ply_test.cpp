@@ -76,7 +76,8 @@ TEST(ReadPly, BinaryMixedTypesXyzNotFirst) {
     std::string s =
         "ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty int16 label\n"
         "property double x\nproperty uint8 flags\nproperty double y\nproperty double z\n"
-        "property float32 nx\nproperty float32 ny\nproperty float32 nz\nproperty float diffuse_red\n"
+        "property float32 nx\nproperty float32 ny\nproperty float32 nz\nproperty float "
+        "diffuse_red\n"
         "property float diffuse_green\nproperty float diffuse_blue\nend_header\n";
     for (int i = 0; i < 2; ++i) {
         put<std::int16_t>(s, -3);
@@ -171,8 +172,8 @@ void check_mesh(const Scan& scan) {
 
 template <typename Count, typename Index>
 std::string binary_mesh(const std::string& count_type, const std::string& index_type, bool be) {
-    std::string s = mesh_header(be ? "binary_big_endian" : "binary_little_endian", count_type,
-                                index_type);
+    std::string s =
+        mesh_header(be ? "binary_big_endian" : "binary_little_endian", count_type, index_type);
     put<std::uint8_t>(s, 7);
     put<std::uint8_t>(s, 2);
     put<float>(s, 0.5f, be);
@@ -197,15 +198,20 @@ std::string binary_mesh(const std::string& count_type, const std::string& index_
 }
 
 TEST(ReadPly, FacesWithEveryCountAndIndexType) {
-    check_mesh(read_scan(file_with("m1.ply", binary_mesh<std::uint8_t, std::int32_t>("uchar", "int", false))));
-    check_mesh(read_scan(file_with("m2.ply", binary_mesh<std::uint8_t, std::uint32_t>("uint8", "uint32", false))));
-    check_mesh(read_scan(file_with("m3.ply", binary_mesh<std::uint16_t, std::int32_t>("ushort", "int32", false))));
-    check_mesh(read_scan(file_with("m4.ply", binary_mesh<std::uint16_t, std::uint32_t>("ushort", "uint", true))));
-    check_mesh(read_scan(file_with("m5.ply", binary_mesh<std::int32_t, std::uint16_t>("int", "ushort", true))));
-    check_mesh(read_scan(file_with(
-        "m6.ply", mesh_header("ascii", "uchar", "int") +
-                      "7 2 0.5 0.25\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 2\n1 4 0 1 2 3 0\n"
-                      "1 3 1 4 2 2 0.1 0.2\n0 4\n")));
+    check_mesh(read_scan(
+        file_with("m1.ply", binary_mesh<std::uint8_t, std::int32_t>("uchar", "int", false))));
+    check_mesh(read_scan(
+        file_with("m2.ply", binary_mesh<std::uint8_t, std::uint32_t>("uint8", "uint32", false))));
+    check_mesh(read_scan(
+        file_with("m3.ply", binary_mesh<std::uint16_t, std::int32_t>("ushort", "int32", false))));
+    check_mesh(read_scan(
+        file_with("m4.ply", binary_mesh<std::uint16_t, std::uint32_t>("ushort", "uint", true))));
+    check_mesh(read_scan(
+        file_with("m5.ply", binary_mesh<std::int32_t, std::uint16_t>("int", "ushort", true))));
+    check_mesh(read_scan(
+        file_with("m6.ply", mesh_header("ascii", "uchar", "int") +
+                                "7 2 0.5 0.25\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 2\n1 4 0 1 2 3 0\n"
+                                "1 3 1 4 2 2 0.1 0.2\n0 4\n")));
 }
 
 TEST(ReadPly, VertexElementAfterFaces) {
@@ -281,11 +287,13 @@ TEST(ReadPly, RoundTripEveryEncoding) {
     for (int i = 0; i < 300; ++i) {
         c.positions.emplace_back(0.001f * i, -3.25f + i, 1e5f / (i + 1));
         c.normals.push_back(Vec3f(i, 1, 0).normalized());
-        c.colors.push_back(Rgb8{static_cast<std::uint8_t>(i), 7, static_cast<std::uint8_t>(255 - i % 256)});
+        c.colors.push_back(
+            Rgb8{static_cast<std::uint8_t>(i), 7, static_cast<std::uint8_t>(255 - i % 256)});
         c.intensities.push_back(0.25f * i);
     }
     auto dir = temp_dir("ply");
-    for (auto enc : {PlyEncoding::kBinaryLittleEndian, PlyEncoding::kBinaryBigEndian, PlyEncoding::kAscii}) {
+    for (auto enc :
+         {PlyEncoding::kBinaryLittleEndian, PlyEncoding::kBinaryBigEndian, PlyEncoding::kAscii}) {
         write_ply(dir + "/rt.ply", c, enc);
         auto scan = read_scan(dir + "/rt.ply");
         ASSERT_EQ(scan.cloud.size(), c.size());
@@ -318,7 +326,8 @@ TEST(ReadPly, MeshRoundTrip) {
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
     m.vertex_colors = {Rgb8{1, 2, 3}, Rgb8{4, 5, 6}, Rgb8{7, 8, 9}, Rgb8{10, 11, 12}};
     auto dir = temp_dir("ply");
-    for (auto enc : {PlyEncoding::kBinaryLittleEndian, PlyEncoding::kBinaryBigEndian, PlyEncoding::kAscii}) {
+    for (auto enc :
+         {PlyEncoding::kBinaryLittleEndian, PlyEncoding::kBinaryBigEndian, PlyEncoding::kAscii}) {
         write_ply_mesh(dir + "/m.ply", m, enc);
         auto scan = read_scan(dir + "/m.ply");
         ASSERT_TRUE(scan.mesh.has_value());
@@ -342,7 +351,8 @@ TEST(ReadPly, OptionsDropAttributes) {
     options.keep_normals = options.keep_colors = options.keep_intensities = false;
     auto scan = read_scan(path, options);
     ASSERT_EQ(scan.cloud.size(), 1u);
-    EXPECT_FALSE(scan.cloud.has_normals() || scan.cloud.has_colors() || scan.cloud.has_intensities());
+    EXPECT_FALSE(scan.cloud.has_normals() || scan.cloud.has_colors() ||
+                 scan.cloud.has_intensities());
 }
 
 const std::string kXyzHeader =
@@ -357,23 +367,28 @@ TEST(ReadPlyErrors, EmptyFile) {
 TEST(ReadPlyErrors, MalformedHeaders) {
     expect_format_error(file_with("h1.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n"),
                         "line 2", "unknown PLY encoding");
-    expect_format_error(file_with("h2.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                             "property float128 x\nend_header\n"),
+    expect_format_error(file_with("h2.ply",
+                                  "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                  "property float128 x\nend_header\n"),
                         "line 4", "unknown PLY type");
-    expect_format_error(file_with("h3.ply", "ply\nformat ascii 1.0\nelement vertex -5\nend_header\n"),
-                        "line 3", "count");
-    expect_format_error(file_with("h4.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                             "property float x\n"),
+    expect_format_error(
+        file_with("h3.ply", "ply\nformat ascii 1.0\nelement vertex -5\nend_header\n"), "line 3",
+        "count");
+    expect_format_error(file_with("h4.ply",
+                                  "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                  "property float x\n"),
                         "line 4", "end_header");
-    expect_format_error(file_with("h5.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty "
-                                             "float x\nproperty float y\nend_header\n1 2\n"),
+    expect_format_error(file_with("h5.ply",
+                                  "ply\nformat ascii 1.0\nelement vertex 1\nproperty "
+                                  "float x\nproperty float y\nend_header\n1 2\n"),
                         "line 3", "no x, y and z");
     expect_format_error(file_with("h6.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n"),
                         "line", "no vertex element");
     expect_format_error(file_with("h7.ply", "ply\nformat ascii 1.0\nfrobnicate\nend_header\n"),
                         "line 3", "unknown header keyword");
-    expect_format_error(file_with("h8.ply", "ply\nformat ascii 1.0\nelement vertex 1\n"
-                                             "property list float int x\nend_header\n"),
+    expect_format_error(file_with("h8.ply",
+                                  "ply\nformat ascii 1.0\nelement vertex 1\n"
+                                  "property list float int x\nend_header\n"),
                         "line 4", "integer");
 }
 
@@ -405,8 +420,9 @@ TEST(ReadPlyErrors, AbsurdCountRejectedBeforeAllocating) {
     put<float>(s, 1.0f);
     expect_format_error(file_with("huge.ply", s), "line 3", "declares 18446744073709551615 rows");
     expect_format_error(
-        file_with("huge2.ply", "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\n"
-                               "property float y\nproperty float z\nend_header\n1 2 3\n"),
+        file_with("huge2.ply",
+                  "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\n"
+                  "property float y\nproperty float z\nend_header\n1 2 3\n"),
         "line 3", "declares 4000000000 rows");
 }
 
@@ -428,14 +444,16 @@ TEST(ReadPlyErrors, AsciiBadValuesAndCounts) {
     expect_format_error(file_with("a2.ply", h + "1 2 3\n4 5   \n"), "line 9", "ends in vertex 1");
     expect_format_error(file_with("a3.ply", h + "1 2 3\n4 5 6\n7 8 9\n"), "line 10", "more data");
     expect_format_error(
-        file_with("a4.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty "
-                            "float y\nproperty float z\nelement face 1\nproperty list uchar int "
-                            "vertex_indices\nend_header\n0 0 0\n3 0 1 2\n"),
+        file_with("a4.ply",
+                  "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty "
+                  "float y\nproperty float z\nelement face 1\nproperty list uchar int "
+                  "vertex_indices\nend_header\n0 0 0\n3 0 1 2\n"),
         "line 11", "out of range");
     expect_format_error(
-        file_with("a5.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty "
-                            "float y\nproperty float z\nelement face 1\nproperty list uchar int "
-                            "vertex_indices\nend_header\n0 0 0\n3 0\n"),
+        file_with("a5.ply",
+                  "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty "
+                  "float y\nproperty float z\nelement face 1\nproperty list uchar int "
+                  "vertex_indices\nend_header\n0 0 0\n3 0\n"),
         "line 11", "ends inside the list");
 }
 
@@ -466,9 +484,10 @@ TEST(ReadPlyErrors, ZeroValidPointsIsInputError) {
         EXPECT_NE(std::string(e.what()).find("no valid points"), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("4 dropped"), std::string::npos);
     }
-    EXPECT_THROW(read_scan(file_with("zero.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty "
-                                                 "float x\nproperty float y\nproperty float z\n"
-                                                 "end_header\n")),
+    EXPECT_THROW(read_scan(file_with("zero.ply",
+                                     "ply\nformat ascii 1.0\nelement vertex 0\nproperty "
+                                     "float x\nproperty float y\nproperty float z\n"
+                                     "end_header\n")),
                  InputError);
 }
 

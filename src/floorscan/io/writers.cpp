@@ -45,9 +45,12 @@ void append_number(std::string& out, T value) {
 
 const char* ply_format_name(PlyEncoding encoding) {
     switch (encoding) {
-        case PlyEncoding::kBinaryLittleEndian: return "binary_little_endian";
-        case PlyEncoding::kBinaryBigEndian: return "binary_big_endian";
-        case PlyEncoding::kAscii: break;
+        case PlyEncoding::kBinaryLittleEndian:
+            return "binary_little_endian";
+        case PlyEncoding::kBinaryBigEndian:
+            return "binary_big_endian";
+        case PlyEncoding::kAscii:
+            break;
     }
     return "ascii";
 }
@@ -128,9 +131,11 @@ void write_ply(const std::string& path, const PointCloud& cloud, PlyEncoding enc
     header += ply_format_name(encoding);
     header += " 1.0\ncomment written by floorscan\n";
     header += "element vertex " + std::to_string(cloud.size()) + "\n";
-    for (const char* axis : {"x", "y", "z"}) header += std::string("property ") + coord + " " + axis + "\n";
+    for (const char* axis : {"x", "y", "z"})
+        header += std::string("property ") + coord + " " + axis + "\n";
     if (cloud.has_normals()) header += "property float nx\nproperty float ny\nproperty float nz\n";
-    if (cloud.has_colors()) header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    if (cloud.has_colors())
+        header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     if (cloud.has_intensities()) header += "property float intensity\n";
     header += "end_header\n";
 
@@ -148,9 +153,9 @@ void write_ply_mesh(const std::string& path, const TriangleMesh& mesh, PlyEncodi
     for (const auto& t : mesh.triangles) {
         for (std::uint32_t v : t) {
             if (v >= mesh.vertices.size()) {
-                throw UsageError("io", path, "", "mesh triangle refers to vertex " +
-                                                     std::to_string(v) + " of " +
-                                                     std::to_string(mesh.vertices.size()));
+                throw UsageError("io", path, "",
+                                 "mesh triangle refers to vertex " + std::to_string(v) + " of " +
+                                     std::to_string(mesh.vertices.size()));
             }
         }
     }

@@ -77,7 +77,8 @@ TEST(WritePly, AsciiLines) {
     write_ply(path, sample_cloud(true), PlyEncoding::kAscii);
     auto text = read_text(path);
     auto body = header_end(text, "end_header\n");
-    EXPECT_EQ(text.substr(body), "1.5 -2.25 3 0 0 1 255 128 0 0.5\n0.125 0.001 -7 1 0 0 1 2 3 42\n");
+    EXPECT_EQ(text.substr(body),
+              "1.5 -2.25 3 0 0 1 255 128 0 0.5\n0.125 0.001 -7 1 0 0 1 2 3 42\n");
 }
 
 TEST(WritePly, OriginWrittenAsDoubles) {
