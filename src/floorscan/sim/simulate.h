@@ -1,0 +1,55 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "floorscan/model/floor_plan.h"
+#include "floorscan/sim/capture.h"
+#include "floorscan/sim/layout.h"
+
+namespace floorscan::sim {
+
+// How the simulated cloud is written. The file frame is reached from the world frame by
+//   point_in_file = U * (R_z(rotate_deg) * point_in_world + offset) / scale_to_m
+// where U turns z-up into the requested up axis; gt.json's frame records the inverse.
+struct OutputOptions {
+    double rotate_deg = 0;                         // about the vertical, degrees
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // m, added after the rotation (z up)
+    std::string units = "m";                       // m, cm or mm
+    std::string up = "+z";                         // +z or +y
+    std::string format = "ply";                    // one of output_formats()
+    void validate() const;
+};
+
+struct SimulateOptions {
+    CaptureOptions capture;
+    OutputOptions output;
+    void validate() const;
+};
+
+std::vector<std::string> output_formats();
+// "ply" -> "ply", "pcd-ascii" -> "pcd", "obj-mesh" -> "obj", ...
+std::string format_extension(const std::string& format);
+
+// The gt.json frame for these output options: maps file coordinates onto the world frame.
+model::Frame file_to_world(const OutputOptions& output);
+
+struct SimulateResult {
+    std::string cloud_path;
+    std::size_t points = 0;
+    std::size_t triangles = 0;  // mesh output
+    std::size_t rooms = 0;
+    std::size_t levels = 0;
+    std::size_t stops = 0;
+    std::size_t rays = 0;
+    double seconds = 0;
+};
+
+// Builds the scene, captures it and writes into `dir` (created if missing): scan.<ext>, gt.json
+// and layout.json. `input` is recorded in gt.json (preset name, layout file, seed...).
+SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& options, const std::string& dir,
+                                  nlohmann::json input = nlohmann::json::object());
+
+}  // namespace floorscan::sim
