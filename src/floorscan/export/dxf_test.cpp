@@ -1,0 +1,400 @@
+#include "floorscan/export/dxf.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "floorscan/core/error.h"
+#include "floorscan/export/test_plans.h"
+#include "support/test_support.h"
+
+namespace floorscan::exporter {
+namespace {
+
+using model::Vec2;
+using testing::read_text;
+using testing::temp_dir;
+
+struct Pair {
+    int code;
+    std::string value;
+};
+
+// One entity or table entry: its type (group 0) and the groups up to the next 0.
+struct Record {
+    std::string type;
+    std::vector<Pair> groups;
+    std::string get(int code, const std::string& fallback = "") const {
+        for (const auto& g : groups) {
+            if (g.code == code) return g.value;
+        }
+        return fallback;
+    }
+    double num(int code) const { return std::stod(get(code, "nan")); }
+    Vec2 point(int code) const { return Vec2(num(code), num(code + 10)); }
+};
+
+struct Polyline {
+    std::string layer, linetype;
+    bool closed = false;
+    std::vector<Vec2> vertices;
+};
+
+// A DXF read back group by group (code line, value line), split into its sections.
+struct Dxf {
+    std::vector<Pair> pairs;
+    std::map<std::string, std::vector<Record>> sections;  // HEADER holds one record per variable
+    std::vector<Record> entities;                         // POLYLINE/VERTEX/SEQEND kept as read
+    std::vector<Polyline> polylines;
+    std::map<std::string, int> layer_colours;
+    std::vector<std::string> linetypes;
+
+    std::vector<const Record*> of(const std::string& type, const std::string& layer) const {
+        std::vector<const Record*> out;
+        for (const auto& e : entities) {
+            if (e.type == type && e.get(8) == layer) out.push_back(&e);
+        }
+        return out;
+    }
+    std::vector<std::string> texts(const std::string& layer) const {
+        std::vector<std::string> out;
+        for (const auto* e : of("TEXT", layer)) out.push_back(e->get(1));
+        return out;
+    }
+    std::vector<Polyline> polylines_on(const std::string& layer) const {
+        std::vector<Polyline> out;
+        for (const auto& p : polylines) {
+            if (p.layer == layer) out.push_back(p);
+        }
+        return out;
+    }
+    std::string header(const std::string& name, int code) const {
+        for (const auto& r : sections.at("HEADER")) {
+            if (r.type == name) return r.get(code);
+        }
+        return "";
+    }
+};
+
+std::string trim(std::string s) {
+    while (!s.empty() && (s.back() == '\r' || s.back() == ' ')) s.pop_back();
+    std::size_t start = s.find_first_not_of(' ');
+    return start == std::string::npos ? "" : s.substr(start);
+}
+
+Dxf parse(const std::string& text) {
+    Dxf dxf;
+    std::istringstream in(text);
+    std::string code, value;
+    while (std::getline(in, code)) {
+        if (!std::getline(in, value)) ADD_FAILURE() << "odd number of lines";
+        dxf.pairs.push_back({std::stoi(trim(code)), trim(value)});
+    }
+    std::string section;
+    for (std::size_t i = 0; i < dxf.pairs.size(); ++i) {
+        const Pair& p = dxf.pairs[i];
+        if (p.code == 999) continue;
+        if (p.code == 0 && p.value == "SECTION") {
+            EXPECT_EQ(dxf.pairs.at(i + 1).code, 2);
+            section = dxf.pairs.at(++i).value;
+            dxf.sections[section];
+            continue;
+        }
+        if (p.code == 0 && (p.value == "ENDSEC" || p.value == "EOF")) {
+            section.clear();
+            continue;
+        }
+        EXPECT_FALSE(section.empty()) << "group " << p.code << " " << p.value << " outside sections";
+        auto& records = dxf.sections[section];
+        if (section == "HEADER" && p.code == 9) {
+            records.push_back({p.value, {}});
+        } else if (p.code == 0) {
+            records.push_back({p.value, {}});
+        } else if (!records.empty()) {
+            records.back().groups.push_back(p);
+        }
+    }
+    for (const auto& r : dxf.sections["TABLES"]) {
+        if (r.type == "LAYER") dxf.layer_colours[r.get(2)] = std::stoi(r.get(62, "0"));
+        if (r.type == "LTYPE") dxf.linetypes.push_back(r.get(2));
+    }
+    dxf.entities = dxf.sections["ENTITIES"];
+    Polyline* open = nullptr;
+    for (const auto& e : dxf.entities) {
+        if (e.type == "POLYLINE") {
+            dxf.polylines.push_back({e.get(8), e.get(6), (std::stoi(e.get(70, "0")) & 1) != 0, {}});
+            EXPECT_EQ(e.get(66), "1");
+            open = &dxf.polylines.back();
+        } else if (e.type == "VERTEX") {
+            EXPECT_NE(open, nullptr) << "VERTEX outside a POLYLINE";
+            if (open) open->vertices.push_back(e.point(10));
+        } else if (e.type == "SEQEND") {
+            EXPECT_NE(open, nullptr);
+            open = nullptr;
+        }
+    }
+    EXPECT_EQ(open, nullptr) << "POLYLINE without SEQEND";
+    return dxf;
+}
+
+double area(const std::vector<Vec2>& polygon) { return std::abs(model::polygon_area(polygon)); }
+
+std::size_t count(const std::vector<std::string>& texts, const std::string& what) {
+    return std::count(texts.begin(), texts.end(), what);
+}
+
+Dxf write_and_parse(const model::FloorPlan& plan, const std::string& name,
+                    const DxfOptions& options = {}) {
+    std::string dir = temp_dir(name);
+    write_dxf(plan, dir + "/plan.dxf", options);
+    std::string text = read_text(dir + "/plan.dxf");
+    for (unsigned char c : text) EXPECT_LT(c, 0x80) << "non-ASCII byte";
+    int files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, 1) << "temporary file left behind";
+    return parse(text);
+}
+
+void expect_structure(const Dxf& dxf) {
+    ASSERT_FALSE(dxf.pairs.empty());
+    EXPECT_EQ(dxf.pairs.back().code, 0);
+    EXPECT_EQ(dxf.pairs.back().value, "EOF");
+    for (const char* s : {"HEADER", "TABLES", "BLOCKS", "ENTITIES"}) {
+        EXPECT_TRUE(dxf.sections.count(s)) << s;
+    }
+    EXPECT_EQ(dxf.header("$ACADVER", 1), "AC1009");
+    for (const char* layer : {"WALLS", "DOORS", "WINDOWS", "ROOMS", "DIMENSIONS", "TEXT"}) {
+        ASSERT_TRUE(dxf.layer_colours.count(layer)) << layer;
+        EXPECT_GT(dxf.layer_colours.at(layer), 0);
+    }
+    EXPECT_NE(std::find(dxf.linetypes.begin(), dxf.linetypes.end(), "CONTINUOUS"),
+              dxf.linetypes.end());
+    Vec2 lo(std::stod(dxf.header("$EXTMIN", 10)), std::stod(dxf.header("$EXTMIN", 20)));
+    Vec2 hi(std::stod(dxf.header("$EXTMAX", 10)), std::stod(dxf.header("$EXTMAX", 20)));
+    for (const auto& e : dxf.entities) {
+        std::string layer = e.get(8);
+        EXPECT_TRUE(dxf.layer_colours.count(layer)) << e.type << " on undeclared layer " << layer;
+        std::string linetype = e.get(6);
+        if (!linetype.empty()) {
+            EXPECT_NE(std::find(dxf.linetypes.begin(), dxf.linetypes.end(), linetype),
+                      dxf.linetypes.end());
+        }
+        if (e.type == "LINE" || e.type == "VERTEX" || e.type == "TEXT" || e.type == "ARC") {
+            Vec2 p = e.point(10);
+            EXPECT_TRUE(p.x() >= lo.x() - 1e-6 && p.x() <= hi.x() + 1e-6 && p.y() >= lo.y() - 1e-6 &&
+                        p.y() <= hi.y() + 1e-6)
+                << e.type << " outside $EXTMIN/$EXTMAX";
+        }
+        if (e.type == "TEXT") {
+            EXPECT_GT(e.num(40), 0);
+            EXPECT_FALSE(e.get(1).empty());
+        }
+    }
+}
+
+TEST(Dxf, RectangularRoom) {
+    auto plan = test_plans::rectangular_room();
+    Dxf dxf = write_and_parse(plan, "rect");
+    expect_structure(dxf);
+    // Walls: the door and the window each split one wall in two, so 6 closed outlines.
+    auto walls = dxf.polylines_on("WALLS");
+    ASSERT_EQ(walls.size(), 6u);
+    double wall_area = 0;
+    for (const auto& w : walls) {
+        EXPECT_TRUE(w.closed);
+        EXPECT_EQ(w.vertices.size(), 4u);
+        EXPECT_TRUE(w.linetype.empty());
+        wall_area += area(w.vertices);
+    }
+    // Centre lines 2 × 4.2 + 2 × 3.4, each lengthened 0.1 m at both corners, less the 0.9 m door
+    // and the 1.4 m window, all 0.2 m thick.
+    EXPECT_NEAR(wall_area, (2 * 4.4 + 2 * 3.6 - 0.9 - 1.4) * 0.2, 1e-6);
+
+    auto arcs = dxf.of("ARC", "DOORS");
+    ASSERT_EQ(arcs.size(), 1u);
+    EXPECT_NEAR(arcs[0]->num(40), 0.9, 1e-9);
+    double sweep = std::fmod(arcs[0]->num(51) - arcs[0]->num(50) + 360, 360);
+    EXPECT_NEAR(sweep, 90, 1e-6);
+    // Hinge at the door's west jamb on the inner face of the south wall (y = +0.1).
+    EXPECT_NEAR(arcs[0]->point(10).x(), 0.55, 1e-9);
+    EXPECT_NEAR(arcs[0]->point(10).y(), 0.1, 1e-9);
+    ASSERT_EQ(dxf.of("LINE", "DOORS").size(), 1u);
+    EXPECT_NEAR((dxf.of("LINE", "DOORS")[0]->point(11) - dxf.of("LINE", "DOORS")[0]->point(10))
+                    .norm(),
+                0.9, 1e-9);
+    auto windows = dxf.of("LINE", "WINDOWS");
+    ASSERT_EQ(windows.size(), 3u);
+    for (const auto* line : windows) {
+        EXPECT_NEAR((line->point(11) - line->point(10)).norm(), 1.4, 1e-9);
+    }
+
+    auto rooms = dxf.polylines_on("ROOMS");
+    ASSERT_EQ(rooms.size(), 1u);
+    EXPECT_TRUE(rooms[0].closed);
+    EXPECT_NEAR(area(rooms[0].vertices), 12.8, 1e-9);
+
+    auto labels = dxf.texts("TEXT");
+    EXPECT_EQ(count(labels, "Living room"), 1u);
+    EXPECT_EQ(count(labels, "12.80 m\\U+00B2"), 1u);
+    EXPECT_EQ(count(labels, "3.20 \\U+00D7 4.00 m"), 1u);
+    EXPECT_EQ(count(labels, "h 2.60 m"), 1u);
+    EXPECT_EQ(count(labels, "Ground floor"), 1u);
+
+    // Each wall's length plus the overall width and depth.
+    auto values = dxf.texts("DIMENSIONS");
+    EXPECT_EQ(values.size(), 6u);
+    EXPECT_EQ(count(values, "4.20"), 3u);
+    EXPECT_EQ(count(values, "3.40"), 3u);
+}
+
+TEST(Dxf, DimensionLinesHaveTheWallLengths) {
+    auto plan = test_plans::apartment(30);
+    Dxf dxf = write_and_parse(plan, "dims");
+    expect_structure(dxf);
+    auto values = dxf.texts("DIMENSIONS");
+    auto lines = dxf.of("LINE", "DIMENSIONS");
+    for (const auto& wall : plan.levels[0].walls) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.2f", wall.length_m());
+        EXPECT_GE(count(values, buf), 1u) << wall.id;
+        // A dimension line parallel to the wall, as long as the wall plus its two overshoots.
+        Vec2 u = (wall.end - wall.start).normalized();
+        bool found = false;
+        for (const auto* line : lines) {
+            Vec2 d = line->point(11) - line->point(10);
+            if (std::abs(d.normalized().dot(u)) > 1 - 1e-9 &&
+                std::abs(d.norm() - wall.length_m() - 0.16) < 1e-6) {
+                found = true;
+            }
+        }
+        EXPECT_TRUE(found) << wall.id;
+    }
+    // Text reads left to right or bottom to top.
+    for (const auto* text : dxf.of("TEXT", "DIMENSIONS")) {
+        double angle = text->get(50).empty() ? 0 : text->num(50);
+        EXPECT_GT(angle, -90 - 1e-9);
+        EXPECT_LE(angle, 90 + 1e-9);
+    }
+}
+
+TEST(Dxf, RotatedApartmentWithAssumedThickness) {
+    auto plan = test_plans::apartment(30, false);
+    Dxf dxf = write_and_parse(plan, "apartment");
+    expect_structure(dxf);
+    EXPECT_EQ(dxf.polylines_on("ROOMS").size(), 3u);
+    EXPECT_EQ(dxf.of("ARC", "DOORS").size(), 3u);
+    EXPECT_EQ(dxf.of("LINE", "WINDOWS").size(), 6u);
+    int dashed = 0;
+    for (const auto& w : dxf.polylines_on("WALLS")) dashed += w.linetype == "DASHED";
+    // The two interior walls, i1 split by its two doors into three pieces.
+    EXPECT_EQ(dashed, 4);
+    EXPECT_NE(std::find(dxf.linetypes.begin(), dxf.linetypes.end(), "DASHED"),
+              dxf.linetypes.end());
+    auto labels = dxf.texts("TEXT");
+    for (const char* name : {"Living", "Bath", "Bedroom"}) EXPECT_EQ(count(labels, name), 1u);
+}
+
+TEST(Dxf, LShapedLabelInTheWidePart) {
+    auto plan = test_plans::l_shaped_room();
+    Dxf dxf = write_and_parse(plan, "l");
+    const auto& polygon = plan.levels[0].rooms[0].polygon;
+    for (const auto* text : dxf.of("TEXT", "TEXT")) {
+        if (text->get(1) != "Studio") continue;
+        Vec2 at = text->point(11);
+        EXPECT_TRUE(model::polygon_area(polygon) > 0);
+        double clearance = 1e9;
+        for (std::size_t i = 0; i < polygon.size(); ++i) {
+            Vec2 a = polygon[i], b = polygon[(i + 1) % polygon.size()];
+            double t = std::clamp((at - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+            clearance = std::min(clearance, (a + t * (b - a) - at).norm());
+        }
+        EXPECT_GT(clearance, 1.0);
+        return;
+    }
+    ADD_FAILURE() << "no Studio label";
+}
+
+TEST(Dxf, TwoLevelsSideBySide) {
+    Dxf dxf = write_and_parse(test_plans::two_levels(), "two");
+    expect_structure(dxf);
+    auto rooms = dxf.polylines_on("ROOMS");
+    ASSERT_EQ(rooms.size(), 2u);
+    double first_max = -1e9, second_min = 1e9;
+    for (const auto& p : rooms[0].vertices) first_max = std::max(first_max, p.x());
+    for (const auto& p : rooms[1].vertices) second_min = std::min(second_min, p.x());
+    EXPECT_GT(second_min, first_max + 3.0);
+    EXPECT_NEAR(area(rooms[1].vertices), area(test_plans::l_shaped_room().levels[0].rooms[0].polygon),
+                1e-9);
+    auto labels = dxf.texts("TEXT");
+    EXPECT_EQ(count(labels, "Ground floor"), 1u);
+    EXPECT_EQ(count(labels, "First floor"), 1u);
+
+    DxfOptions options;
+    options.level = 1;
+    Dxf one = write_and_parse(test_plans::two_levels(), "one", options);
+    EXPECT_EQ(one.polylines_on("ROOMS").size(), 1u);
+    EXPECT_EQ(count(one.texts("TEXT"), "Ground floor"), 0u);
+}
+
+TEST(Dxf, CentimetreTexts) {
+    DxfOptions options;
+    options.units = "cm";
+    Dxf dxf = write_and_parse(test_plans::rectangular_room(), "cm", options);
+    EXPECT_EQ(count(dxf.texts("DIMENSIONS"), "420"), 3u);
+    EXPECT_EQ(count(dxf.texts("TEXT"), "320 \\U+00D7 400 cm"), 1u);
+    // Geometry stays in metres.
+    EXPECT_NEAR(area(dxf.polylines_on("ROOMS")[0].vertices), 12.8, 1e-9);
+}
+
+TEST(Dxf, EmptyPlanIsAValidFileWithANote) {
+    Dxf dxf = write_and_parse(model::FloorPlan{}, "empty");
+    expect_structure(dxf);
+    ASSERT_EQ(dxf.entities.size(), 1u);
+    EXPECT_NE(dxf.entities[0].get(1).find("no walls or rooms"), std::string::npos);
+}
+
+TEST(Dxf, NonFiniteGeometryIsLeftOut) {
+    auto plan = test_plans::rectangular_room();
+    double nan = std::nan("");
+    auto& level = plan.levels[0];
+    level.walls.push_back(test_plans::wall("bad", {nan, 0}, {1, 1}));
+    level.walls[2].thickness_m = nan;
+    level.rooms.push_back(test_plans::room("bad", "Ghost", {{0, 0}, {1, nan}, {1, 1}}));
+    level.openings.push_back(
+        test_plans::opening("bad", model::OpeningType::kWindow, "w1", {nan, 0}, 1));
+    std::string dir = temp_dir("nan");
+    write_dxf(plan, dir + "/plan.dxf");
+    std::string text = read_text(dir + "/plan.dxf");
+    EXPECT_EQ(text.find("nan"), std::string::npos);
+    EXPECT_EQ(text.find("inf"), std::string::npos);
+    Dxf dxf = parse(text);
+    expect_structure(dxf);
+    EXPECT_EQ(dxf.polylines_on("ROOMS").size(), 1u);
+    EXPECT_EQ(count(dxf.texts("TEXT"), "Ghost"), 0u);
+    int dashed = 0;
+    for (const auto& w : dxf.polylines_on("WALLS")) dashed += w.linetype == "DASHED";
+    EXPECT_EQ(dashed, 2);  // the north wall, split by its window, now of assumed thickness
+}
+
+TEST(Dxf, BadOptions) {
+    DxfOptions options;
+    options.units = "in";
+    EXPECT_THROW(options.validate(), UsageError);
+    options = {};
+    options.text_height_m = 0;
+    EXPECT_THROW(options.validate(), UsageError);
+    options = {};
+    options.level = 2;
+    EXPECT_THROW(write_dxf(test_plans::rectangular_room(), temp_dir("lvl") + "/plan.dxf", options),
+                 UsageError);
+    EXPECT_THROW(write_dxf(test_plans::rectangular_room(), "/nonexistent-dir/x/plan.dxf"),
+                 OutputError);
+    EXPECT_NO_THROW(DxfOptions{}.validate());
+}
+
+}  // namespace
+}  // namespace floorscan::exporter
