@@ -23,6 +23,8 @@ struct PngSource {
     std::size_t size;
     std::size_t pos;
     char message[200];
+    // Lives here, not as a local, so that its value survives the longjmp back to setjmp.
+    png_bytep* rows;
 };
 
 void png_read_from_memory(png_structp png, png_bytep out, png_size_t length) {
@@ -52,14 +54,15 @@ int decode_png(PngSource* src, std::vector<unsigned short>* pixels, png_uint_32*
                                              png_on_warning);
     if (!png) return 1;
     png_infop info = png_create_info_struct(png);
-    png_bytep* rows = nullptr;
+    src->rows = nullptr;
     int status = 0;
     if (!info) {
         png_destroy_read_struct(&png, nullptr, nullptr);
         return 1;
     }
     if (setjmp(png_jmpbuf(png))) {
-        std::free(rows);
+        std::free(src->rows);
+        src->rows = nullptr;
         png_destroy_read_struct(&png, &info, nullptr);
         return 1;
     }
@@ -80,15 +83,16 @@ int decode_png(PngSource* src, std::vector<unsigned short>* pixels, png_uint_32*
         png_set_interlace_handling(png);
         png_read_update_info(png, info);
         pixels->resize(static_cast<std::size_t>(*width) * *height);
-        rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * *height));
-        if (!rows) png_error(png, "out of memory");
+        src->rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * *height));
+        if (!src->rows) png_error(png, "out of memory");
         for (png_uint_32 y = 0; y < *height; ++y) {
-            rows[y] = reinterpret_cast<png_bytep>(pixels->data() + static_cast<std::size_t>(y) * *width);
+            src->rows[y] = reinterpret_cast<png_bytep>(pixels->data() + static_cast<std::size_t>(y) * *width);
         }
-        png_read_image(png, rows);
+        png_read_image(png, src->rows);
         png_read_end(png, nullptr);
     }
-    std::free(rows);
+    std::free(src->rows);
+    src->rows = nullptr;
     png_destroy_read_struct(&png, &info, nullptr);
     return status;
 }
@@ -99,7 +103,7 @@ DepthFrame read_png_frame(const std::string& path, PngScale scale) {
     if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8)) {
         throw FormatError("depth", path, at_byte(0), "not a PNG file");
     }
-    PngSource src{reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), 0, {0}};
+    PngSource src{reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), 0, {0}, nullptr};
     std::vector<unsigned short> pixels;
     png_uint_32 width = 0, height = 0;
     int status = decode_png(&src, &pixels, &width, &height);

@@ -1,0 +1,192 @@
+#include "floorscan/sensor/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <ctime>
+#include <numeric>
+#include <random>
+
+#include "floorscan/sensor/simulate.h"
+#include "floorscan/sim/depth_noise.h"
+
+namespace floorscan::sensor {
+namespace {
+
+depth::Intrinsics intrinsics(int w, int h, double f = 500) {
+    depth::Intrinsics in;
+    in.fx = in.fy = f;
+    in.cx = (w - 1) / 2.0;
+    in.cy = (h - 1) / 2.0;
+    in.known = true;
+    return in;
+}
+
+depth::DepthFrame constant_frame(int w, int h, float v) {
+    depth::DepthFrame f;
+    f.width = w;
+    f.height = h;
+    f.mm.assign(static_cast<std::size_t>(w) * h, v);
+    return f;
+}
+
+TEST(RangeBins, CeilingBinningCoversEveryRange) {
+    EXPECT_EQ(range_bin(0), 0);
+    EXPECT_EQ(range_bin(0.2), 1);
+    EXPECT_EQ(range_bin(1), 1);
+    EXPECT_EQ(range_bin(1.01), 2);
+    EXPECT_EQ(range_bin(5), 5);
+    EXPECT_EQ(range_bin(5.5), 6);
+    EXPECT_EQ(range_bin(10), 6);
+    EXPECT_EQ(range_bin(10.5), 7);
+    EXPECT_EQ(range_bin(15), 7);
+    EXPECT_EQ(range_bin(25), 8);
+    EXPECT_EQ(range_bin(25.01), 9);
+    EXPECT_EQ(range_bin(3200), 9);
+    EXPECT_STREQ(range_bin_labels()[6], "6-10");
+}
+
+// 10 x 10 pixels, 4 frames at a GT of 1000 mm: pixel 0 never valid; pixel 1 alternates 990/1030
+// (range 40: noisy); pixel 2 reads 3500 constantly (far but steady: not noisy, the old script's
+// mean-vs-25 mm bug would flag it); pixel 3 reads 500 then 3700 (range 3200, not capped at 3 m);
+// pixel 4 is valid in one frame only; the rest read 1000, 1001, 1000, 1001 (range 1).
+TEST(SeriesAccumulator, DissertationMetricsOnKnownFrames) {
+    const int w = 10, h = 10;
+    SeriesAccumulator acc(1000.0, intrinsics(w, h), AnalysisOptions{});
+    for (int i = 0; i < 4; ++i) {
+        auto f = constant_frame(w, h, i % 2 ? 1001.0f : 1000.0f);
+        f.mm[0] = 0;
+        f.mm[1] = i % 2 ? 1030.0f : 990.0f;
+        f.mm[2] = 3500.0f;
+        f.mm[3] = i < 2 ? 500.0f : 3700.0f;
+        f.mm[4] = i == 0 ? 1000.0f : 0.0f;
+        acc.add(f);
+    }
+    DistanceMetrics m = acc.finish();
+    EXPECT_EQ(m.frames, 4);
+    EXPECT_NEAR(m.zero_pixels_pct, 100.0 * (4 + 3) / 400.0, 1e-9);
+    EXPECT_NEAR(m.never_valid_pct, 1.0, 1e-9);
+    // 98 pixels have >= 2 samples: two are noisy (range 40 and 3200).
+    EXPECT_NEAR(m.noisy_pixels_pct, 100.0 * 2 / 98, 1e-9);
+    EXPECT_NEAR(m.range_bins_pct[0], 100.0 / 98, 1e-9);        // the 3500 pixel
+    EXPECT_NEAR(m.range_bins_pct[1], 100.0 * 95 / 98, 1e-9);
+    EXPECT_NEAR(m.range_bins_pct[9], 100.0 * 2 / 98, 1e-9);
+    double bin_sum = std::accumulate(m.range_bins_pct.begin(), m.range_bins_pct.end(), 0.0);
+    EXPECT_NEAR(bin_sum, 100.0, 1e-9);
+    EXPECT_NEAR(m.avg_range_mm, (95 * 1.0 + 40 + 3200 + 0) / 98, 1e-9);
+    EXPECT_NEAR(m.avg_range_clean_mm, 95.0 / 96, 1e-9);
+    // Mean depth: 99 pixels with a sample; pixel 4's mean is 1000.
+    double mean_all = (95 * 1000.5 + 1010 + 3500 + 2100 + 1000) / 99;
+    EXPECT_NEAR(m.mean_depth_mm, mean_all, 1e-6);
+    EXPECT_NEAR(m.mean_depth_clean_mm, (95 * 1000.5 + 3500) / 96, 1e-6);
+    EXPECT_NEAR(m.offset_pct, (mean_all - 1000) / 10, 1e-6);
+    ASSERT_EQ(m.range_image.size(), 100u);
+    EXPECT_FLOAT_EQ(m.range_image[3], 3200.0f);
+    EXPECT_TRUE(std::isnan(m.range_image[0]));
+    EXPECT_FLOAT_EQ(m.valid_image[4], 25.0f);
+}
+
+TEST(SeriesAccumulator, TemporalNoiseIgnoresEmptyPixels) {
+    const int w = 20, h = 20;
+    SeriesAccumulator acc(2000.0, intrinsics(w, h), AnalysisOptions{});
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> noise(0.0, 4.0);
+    for (int i = 0; i < 40; ++i) {
+        auto f = constant_frame(w, h, 0);
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                // Every other ROI column is empty: counting it as zero noise would halve the median.
+                if (x % 2 == 0) f.mm[y * w + x] = static_cast<float>(2000.0 + noise(rng));
+            }
+        }
+        acc.add(f);
+    }
+    DistanceMetrics m = acc.finish();
+    EXPECT_NEAR(m.temporal_noise_pct, 100.0 * 4.0 / 2000.0, 0.02);
+    EXPECT_NEAR(m.temporal_std_mm, 4.0, 0.25);
+    EXPECT_NEAR(m.fill_rate_pct, 50.0, 1e-9);
+}
+
+TEST(SeriesAccumulator, PlaneFitRecoversTiltAccuracyAndSubpixel) {
+    const auto& ideal = sim::noise_model("ideal");
+    const int w = 160, h = 120;
+    depth::Intrinsics in = intrinsics(w, h, ideal.focal_px * w / ideal.width_px);
+    in.baseline_mm = 50;
+    SeriesAccumulator acc(1500.0, in, AnalysisOptions{});
+    for (int i = 0; i < 3; ++i) acc.add(render_wall(ideal, w, h, in.fx, 1500.0, 5.0, i));
+    DistanceMetrics m = acc.finish();
+    EXPECT_NEAR(m.tilt_deg, 5.0, 0.01);
+    EXPECT_LT(m.plane_fit_rms_mm, 0.01);
+    EXPECT_NEAR(m.z_accuracy_pct, 0.0, 0.01);  // the GT plane passes through z = 1500 on the axis
+    EXPECT_NEAR(m.fill_rate_pct, 100.0, 1e-9);
+    EXPECT_GE(m.subpixel_rms_px, 0.0);
+    EXPECT_LT(m.subpixel_rms_px, 1e-3);
+    EXPECT_NEAR(m.random_error_mm, 0.0, 1e-9);
+
+    // A 20 mm offset of the whole wall shows as +20 mm Z accuracy and systematic error.
+    SeriesAccumulator off(1480.0, in, AnalysisOptions{});
+    for (int i = 0; i < 3; ++i) off.add(render_wall(ideal, w, h, in.fx, 1500.0, 0.0, i));
+    DistanceMetrics o = off.finish();
+    EXPECT_NEAR(o.z_accuracy_mm, 20.0, 0.01);
+    EXPECT_NEAR(o.systematic_error_mm, 20.0, 0.01);
+    EXPECT_NEAR(o.tilt_deg, 0.0, 0.01);
+}
+
+TEST(SeriesAccumulator, NoisyWallGivesPlaneRmsAndSubpixelFromSigma) {
+    const int w = 120, h = 90;
+    depth::Intrinsics in = intrinsics(w, h, 400);
+    in.baseline_mm = 50;
+    SeriesAccumulator acc(2000.0, in, AnalysisOptions{});
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 6.0);
+    for (int i = 0; i < 10; ++i) {
+        auto f = constant_frame(w, h, 0);
+        for (auto& v : f.mm) v = static_cast<float>(2000.0 + noise(rng));
+        acc.add(f);
+    }
+    DistanceMetrics m = acc.finish();
+    // Trimming 0.5 % at each end of a Gaussian shrinks the RMS by about 2 %.
+    EXPECT_NEAR(m.plane_fit_rms_mm, 6.0, 0.3);
+    // Disparity error = f B sigma / z^2 = 400 * 50 * 6 / 2000^2 = 0.03 px.
+    EXPECT_NEAR(m.subpixel_rms_px, 0.03, 0.002);
+    EXPECT_NEAR(m.random_error_mm, 6.0, 0.2);
+    EXPECT_EQ(m.quantization_step_mm, 0.0);
+}
+
+TEST(Metrics, QuantizationStepAndPolynomialFit) {
+    std::vector<float> v;
+    for (int i = 0; i < 200; ++i) v.push_back(1000.0f + 16.0f * (i % 7));
+    EXPECT_FLOAT_EQ(quantization_step(v), 16.0f);
+    std::vector<float> cont;
+    for (int i = 0; i < 200; ++i) cont.push_back(1000.0f + 0.37f * i);
+    EXPECT_EQ(quantization_step(cont), 0.0);
+    Polynomial p = fit_polynomial({0.5, 1, 2, 3}, {1.2 + 1.9 * 0.01, 1.2 + 1.9 * 0.36,
+                                                   1.2 + 1.9 * 2.56, 1.2 + 1.9 * 6.76});
+    EXPECT_NEAR(p(1.5), 1.2 + 1.9 * 1.21, 1e-9);
+    EXPECT_EQ(p.degree, 2);
+    EXPECT_EQ(fit_polynomial({1, 2}, {3, 5}).degree, 1);
+}
+
+// A 60-frame 640 x 480 series: the accumulation must take well under a second.
+TEST(SeriesAccumulator, SixtyVgaFramesAreFast) {
+    const auto& kinect = sim::noise_model("kinect_v1");
+    std::vector<depth::DepthFrame> frames;
+    for (int i = 0; i < 4; ++i) frames.push_back(render_wall(kinect, 640, 480, 580, 1500, 0, i));
+    SeriesAccumulator acc(1500.0, intrinsics(640, 480, 580), AnalysisOptions{});
+    // Processor time, not wall time: the build machine is shared.
+    std::clock_t start = std::clock();
+    for (int i = 0; i < 60; ++i) acc.add(frames[i % 4]);
+    DistanceMetrics m = acc.finish();
+    double s = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
+    EXPECT_EQ(m.frames, 60);
+    RecordProperty("seconds", std::to_string(s));
+    std::printf("60 frames 640x480 accumulated in %.3f s of processor time\n", s);
+#if defined(__SANITIZE_ADDRESS__)
+    EXPECT_LT(s, 10.0);
+#else
+    EXPECT_LT(s, 1.0);
+#endif
+}
+
+}  // namespace
+}  // namespace floorscan::sensor

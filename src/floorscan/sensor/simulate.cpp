@@ -1,0 +1,217 @@
+#include "floorscan/sensor/simulate.h"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "floorscan/core/atomic_file.h"
+#include "floorscan/core/error.h"
+#include "floorscan/core/log.h"
+#include "floorscan/depth/readers.h"
+
+namespace floorscan::sensor {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+// Offsets of the resolution scene's boxes from the wall (mm), as the dissertation's objects.
+constexpr double kSceneOffsets[] = {10, 20, 50, 100, 200};
+
+int decimals_for(const sim::NoiseModel& m) {
+    // RealSense and Kinect v2 deliver whole millimetres; the others keep 0.01 mm.
+    return m.kind == sim::SensorKind::kRealsenseD435 || m.kind == sim::SensorKind::kKinectV2 ? 0 : 2;
+}
+
+std::string distance_token(double d) {
+    std::ostringstream s;
+    if (std::abs(d - std::round(d)) < 1e-9) {
+        s << static_cast<long long>(std::llround(d));
+    } else {
+        s << d;
+    }
+    return s.str();
+}
+}  // namespace
+
+void SimulateOptions::validate() const {
+    sim::noise_model(model);  // throws UsageError for unknown names
+    auto bad = [](const std::string& what) { throw UsageError("sensor", "", "", what); };
+    if (distances_mm.empty()) bad("no distances to simulate");
+    for (double d : distances_mm) {
+        if (!(d > 0)) bad("distances must be positive");
+    }
+    if (frames < 1 || frames > 10000) bad("frames must be 1 to 10000");
+    if (width < 0 || height < 0 || width > 8192 || height > 8192) bad("bad image size");
+    if (!(std::abs(tilt_deg) < 60)) bad("the tilt must be below 60 degrees");
+    if (format != "csv" && format != "png") bad("the format must be csv or png");
+}
+
+std::vector<double> parse_distances(const std::string& spec) {
+    auto num = [&](const std::string& s) {
+        double v = 0;
+        auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (ec != std::errc() || p != s.data() + s.size() || !(v > 0)) {
+            throw UsageError("sensor", "", "", "bad distance \"" + s + "\" in \"" + spec + "\"");
+        }
+        return v;
+    };
+    std::vector<double> out;
+    if (spec.find(':') != std::string::npos) {
+        std::vector<std::string> parts;
+        std::stringstream in(spec);
+        std::string t;
+        while (std::getline(in, t, ':')) parts.push_back(t);
+        if (parts.size() != 3) {
+            throw UsageError("sensor", "", "", "distances as START:STOP:STEP, got \"" + spec + "\"");
+        }
+        double a = num(parts[0]), b = num(parts[1]), step = num(parts[2]);
+        if (b < a) throw UsageError("sensor", "", "", "STOP is below START in \"" + spec + "\"");
+        for (int i = 0; a + i * step <= b + 1e-9 && i < 10000; ++i) out.push_back(a + i * step);
+    } else {
+        std::stringstream in(spec);
+        std::string t;
+        while (std::getline(in, t, ',')) out.push_back(num(t));
+    }
+    return out;
+}
+
+std::string file_token(const std::string& model) {
+    std::string t;
+    for (char c : model) {
+        if (c != '_') t += c;
+    }
+    return t;
+}
+
+depth::DepthFrame render_wall(const sim::NoiseModel& model, int width, int height, double focal_px,
+                              double distance_mm, double tilt_deg, unsigned long long seed) {
+    std::mt19937_64 rng(seed);
+    depth::DepthFrame f;
+    f.width = width;
+    f.height = height;
+    f.mm.resize(static_cast<std::size_t>(width) * height);
+    const double t = tilt_deg * kPi / 180.0;
+    const double nx = std::sin(t), nz = std::cos(t);
+    const double cx = (width - 1) / 2.0, cy = (height - 1) / 2.0;
+    const double d_m = distance_mm / 1000.0;
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            // Ray (u, v, 1) meets the plane n . p = d cos t at z = d cos t / (n . ray).
+            double z = d_m * nz / (nx * (x - cx) / focal_px + nz);
+            double s = model.sample(z, rng);
+            f.mm[static_cast<std::size_t>(y) * width + x] =
+                std::isfinite(s) && s > 0 ? static_cast<float>(s * 1000.0) : 0.0f;
+        }
+    }
+    (void)cy;
+    return f;
+}
+
+std::vector<std::string> simulate_recording(const std::string& out_dir,
+                                            const SimulateOptions& options) {
+    options.validate();
+    const sim::NoiseModel& model = sim::noise_model(options.model);
+    const int width = options.width ? options.width : model.width_px;
+    const int height = options.height ? options.height : model.height_px;
+    const double focal = model.focal_px * width / model.width_px;
+    std::filesystem::create_directories(out_dir);
+    std::vector<std::string> files;
+    const std::string token = file_token(model.name);
+    const std::string ext = options.format == "png" ? ".png" : ".csv";
+    const int decimals = options.format == "png" ? 0 : decimals_for(model);
+    auto write = [&](const std::string& path, const depth::DepthFrame& f) {
+        if (options.format == "png") {
+            depth::write_png_frame(path, f);
+        } else {
+            depth::write_csv_frame(path, f, decimals);
+        }
+        files.push_back(path);
+    };
+    nlohmann::json truth;
+    truth["schema"] = "floorscan.sensor-simulation/1";
+    truth["model"] = model.name;
+    truth["width"] = width;
+    truth["height"] = height;
+    truth["fx"] = focal;
+    truth["fy"] = focal;
+    truth["cx"] = (width - 1) / 2.0;
+    truth["cy"] = (height - 1) / 2.0;
+    truth["tilt_deg"] = options.tilt_deg;
+    truth["frames"] = options.frames;
+    truth["format"] = options.format;
+    truth["distances"] = nlohmann::json::array();
+    int frame_digits = options.frames > 100 ? 4 : 2;
+    for (std::size_t di = 0; di < options.distances_mm.size(); ++di) {
+        double d = options.distances_mm[di];
+        double z = d / 1000.0;
+        bool in_range = z >= model.min_range_m && z <= model.max_range_m;
+        if (!in_range) {
+            log::warn(log::str("sensor simulate: ", d, " mm is outside the ", model.name, " range (",
+                               model.min_range_m, " to ", model.max_range_m, " m): skipped"));
+            continue;
+        }
+        truth["distances"].push_back({{"distance_mm", d},
+                                      {"sigma_mm", model.sigma_m(z) * 1000.0},
+                                      {"bias_mm", 0.0},
+                                      {"quantization_step_mm", model.quantization_step_m(z) * 1000.0},
+                                      {"dropout", model.dropout}});
+        for (int i = 0; i < options.frames; ++i) {
+            auto f = render_wall(model, width, height, focal, d, options.tilt_deg,
+                                 options.seed * 1000003ULL + di * 10007ULL + i);
+            std::string n = std::to_string(i);
+            n = std::string(std::max(0, frame_digits - static_cast<int>(n.size())), '0') + n;
+            write(out_dir + "/" + token + "_" + distance_token(d) + "_" + n + ext, f);
+        }
+    }
+    if (truth["distances"].empty()) {
+        throw UsageError("sensor", "", "", "no distance lies in the range of " + model.name);
+    }
+    if (options.resolution_scene) {
+        double d = truth["distances"][0]["distance_mm"];
+        std::string scene = out_dir + "/scene";
+        std::filesystem::create_directories(scene);
+        nlohmann::json regions;
+        regions["wall_distance_mm"] = d;
+        regions["wall"] = {{"x0", 0}, {"y0", 0}, {"x1", width}, {"y1", height / 6}};
+        regions["regions"] = nlohmann::json::array();
+        const int n = static_cast<int>(std::size(kSceneOffsets));
+        int box_w = width / (n + 1);
+        int box_h = height / 3;
+        int y0 = height / 2 - box_h / 2;
+        std::vector<std::array<int, 4>> boxes;
+        for (int k = 0; k < n; ++k) {
+            int x0 = box_w / (n + 1) * (k + 1) + box_w * k;
+            boxes.push_back({x0, y0, x0 + box_w, y0 + box_h});
+            regions["regions"].push_back({{"label", "box_" + distance_token(kSceneOffsets[k]) + "mm"},
+                                          {"x0", x0}, {"y0", y0}, {"x1", x0 + box_w},
+                                          {"y1", y0 + box_h}, {"offset_mm", kSceneOffsets[k]}});
+        }
+        int frames = std::min(options.frames, 10);
+        for (int i = 0; i < frames; ++i) {
+            auto f = render_wall(model, width, height, focal, d, 0.0, options.seed * 7919ULL + i);
+            std::mt19937_64 rng(options.seed * 104729ULL + i);
+            for (int k = 0; k < n; ++k) {
+                double z = (d - kSceneOffsets[k]) / 1000.0;
+                for (int y = boxes[k][1]; y < boxes[k][3]; ++y) {
+                    for (int x = boxes[k][0]; x < boxes[k][2]; ++x) {
+                        double s = model.sample(z, rng);
+                        f.mm[static_cast<std::size_t>(y) * width + x] =
+                            std::isfinite(s) && s > 0 ? static_cast<float>(s * 1000.0) : 0.0f;
+                    }
+                }
+            }
+            write(scene + "/" + token + "_" + distance_token(d) + "_" + std::to_string(i) + ext, f);
+        }
+        write_file_atomic(scene + "/regions.json", regions.dump(2) + "\n");
+        files.push_back(scene + "/regions.json");
+    }
+    write_file_atomic(out_dir + "/simulation.json", truth.dump(2) + "\n");
+    files.push_back(out_dir + "/simulation.json");
+    return files;
+}
+
+}  // namespace floorscan::sensor
