@@ -1,0 +1,355 @@
+#include "floorscan/eval/alignment.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "floorscan/core/error.h"
+#include "floorscan/core/log.h"
+#include "floorscan/eval/hungarian.h"
+#include "floorscan/eval/polygon_overlap.h"
+
+namespace floorscan::eval {
+
+using model::Vec2;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kQuarter = kPi / 2;
+// Kabsch on a handful of room centroids is less precise than the wall directions; it overrides the
+// direction estimate only when they disagree by more than this (then the directions were wrong).
+constexpr double kDirectionTrust = 5.0 * kPi / 180.0;
+constexpr int kFitIterations = 20;
+constexpr double kMinGate = 0.75;  // m, final centroid gate of the room matching
+
+Eigen::Matrix2d rotation(double angle) {
+    Eigen::Matrix2d r;
+    r << std::cos(angle), -std::sin(angle), std::sin(angle), std::cos(angle);
+    return r;
+}
+
+double wrap_angle(double angle) {
+    return std::remainder(angle, 2 * kPi);
+}
+
+double wrap_quarter(double angle) {
+    double a = std::fmod(angle, kQuarter);
+    return a < 0 ? a + kQuarter : a;
+}
+
+std::string file_name(const std::string& path) {
+    const auto slash = path.find_last_of("/\\");
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+struct Segment {
+    Vec2 a;
+    Vec2 b;
+};
+
+void collect_segments(const model::Level& level, std::vector<Segment>* out) {
+    for (const auto& room : level.rooms) {
+        for (std::size_t i = 0, n = room.polygon.size(); i < n; ++i) {
+            out->push_back({room.polygon[i], room.polygon[(i + 1) % n]});
+        }
+    }
+    for (const auto& wall : level.walls) out->push_back({wall.start, wall.end});
+}
+
+double dominant_direction_of(const std::vector<Segment>& segments) {
+    constexpr int kBins = 360;  // 0.25 degree over a quarter turn
+    constexpr int kSmooth = 4;
+    std::vector<double> histogram(kBins, 0.0);
+    std::vector<std::pair<double, double>> angles;  // (angle mod 90, length)
+    for (const auto& s : segments) {
+        const Vec2 d = s.b - s.a;
+        const double length = d.norm();
+        if (length < 1e-9) continue;
+        const double angle = wrap_quarter(std::atan2(d.y(), d.x()));
+        angles.emplace_back(angle, length);
+        histogram[std::min(kBins - 1, static_cast<int>(angle / kQuarter * kBins))] += length;
+    }
+    if (angles.empty()) return 0.0;
+    int best = 0;
+    double best_weight = -1;
+    for (int i = 0; i < kBins; ++i) {
+        double weight = 0;
+        for (int k = -kSmooth; k <= kSmooth; ++k) {
+            weight += (kSmooth + 1 - std::abs(k)) * histogram[(i + k + kBins) % kBins];
+        }
+        if (weight > best_weight) {
+            best_weight = weight;
+            best = i;
+        }
+    }
+    const double mode = (best + 0.5) * kQuarter / kBins;
+    const double window = 2.0 * kPi / 180.0;
+    double sum = 0, total = 0;
+    for (const auto& [angle, length] : angles) {
+        const double offset = std::remainder(angle - mode, kQuarter);
+        if (std::abs(offset) > window) continue;
+        sum += offset * length;
+        total += length;
+    }
+    return wrap_quarter(mode + (total > 0 ? sum / total : 0.0));
+}
+
+struct FitRoom {
+    const model::Room* room;
+    int level;
+    Vec2 centroid;
+    double area;
+};
+
+Vec2 area_centroid(const std::vector<Vec2>& polygon) {
+    double twice = 0;
+    Vec2 sum = Vec2::Zero();
+    for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
+        const Vec2& p = polygon[i];
+        const Vec2& q = polygon[(i + 1) % n];
+        const double c = p.x() * q.y() - q.x() * p.y();
+        twice += c;
+        sum += c * (p + q);
+    }
+    if (std::abs(twice) < 1e-12) {
+        Vec2 mean = Vec2::Zero();
+        for (const auto& p : polygon) mean += p;
+        return polygon.empty() ? mean : Vec2(mean / static_cast<double>(polygon.size()));
+    }
+    return sum / (3.0 * twice);
+}
+
+std::vector<FitRoom> fit_rooms(const std::vector<LevelPair>& levels, bool gt) {
+    std::vector<FitRoom> rooms;
+    for (int l = 0; l < static_cast<int>(levels.size()); ++l) {
+        for (const auto& room : (gt ? levels[l].gt : levels[l].plan)->rooms) {
+            rooms.push_back({&room, l, area_centroid(room.polygon),
+                             std::abs(model::polygon_area(room.polygon))});
+        }
+    }
+    return rooms;
+}
+
+std::vector<Vec2> moved(const std::vector<Vec2>& polygon, const Rigid2& t) {
+    std::vector<Vec2> out;
+    out.reserve(polygon.size());
+    for (const auto& p : polygon) out.push_back(t.apply(p));
+    return out;
+}
+
+// Summed IoU of the rooms matched one-to-one at IoU >= 0.5 under transform t.
+double iou_score(const std::vector<FitRoom>& plan, const std::vector<FitRoom>& gt,
+                 const Rigid2& t) {
+    Eigen::MatrixXd cost = Eigen::MatrixXd::Ones(plan.size(), gt.size());
+    Eigen::MatrixXd iou = Eigen::MatrixXd::Zero(plan.size(), gt.size());
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+        const auto polygon = moved(plan[i].room->polygon, t);
+        for (std::size_t j = 0; j < gt.size(); ++j) {
+            if (plan[i].level != gt[j].level) continue;
+            iou(i, j) = polygon_iou(polygon, gt[j].room->polygon);
+            cost(i, j) = 1.0 - iou(i, j);
+        }
+    }
+    const auto assignment = assign_min_cost(cost);
+    double score = 0;
+    for (std::size_t i = 0; i < assignment.size(); ++i) {
+        if (assignment[i] >= 0 && iou(i, assignment[i]) >= 0.5) score += iou(i, assignment[i]);
+    }
+    return score;
+}
+
+}  // namespace
+
+Vec2 Rigid2::apply(const Vec2& point) const { return rotation(angle_rad) * point + translation; }
+
+const char* align_mode_name(AlignMode mode) {
+    switch (mode) {
+        case AlignMode::kAuto: return "auto";
+        case AlignMode::kFrames: return "frames";
+        case AlignMode::kFit: return "fit";
+        case AlignMode::kNone: return "none";
+    }
+    return "auto";
+}
+
+AlignMode align_mode_from_name(const std::string& name) {
+    for (AlignMode mode : {AlignMode::kAuto, AlignMode::kFrames, AlignMode::kFit, AlignMode::kNone}) {
+        if (name == align_mode_name(mode)) return mode;
+    }
+    throw UsageError("eval", "", "--align",
+                     "unknown alignment \"" + name + "\" (expected auto, frames, fit or none)");
+}
+
+bool frames_refer_to_same_input(const model::FloorPlan& plan, const model::FloorPlan& gt) {
+    const auto& a = plan.input;
+    const auto& b = gt.input;
+    if (!a.is_object() || !b.is_object() || a.empty() || b.empty()) return false;
+    auto text = [](const nlohmann::json& j, const char* key) {
+        return j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>()
+                                                         : std::string();
+    };
+    const std::string path_a = text(a, "path");
+    const std::string path_b = text(b, "path");
+    if (!path_a.empty() && !path_b.empty()) return file_name(path_a) == file_name(path_b);
+    const bool counts = a.contains("points") && a.at("points").is_number_integer() &&
+                        b.contains("points") && b.at("points").is_number_integer();
+    return counts && a.at("points").get<long long>() == b.at("points").get<long long>();
+}
+
+Rigid2 gt_from_plan_by_frames(const model::FloorPlan& plan, const model::FloorPlan& gt,
+                              std::vector<std::string>* warnings) {
+    // point_in_plan = Rp (sp p) + tp and point_in_gt = Rg (sg p) + tg, so with sp = sg
+    // point_in_gt = Rg Rp^T (point_in_plan - tp) + tg.
+    const model::Mat3 gt_from_plan = gt.frame.rotation * plan.frame.rotation.transpose();
+    const Eigen::Vector3d up_in_gt = gt_from_plan * Eigen::Vector3d::UnitZ();
+    const double tilt = std::acos(std::clamp(up_in_gt.z() / up_in_gt.norm(), -1.0, 1.0));
+    if (tilt > kPi / 180.0) {
+        warnings->push_back(log::str("the frames disagree about up by ", tilt * 180.0 / kPi,
+                                     " degrees; only the rotation about z is used"));
+    }
+    const double sp = plan.frame.scale_to_m;
+    const double sg = gt.frame.scale_to_m;
+    if (std::abs(sp - sg) > 1e-9 * std::max(std::abs(sp), std::abs(sg))) {
+        warnings->push_back(log::str("the frames use different scales (", sp, " and ", sg,
+                                     "); the plan is not rescaled"));
+    }
+    Rigid2 t;
+    // The rotation about z closest (least squares) to the horizontal block.
+    t.angle_rad = std::atan2(gt_from_plan(1, 0) - gt_from_plan(0, 1),
+                             gt_from_plan(0, 0) + gt_from_plan(1, 1));
+    const Eigen::Vector3d offset = gt.frame.translation - gt_from_plan * plan.frame.translation;
+    t.translation = offset.head<2>();
+    t.z_offset = offset.z();
+    return t;
+}
+
+double dominant_direction(const model::Level& level) {
+    std::vector<Segment> segments;
+    collect_segments(level, &segments);
+    return dominant_direction_of(segments);
+}
+
+Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
+    Rigid2 best;
+    double best_score = -1;
+    const auto plan = fit_rooms(levels, false);
+    const auto gt = fit_rooms(levels, true);
+    double plan_floor = std::numeric_limits<double>::infinity();
+    double gt_floor = plan_floor;
+    std::vector<Segment> plan_segments, gt_segments;
+    for (const auto& pair : levels) {
+        collect_segments(*pair.plan, &plan_segments);
+        collect_segments(*pair.gt, &gt_segments);
+        plan_floor = std::min(plan_floor, pair.plan->floor_z);
+        gt_floor = std::min(gt_floor, pair.gt->floor_z);
+    }
+    const double z_offset = levels.empty() ? 0.0 : gt_floor - plan_floor;
+    if (plan.empty() || gt.empty()) {
+        if (score) *score = 0;
+        best.z_offset = z_offset;
+        return best;
+    }
+    auto weighted_centroid = [](const std::vector<FitRoom>& rooms) {
+        Vec2 sum = Vec2::Zero();
+        double total = 0;
+        for (const auto& r : rooms) {
+            sum += r.area * r.centroid;
+            total += r.area;
+        }
+        return total > 0 ? Vec2(sum / total) : rooms.front().centroid;
+    };
+    const Vec2 plan_centre = weighted_centroid(plan);
+    const Vec2 gt_centre = weighted_centroid(gt);
+    double extent = 0;
+    for (const auto& r : gt) extent = std::max(extent, (r.centroid - gt_centre).norm());
+    const double base_angle =
+        dominant_direction_of(gt_segments) - dominant_direction_of(plan_segments);
+
+    for (int turn = 0; turn < 4; ++turn) {
+        Rigid2 t;
+        t.angle_rad = wrap_angle(base_angle + turn * kQuarter);
+        t.translation = gt_centre - rotation(t.angle_rad) * plan_centre;
+        t.z_offset = z_offset;
+        const double direction_angle = t.angle_rad;
+        double gate = 2.0 * extent + 2.0;
+        for (int iteration = 0; iteration < kFitIterations; ++iteration) {
+            Eigen::MatrixXd distance(plan.size(), gt.size());
+            for (std::size_t i = 0; i < plan.size(); ++i) {
+                const Vec2 c = t.apply(plan[i].centroid);
+                for (std::size_t j = 0; j < gt.size(); ++j) {
+                    distance(i, j) = plan[i].level == gt[j].level ? (c - gt[j].centroid).norm()
+                                                                   : 1e9;
+                }
+            }
+            const auto pairs = match_within(distance, gate);
+            gate = std::max(kMinGate, 0.5 * gate);
+            if (pairs.empty()) continue;
+            Vec2 cp = Vec2::Zero(), cg = Vec2::Zero();
+            double total = 0;
+            for (const auto& [i, j] : pairs) {
+                const double w = std::max(1e-6, std::min(plan[i].area, gt[j].area));
+                cp += w * plan[i].centroid;
+                cg += w * gt[j].centroid;
+                total += w;
+            }
+            cp /= total;
+            cg /= total;
+            double angle = t.angle_rad;
+            if (pairs.size() >= 2) {
+                double s = 0, c = 0;
+                for (const auto& [i, j] : pairs) {
+                    const double w = std::max(1e-6, std::min(plan[i].area, gt[j].area));
+                    const Vec2 p = plan[i].centroid - cp;
+                    const Vec2 g = gt[j].centroid - cg;
+                    s += w * (p.x() * g.y() - p.y() * g.x());
+                    c += w * (p.x() * g.x() + p.y() * g.y());
+                }
+                const double kabsch = std::atan2(s, c);
+                const bool spread = std::hypot(s, c) > 1e-6;
+                if (spread) {
+                    angle = std::abs(wrap_angle(kabsch - direction_angle)) <= kDirectionTrust
+                                ? direction_angle
+                                : kabsch;
+                }
+            }
+            Rigid2 next = t;
+            next.angle_rad = angle;
+            next.translation = cg - rotation(angle) * cp;
+            const bool converged = std::abs(wrap_angle(next.angle_rad - t.angle_rad)) < 1e-12 &&
+                                   (next.translation - t.translation).norm() < 1e-12;
+            t = next;
+            if (converged && gate <= kMinGate) break;
+        }
+        const double s = iou_score(plan, gt, t);
+        log::verbose(log::str("eval: fit turn ", turn, ": ", t.angle_rad * 180 / kPi,
+                              " degrees, summed IoU ", s));
+        if (s > best_score + 1e-9) {
+            best_score = s;
+            best = t;
+        }
+    }
+    if (score) *score = best_score;
+    return best;
+}
+
+model::FloorPlan transformed(const model::FloorPlan& plan, const Rigid2& gt_from_plan) {
+    model::FloorPlan out = plan;
+    for (auto& level : out.levels) {
+        level.floor_z += gt_from_plan.z_offset;
+        level.ceiling_z += gt_from_plan.z_offset;
+        for (auto& room : level.rooms) {
+            room.polygon = moved(room.polygon, gt_from_plan);
+            model::finish_room_geometry(room);
+        }
+        for (auto& wall : level.walls) {
+            wall.start = gt_from_plan.apply(wall.start);
+            wall.end = gt_from_plan.apply(wall.end);
+        }
+        for (auto& opening : level.openings) opening.center = gt_from_plan.apply(opening.center);
+    }
+    return out;
+}
+
+}  // namespace floorscan::eval
