@@ -5,14 +5,20 @@
 #include <cstdio>
 #include <vector>
 
+#include "floorscan/cloud/voxel.h"
 #include "floorscan/core/error.h"
 
 namespace floorscan::cloud {
 
 namespace {
 
-constexpr double kBin = 0.02;          // m
-constexpr std::size_t kMaxSamples = 400000;
+constexpr double kBin = 0.02;            // histogram bin (m)
+constexpr double kVoxel = 0.05;          // area weighting: one point per 5 cm voxel
+constexpr double kPeakHalfWidth = 0.06;  // a floor or ceiling is thinner than +-6 cm
+constexpr double kMinStorey = 1.5;       // floor and ceiling are at least this far apart (m)
+constexpr double kTypicalStorey = 2.8;   // m
+constexpr double kStoreyTolerance = 1.3; // factor either way without penalty
+constexpr std::size_t kMaxInput = 4000000;
 
 struct AxisScore {
     double score = 0;
@@ -30,13 +36,12 @@ std::string fmt(double v, const char* f = "%.2f") {
     return buf;
 }
 
-AxisScore score_axis(const PointCloud& cloud, int axis, std::size_t step) {
+AxisScore score_axis(const PointCloud& cloud, int axis) {
     AxisScore s;
     std::vector<float> v;
-    v.reserve(cloud.size() / step + 1);
-    for (std::size_t i = 0; i < cloud.size(); i += step) {
-        float c = cloud.positions[i][axis];
-        if (std::isfinite(c)) v.push_back(c);
+    v.reserve(cloud.size());
+    for (const auto& p : cloud.positions) {
+        if (std::isfinite(p[axis])) v.push_back(p[axis]);
     }
     if (v.size() < 10) return s;
     std::vector<float> sorted = v;
@@ -45,73 +50,70 @@ AxisScore score_axis(const PointCloud& cloud, int axis, std::size_t step) {
         std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
         return static_cast<double>(sorted[k]);
     };
-    double lo = at(0.005), hi = at(0.995);
+    double lo = at(0.01), hi = at(0.99);
     double extent = hi - lo;
     if (!(extent > 0.3)) return s;
-    double bin = std::max(kBin, extent / 5000.0);
-    double start = lo - 0.1;
-    auto nbins = static_cast<std::size_t>((extent + 0.2) / bin) + 1;
+    double bin = std::max(kBin, (extent + 1.0) / 20000.0);
+    double start = lo - 0.5;
+    auto nbins = static_cast<std::size_t>((extent + 1.0) / bin) + 1;
     std::vector<double> hist(nbins, 0.0);
     for (float c : v) {
         double b = (c - start) / bin;
         if (b >= 0 && b < static_cast<double>(nbins)) hist[static_cast<std::size_t>(b)] += 1;
     }
     const double n = static_cast<double>(v.size());
-    auto window = [&](std::size_t i) {
-        double sum = hist[i];
-        if (i > 0) sum += hist[i - 1];
-        if (i + 1 < nbins) sum += hist[i + 1];
-        return sum;
+    const auto half = static_cast<std::ptrdiff_t>(std::lround(kPeakHalfWidth / bin));
+    const auto near = static_cast<std::ptrdiff_t>(std::lround(0.2 / bin));
+    const auto far = static_cast<std::ptrdiff_t>(std::lround(0.5 / bin));
+    const auto size = static_cast<std::ptrdiff_t>(nbins);
+    std::vector<double> prefix(nbins + 1, 0.0);
+    for (std::size_t i = 0; i < nbins; ++i) prefix[i + 1] = prefix[i] + hist[i];
+    auto sum = [&](std::ptrdiff_t a, std::ptrdiff_t b) {  // bins [a, b]
+        a = std::clamp<std::ptrdiff_t>(a, 0, size);
+        b = std::clamp<std::ptrdiff_t>(b + 1, 0, size);
+        return b > a ? prefix[static_cast<std::size_t>(b)] - prefix[static_cast<std::size_t>(a)] : 0.0;
     };
-    // Mean count per bin 15-40 cm to the inner side of a peak.
-    auto background = [&](std::size_t i, int dir) {
-        auto near = static_cast<std::ptrdiff_t>(0.15 / bin);
-        auto far = static_cast<std::ptrdiff_t>(0.40 / bin);
-        double sum = 0;
-        int count = 0;
-        for (std::ptrdiff_t d = near; d <= far; ++d) {
-            std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) + dir * d;
-            if (j < 0 || j >= static_cast<std::ptrdiff_t>(nbins)) break;
-            sum += hist[static_cast<std::size_t>(j)];
-            ++count;
+    // A thin peak stands out from the bins 20-50 cm to either side; the emptier side is the
+    // reference, so a floor with nothing below it is not penalised for furniture above it.
+    std::vector<double> strength(nbins, 0.0);
+    for (std::ptrdiff_t i = 0; i < size; ++i) {
+        double window = sum(i - half, i + half);
+        double width = static_cast<double>(2 * half + 1);
+        double below = sum(i - far, i - near) / static_cast<double>(far - near + 1);
+        double above = sum(i + near, i + far) / static_cast<double>(far - near + 1);
+        strength[static_cast<std::size_t>(i)] = std::max(0.0, window - width * std::min(below, above));
+    }
+    auto first = static_cast<std::size_t>(
+        std::max_element(strength.begin(), strength.end()) - strength.begin());
+    const auto gap = static_cast<std::ptrdiff_t>(std::lround(kMinStorey / bin));
+    std::size_t second = first;
+    double best = -1;
+    for (std::ptrdiff_t i = 0; i < size; ++i) {
+        if (std::abs(i - static_cast<std::ptrdiff_t>(first)) < gap) continue;
+        if (strength[static_cast<std::size_t>(i)] > best) {
+            best = strength[static_cast<std::size_t>(i)];
+            second = static_cast<std::size_t>(i);
         }
-        return count ? sum / count : 0.0;
-    };
-    auto region = static_cast<std::size_t>((0.1 + extent / 3.0) / bin);
-    region = std::min(region, nbins - 1);
-    auto best_in = [&](std::size_t from, std::size_t to, int dir, double& strength) {
-        std::size_t best = from;
-        strength = -1;
-        for (std::size_t i = from; i <= to; ++i) {
-            double st = window(i) - 3.0 * background(i, dir);
-            if (st > strength) {
-                strength = st;
-                best = i;
-            }
-        }
-        strength = std::max(0.0, strength) / n;
-        return best;
-    };
-    std::size_t low = best_in(0, region, +1, s.low_peak);
-    std::size_t high = best_in(nbins - 1 - region, nbins - 1, -1, s.high_peak);
+    }
+    if (best < 0) second = first;
+    std::size_t low = std::min(first, second), high = std::max(first, second);
+    s.low_peak = strength[low] / n;
+    s.high_peak = high != low ? strength[high] / n : 0.0;
     s.floor_at = start + (static_cast<double>(low) + 0.5) * bin;
     s.ceiling_at = start + (static_cast<double>(high) + 0.5) * bin;
-    double lo_cut = s.floor_at - 2 * bin, hi_cut = s.ceiling_at + 2 * bin;
     double mid = 0.5 * (s.floor_at + s.ceiling_at);
-    double inner_lo = s.floor_at + 0.15, inner_hi = s.ceiling_at - 0.15;
-    double beyond = 0, below = 0, above = 0;
+    double inner_lo = s.floor_at + 0.2, inner_hi = s.ceiling_at - 0.2;
+    double below = 0, above = 0;
     for (float c : v) {
-        if (c < lo_cut || c > hi_cut) beyond += 1;
-        else if (c > inner_lo && c < mid) below += 1;
+        if (c > inner_lo && c < mid) below += 1;
         else if (c >= mid && c < inner_hi) above += 1;
     }
-    s.beyond = beyond / n;
     s.below_mid = below / n;
     s.above_mid = above / n;
     if (cloud.has_normals()) {
         double along = 0, low_sum = 0, high_sum = 0;
         double low_n = 0, high_n = 0, total = 0;
-        for (std::size_t i = 0; i < cloud.size(); i += step) {
+        for (std::size_t i = 0; i < cloud.size(); ++i) {
             const Vec3f& nrm = cloud.normals[i];
             float len = nrm.norm();
             if (!(len > 0.5f)) continue;
@@ -119,10 +121,10 @@ AxisScore score_axis(const PointCloud& cloud, int axis, std::size_t step) {
             double comp = nrm[axis] / len;
             if (std::abs(comp) > 0.95) along += 1;
             double c = cloud.positions[i][axis];
-            if (std::abs(c - s.floor_at) < 3 * bin) {
+            if (std::abs(c - s.floor_at) < kPeakHalfWidth + bin) {
                 low_sum += comp;
                 low_n += 1;
-            } else if (std::abs(c - s.ceiling_at) < 3 * bin) {
+            } else if (std::abs(c - s.ceiling_at) < kPeakHalfWidth + bin) {
                 high_sum += comp;
                 high_n += 1;
             }
@@ -132,8 +134,13 @@ AxisScore score_axis(const PointCloud& cloud, int axis, std::size_t step) {
         else if (low_n > 0) s.normal_sign = low_sum / low_n;
         else if (high_n > 0) s.normal_sign = -high_sum / high_n;
     }
-    double ends = s.low_peak + s.high_peak + std::min(s.low_peak, s.high_peak);
-    s.score = ends * (1.0 - std::min(0.9, 3.0 * s.beyond));
+    s.score = s.low_peak + s.high_peak;
+    // Storeys are 2.2-3.6 m high: a pair of peaks much further apart is more likely two walls.
+    double separation = s.ceiling_at - s.floor_at;
+    if (high != low) {
+        double off = std::abs(std::log(separation / kTypicalStorey)) - std::log(kStoreyTolerance);
+        s.score *= std::exp(-std::max(0.0, off));
+    }
     if (cloud.has_normals()) s.score *= 0.25 + s.normal_fraction;
     return s;
 }
@@ -167,11 +174,21 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
         g.evidence = "too few points: assuming +z";
         return g;
     }
-    std::size_t step = std::max<std::size_t>(1, cloud.size() / kMaxSamples);
+    // Counting voxels instead of points weighs surfaces by area, not by how close they were
+    // to the sensor (a wall beside a scanner gets more points than the whole floor).
+    PointCloud sample;
+    if (cloud.size() > kMaxInput) {
+        std::size_t step = cloud.size() / kMaxInput + 1;
+        sample.origin = cloud.origin;
+        for (std::size_t i = 0; i < cloud.size(); i += step) sample.push_back_from(cloud, i);
+        sample = voxel_downsample(sample, kVoxel);
+    } else {
+        sample = voxel_downsample(cloud, kVoxel);
+    }
     AxisScore scores[3];
     int best = 2;
     for (int a = 0; a < 3; ++a) {
-        scores[a] = score_axis(cloud, a, step);
+        scores[a] = score_axis(sample, a);
         if (scores[a].score > scores[best].score) best = a;
     }
     const AxisScore& s = scores[best];
@@ -195,11 +212,11 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
     }
     g.axis = std::string(positive ? "+" : "-") + names[best];
     g.rotation = up_rotation(g.axis);
-    double floor_at = positive ? s.floor_at : s.ceiling_at;
-    double ceiling_at = positive ? s.ceiling_at : s.floor_at;
+    double floor_at = (positive ? s.floor_at : s.ceiling_at) + sample.origin[best];
+    double ceiling_at = (positive ? s.ceiling_at : s.floor_at) + sample.origin[best];
     g.evidence = std::string("floor/ceiling peaks along ") + names[best] + " at " +
                  fmt(floor_at) + " and " + fmt(ceiling_at) + " m holding " +
-                 fmt(100 * (s.low_peak + s.high_peak), "%.1f") + "% of the points";
+                 fmt(100 * (s.low_peak + s.high_peak), "%.1f") + "% of the surface";
     g.evidence += " (scores x " + fmt(scores[0].score, "%.3f") + ", y " +
                   fmt(scores[1].score, "%.3f") + ", z " + fmt(scores[2].score, "%.3f") + "); ";
     g.evidence += sign_why;

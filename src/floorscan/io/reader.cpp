@@ -1,10 +1,18 @@
 #include "floorscan/io/reader.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <cstring>
-#include <fstream>
+#include <filesystem>
+#include <string_view>
 
 #include "floorscan/core/error.h"
 #include "floorscan/io/formats.h"
+#include "floorscan/io/gz_input.h"
 
 namespace floorscan::io {
 
@@ -26,38 +34,198 @@ void ReadOptions::validate() const {
     if (chunk_points == 0) throw UsageError("io", "", "", "chunk_points must be positive");
 }
 
-Format detect_format(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError("io", path, "", "cannot open file: " + std::string(std::strerror(errno)));
-    char head[16] = {};
-    in.read(head, sizeof head);
-    auto n = static_cast<std::size_t>(in.gcount());
-    if (n == 0) throw InputError("io", path, "", "the file is empty");
-    auto starts = [&](const char* magic) { return n >= std::strlen(magic) && std::memcmp(head, magic, std::strlen(magic)) == 0; };
-    if (starts("ply")) return Format::kPly;
-    if (starts("LASF")) return Format::kLas;
-    if (starts("ASTM-E57")) return Format::kE57;
-    if (starts("# .PCD") || starts("VERSION") || starts("FIELDS")) return Format::kPcd;
-    auto dot = path.find_last_of('.');
-    std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-    if (ext == "obj" || ext == "OBJ") return Format::kObj;
+namespace {
+
+constexpr std::size_t kSniffBytes = 64u << 10;
+
+std::string lower_extension(const std::string& path, bool strip_gz) {
+    std::string name = std::filesystem::path(path).filename().string();
+    for (auto& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (strip_gz && name.size() > 3 && name.compare(name.size() - 3, 3, ".gz") == 0) {
+        name.resize(name.size() - 3);
+    }
+    auto dot = name.find_last_of('.');
+    return dot == std::string::npos ? "" : name.substr(dot + 1);
+}
+
+bool starts_with(std::string_view s, std::string_view prefix) {
+    return s.size() >= prefix.size() && s.compare(0, prefix.size(), prefix) == 0;
+}
+
+// The first word of each of the first non-empty, non-comment lines.
+std::vector<std::string_view> first_words(std::string_view head, char comment, std::size_t lines) {
+    std::vector<std::string_view> words;
+    std::size_t pos = 0;
+    while (pos < head.size() && words.size() < lines) {
+        std::size_t eol = head.find('\n', pos);
+        std::string_view line = head.substr(pos, eol == std::string_view::npos ? eol : eol - pos);
+        pos = eol == std::string_view::npos ? head.size() : eol + 1;
+        std::size_t a = line.find_first_not_of(" \t\r");
+        if (a == std::string_view::npos || line[a] == comment) continue;
+        std::size_t b = line.find_first_of(" \t\r", a);
+        words.push_back(line.substr(a, b == std::string_view::npos ? b : b - a));
+    }
+    return words;
+}
+
+bool looks_like_text(std::string_view head) {
+    if (head.empty()) return false;
+    std::size_t bad = 0;
+    for (char ch : head) {
+        auto c = static_cast<unsigned char>(ch);
+        if (c == 0) return false;
+        if (c < 0x20 && c != '\n' && c != '\r' && c != '\t' && c != '\f' && c != '\v') ++bad;
+    }
+    return bad * 100 <= head.size();
+}
+
+// Decides the format from the first bytes of the (decompressed) content; `ext` is only used
+// to tell apart text formats with no magic.
+Format detect_content(std::string_view head, const std::string& ext) {
+    if (starts_with(head, "ply\n") || starts_with(head, "ply\r\n") || starts_with(head, "ply ")) {
+        return Format::kPly;
+    }
+    if (starts_with(head, "LASF")) {
+        // Point data format byte at offset 104 (LAS 1.0-1.4); LAZ sets bit 7 (and often 6).
+        if (head.size() > 104 && (static_cast<unsigned char>(head[104]) & 0xC0) != 0) return Format::kLaz;
+        if (ext == "laz") return Format::kLaz;
+        return Format::kLas;
+    }
+    if (starts_with(head, "ASTM-E57")) return Format::kE57;
+    // PCD headers are text even when the data after them is binary.
+    if (starts_with(head, "# .PCD")) return Format::kPcd;
+    if (!looks_like_text(head.substr(0, std::min<std::size_t>(head.size(), 256)))) {
+        return Format::kUnknown;
+    }
+    auto pcd_words = first_words(head.substr(0, 1024), '#', 1);
+    static const char* const kPcdKeys[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH"};
+    for (const char* key : kPcdKeys) {
+        if (!pcd_words.empty() && pcd_words[0] == key) return Format::kPcd;
+    }
+    if (!looks_like_text(head.substr(0, 4096))) return Format::kUnknown;
+    static const char* const kObjKeys[] = {"v", "vn", "vt", "vp", "f", "o", "g", "s", "l",
+                                           "mtllib", "usemtl"};
+    auto words = first_words(head, '#', 8);
+    bool obj = !words.empty();
+    for (auto w : words) {
+        bool key = false;
+        for (const char* k : kObjKeys) key = key || w == k;
+        obj = obj && key;
+    }
+    if (obj || ext == "obj") return Format::kObj;
     return Format::kXyz;
+}
+
+// Rethrows a reader's error for a decompressed temporary copy under the original name.
+[[noreturn]] void rethrow_for(const std::string& path) {
+    try {
+        throw;
+    } catch (const FormatError& e) {
+        throw FormatError(e.stage(), path, e.position(), e.detail() + " (in the gzip-decompressed data)");
+    } catch (const InputError& e) {
+        throw InputError(e.stage(), path, e.position(), e.detail());
+    }
+}
+
+// A gzip-compressed binary or header-driven file, inflated to a temporary file for the
+// format's own reader (which maps its input); removed on destruction.
+class TempInflated {
+public:
+    explicit TempInflated(const std::string& path) {
+        std::string dir = std::filesystem::temp_directory_path().string();
+        std::string templ = dir + "/floorscan-gz-XXXXXX";
+        std::vector<char> name(templ.begin(), templ.end());
+        name.push_back('\0');
+        int fd = ::mkstemp(name.data());
+        if (fd < 0) {
+            throw InputError("io", path, "", std::string("cannot create a temporary file: ") +
+                                                 std::strerror(errno));
+        }
+        path_ = name.data();
+        detail::ByteSource source(path);
+        for (auto block = source.next(); !block.empty(); block = source.next()) {
+            std::size_t done = 0;
+            while (done < block.size()) {
+                ssize_t n = ::write(fd, block.data() + done, block.size() - done);
+                if (n <= 0) {
+                    int err = errno;
+                    ::close(fd);
+                    throw InputError("io", path, "", std::string("cannot decompress to ") + dir +
+                                                         ": " + std::strerror(err));
+                }
+                done += static_cast<std::size_t>(n);
+            }
+        }
+        ::close(fd);
+    }
+    ~TempInflated() {
+        if (!path_.empty()) std::remove(path_.c_str());
+    }
+    TempInflated(const TempInflated&) = delete;
+    TempInflated& operator=(const TempInflated&) = delete;
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_;
+};
+
+}  // namespace
+
+Format detect_format(const std::string& path) {
+    bool gzip = false;
+    std::string head = detail::read_head(path, kSniffBytes, &gzip);
+    if (head.empty()) {
+        throw InputError("io", path, "", gzip ? "the gzip file decompresses to nothing"
+                                              : "the file is empty");
+    }
+    Format f = detect_content(head, lower_extension(path, gzip));
+    if (f == Format::kUnknown && !gzip) {
+        std::string ext = lower_extension(path, false);
+        if (ext == "laz") return Format::kLaz;
+        if (ext == "e57") return Format::kE57;
+    }
+    return f;
 }
 
 FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions& options) {
     options.validate();
     FileInfo info;
     info.path = path;
+    bool gzip = false;
+    {
+        std::string head = detail::read_head(path, 4, &gzip);
+        (void)head;
+    }
     info.format = detect_format(path);
     switch (info.format) {
-        case Format::kPly: detail::read_ply(path, sink, options, info); break;
-        case Format::kPcd: detail::read_pcd(path, sink, options, info); break;
+        case Format::kPly:
+        case Format::kPcd:
+        case Format::kLas:
+            if (gzip) {
+                TempInflated temp(path);
+                try {
+                    if (info.format == Format::kPly) detail::read_ply(temp.path(), sink, options, info);
+                    else if (info.format == Format::kPcd) detail::read_pcd(temp.path(), sink, options, info);
+                    else detail::read_las(temp.path(), sink, options, info);
+                } catch (const InputError&) {
+                    rethrow_for(path);
+                }
+                info.path = path;
+                info.gzip = true;
+                break;
+            }
+            if (info.format == Format::kPly) detail::read_ply(path, sink, options, info);
+            else if (info.format == Format::kPcd) detail::read_pcd(path, sink, options, info);
+            else detail::read_las(path, sink, options, info);
+            break;
         case Format::kObj: detail::read_obj(path, sink, options, info); break;
         case Format::kXyz: detail::read_xyz(path, sink, options, info); break;
-        case Format::kLas: detail::read_las(path, sink, options, info); break;
         case Format::kLaz: detail::refuse_laz(path);
         case Format::kE57: detail::refuse_e57(path);
-        case Format::kUnknown: throw FormatError("io", path, "", "unrecognised file format");
+        case Format::kUnknown:
+            throw FormatError("io", path, at_byte(0),
+                              "unrecognised file format (expected PLY, PCD, OBJ, LAS, E57, LAZ "
+                              "or a text point list, optionally gzipped)");
     }
     return info;
 }
@@ -68,7 +236,9 @@ public:
     explicit CollectSink(Scan& scan) : scan_(scan) {}
     // Reserving the declared count keeps peak memory at the final cloud (no doubling on growth).
     void begin(const FileInfo& info) override {
-        if (info.declared_points > 0) scan_.cloud.positions.reserve(info.declared_points);
+        if (info.declared_points > 0 && info.declared_points < (1ull << 32)) {
+            scan_.cloud.positions.reserve(info.declared_points);
+        }
     }
     void consume(const PointCloud& chunk) override {
         auto& c = scan_.cloud;
