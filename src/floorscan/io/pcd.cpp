@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,7 @@ public:
         if (file_.size() == 0) throw InputError("io", path_, "", "the file is empty");
         data_ = file_.data();
         size_ = file_.size();
+        window_ = std::make_unique<PageWindow>(data_, size_);
         header_ = parse_pcd_header(path_, data_, size_);
         info_.encoding = header_.data == PcdData::kAscii    ? "ascii"
                          : header_.data == PcdData::kBinary ? "binary"
@@ -215,7 +217,8 @@ private:
 
     // Binary, either layout ----------------------------------------------------------------------
 
-    void read_columns(const Column* cols, std::uint64_t n) {
+    // `mapped` columns point into the file (row-major binary) and move the page window.
+    void read_columns(const Column* cols, std::uint64_t n, bool mapped) {
         const Column& cx = cols[kX];
         const Column& cy = cols[kY];
         const Column& cz = cols[kZ];
@@ -225,11 +228,18 @@ private:
             !attributes_.normals && !attributes_.colors && !attributes_.intensities;
         if (float_xyz && only_xyz && identity_) {
             if (cx.stride == 12 && cy.base == cx.base + 4 && cz.base == cx.base + 8) {
-                emitter_->add_packed_xyz(cx.base, n);
+                constexpr std::uint64_t kSlice = PageWindow::kWindow / 12;
+                for (std::uint64_t done = 0; done < n; done += kSlice) {
+                    const char* p = cx.base + done * 12;
+                    if (mapped) window_->advance(static_cast<std::size_t>(p - data_));
+                    emitter_->add_packed_xyz(p, std::min(kSlice, n - done));
+                }
                 return;
             }
             const Vec3f zero = Vec3f::Zero();
             for (std::uint64_t i = 0; i < n; ++i) {
+                if (mapped)
+                    window_->advance(static_cast<std::size_t>(cx.base + i * cx.stride - data_));
                 float x, y, z;
                 std::memcpy(&x, cx.base + i * cx.stride, 4);
                 std::memcpy(&y, cy.base + i * cy.stride, 4);
@@ -240,6 +250,7 @@ private:
         }
         double v[kRoles] = {};
         for (std::uint64_t i = 0; i < n; ++i) {
+            if (mapped) window_->advance(static_cast<std::size_t>(cx.base + i * cx.stride - data_));
             std::uint32_t rgb = 0;
             for (int r = kX; r < kRoles; ++r) {
                 const Column& c = cols[r];
@@ -266,7 +277,7 @@ private:
             if (r != kNone) cols[r] = Column{base + offset, pb, f.type, f.size};
             offset += f.bytes();
         }
-        read_columns(cols, header_.points);
+        read_columns(cols, header_.points, true);
         const std::size_t end = header_.data_offset + header_.points * pb;
         if (end < size_) {
             log::warn(
@@ -302,7 +313,9 @@ private:
         }
         std::vector<char> buf(raw);
         if (raw > 0) {
+            window_->advance(off);
             unsigned got = lzf_decompress(data_ + off + 8, packed, buf.data(), raw);
+            window_->release_all();
             if (got != raw) {
                 fail_byte(off + 8, "corrupt LZF data: decompressed " + std::to_string(got) +
                                        " of " + std::to_string(raw) + " bytes");
@@ -323,7 +336,7 @@ private:
             if (r != kNone) cols[r] = Column{buf.data() + block, f.bytes(), f.type, f.size};
             block += f.bytes() * header_.points;
         }
-        read_columns(cols, header_.points);
+        read_columns(cols, header_.points, false);
     }
 
     // Ascii -------------------------------------------------------------------------------------
@@ -333,6 +346,7 @@ private:
         const auto& fields = header_.fields;
         double v[kRoles] = {};
         for (std::uint64_t i = 0; i < header_.points; ++i) {
+            window_->advance(static_cast<std::size_t>(cur.pos() - data_));
             std::uint32_t rgb = 0;
             for (std::size_t k = 0; k < fields.size(); ++k) {
                 const auto& f = fields[k];
@@ -390,6 +404,7 @@ private:
     const ReadOptions& options_;
     FileInfo& info_;
     MappedFile file_;
+    std::unique_ptr<PageWindow> window_;
     const char* data_ = nullptr;
     std::size_t size_ = 0;
     PcdHeader header_;

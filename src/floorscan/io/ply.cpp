@@ -1,6 +1,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,7 @@ public:
         if (file_.size() == 0) throw InputError("io", path_, "", "the file is empty");
         data_ = file_.data();
         size_ = file_.size();
+        window_ = std::make_unique<PageWindow>(data_, size_);
         header_ = parse_ply_header(path_, data_, size_);
         ascii_ = header_.encoding == PlyEncodingKind::kAscii;
         swap_ = header_.encoding == PlyEncodingKind::kBinaryBigEndian;
@@ -264,6 +266,7 @@ private:
         const bool is_face = e == face_index_;
         double values[kRoles] = {};
         for (std::uint64_t row = 0; row < el.count; ++row) {
+            window_->advance(static_cast<std::size_t>(cur.pos() - data_));
             for (std::size_t k = 0; k < el.properties.size(); ++k) {
                 const auto& prop = el.properties[k];
                 if (!cur.skip_space()) {
@@ -342,6 +345,7 @@ private:
         }
         const bool is_face = e == face_index_;
         for (std::uint64_t row = 0; row < el.count; ++row) {
+            window_->advance(off);
             for (std::size_t k = 0; k < el.properties.size(); ++k) {
                 const auto& prop = el.properties[k];
                 if (!prop.is_list) {
@@ -406,8 +410,14 @@ private:
                 role_prop_[kZ] == 2 && props[0].type == PlyType::kFloat32 &&
                 props[1].type == PlyType::kFloat32 && props[2].type == PlyType::kFloat32;
             if (plain_xyz) {
-                emitter_->add_packed_xyz(data_ + off, el.count);
-                return off + el.count * row;
+                constexpr std::uint64_t kSlice = PageWindow::kWindow / 12;
+                for (std::uint64_t done = 0; done < el.count; done += kSlice) {
+                    window_->advance(off);
+                    const std::uint64_t take = std::min(kSlice, el.count - done);
+                    emitter_->add_packed_xyz(data_ + off, take);
+                    off += take * row;
+                }
+                return off;
             }
             // The roles we need, with their byte offsets in a row.
             std::vector<std::pair<int, std::size_t>> wanted;
@@ -416,6 +426,7 @@ private:
             }
             double values[kRoles] = {};
             for (std::uint64_t r = 0; r < el.count; ++r, off += row) {
+                window_->advance(off);
                 const char* p = data_ + off;
                 for (const auto& [k, at] : wanted) {
                     values[roles_[static_cast<std::size_t>(k)]] =
@@ -428,6 +439,7 @@ private:
         // Vertices with list properties: walk each row.
         double values[kRoles] = {};
         for (std::uint64_t r = 0; r < el.count; ++r) {
+            window_->advance(off);
             for (std::size_t k = 0; k < props.size(); ++k) {
                 const auto& prop = props[k];
                 if (prop.is_list) {
@@ -496,6 +508,7 @@ private:
     const ReadOptions& options_;
     FileInfo& info_;
     MappedFile file_;
+    std::unique_ptr<PageWindow> window_;
     const char* data_ = nullptr;
     std::size_t size_ = 0;
     PlyHeader header_;

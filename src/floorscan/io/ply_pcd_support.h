@@ -1,5 +1,9 @@
 #pragma once
 
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -128,6 +132,59 @@ private:
     Attributes attributes_;
     std::size_t capacity_;
     PointCloud chunk_;
+};
+
+// Walks a memory-mapped file front to back: maps the next window's pages in one call (instead
+// of one page fault each) and drops the pages already read from this process's resident set, so
+// that reading costs the final cloud plus a window rather than the cloud plus the whole file.
+// Both are hints: a kernel without MADV_POPULATE_READ simply faults the pages in.
+class PageWindow {
+public:
+    PageWindow(const char* data, std::size_t size) : data_(data), size_(size) {}
+    PageWindow(const PageWindow&) = delete;
+    PageWindow& operator=(const PageWindow&) = delete;
+
+    static constexpr std::size_t kWindow = std::size_t{4} << 20;
+
+    // Call with the offset about to be read; cheap when nothing needs doing.
+    void advance(std::size_t offset) {
+        if (offset < next_check_) return;
+        const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+        const std::size_t here = offset / page * page;
+        if (here > released_ + kWindow) {
+            const std::size_t upto = here - kWindow;
+            ::madvise(const_cast<char*>(data_) + released_, upto - released_, MADV_DONTNEED);
+            released_ = upto;
+        }
+        if (populated_ < size_) {
+            const std::size_t from = std::max(populated_, here);
+            const std::size_t to = std::min(size_, from + 2 * kWindow);
+            ::madvise(const_cast<char*>(data_) + from, to - from, kPopulateRead);
+            populated_ = to;
+        }
+        next_check_ = offset + kWindow;
+    }
+    // Drops every page read so far (after a one-shot consumer such as LZF decompression).
+    void release_all() {
+        const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+        const std::size_t upto = size_ / page * page;
+        if (upto > released_) {
+            ::madvise(const_cast<char*>(data_) + released_, upto - released_, MADV_DONTNEED);
+            released_ = upto;
+        }
+    }
+
+private:
+#ifdef MADV_POPULATE_READ
+    static constexpr int kPopulateRead = MADV_POPULATE_READ;
+#else
+    static constexpr int kPopulateRead = 22;  // Linux 5.14
+#endif
+    const char* data_;
+    std::size_t size_;
+    std::size_t released_ = 0;
+    std::size_t populated_ = 0;
+    std::size_t next_check_ = 0;
 };
 
 // Scans whitespace-separated tokens of a text body, counting lines for error messages.
