@@ -190,8 +190,13 @@ bool frames_refer_to_same_input(const model::FloorPlan& plan, const model::Floor
         return j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>()
                                                          : std::string();
     };
-    const std::string path_a = text(a, "path");
-    const std::string path_b = text(b, "path");
+    // plan.json records the path it read, gt.json the file name simulate wrote.
+    auto name = [&](const nlohmann::json& j) {
+        const std::string path = text(j, "path");
+        return path.empty() ? text(j, "file") : path;
+    };
+    const std::string path_a = name(a);
+    const std::string path_b = name(b);
     if (!path_a.empty() && !path_b.empty()) return file_name(path_a) == file_name(path_b);
     const bool counts = a.contains("points") && a.at("points").is_number_integer() &&
                         b.contains("points") && b.at("points").is_number_integer();

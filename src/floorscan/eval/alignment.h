@@ -21,8 +21,8 @@ const char* align_mode_name(AlignMode mode);
 // Throws UsageError for anything but auto, frames, fit, none.
 AlignMode align_mode_from_name(const std::string& name);
 
-// Whether both plans record their input and name the same file (by file name, or by point count
-// when neither names a path), so that their frames can be composed exactly.
+// Whether both plans record their input and name the same file ("path" or "file", compared by file
+// name; else equal "points" counts), so that their frames can be composed exactly.
 bool frames_refer_to_same_input(const model::FloorPlan& plan, const model::FloorPlan& gt);
 
 // gt_from_plan = gt.frame o plan.frame^-1, restricted to a rotation about z plus a translation.

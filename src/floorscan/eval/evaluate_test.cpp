@@ -207,12 +207,12 @@ TEST(Evaluate, OpeningsMatchOnlyTheirOwnType) {
 
 TEST(Evaluate, FramesMapThePlanExactly) {
     auto gt = two_rooms();
-    gt.input = {{"path", "/data/scene/scan.ply"}, {"points", 1000}};
+    gt.input = {{"file", "scan.ply"}, {"sensor", "ideal"}};
     // The same input seen through a plan frame turned 30 degrees and shifted: the plan holds
     // point_in_plan = R (point_in_input) + t, GT holds the identity frame.
     const double angle = 30.0 * kPi / 180.0;
     auto plan = moved(gt, angle, {1.5, -2.0});
-    plan.input = {{"path", "scan.ply"}, {"points", 1000}};
+    plan.input = {{"path", "/data/scene/scan.ply"}, {"points", 1000}};
     plan.frame.rotation = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     plan.frame.translation = {1.5, -2.0, 0.0};
     const auto r = evaluate(plan, gt, EvalOptions{});
