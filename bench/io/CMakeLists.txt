@@ -1,0 +1,8 @@
+# Scan readers against PCL. PCL is installed for this benchmark only (scripts/bench.sh).
+# Debian 12's VTK config (pulled in by PCL's) names MPI::MPI_C without finding MPI itself.
+enable_language(C)
+find_package(MPI COMPONENTS C QUIET)
+find_package(PCL REQUIRED COMPONENTS common io)
+floorscan_benchmark(bench_io_readers SOURCES readers_bench.cpp LIBS floorscan_io ${PCL_LIBRARIES})
+target_include_directories(bench_io_readers SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(bench_io_readers PRIVATE ${PCL_DEFINITIONS})
