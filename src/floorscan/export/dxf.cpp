@@ -27,8 +27,8 @@ struct Layer {
     int colour;  // AutoCAD Colour Index
 };
 // ACI 7 is black on a white sheet, white on a dark one.
-constexpr Layer kLayers[] = {{"WALLS", 7},      {"DOORS", 30},     {"WINDOWS", 4},
-                             {"ROOMS", 8},      {"DIMENSIONS", 5}, {"TEXT", 7}};
+constexpr Layer kLayers[] = {{"WALLS", 7}, {"DOORS", 30},     {"WINDOWS", 4},
+                             {"ROOMS", 8}, {"DIMENSIONS", 5}, {"TEXT", 7}};
 
 bool finite(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 
@@ -137,8 +137,9 @@ Vec2 visual_centre(const std::vector<Vec2>& polygon) {
             if (!point_in_polygon(p, polygon)) continue;
             double clearance = std::numeric_limits<double>::infinity();
             for (std::size_t i = 0; i < polygon.size(); ++i) {
-                clearance = std::min(clearance, distance_to_segment(p, polygon[i],
-                                                                    polygon[(i + 1) % polygon.size()]));
+                clearance =
+                    std::min(clearance,
+                             distance_to_segment(p, polygon[i], polygon[(i + 1) % polygon.size()]));
             }
             double score = clearance - 0.05 * (p - middle).norm();
             if (score > best_score) best_score = score, best = p;
@@ -269,7 +270,8 @@ private:
     bool faces_room(const PlanWall& w, double side) const {
         int inside = 0;
         for (double t : {0.2, 0.35, 0.5, 0.65, 0.8}) {
-            inside += inside_any_room(w.a + (w.b - w.a) * t + w.n * (side * (w.thickness / 2 + 0.25)));
+            inside +=
+                inside_any_room(w.a + (w.b - w.a) * t + w.n * (side * (w.thickness / 2 + 0.25)));
         }
         return inside >= 3;
     }
@@ -301,7 +303,8 @@ void LevelWriter::walls() {
         if (!(w.length > 1e-6)) continue;
         w.u = (w.b - w.a) / w.length;
         w.n = Vec2(-w.u.y(), w.u.x());
-        w.assumed = !(wall.thickness_m && std::isfinite(*wall.thickness_m) && *wall.thickness_m > 0);
+        w.assumed =
+            !(wall.thickness_m && std::isfinite(*wall.thickness_m) && *wall.thickness_m > 0);
         w.thickness = w.assumed ? options_.default_wall_thickness_m : *wall.thickness_m;
         wall_index_[wall.id] = walls_.size();
         walls_.push_back(w);
@@ -570,8 +573,9 @@ std::string document(const Entities& entities) {
     table_start(out, "LAYER", 1 + static_cast<int>(std::size(kLayers)));
     out << "  0\nLAYER\n  2\n0\n 70\n0\n 62\n7\n  6\nCONTINUOUS\n";
     for (const auto& layer : kLayers) {
-        out << "  0\nLAYER\n  2\n" << layer.name << "\n 70\n0\n 62\n" << layer.colour
-            << "\n  6\nCONTINUOUS\n";
+        out << "  0\nLAYER\n  2\n"
+            << layer.name << "\n 70\n0\n 62\n"
+            << layer.colour << "\n  6\nCONTINUOUS\n";
     }
     out << "  0\nENDTAB\n";
     table_start(out, "STYLE", 1);
@@ -594,7 +598,8 @@ bool positive_at_most(double v, double max) { return std::isfinite(v) && v > 0 &
 }  // namespace
 
 void DxfOptions::validate() const {
-    require(units == "m" || units == "cm", "units", "must be \"m\" or \"cm\", not \"" + units + "\"");
+    require(units == "m" || units == "cm", "units",
+            "must be \"m\" or \"cm\", not \"" + units + "\"");
     require(level >= -1, "level", "must be a level index or -1 for all");
     require(std::isfinite(level_spacing_m) && level_spacing_m >= 0 && level_spacing_m <= 1000,
             "level_spacing_m", "must be within 0-1000 m");
@@ -610,9 +615,9 @@ void DxfOptions::validate() const {
 void write_dxf(const model::FloorPlan& plan, const std::string& path, const DxfOptions& options) {
     options.validate();
     if (options.level >= static_cast<int>(plan.levels.size()) && !plan.levels.empty()) {
-        throw UsageError("dxf", "", "",
-                         log::str("level ", options.level, " asked for, the plan has ",
-                                  plan.levels.size()));
+        throw UsageError(
+            "dxf", "", "",
+            log::str("level ", options.level, " asked for, the plan has ", plan.levels.size()));
     }
     std::vector<const model::Level*> levels;
     for (std::size_t i = 0; i < plan.levels.size(); ++i) {

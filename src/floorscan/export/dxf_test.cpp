@@ -108,7 +108,8 @@ Dxf parse(const std::string& text) {
             section.clear();
             continue;
         }
-        EXPECT_FALSE(section.empty()) << "group " << p.code << " " << p.value << " outside sections";
+        EXPECT_FALSE(section.empty())
+            << "group " << p.code << " " << p.value << " outside sections";
         auto& records = dxf.sections[section];
         if (section == "HEADER" && p.code == 9) {
             records.push_back({p.value, {}});
@@ -185,8 +186,8 @@ void expect_structure(const Dxf& dxf) {
         }
         if (e.type == "LINE" || e.type == "VERTEX" || e.type == "TEXT" || e.type == "ARC") {
             Vec2 p = e.point(10);
-            EXPECT_TRUE(p.x() >= lo.x() - 1e-6 && p.x() <= hi.x() + 1e-6 && p.y() >= lo.y() - 1e-6 &&
-                        p.y() <= hi.y() + 1e-6)
+            EXPECT_TRUE(p.x() >= lo.x() - 1e-6 && p.x() <= hi.x() + 1e-6 &&
+                        p.y() >= lo.y() - 1e-6 && p.y() <= hi.y() + 1e-6)
                 << e.type << " outside $EXTMIN/$EXTMAX";
         }
         if (e.type == "TEXT") {
@@ -223,9 +224,9 @@ TEST(Dxf, RectangularRoom) {
     EXPECT_NEAR(arcs[0]->point(10).x(), 0.55, 1e-9);
     EXPECT_NEAR(arcs[0]->point(10).y(), 0.1, 1e-9);
     ASSERT_EQ(dxf.of("LINE", "DOORS").size(), 1u);
-    EXPECT_NEAR((dxf.of("LINE", "DOORS")[0]->point(11) - dxf.of("LINE", "DOORS")[0]->point(10))
-                    .norm(),
-                0.9, 1e-9);
+    EXPECT_NEAR(
+        (dxf.of("LINE", "DOORS")[0]->point(11) - dxf.of("LINE", "DOORS")[0]->point(10)).norm(), 0.9,
+        1e-9);
     auto windows = dxf.of("LINE", "WINDOWS");
     ASSERT_EQ(windows.size(), 3u);
     for (const auto* line : windows) {
@@ -292,8 +293,7 @@ TEST(Dxf, RotatedApartmentWithAssumedThickness) {
     for (const auto& w : dxf.polylines_on("WALLS")) dashed += w.linetype == "DASHED";
     // The two interior walls, i1 split by its two doors into three pieces.
     EXPECT_EQ(dashed, 4);
-    EXPECT_NE(std::find(dxf.linetypes.begin(), dxf.linetypes.end(), "DASHED"),
-              dxf.linetypes.end());
+    EXPECT_NE(std::find(dxf.linetypes.begin(), dxf.linetypes.end(), "DASHED"), dxf.linetypes.end());
     auto labels = dxf.texts("TEXT");
     for (const char* name : {"Living", "Bath", "Bedroom"}) EXPECT_EQ(count(labels, name), 1u);
 }
@@ -327,8 +327,8 @@ TEST(Dxf, TwoLevelsSideBySide) {
     for (const auto& p : rooms[0].vertices) first_max = std::max(first_max, p.x());
     for (const auto& p : rooms[1].vertices) second_min = std::min(second_min, p.x());
     EXPECT_GT(second_min, first_max + 3.0);
-    EXPECT_NEAR(area(rooms[1].vertices), area(test_plans::l_shaped_room().levels[0].rooms[0].polygon),
-                1e-9);
+    EXPECT_NEAR(area(rooms[1].vertices),
+                area(test_plans::l_shaped_room().levels[0].rooms[0].polygon), 1e-9);
     auto labels = dxf.texts("TEXT");
     EXPECT_EQ(count(labels, "Ground floor"), 1u);
     EXPECT_EQ(count(labels, "First floor"), 1u);

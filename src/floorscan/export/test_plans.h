@@ -88,9 +88,9 @@ inline model::FloorPlan l_shaped_room() {
     std::vector<Vec2> centre{{0, 0}, {6, 0}, {6, 2.5}, {3, 2.5}, {3, 5}, {0, 5}};
     walls_around(level, centre, 0.15);
     double h = 0.075;
-    level.rooms.push_back(room("r1", "Studio",
-                               {{h, h}, {6 - h, h}, {6 - h, 2.5 - h}, {3 - h, 2.5 - h},
-                                {3 - h, 5 - h}, {h, 5 - h}}));
+    level.rooms.push_back(
+        room("r1", "Studio",
+             {{h, h}, {6 - h, h}, {6 - h, 2.5 - h}, {3 - h, 2.5 - h}, {3 - h, 5 - h}, {h, 5 - h}}));
     level.openings.push_back(opening("d1", model::OpeningType::kDoor, "w6", {0, 4}, 0.8));
     level.openings.push_back(opening("o1", model::OpeningType::kWindow, "w1", {4.5, 0}, 1.2));
     plan.levels.push_back(level);
@@ -116,8 +116,8 @@ inline model::FloorPlan apartment(double degrees, bool interior_thickness_known 
     // right part is split at y = 2.
     std::vector<Vec2> outer{{0, 0}, {5, 0}, {8, 0}, {8, 2}, {8, 4}, {5, 4}, {0, 4}};
     for (std::size_t i = 0; i < outer.size(); ++i) {
-        level.walls.push_back(wall("e" + std::to_string(i + 1), r(outer[i]),
-                                   r(outer[(i + 1) % outer.size()]), t));
+        level.walls.push_back(
+            wall("e" + std::to_string(i + 1), r(outer[i]), r(outer[(i + 1) % outer.size()]), t));
     }
     level.walls.push_back(wall("i1", r({5, 0}), r({5, 4}), ti));
     level.walls.push_back(wall("i2", r({5, 2}), r({8, 2}), ti));
@@ -126,11 +126,13 @@ inline model::FloorPlan apartment(double degrees, bool interior_thickness_known 
         for (auto& p : pts) p = r(p);
         return pts;
     };
-    level.rooms.push_back(room("r1", "Living", poly({{h, h}, {5 - hi, h}, {5 - hi, 4 - h}, {h, 4 - h}})));
+    level.rooms.push_back(
+        room("r1", "Living", poly({{h, h}, {5 - hi, h}, {5 - hi, 4 - h}, {h, 4 - h}})));
     level.rooms.push_back(
         room("r2", "Bath", poly({{5 + hi, h}, {8 - h, h}, {8 - h, 2 - hi}, {5 + hi, 2 - hi}})));
     level.rooms.push_back(
-        room("r3", "Bedroom", poly({{5 + hi, 2 + hi}, {8 - h, 2 + hi}, {8 - h, 4 - h}, {5 + hi, 4 - h}})));
+        room("r3", "Bedroom",
+             poly({{5 + hi, 2 + hi}, {8 - h, 2 + hi}, {8 - h, 4 - h}, {5 + hi, 4 - h}})));
     level.openings.push_back(opening("d1", model::OpeningType::kDoor, "i1", r({5, 1.0}), 0.8));
     level.openings.push_back(opening("d2", model::OpeningType::kDoor, "i1", r({5, 3.0}), 0.8));
     level.openings.push_back(opening("d3", model::OpeningType::kDoor, "e1", r({1.2, 0}), 0.9));

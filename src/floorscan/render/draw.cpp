@@ -30,7 +30,8 @@ void set(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
 void path(cairo_t* cr, const Polygon& polygon, bool close) {
     if (polygon.empty()) return;
     cairo_move_to(cr, polygon[0].x(), polygon[0].y());
-    for (std::size_t i = 1; i < polygon.size(); ++i) cairo_line_to(cr, polygon[i].x(), polygon[i].y());
+    for (std::size_t i = 1; i < polygon.size(); ++i)
+        cairo_line_to(cr, polygon[i].x(), polygon[i].y());
     if (close) cairo_close_path(cr);
 }
 
@@ -112,8 +113,8 @@ void draw_scale_bar(cairo_t* cr, const LevelLayout& l, std::vector<DrawnText>* t
         std::string text = buf;
         if (i == n) text += units_suffix(l.units);
         TextBlock block;
-        block.lines = {{text, 8, false}};
-        select_font(cr, 8, false);
+        block.lines = {{text, l.text_pt, false}};
+        select_font(cr, l.text_pt, false);
         cairo_text_extents_t te;
         cairo_text_extents(cr, text.c_str(), &te);
         cairo_font_extents_t fe;

@@ -15,9 +15,9 @@ namespace {
 constexpr double kPointsPerMetreFullSize = 72.0 / 0.0254;
 constexpr double kPointsPerMm = 72.0 / 25.4;
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDimRowPt = 15;       // spacing of stacked dimension lines
-constexpr double kDimFirstRowPt = 9;   // first dimension line beyond a wall face
-constexpr double kTextPadPt = 1.5;     // clearance kept around every label
+constexpr double kDimRowPt = 15;      // spacing of stacked dimension lines
+constexpr double kDimFirstRowPt = 9;  // first dimension line beyond a wall face
+constexpr double kTextPadPt = 1.5;    // clearance kept around every label
 constexpr double kJunctionToleranceM = 0.03;
 
 bool finite(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
@@ -57,10 +57,40 @@ public:
         }
         return false;
     }
+    bool hits_one(std::size_t i, const Polygon& polygon) const {
+        return boxes_[i].overlaps(bounds(polygon)) && convex_overlap(polygons_[i], polygon);
+    }
 
 private:
     std::vector<Polygon> polygons_;
     std::vector<Box> boxes_;
+};
+
+// Dimension lines: a new one may cross another at an angle (chains meet that way at corners and
+// across rooms) but must not run along one, where the two would read as one.
+class LineOccupancy {
+public:
+    void add(const Vec2& a, const Vec2& b) {
+        Vec2 d = b - a;
+        directions_.push_back(d.norm() > 0 ? Vec2(d.normalized()) : Vec2(1, 0));
+        lines_.add(segment_rect(a, b, kParallelClearancePt));
+    }
+    bool hits(const Vec2& a, const Vec2& b) const {
+        Vec2 d = b - a;
+        Vec2 u = d.norm() > 0 ? Vec2(d.normalized()) : Vec2(1, 0);
+        Polygon rect = segment_rect(a, b, kParallelClearancePt);
+        for (std::size_t i = 0; i < directions_.size(); ++i) {
+            if (std::abs(directions_[i].dot(u)) > 0.9 && lines_.hits_one(i, rect)) return true;
+        }
+        return false;
+    }
+    // For labels, which must keep off every line.
+    bool hits(const Polygon& polygon) const { return lines_.hits(polygon); }
+
+private:
+    static constexpr double kParallelClearancePt = 3;
+    std::vector<Vec2> directions_;
+    Occupancy lines_;
 };
 
 struct PlanWall {
@@ -174,9 +204,9 @@ private:
     PageTransform transform_;
     std::vector<PlanWall> walls_;
     std::vector<PlanOpening> openings_;
-    Occupancy solid_;   // walls and door swings
-    Occupancy text_;    // placed labels and dimension values
-    Occupancy lines_;   // dimension lines
+    Occupancy solid_;      // walls and door swings
+    Occupancy text_;       // placed labels and dimension values
+    LineOccupancy lines_;  // dimension lines
     Vec2 centroid_ = Vec2::Zero();
 };
 
@@ -189,7 +219,8 @@ void LevelLayouter::collect_walls() {
         if (!(w.length > 1e-6)) continue;
         w.u = (w.b - w.a) / w.length;
         w.n = Vec2(-w.u.y(), w.u.x());
-        w.assumed = !(wall.thickness_m && std::isfinite(*wall.thickness_m) && *wall.thickness_m > 0);
+        w.assumed =
+            !(wall.thickness_m && std::isfinite(*wall.thickness_m) && *wall.thickness_m > 0);
         w.thickness = w.assumed ? options_.default_wall_thickness_m : *wall.thickness_m;
         walls_.push_back(w);
     }
@@ -280,8 +311,8 @@ void LevelLayouter::build_shapes() {
         auto emit = [&](double s0, double s1) {
             if (s1 - s0 < 1e-4) return;
             Vec2 p0 = w.a + w.u * s0, p1 = w.a + w.u * s1, h = w.n * (w.thickness / 2);
-            out_.walls.push_back({{page(p0 - h), page(p1 - h), page(p1 + h), page(p0 + h)},
-                                  w.assumed});
+            out_.walls.push_back(
+                {{page(p0 - h), page(p1 - h), page(p1 + h), page(p0 + h)}, w.assumed});
         };
         for (const auto& gap : gaps) {
             emit(cursor, gap.first);
@@ -296,9 +327,8 @@ void LevelLayouter::build_shapes() {
         Vec2 mid = w.a + w.u * (0.5 * (o.s0 + o.s1));
         double probe = w.thickness / 2 + 0.3;
         // Doors swing into a room; between two rooms (or none) the left side is as good.
-        double side = inside_any_room(mid + w.n * probe) || !inside_any_room(mid - w.n * probe)
-                          ? 1.0
-                          : -1.0;
+        double side =
+            inside_any_room(mid + w.n * probe) || !inside_any_room(mid - w.n * probe) ? 1.0 : -1.0;
         Vec2 n = w.n * side;
         Vec2 h = n * (w.thickness / 2);
         Vec2 pa = w.a + w.u * o.s0, pb = w.a + w.u * o.s1;
@@ -347,8 +377,8 @@ bool LevelLayouter::place_dimension(const Vec2& from, const Vec2& to, const Vec2
     if (!(length > 0)) return false;
     along /= length;
     Vec2 pn = page_vector(normal).normalized();
-    TextBlock text = make_block({{format_length(value, options_.units), options_.text_pt, false}},
-                                measure_);
+    TextBlock text =
+        make_block({{format_length(value, options_.units), options_.text_pt, false}}, measure_);
     text.angle = readable_angle(along);
     std::vector<double> shifts{0};
     if (length > 2.2 * text.width) shifts = {0, -0.25, 0.25};
@@ -356,10 +386,9 @@ bool LevelLayouter::place_dimension(const Vec2& from, const Vec2& to, const Vec2
         double offset = base_offset + kDimFirstRowPt + row * kDimRowPt;
         Vec2 la = pa + pn * offset, lb = pb + pn * offset;
         Polygon line = segment_rect(la, lb, 0.5);
-        if (lines_.hits(line) || text_.hits(line)) continue;
+        if (lines_.hits(la, lb) || text_.hits(line)) continue;
         for (double shift : shifts) {
-            text.center = 0.5 * (la + lb) + along * (shift * length) +
-                          pn * (1.5 + text.height / 2);
+            text.center = 0.5 * (la + lb) + along * (shift * length) + pn * (1.5 + text.height / 2);
             Polygon box = padded_box(text);
             if (solid_.hits(box) || text_.hits(box) || lines_.hits(box)) continue;
             DimensionShape dim;
@@ -371,7 +400,7 @@ bool LevelLayouter::place_dimension(const Vec2& from, const Vec2& to, const Vec2
             dim.overall = overall;
             dim.text = text;
             text_.add(box);
-            lines_.add(line);
+            lines_.add(la, lb);
             out_.dimensions.push_back(std::move(dim));
             return true;
         }
@@ -472,8 +501,8 @@ void LevelLayouter::place_room_labels() {
                     out_.room_labels.push_back(block);
                     placed = true;
                     if (count < full.size() || size < options_.text_pt) {
-                        log::verbose(log::str("render: room ", room_name(room),
-                                              " label shortened to fit"));
+                        log::verbose(
+                            log::str("render: room ", room_name(room), " label shortened to fit"));
                     }
                     break;
                 }
@@ -530,11 +559,11 @@ void LevelLayouter::finish_page() {
     double mantissa = bar_m / std::pow(10, std::floor(std::log10(bar_m) + 1e-9));
     out_.scale_bar_segments = mantissa < 1.5 ? 5 : (mantissa < 3 ? 4 : 5);
 
-    std::string scale = log::str("Scale 1:", std::llround(out_.scale_denominator),
-                                 " (PDF at 100 %)");
+    std::string scale =
+        log::str("Scale 1:", std::llround(out_.scale_denominator), " (PDF at 100 %)");
     out_.title_lines = {{out_.title, options_.text_pt + 1, true}, {scale, options_.text_pt, false}};
-    out_.title_lines.push_back({"Lengths in " + options_.units + ", areas in m\u00b2",
-                                options_.text_pt, false});
+    out_.title_lines.push_back(
+        {"Lengths in " + options_.units + ", areas in m\u00b2", options_.text_pt, false});
     if (level_.ceiling_z > level_.floor_z) {
         out_.title_lines.push_back({"Floor z " + format_length(level_.floor_z, options_.units) +
                                         units_suffix(options_.units) + ", ceiling z " +
@@ -546,11 +575,11 @@ void LevelLayouter::finish_page() {
         int assumed = 0;
         for (const auto& w : walls_) assumed += w.assumed;
         if (assumed > 0) {
-            out_.title_lines.push_back({"Grey dashed walls: thickness assumed " +
-                                            format_length(options_.default_wall_thickness_m,
-                                                          options_.units) +
-                                            units_suffix(options_.units),
-                                        options_.text_pt, false});
+            out_.title_lines.push_back(
+                {"Grey dashed walls: thickness assumed " +
+                     format_length(options_.default_wall_thickness_m, options_.units) +
+                     units_suffix(options_.units),
+                 options_.text_pt, false});
         }
     }
     out_.title_lines.push_back({std::string("floorscan ") + kVersion, options_.text_pt, false});
@@ -560,8 +589,8 @@ void LevelLayouter::finish_page() {
     double bar_width = bar_m * ppm + 40;
 
     Vec2 size = drawing.max - drawing.min;
-    double content_width = std::max({size.x(), out_.title_block_width + 24 + bar_width,
-                                     out_.heading.width});
+    double content_width =
+        std::max({size.x(), out_.title_block_width + 24 + bar_width, out_.heading.width});
     out_.width = content_width + 2 * margin;
     double top = margin + out_.heading.height + 10;
     out_.heading.center = Vec2(margin + out_.heading.width / 2, margin + out_.heading.height / 2);
@@ -575,6 +604,7 @@ void LevelLayouter::finish_page() {
 LevelLayout LevelLayouter::run() {
     out_.title = level_.name.empty() ? "Level" : level_.name;
     out_.units = options_.units;
+    out_.text_pt = options_.text_pt;
     Box plan;
     for (const auto& w : level_.walls) {
         plan.add(w.start);

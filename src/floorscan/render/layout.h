@@ -71,6 +71,7 @@ struct DimensionShape {
 struct LevelLayout {
     std::string title;
     std::string units = "m";
+    double text_pt = 9;
     TextBlock note;  // shown, in the drawing's frame, when the level has nothing to draw
     double scale_denominator = 50;
     double points_per_metre = 0;

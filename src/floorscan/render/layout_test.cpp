@@ -182,6 +182,38 @@ TEST(Layout, LargePlanPicksACoarserScale) {
     EXPECT_LE(60 * 1000 / l.scale_denominator, 800);
 }
 
+// A 6 × 6 grid of 3 × 2.5 m rooms, turned 20°: many labels competing, still no collisions.
+TEST(Layout, ManyRoomsStayClear) {
+    model::FloorPlan plan;
+    model::Level level;
+    level.name = "Grid";
+    const int n = 6;
+    const double w = 3.0, h = 2.5, t = 0.1;
+    auto r = [](Vec2 p) { return test_plans::rotate(p, 20); };
+    for (int i = 0; i <= n; ++i) {
+        level.walls.push_back(
+            test_plans::wall("v" + std::to_string(i), r({i * w, 0}), r({i * w, n * h}), t));
+        level.walls.push_back(
+            test_plans::wall("h" + std::to_string(i), r({0, i * h}), r({n * w, i * h}), t));
+    }
+    for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+            std::vector<Vec2> poly =
+                test_plans::inset_rect({i * w, j * h}, {(i + 1) * w, (j + 1) * h}, t / 2);
+            for (auto& p : poly) p = r(p);
+            level.rooms.push_back(test_plans::room("r" + std::to_string(i * n + j),
+                                                   "Room " + std::to_string(i * n + j), poly));
+        }
+        level.openings.push_back(test_plans::opening(
+            "d" + std::to_string(i), model::OpeningType::kDoor, "h1", r({i * w + 1.0, h}), 0.8));
+    }
+    plan.levels.push_back(level);
+    LevelLayout l = layout(plan);
+    EXPECT_EQ(l.room_labels.size(), static_cast<std::size_t>(n * n));
+    expect_no_collisions(l);
+    expect_wall_dimensions(plan.levels[0], l);
+}
+
 TEST(Layout, FiniteLevelDropsNonFinite) {
     auto plan = test_plans::rectangular_room();
     double nan = std::nan("");

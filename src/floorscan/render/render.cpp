@@ -72,11 +72,20 @@ std::string xml_escape(const std::string& text) {
     std::string out;
     for (char c : text) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -85,14 +94,15 @@ std::string xml_escape(const std::string& text) {
 // cairo draws SVG text as glyph outlines; transparent <text> over them keeps the drawing
 // searchable and selectable, the way the PDF's text is.
 std::string text_layer(const std::vector<DrawnText>& texts) {
-    std::string out = "<g id=\"floorscan-text\" fill=\"#000\" fill-opacity=\"0\" "
-                      "font-family=\"DejaVu Sans\" text-anchor=\"middle\" "
-                      "dominant-baseline=\"central\">\n";
+    std::string out =
+        "<g id=\"floorscan-text\" fill=\"#000\" fill-opacity=\"0\" "
+        "font-family=\"DejaVu Sans\" text-anchor=\"middle\" "
+        "dominant-baseline=\"central\">\n";
     for (const auto& t : texts) {
-        out += log::str("<text transform=\"translate(", t.center.x(), " ", t.center.y(),
-                        ") rotate(", t.angle * 180 / kPi, ")\" font-size=\"", t.size_pt, "\"",
-                        t.bold ? " font-weight=\"bold\"" : "", ">", xml_escape(t.text),
-                        "</text>\n");
+        out +=
+            log::str("<text transform=\"translate(", t.center.x(), " ", t.center.y(), ") rotate(",
+                     t.angle * 180 / kPi, ")\" font-size=\"", t.size_pt, "\"",
+                     t.bold ? " font-weight=\"bold\"" : "", ">", xml_escape(t.text), "</text>\n");
     }
     return out + "</g>\n";
 }
@@ -143,15 +153,15 @@ void write_png(const std::vector<LevelLayout>& layouts, const std::string& path,
             scale = std::max(scale, options.png_pixels_per_metre / l.points_per_metre);
         }
     }
-    double capped = std::min({scale, options.png_max_side_px / sheet.width,
-                              options.png_max_side_px / sheet.height,
-                              std::sqrt(options.png_max_megapixels * 1e6 /
-                                        (sheet.width * sheet.height))});
+    double capped = std::min(
+        {scale, options.png_max_side_px / sheet.width, options.png_max_side_px / sheet.height,
+         std::sqrt(options.png_max_megapixels * 1e6 / (sheet.width * sheet.height))});
     if (capped < scale) {
-        log::warn(log::str("render: plan.png reduced to ", std::lround(capped * 100), " % of ",
-                           options.png_pixels_per_metre, " px per metre to stay within ",
-                           options.png_max_side_px, " px and ", options.png_max_megapixels,
-                           " Mpx"));
+        log::warn(log::str("render: plan.png at ",
+                           std::lround(options.png_pixels_per_metre * capped / scale),
+                           " px per metre instead of ", options.png_pixels_per_metre,
+                           " to stay within ", options.png_max_side_px, " px a side and ",
+                           options.png_max_megapixels, " Mpx"));
     }
     int width = std::max(1, static_cast<int>(sheet.width * capped));
     int height = std::max(1, static_cast<int>(sheet.height * capped));
@@ -172,8 +182,8 @@ void write_png(const std::vector<LevelLayout>& layouts, const std::string& path,
 
 void write_pdf(const std::vector<LevelLayout>& layouts, const std::string& path) {
     AtomicPath file(path);
-    cairo_surface_t* surface = cairo_pdf_surface_create(file.temp_path().c_str(),
-                                                        layouts[0].width, layouts[0].height);
+    cairo_surface_t* surface =
+        cairo_pdf_surface_create(file.temp_path().c_str(), layouts[0].width, layouts[0].height);
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_TITLE, "floorscan plan");
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR,
                                    (std::string("floorscan ") + kVersion).c_str());
@@ -197,7 +207,8 @@ void write_pdf(const std::vector<LevelLayout>& layouts, const std::string& path)
 }  // namespace
 
 void RenderOptions::validate() const {
-    require(units == "m" || units == "cm", "units", "must be \"m\" or \"cm\", not \"" + units + "\"");
+    require(units == "m" || units == "cm", "units",
+            "must be \"m\" or \"cm\", not \"" + units + "\"");
     require(level >= -1, "level", "must be a level index or -1 for all");
     require(std::isfinite(scale_denominator) && scale_denominator >= 0, "scale_denominator",
             "must be 0 (automatic) or a positive 1:N scale");
@@ -207,8 +218,8 @@ void RenderOptions::validate() const {
             "must be within 0-100 mm");
     require(std::isfinite(text_pt) && text_pt >= 4 && text_pt <= 48, "text_pt",
             "must be within 4-48 pt");
-    require(std::isfinite(min_text_pt) && min_text_pt >= 4 && min_text_pt <= text_pt,
-            "min_text_pt", "must be within 4 pt and text_pt");
+    require(std::isfinite(min_text_pt) && min_text_pt >= 4 && min_text_pt <= text_pt, "min_text_pt",
+            "must be within 4 pt and text_pt");
     require(std::isfinite(default_wall_thickness_m) && default_wall_thickness_m > 0 &&
                 default_wall_thickness_m <= 2,
             "default_wall_thickness_m", "must be within 0-2 m");
@@ -226,9 +237,9 @@ void render_plan(const model::FloorPlan& plan, const std::string& out_dir,
                  const RenderOptions& options) {
     options.validate();
     if (options.level >= static_cast<int>(plan.levels.size()) && !plan.levels.empty()) {
-        throw UsageError("render", "", "",
-                         log::str("level ", options.level, " asked for, the plan has ",
-                                  plan.levels.size()));
+        throw UsageError(
+            "render", "", "",
+            log::str("level ", options.level, " asked for, the plan has ", plan.levels.size()));
     }
     std::vector<model::Level> levels;
     if (plan.levels.empty()) {
@@ -252,8 +263,7 @@ void render_plan(const model::FloorPlan& plan, const std::string& out_dir,
     if (options.write_svg) write_svg(layouts, base + ".svg");
     if (options.write_png) write_png(layouts, base + ".png", options);
     if (options.write_pdf) write_pdf(layouts, base + ".pdf");
-    log::verbose(log::str("render: wrote ", base, ".svg/.png/.pdf, ", layouts.size(),
-                          " level(s)"));
+    log::verbose(log::str("render: wrote ", base, ".svg/.png/.pdf, ", layouts.size(), " level(s)"));
 }
 
 }  // namespace floorscan::render

@@ -73,6 +73,8 @@ void expect_outputs(const std::string& dir) {
     ASSERT_GT(pdf.size(), 1000u);
     EXPECT_EQ(pdf.compare(0, 5, "%PDF-"), 0);
     EXPECT_NE(pdf.find("%%EOF"), std::string::npos);
+    // cairo embeds the subset of the font it drew the labels with.
+    EXPECT_NE(pdf.find("DejaVuSans"), std::string::npos);
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         std::string name = entry.path().filename().string();
         EXPECT_TRUE(name == "plan.svg" || name == "plan.png" || name == "plan.pdf")
