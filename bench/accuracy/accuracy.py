@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Aggregates the accuracy benchmark (standard library only).
 
-  accuracy.py report RESULTS_DIR SCENES [--subset] [--command CMD] [--markdown OUT] [--summary OUT]
+  accuracy.py report RESULTS_DIR SCENES [--subset] [--command CMD] [--provenance TEXT]
+                     [--markdown OUT] [--summary OUT]
       reads RESULTS_DIR/<scene>/eval.json (and seconds, status) for every scene of the list and
       writes the markdown section and a JSON summary with one row per scene and a total row.
   accuracy.py update BENCHMARKS_MD SECTION_MD
@@ -60,6 +61,7 @@ def scene_row(results_dir, name):
     ends = at_tolerance(o["wall_endpoints"], 0.10)
     row.update({
         "room_f1": o["rooms"]["f1"],
+        "matched_rooms": o["width_error"]["count"],
         "width_error_mean": o["width_error"]["mean"],
         "width_error_max": o["width_error"]["max"],
         "length_error_mean": o["length_error"]["mean"],
@@ -100,6 +102,7 @@ def total_row(overalls, rows):
         "status": "ok" if failed == 0 else f"{failed} failed",
         "seconds": sum(r["seconds"] for r in rows),
         "room_f1": f1(*rooms),
+        "matched_rooms": stats["width_error"][0],
         "width_error_mean": stats["width_error"][1] / max(1, stats["width_error"][0]),
         "width_error_max": stats["width_error"][2],
         "length_error_mean": stats["length_error"][1] / max(1, stats["length_error"][0]),
@@ -112,7 +115,7 @@ def total_row(overalls, rows):
     }
 
 
-def markdown(rows, total, command, subset):
+def markdown(rows, total, command, subset, provenance):
     def pct(v):
         return f"{100 * v:.2f}"
 
@@ -122,6 +125,8 @@ def markdown(rows, total, command, subset):
         + ("the 3-scene regression subset" if subset else f"{len(rows)} generated scenes")
         + " (bench/accuracy/scenes.txt). Reproduce with:")
     lines += ["", f"    {command}", ""]
+    if provenance:
+        lines += [provenance, ""]
     lines.append(
         "Room F1 at IoU >= 0.5; width/length: relative error of matched rooms, mean / max in %; "
         "corners and wall end points: F1 within 10 cm (one-to-one matching); doors: recall "
@@ -138,10 +143,14 @@ def markdown(rows, total, command, subset):
             continue
         doors = f"{r['door_recall']:.2f}" if r["doors"] else "–"
         note = "" if r["status"] == "ok" else f" ({r['status']})"
+        if r["matched_rooms"]:
+            width = f"{pct(r['width_error_mean'])} / {pct(r['width_error_max'])}"
+            length = f"{pct(r['length_error_mean'])} / {pct(r['length_error_max'])}"
+        else:
+            width = length = "–"
         lines.append(
-            f"| {name}{note} | {r['room_f1']:.3f} | {pct(r['width_error_mean'])} / "
-            f"{pct(r['width_error_max'])} | {pct(r['length_error_mean'])} / "
-            f"{pct(r['length_error_max'])} | {r['corner_f1_10cm']:.3f} | "
+            f"| {name}{note} | {r['room_f1']:.3f} | {width} | {length} | "
+            f"{r['corner_f1_10cm']:.3f} | "
             f"{r['wall_endpoint_f1_10cm']:.3f} | {doors} | {r['spurious_short_walls']} | "
             f"{r['seconds']:.1f} |")
     lines.append("")
@@ -150,7 +159,8 @@ def markdown(rows, total, command, subset):
 
 def report(argv):
     results_dir, scenes_path = argv[0], argv[1]
-    opts = {"--command": "bench/accuracy/run.sh", "--markdown": None, "--summary": None}
+    opts = {"--command": "bench/accuracy/run.sh", "--markdown": None, "--summary": None,
+            "--provenance": ""}
     subset = "--subset" in argv
     rest = [a for a in argv[2:] if a != "--subset"]
     for i in range(0, len(rest) - 1, 2):
@@ -162,7 +172,7 @@ def report(argv):
         if overall is not None:
             overalls.append(overall)
     total = total_row(overalls, rows)
-    text = markdown(rows, total, opts["--command"], subset)
+    text = markdown(rows, total, opts["--command"], subset, opts["--provenance"])
     if opts["--markdown"]:
         with open(opts["--markdown"], "w") as f:
             f.write(text)

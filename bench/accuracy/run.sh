@@ -89,7 +89,13 @@ done
 reproduce="bench/accuracy/run.sh --bin ${bin#"$root"/}${subset:+ --subset}"
 [ "$gt_only" = 1 ] && reproduce="$reproduce --gt-only"
 [ "$points" != 400000 ] && reproduce="$reproduce --points $points"
+revision=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
+if [ -n "$(git -C "$root" status --porcelain --untracked-files=no 2>/dev/null)" ]; then
+    revision="$revision with uncommitted changes"
+fi
+provenance="Measured $(date -u +%Y-%m-%d) at commit $revision, $(nproc) cores, $points points per scan."
 python3 "$here/accuracy.py" report "$out" "$scenes" $subset --command "$reproduce" \
+    --provenance "$provenance" \
     --markdown "$out/accuracy.md" --summary "$out/summary.json"
 if [ "$write" = 1 ]; then
     python3 "$here/accuracy.py" update "$root/BENCHMARKS.md" "$out/accuracy.md"
