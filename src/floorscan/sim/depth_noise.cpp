@@ -107,7 +107,11 @@ double NoiseModel::sample(double z, std::mt19937_64& rng) const {
     constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
     if (z < min_range_m || z > max_range_m) return kNone;
     if (dropout > 0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng) < dropout) return kNone;
+    // The published sigmas were measured on quantised depths, so the continuous part is reduced by
+    // the quantisation variance (step^2 / 12, Sheppard's correction) to keep the output's sigma.
     double s = sigma_m(z);
+    double q = quantization_step_m(z);
+    s = std::sqrt(std::max(0.0, s * s - q * q / 12.0));
     double noisy = s > 0 ? z + std::normal_distribution<double>(0.0, s)(rng) : z;
     return quantize(noisy);
 }

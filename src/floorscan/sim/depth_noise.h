@@ -29,7 +29,8 @@ struct NoiseModel {
     double quantization_step_m(double z) const;
     double quantize(double z) const;
     // A measured range for true range z: noise, then quantisation; NaN when the sensor returns
-    // nothing (out of range or dropout).
+    // nothing (out of range or dropout). The output's standard deviation is sigma_m(z) including
+    // the quantisation (the published figures were measured on quantised depths).
     double sample(double z, std::mt19937_64& rng) const;
 };
 
