@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "floorscan/cloud/up_axis.h"
 #include "floorscan/core/error.h"
 
 namespace floorscan::cloud {
@@ -78,35 +79,60 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
     double largest = e.maxCoeff();
     double smallest = e.minCoeff();
     double magnitude = std::max(rb.min.cwiseAbs().maxCoeff(), rb.max.cwiseAbs().maxCoeff());
-    const Unit* best = &kUnits[0];
-    double best_cost = 1e300;
-    double second_cost = 1e300;
+    struct Candidate {
+        const Unit* unit;
+        double cost;
+        double storey = -1;
+    };
+    std::vector<Candidate> candidates;
     for (const auto& u : kUnits) {
         // A room or building spans 2-100 m; its thinnest robust extent (usually the height) is
-        // a storey or a few, 1.5-12 m; scan spacing is 0.5 mm to 15 cm.
+        // a storey, 2-4 m (more storeys cost less than a wrong unit); spacing 0.5 mm to 15 cm.
         double cost = 2.0 * outside(largest * u.scale, 2.0, 100.0) +
-                      outside(smallest * u.scale, 1.5, 12.0) + u.prior;
+                      0.6 * outside(smallest * u.scale, 2.0, 4.0) + u.prior;
         if (spacing > 0) cost += outside(spacing * u.scale, 0.0005, 0.15);
-        if (cost < best_cost) {
-            second_cost = best_cost;
-            best_cost = cost;
-            best = &u;
-        } else if (cost < second_cost) {
-            second_cost = cost;
-        }
+        candidates.push_back({&u, cost});
     }
+    auto by_cost = [](const Candidate& a, const Candidate& b) { return a.cost < b.cost; };
+    std::sort(candidates.begin(), candidates.end(), by_cost);
+    // Close calls (a 16 ft room is also a plausible 16 m hall) are settled by the distance
+    // between the floor and ceiling peaks in each reading: a storey is 2.1-4.5 m.
+    if (candidates[1].cost - candidates[0].cost < 1.0) {
+        PointCloud sample;
+        std::size_t step = std::max<std::size_t>(1, cloud.size() / 300000);
+        for (std::size_t i = 0; i < cloud.size(); i += step) sample.positions.push_back(cloud.positions[i]);
+        for (int c = 0; c < 2; ++c) {
+            PointCloud scaled = sample;
+            auto k = static_cast<float>(candidates[c].unit->scale);
+            for (auto& p : scaled.positions) p *= k;
+            UpGuess up = detect_up_axis(scaled);
+            if (up.peak_fraction > 0) {
+                candidates[c].storey = std::abs(up.ceiling_at - up.floor_at);
+                candidates[c].cost += outside(candidates[c].storey, 2.1, 4.5);
+            } else {
+                candidates[c].cost += 1.0;
+            }
+        }
+        std::sort(candidates.begin(), candidates.begin() + 2, by_cost);
+    }
+    const Candidate& best = candidates[0];
+    const Unit* u = best.unit;
     UnitsGuess g;
-    g.units = best->name;
-    g.scale_to_m = best->scale;
+    g.units = u->name;
+    g.scale_to_m = u->scale;
     g.evidence = "robust extent " + fmt(e.x()) + " x " + fmt(e.y()) + " x " + fmt(e.z()) +
                  " file units";
     if (spacing > 0) g.evidence += ", spacing " + fmt(spacing);
     if (magnitude >= 250 && magnitude <= 1e4) g.evidence += ", values up to " + fmt(magnitude);
-    g.evidence += std::string("; as ") + best->name + ": " + fmt(largest * best->scale) +
-                  " m across, " + fmt(smallest * best->scale) + " m thinnest";
-    if (spacing > 0) g.evidence += ", spacing " + fmt(spacing * best->scale) + " m";
-    if (best_cost > 1.0) g.evidence += " (poor fit for every unit)";
-    else if (second_cost - best_cost < 0.3) g.evidence += " (close call)";
+    g.evidence += std::string("; as ") + u->name + ": " + fmt(largest * u->scale) +
+                  " m across, " + fmt(smallest * u->scale) + " m thinnest";
+    if (spacing > 0) g.evidence += ", spacing " + fmt(spacing * u->scale) + " m";
+    if (best.storey > 0) g.evidence += ", floor to ceiling " + fmt(best.storey) + " m";
+    if (best.cost > 1.0) {
+        g.evidence += " (poor fit for every unit)";
+    } else if (candidates[1].cost - best.cost < 0.3) {
+        g.evidence += std::string(" (close call against ") + candidates[1].unit->name + ")";
+    }
     return g;
 }
 

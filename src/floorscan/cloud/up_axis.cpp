@@ -27,7 +27,7 @@ struct AxisScore {
     double normal_fraction = 0;            // fraction of normals within ~18 degrees of the axis
     double floor_at = 0, ceiling_at = 0;   // peak positions (m)
     double below_mid = 0, above_mid = 0;   // points between the peaks, lower and upper half
-    double normal_sign = 0;                // mean normal along the axis: low peak minus high peak
+    double normal_sign = 0;                // mean sign of horizontal normals between the peaks
 };
 
 std::string fmt(double v, const char* f = "%.2f") {
@@ -99,8 +99,19 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     std::size_t low = std::min(first, second), high = std::max(first, second);
     s.low_peak = strength[low] / n;
     s.high_peak = high != low ? strength[high] / n : 0.0;
-    s.floor_at = start + (static_cast<double>(low) + 0.5) * bin;
-    s.ceiling_at = start + (static_cast<double>(high) + 0.5) * bin;
+    // The peak's position is the mean of its window (flat-topped windows make argmax coarse).
+    auto centre = [&](std::size_t i) {
+        double weight = 0, moment = 0;
+        for (std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) - half; j <= static_cast<std::ptrdiff_t>(i) + half; ++j) {
+            if (j < 0 || j >= size) continue;
+            double h = hist[static_cast<std::size_t>(j)];
+            weight += h;
+            moment += h * (static_cast<double>(j) + 0.5);
+        }
+        return start + (weight > 0 ? moment / weight : static_cast<double>(i) + 0.5) * bin;
+    };
+    s.floor_at = centre(low);
+    s.ceiling_at = centre(high);
     double mid = 0.5 * (s.floor_at + s.ceiling_at);
     double inner_lo = s.floor_at + 0.2, inner_hi = s.ceiling_at - 0.2;
     double below = 0, above = 0;
@@ -111,28 +122,26 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     s.below_mid = below / n;
     s.above_mid = above / n;
     if (cloud.has_normals()) {
-        double along = 0, low_sum = 0, high_sum = 0;
-        double low_n = 0, high_n = 0, total = 0;
+        // Floors and ceilings both face into the room, so their normals say nothing about up;
+        // horizontal surfaces between them (table tops, seats, shelves) are seen from above
+        // and face up.
+        double along = 0, interior = 0, interior_sum = 0, total = 0;
         for (std::size_t i = 0; i < cloud.size(); ++i) {
             const Vec3f& nrm = cloud.normals[i];
             float len = nrm.norm();
             if (!(len > 0.5f)) continue;
             total += 1;
             double comp = nrm[axis] / len;
-            if (std::abs(comp) > 0.95) along += 1;
+            if (std::abs(comp) < 0.95) continue;
+            along += 1;
             double c = cloud.positions[i][axis];
-            if (std::abs(c - s.floor_at) < kPeakHalfWidth + bin) {
-                low_sum += comp;
-                low_n += 1;
-            } else if (std::abs(c - s.ceiling_at) < kPeakHalfWidth + bin) {
-                high_sum += comp;
-                high_n += 1;
+            if (c > inner_lo && c < inner_hi) {
+                interior += 1;
+                interior_sum += comp > 0 ? 1.0 : -1.0;
             }
         }
         if (total > 0) s.normal_fraction = along / total;
-        if (low_n > 0 && high_n > 0) s.normal_sign = 0.5 * (low_sum / low_n - high_sum / high_n);
-        else if (low_n > 0) s.normal_sign = low_sum / low_n;
-        else if (high_n > 0) s.normal_sign = -high_sum / high_n;
+        if (interior >= 0.01 * total) s.normal_sign = interior_sum / interior;
     }
     s.score = s.low_peak + s.high_peak;
     // Storeys are 2.2-3.6 m high: a pair of peaks much further apart is more likely two walls.
@@ -197,7 +206,8 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
     std::string sign_why;
     if (std::abs(s.normal_sign) > 0.3) {
         positive = s.normal_sign > 0;
-        sign_why = "normals at the end peaks face " + std::string(positive ? "+" : "-") + names[best];
+        sign_why = "horizontal surfaces between floor and ceiling face " +
+                   std::string(positive ? "+" : "-") + names[best];
     } else {
         double total = s.below_mid + s.above_mid;
         double lean = total > 0 ? (s.below_mid - s.above_mid) / total : 0.0;
@@ -214,6 +224,9 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
     g.rotation = up_rotation(g.axis);
     double floor_at = (positive ? s.floor_at : s.ceiling_at) + sample.origin[best];
     double ceiling_at = (positive ? s.ceiling_at : s.floor_at) + sample.origin[best];
+    g.floor_at = floor_at;
+    g.ceiling_at = ceiling_at;
+    g.peak_fraction = s.high_peak > 0 ? s.low_peak + s.high_peak : 0.0;
     g.evidence = std::string("floor/ceiling peaks along ") + names[best] + " at " +
                  fmt(floor_at) + " and " + fmt(ceiling_at) + " m holding " +
                  fmt(100 * (s.low_peak + s.high_peak), "%.1f") + "% of the surface";

@@ -1,0 +1,104 @@
+#include "floorscan/cloud/up_axis.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+#include <random>
+
+#include "floorscan/core/error.h"
+
+namespace floorscan::cloud {
+namespace {
+
+// A 6 x 4 x 2.6 m room with furniture near the floor, sampled every `step` m, z up. The scanner
+// sits at 1.2 m, so it sees the floor more densely than the ceiling.
+PointCloud room(double step, bool normals) {
+    std::mt19937 rng(7);
+    std::normal_distribution<float> noise(0.0f, 0.004f);
+    PointCloud c;
+    auto add = [&](double x, double y, double z, Vec3f n) {
+        c.positions.emplace_back(static_cast<float>(x) + noise(rng), static_cast<float>(y) + noise(rng),
+                                 static_cast<float>(z) + noise(rng));
+        if (normals) c.normals.push_back(n);
+    };
+    const double w = 6, d = 4, h = 2.6;
+    for (double x = 0; x <= w; x += step) {
+        for (double y = 0; y <= d; y += step) {
+            add(x, y, 0, Vec3f::UnitZ());
+            add(x, y, h, -Vec3f::UnitZ());
+            if (x > 1 && x < 3 && y > 0.5 && y < 1.5) add(x, y, 0.45, Vec3f::UnitZ());  // sofa
+            if (x > 4 && x < 5.2 && y > 2 && y < 3) add(x, y, 0.75, Vec3f::UnitZ());    // table
+        }
+    }
+    for (double z = 0; z <= h; z += step) {
+        for (double x = 0; x <= w; x += step) {
+            add(x, 0, z, Vec3f::UnitY());
+            if (x < 2 || x > 2.9 || z > 2.0) add(x, d, z, -Vec3f::UnitY());
+        }
+        for (double y = 0; y <= d; y += step) {
+            add(0, y, z, Vec3f::UnitX());
+            if (y < 1 || y > 3 || z < 0.9 || z > 2.1) add(w, y, z, -Vec3f::UnitX());  // window
+        }
+    }
+    return c;
+}
+
+// Applies `m` (which maps the z-up room into the test's frame) to points and normals.
+PointCloud transformed(PointCloud c, const Eigen::Matrix3f& m) {
+    for (auto& p : c.positions) p = m * p;
+    for (auto& n : c.normals) n = m * n;
+    return c;
+}
+
+TEST(UpAxis, RotationsAreProperAndMapTheAxisToZ) {
+    const std::pair<const char*, Vec3d> axes[] = {
+        {"+x", Vec3d::UnitX()}, {"-x", -Vec3d::UnitX()}, {"+y", Vec3d::UnitY()},
+        {"-y", -Vec3d::UnitY()}, {"+z", Vec3d::UnitZ()}, {"-z", -Vec3d::UnitZ()}};
+    for (const auto& [name, axis] : axes) {
+        Eigen::Matrix3d r = up_rotation(name);
+        EXPECT_NEAR(r.determinant(), 1.0, 1e-12) << name;
+        EXPECT_NEAR((r * r.transpose() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+        EXPECT_NEAR((r * axis - Vec3d::UnitZ()).norm(), 0.0, 1e-12) << name;
+    }
+    EXPECT_THROW(up_rotation("up"), UsageError);
+}
+
+TEST(UpAxis, FindsZUp) {
+    UpGuess g = detect_up_axis(room(0.04, false));
+    EXPECT_EQ(g.axis, "+z") << g.evidence;
+    EXPECT_NEAR(g.floor_at, 0.0, 0.05);
+    EXPECT_NEAR(g.ceiling_at, 2.6, 0.05);
+}
+
+TEST(UpAxis, FindsYUpAndMinusZUp) {
+    Eigen::Matrix3f y_up;  // room z -> +y
+    y_up << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+    Eigen::Matrix3f z_down;  // room z -> -z (upside down)
+    z_down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+    Eigen::Matrix3f x_up;  // room z -> +x
+    x_up << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+    for (bool normals : {false, true}) {
+        SCOPED_TRACE(normals ? "with normals" : "points only");
+        PointCloud base = room(0.04, normals);
+        UpGuess y = detect_up_axis(transformed(base, y_up));
+        EXPECT_EQ(y.axis, "+y") << y.evidence;
+        UpGuess z = detect_up_axis(transformed(base, z_down));
+        EXPECT_EQ(z.axis, "-z") << z.evidence;
+        UpGuess x = detect_up_axis(transformed(base, x_up));
+        EXPECT_EQ(x.axis, "+x") << x.evidence;
+        // Levelling the -z scene with the detected rotation gives back the z-up room.
+        PointCloud level = transformed(transformed(base, z_down), z.rotation.cast<float>());
+        EXPECT_NEAR((level.positions[5] - base.positions[5]).norm(), 0.0f, 1e-4f);
+    }
+}
+
+TEST(UpAxis, TooFewPointsFallsBack) {
+    PointCloud c;
+    c.positions = {Vec3f(0, 0, 0), Vec3f(1, 1, 1)};
+    UpGuess g = detect_up_axis(c);
+    EXPECT_EQ(g.axis, "+z");
+    EXPECT_FALSE(g.evidence.empty());
+}
+
+}  // namespace
+}  // namespace floorscan::cloud
