@@ -1,7 +1,73 @@
+#include <cstdio>
+#include <memory>
+
 #include "commands.h"
+#include "floorscan/core/log.h"
+#include "floorscan/plan/pipeline.h"
 
 namespace floorscan::app {
 
-void define_plan(CLI::App& sub, Action& run) { define_not_built(sub, run); }
+namespace {
+
+struct PlanArgs {
+    std::string input;
+    std::string out_dir;
+    plan::PlanOptions options;
+};
+
+void print_summary(const model::FloorPlan& plan, const std::string& out_dir) {
+    for (const auto& level : plan.levels) {
+        int doors = 0, windows = 0;
+        for (const auto& o : level.openings) {
+            doors += o.type == model::OpeningType::kDoor;
+            windows += o.type == model::OpeningType::kWindow;
+        }
+        std::printf("%s: floor %.2f m, %zu rooms, %zu walls, %d doors, %d windows\n", level.name.c_str(),
+                    level.floor_z, level.rooms.size(), level.walls.size(), doors, windows);
+        for (const auto& room : level.rooms) {
+            std::printf("  %-10s %6.2f m2  %5.2f x %5.2f m  ceiling %.2f m\n", room.name.c_str(),
+                        room.area_m2, room.width_m, room.length_m, room.ceiling_height_m);
+        }
+    }
+    double total = 0;
+    for (const auto& [name, seconds] : plan.seconds) {
+        if (name == "total") total = seconds;
+    }
+    std::printf("wrote %s/plan.json (%.2f s)\n", out_dir.c_str(), total);
+}
+
+}  // namespace
+
+void define_plan(CLI::App& sub, Action& run) {
+    auto args = std::make_shared<PlanArgs>();
+    auto& o = args->options;
+    sub.add_option("scan", args->input, "Scan file (PLY, PCD, OBJ, XYZ/CSV/PTS, LAS)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub.add_option("-o,--output", args->out_dir, "Output folder")->required();
+    sub.add_option("--units", o.load.units, "Input units: auto, m, cm, mm, in, ft")
+        ->capture_default_str();
+    sub.add_option("--up", o.load.up, "Input up axis: auto, +x, -x, +y, -y, +z, -z")
+        ->capture_default_str();
+    sub.add_option("--display-units", o.display_units, "Lengths in the drawings: m or cm")
+        ->check(CLI::IsMember({"m", "cm"}))
+        ->capture_default_str();
+    sub.add_flag("--debug", o.debug, "Write intermediate clouds and images to OUTDIR/debug");
+    sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf and plan.dxf");
+    sub.add_option("--voxel", o.voxel, "Downsampling voxel (m)")->capture_default_str();
+    sub.add_option("--wall-band", o.walls.band_height,
+                   "Height of the wall band below the ceiling (m)")->capture_default_str();
+    sub.add_option("--cell", o.rooms.cell, "Raster cell of the room segmentation (m)")
+        ->capture_default_str();
+    sub.add_option("--min-room-area", o.rooms.min_area, "Smaller spaces are dropped (m2)")
+        ->capture_default_str();
+    sub.add_option("--min-wall-length", o.walls.min_length, "Shorter walls are dropped (m)")
+        ->capture_default_str();
+    run = [args] {
+        auto plan = plan::run_plan(args->input, args->out_dir, args->options);
+        print_summary(plan, args->out_dir);
+        return 0;
+    };
+}
 
 }  // namespace floorscan::app

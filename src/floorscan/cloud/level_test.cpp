@@ -1,0 +1,66 @@
+#include "floorscan/cloud/level.h"
+
+#include <gtest/gtest.h>
+
+#include "floorscan/cloud/normals.h"
+#include "floorscan/cloud/synthetic.h"
+#include "floorscan/cloud/voxel.h"
+#include "floorscan/core/error.h"
+
+namespace floorscan::cloud {
+namespace {
+
+TEST(Level, CorrectsASmallTiltAndFindsFloorAndCeiling) {
+    SyntheticScene scene;
+    scene.rooms = {rectangle(0, 0, 4, 3)};
+    scene.tilt_deg = 2.5;
+    scene.floor_z = 0.3;
+    scene.ceiling_z = 2.8;
+    PointCloud cloud = voxel_downsample(make_synthetic_scan(scene), 0.02);
+    estimate_normals(cloud);
+    LevelResult result = level_cloud(cloud);
+    EXPECT_NEAR(result.tilt_deg, 2.5, 0.1);
+    ASSERT_EQ(result.storeys.size(), 1u);
+    EXPECT_NEAR(result.storeys[0].ceiling_z - result.storeys[0].floor_z, 2.5, 0.02);
+    // The floor is flat afterwards: its points share one height.
+    double lo = 1e9, hi = -1e9;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        double z = cloud.positions[i].z();
+        if (std::abs(z - result.storeys[0].floor_z) < 0.1 && std::abs(cloud.normals[i].z()) > 0.95) {
+            lo = std::min(lo, z);
+            hi = std::max(hi, z);
+        }
+    }
+    EXPECT_LT(hi - lo, 0.04);
+}
+
+TEST(Level, SplitsTwoStoreysAtTheSlab) {
+    SyntheticScene lower;
+    lower.rooms = {rectangle(0, 0, 5, 4)};
+    lower.ceiling_z = 2.5;
+    SyntheticScene upper = lower;
+    upper.floor_z = 2.75;
+    upper.ceiling_z = 5.2;
+    upper.seed = 2;
+    PointCloud cloud = make_synthetic_scan(lower);
+    PointCloud top = make_synthetic_scan(upper);
+    cloud.positions.insert(cloud.positions.end(), top.positions.begin(), top.positions.end());
+    cloud = voxel_downsample(cloud, 0.02);
+    estimate_normals(cloud);
+    LevelResult result = level_cloud(cloud);
+    ASSERT_EQ(result.storeys.size(), 2u);
+    EXPECT_NEAR(result.storeys[0].floor_z, 0.0, 0.02);
+    EXPECT_NEAR(result.storeys[0].ceiling_z, 2.5, 0.02);
+    EXPECT_NEAR(result.storeys[1].floor_z, 2.75, 0.02);
+    EXPECT_NEAR(result.storeys[1].ceiling_z, 5.2, 0.02);
+}
+
+TEST(Level, NoHorizontalSurfaceIsAnError) {
+    PointCloud cloud;
+    for (int i = 0; i < 5000; ++i) cloud.positions.emplace_back((i % 100) * 0.02f, 0.0f, (i / 100) * 0.02f);
+    estimate_normals(cloud);
+    EXPECT_THROW(level_cloud(cloud), Error);
+}
+
+}  // namespace
+}  // namespace floorscan::cloud

@@ -1,0 +1,277 @@
+#include "floorscan/plan/pipeline.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <opencv2/imgproc.hpp>
+
+#include "floorscan/cloud/level.h"
+#include "floorscan/cloud/load.h"
+#include "floorscan/cloud/normals.h"
+#include "floorscan/cloud/outliers.h"
+#include "floorscan/cloud/voxel.h"
+#include "floorscan/core/atomic_file.h"
+#include "floorscan/core/error.h"
+#include "floorscan/core/log.h"
+#include "floorscan/core/timing.h"
+#include "floorscan/io/writers.h"
+#include "floorscan/plan/png.h"
+#include "floorscan/render/render.h"
+#include "floorscan/rooms/openings.h"
+#include "floorscan/rooms/rooms.h"
+#include "floorscan/walls/faces.h"
+#include "floorscan/walls/raster.h"
+#include "floorscan/walls/walls.h"
+
+namespace floorscan::plan {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kSteps = 9;
+
+// Where the intermediate clouds and images go (empty: nowhere).
+struct Debug {
+    std::string dir;
+    bool on() const { return !dir.empty(); }
+    std::string path(const std::string& name) const { return dir + "/" + name; }
+};
+
+cv::Mat to_rgb_labels(const cv::Mat& labels, const cv::Mat& walls) {
+    cv::Mat out(labels.rows, labels.cols, CV_8UC3, cv::Scalar(255, 255, 255));
+    for (int r = 0; r < labels.rows; ++r) {
+        for (int c = 0; c < labels.cols; ++c) {
+            int k = labels.at<int>(r, c);
+            auto& px = out.at<cv::Vec3b>(r, c);
+            if (walls.at<std::uint8_t>(r, c)) {
+                px = cv::Vec3b(0, 0, 0);
+            } else if (k > 0) {
+                // Distinct hues by the golden angle.
+                double h = std::fmod(k * 137.508, 360.0) / 60.0;
+                double x = 1 - std::abs(std::fmod(h, 2.0) - 1);
+                double rgb[3] = {0, 0, 0};
+                int sector = static_cast<int>(h);
+                const int map[6][3] = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}, {2, 1, 0}, {1, 2, 0}, {0, 2, 1}};
+                rgb[map[sector][0]] = 1;
+                rgb[map[sector][1]] = x;
+                for (int ch = 0; ch < 3; ++ch) px[ch] = static_cast<std::uint8_t>(100 + 130 * rgb[ch]);
+            }
+        }
+    }
+    return out;
+}
+
+void debug_faces_image(const Debug& debug, const std::string& name, const walls::Raster& free,
+                       const std::vector<walls::Face>& faces) {
+    cv::Mat img;
+    cv::cvtColor(free.image / 2 + 127, img, cv::COLOR_GRAY2RGB);
+    for (const auto& f : faces) {
+        cv::line(img, free.pixel_of(f.start()), free.pixel_of(f.end()), cv::Scalar(200, 0, 0), 2);
+        Vec2d mid = 0.5 * (f.start() + f.end());
+        cv::line(img, free.pixel_of(mid), free.pixel_of(mid + 0.15 * f.normal), cv::Scalar(0, 0, 200), 1);
+    }
+    write_png(debug.path(name), img);
+}
+
+model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, StepRunner& steps,
+                               const Debug& debug) {
+    model::FloorPlan plan;
+    plan.points_used = cloud.size();
+    if (cloud.size() < 100) {
+        throw ProcessingError("plan", "", "", log::str("only ", cloud.size(),
+                                                       " points after filtering: nothing to plan"));
+    }
+    steps.run("normals", [&] { cloud::estimate_normals(cloud, options.normals); });
+    auto levelled = steps.run("level", [&] { return cloud::level_cloud(cloud, options.level); });
+    plan.frame.rotation = levelled.levelled_from_input;
+    if (debug.on()) io::write_ply(debug.path("cloud_levelled.ply"), cloud);
+    log::verbose(log::str("levelled by ", levelled.tilt_deg, " deg; ", levelled.storeys.size(),
+                          " storey(s)"));
+
+    struct StoreyWork {
+        cloud::Storey storey;
+        std::vector<walls::Direction> directions;
+        std::vector<walls::Face> faces;
+        std::vector<walls::WallFaces> walls;
+        rooms::RoomSegmentation rooms;
+        std::vector<model::Opening> openings;
+    };
+    std::vector<StoreyWork> work(levelled.storeys.size());
+    Bounds3 bounds = bounds_of(cloud);
+    const Vec2d lo = bounds.min.head<2>() - cloud.origin.head<2>();
+    const Vec2d hi = bounds.max.head<2>() - cloud.origin.head<2>();
+
+    steps.run("walls", [&] {
+        for (std::size_t k = 0; k < work.size(); ++k) {
+            StoreyWork& w = work[k];
+            w.storey = levelled.storeys[k];
+            auto points = walls::vertical_points(cloud, w.storey.floor_z + 0.05, w.storey.ceiling_high_z,
+                                                 options.walls.vertical_max_nz);
+            w.directions = walls::dominant_directions(points, options.walls);
+            walls::FreeSpaceInput fin{&cloud, w.storey.floor_z, w.storey.ceiling_low_z,
+                                      w.storey.ceiling_high_z, lo, hi};
+            walls::Raster side_free = walls::free_space(fin, options.walls.side_cell, 1);
+            walls::FaceInput input{&points, &w.directions, &side_free, w.storey.floor_z,
+                                   w.storey.ceiling_low_z};
+            w.faces = walls::detect_faces(input, options.walls, &w.directions);
+            w.walls = walls::build_walls(w.faces, w.storey.ceiling_z - w.storey.floor_z, options.walls);
+            if (debug.on()) debug_faces_image(debug, log::str("level", k + 1, "_faces.png"), side_free, w.faces);
+            std::string angles;
+            for (const auto& d : w.directions) angles += log::str(" ", d.angle * 180 / M_PI);
+            log::verbose(log::str("storey ", k + 1, ": directions (deg)", angles, "; ",
+                                  w.faces.size(), " faces, ", w.walls.size(), " walls"));
+        }
+    });
+    steps.run("rooms", [&] {
+        for (std::size_t k = 0; k < work.size(); ++k) {
+            StoreyWork& w = work[k];
+            walls::FreeSpaceInput fin{&cloud, w.storey.floor_z, w.storey.ceiling_low_z,
+                                      w.storey.ceiling_high_z, lo, hi};
+            walls::Raster free = walls::free_space(fin, options.rooms.cell, options.rooms.free_close_cells);
+            w.rooms = rooms::segment_rooms(w.faces, w.directions, free, options.rooms);
+            auto band = walls::wall_band(w.storey.floor_z, w.storey.ceiling_low_z, options.walls);
+            rooms::assign_ceilings(w.rooms, cloud, w.storey.floor_z, band.second,
+                                   w.storey.ceiling_high_z + 0.2);
+            if (debug.on()) {
+                write_png(debug.path(log::str("level", k + 1, "_free.png")), w.rooms.free.image);
+                write_png(debug.path(log::str("level", k + 1, "_rooms.png")),
+                          to_rgb_labels(w.rooms.labels.image, w.rooms.walls.image));
+            }
+        }
+    });
+    steps.run("openings", [&] {
+        for (auto& w : work) {
+            w.openings = rooms::find_openings(w.walls, w.faces, cloud, w.storey.floor_z,
+                                              w.storey.ceiling_low_z, options.openings);
+        }
+    });
+
+    int number = 0;
+    for (auto& w : work) {
+        if (w.walls.empty() && w.rooms.rooms.empty()) continue;
+        model::Level level;
+        level.name = "Level " + std::to_string(++number);
+        level.floor_z = w.storey.floor_z;
+        level.ceiling_z = w.storey.ceiling_z;
+        level.rooms = w.rooms.rooms;
+        for (auto& wf : w.walls) level.walls.push_back(wf.wall);
+        level.openings = w.openings;
+        plan.levels.push_back(level);
+    }
+    std::size_t walls = 0, rooms = 0;
+    for (const auto& level : plan.levels) {
+        walls += level.walls.size();
+        rooms += level.rooms.size();
+    }
+    if (walls == 0) {
+        throw ProcessingError("plan", "", "", "no walls found: not an indoor scan, or walls too sparse");
+    }
+    if (rooms == 0) {
+        throw ProcessingError("plan", "", "", log::str(
+            walls, " wall(s) but no closed room: the walls do not enclose a space (a single wall, "
+            "or an open or partial scan)"));
+    }
+    return plan;
+}
+
+void remove_quietly(const std::string& dir) {
+    std::error_code ignored;
+    fs::remove_all(dir, ignored);
+}
+
+}  // namespace
+
+model::FloorPlan plan_from_cloud(PointCloud cloud, const PlanOptions& options) {
+    options.validate();
+    StepRunner steps(kSteps);
+    PointCloud sampled = steps.run("downsample", [&] { return cloud::voxel_downsample(cloud, options.voxel); });
+    std::uint64_t points_in = cloud.size();
+    cloud = PointCloud();
+    auto keep = steps.run("outliers", [&] { return cloud::inlier_indices(sampled, options.outliers); });
+    sampled = sampled.select(keep);
+    model::FloorPlan plan = plan_levelled(sampled, options, steps, Debug{});
+    plan.points_in = points_in;
+    plan.seconds = steps.seconds();
+    return plan;
+}
+
+model::FloorPlan run_plan(const std::string& input, const std::string& out_dir, const PlanOptions& options) {
+    options.validate();
+    Stopwatch total;
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (ec || !fs::is_directory(out_dir)) {
+        throw OutputError("plan", out_dir, "", "cannot create the output folder");
+    }
+    const std::string staging = (fs::path(out_dir) / (".plan-staging-" + std::to_string(getpid()))).string();
+    remove_quietly(staging);
+    fs::create_directories(staging);
+    struct Cleanup {
+        std::string dir;
+        ~Cleanup() {
+            if (!dir.empty()) remove_quietly(dir);
+        }
+    } cleanup{staging};
+    Debug debug;
+    if (options.debug) {
+        debug.dir = staging + "/debug";
+        fs::create_directories(debug.dir);
+    }
+
+    StepRunner steps(kSteps);
+    cloud::LoadOptions load = options.load;
+    load.voxel_m = options.voxel;
+    cloud::LoadedScan scan = steps.run("read and downsample", [&] { return cloud::load_scan(input, load); });
+    PointCloud& cloud = scan.cloud;
+    if (debug.on()) io::write_ply(debug.path("cloud_downsampled.ply"), cloud);
+    auto keep = steps.run("outliers", [&] { return cloud::inlier_indices(cloud, options.outliers); });
+    cloud = cloud.select(keep);
+
+    model::FloorPlan plan;
+    try {
+        plan = plan_levelled(cloud, options, steps, debug);
+    } catch (const ProcessingError& e) {
+        throw ProcessingError(e.stage(), input, e.position(), e.detail());
+    }
+    plan.frame.rotation = plan.frame.rotation * scan.up_rotation * scan.handedness;
+    plan.frame.scale_to_m = scan.scale_to_m;
+    plan.points_in = scan.info.points;
+    plan.input = {{"path", input},
+                  {"format", io::format_name(scan.info.format)},
+                  {"points", scan.info.points},
+                  {"units", scan.units},
+                  {"units_evidence", scan.units_evidence},
+                  {"up_axis", scan.up_axis},
+                  {"up_evidence", scan.up_evidence}};
+
+    steps.run("write outputs", [&] {
+        if (options.render) {
+            render::RenderOptions render_options;
+            render_options.units = options.display_units;
+            render::render_plan(plan, staging, render_options);
+        }
+        write_file_atomic(staging + "/options.json", to_json(options).dump(2) + "\n");
+    });
+    plan.seconds = steps.seconds();
+    plan.seconds.emplace_back("total", total.seconds());
+    model::save_plan(plan, staging + "/plan.json");
+
+    // Everything exists: move it into place (plan.json last, so its presence means complete).
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(staging)) names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) {
+        return (a == "plan.json") < (b == "plan.json") || ((a == "plan.json") == (b == "plan.json") && a < b);
+    });
+    for (const auto& name : names) {
+        fs::path target = fs::path(out_dir) / name;
+        if (fs::is_directory(target)) fs::remove_all(target);
+        fs::rename(fs::path(staging) / name, target, ec);
+        if (ec) throw OutputError("plan", target.string(), "", "cannot move the output into place: " + ec.message());
+    }
+    return plan;
+}
+
+}  // namespace floorscan::plan

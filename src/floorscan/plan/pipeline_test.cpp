@@ -1,0 +1,212 @@
+#include "floorscan/plan/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <filesystem>
+
+#include "floorscan/cloud/synthetic.h"
+#include "floorscan/core/error.h"
+#include "floorscan/io/writers.h"
+#include "support/test_support.h"
+
+namespace floorscan::plan {
+namespace {
+
+using cloud::SyntheticScene;
+
+Vec2d rotated(const Vec2d& p, double deg) {
+    return Eigen::Rotation2Dd(deg * M_PI / 180) * p;
+}
+
+// Largest distance from each expected corner to the nearest polygon vertex.
+double corner_error(const std::vector<Vec2d>& polygon, const std::vector<Vec2d>& expected) {
+    double worst = 0;
+    for (const auto& e : expected) {
+        double best = 1e9;
+        for (const auto& p : polygon) best = std::min(best, (p - e).norm());
+        worst = std::max(worst, best);
+    }
+    return worst;
+}
+
+PlanOptions quiet_options() {
+    PlanOptions o;
+    o.render = false;
+    return o;
+}
+
+TEST(Pipeline, RotatedBoxRoomIsMeasuredToTheCentimetre) {
+    SyntheticScene scene;
+    scene.rooms = {cloud::rectangle(0, 0, 4, 3)};
+    scene.rotation_deg = 27;
+    scene.noise = 0.005;
+    scene.offset = Vec3d(2, -1, 0.4);
+    model::FloorPlan plan = plan_from_cloud(cloud::make_synthetic_scan(scene), quiet_options());
+    ASSERT_EQ(plan.levels.size(), 1u);
+    const auto& level = plan.levels[0];
+    ASSERT_EQ(level.rooms.size(), 1u);
+    const auto& room = level.rooms[0];
+    EXPECT_NEAR(room.width_m, 3.0, 0.03);
+    EXPECT_NEAR(room.length_m, 4.0, 0.04);
+    EXPECT_NEAR(room.area_m2, 12.0, 0.2);
+    EXPECT_NEAR(room.ceiling_height_m, 2.6, 0.03);
+    EXPECT_NEAR(level.floor_z, 0.4, 0.02);
+    std::vector<Vec2d> corners;
+    for (const auto& c : scene.rooms[0]) corners.push_back(rotated(c, 27) + Vec2d(2, -1));
+    EXPECT_EQ(room.polygon.size(), 4u);
+    EXPECT_LT(corner_error(room.polygon, corners), 0.02);
+    EXPECT_GT(model::polygon_area(room.polygon), 0) << "counter-clockwise";
+    EXPECT_EQ(level.walls.size(), 4u);
+    for (const auto& wall : level.walls) {
+        EXPECT_GE(wall.length_m(), 0.3);
+        EXPECT_FALSE(wall.thickness_m.has_value()) << "only the inner faces were seen";
+        EXPECT_GT(wall.observed_fraction, 0.9);
+    }
+}
+
+TEST(Pipeline, LShapeIsOneRoomWithSixCorners) {
+    SyntheticScene scene;
+    scene.rooms = {{{0, 0}, {5, 0}, {5, 2}, {2, 2}, {2, 4}, {0, 4}}};
+    scene.rotation_deg = -12;
+    model::FloorPlan plan = plan_from_cloud(cloud::make_synthetic_scan(scene), quiet_options());
+    ASSERT_EQ(plan.levels.size(), 1u);
+    ASSERT_EQ(plan.levels[0].rooms.size(), 1u);
+    const auto& room = plan.levels[0].rooms[0];
+    EXPECT_EQ(room.polygon.size(), 6u);
+    EXPECT_NEAR(room.area_m2, 14.0, 0.2);
+    std::vector<Vec2d> corners;
+    for (const auto& c : scene.rooms[0]) corners.push_back(rotated(c, -12));
+    EXPECT_LT(corner_error(room.polygon, corners), 0.03);
+}
+
+TEST(Pipeline, ObliqueWallIsKept) {
+    SyntheticScene scene;
+    scene.rooms = {{{0, 0}, {5, 0}, {5, 2}, {3, 4}, {0, 4}}};
+    scene.rotation_deg = 8;
+    model::FloorPlan plan = plan_from_cloud(cloud::make_synthetic_scan(scene), quiet_options());
+    ASSERT_EQ(plan.levels.size(), 1u);
+    ASSERT_EQ(plan.levels[0].rooms.size(), 1u);
+    const auto& room = plan.levels[0].rooms[0];
+    EXPECT_EQ(room.polygon.size(), 5u);
+    EXPECT_NEAR(room.area_m2, 18.0, 0.25);
+    std::vector<Vec2d> corners;
+    for (const auto& c : scene.rooms[0]) corners.push_back(rotated(c, 8));
+    EXPECT_LT(corner_error(room.polygon, corners), 0.03);
+    EXPECT_EQ(plan.levels[0].walls.size(), 5u);
+}
+
+TEST(Pipeline, TwoRoomsWithADoorAreSeparatedByAThickWall) {
+    SyntheticScene scene;
+    scene.rooms = {cloud::rectangle(0, 0, 4, 3), cloud::rectangle(4.15, 0, 7.15, 3)};
+    cloud::SyntheticOpening door;
+    door.center = Vec2d(4.075, 1.5);
+    door.width = 0.9;
+    door.top = 2.05;
+    door.depth = 0.15;
+    scene.openings = {door};
+    scene.rotation_deg = 33;
+    model::FloorPlan plan = plan_from_cloud(cloud::make_synthetic_scan(scene), quiet_options());
+    ASSERT_EQ(plan.levels.size(), 1u);
+    const auto& level = plan.levels[0];
+    ASSERT_EQ(level.rooms.size(), 2u);
+    EXPECT_NEAR(level.rooms[0].area_m2, 12.0, 0.2);
+    EXPECT_NEAR(level.rooms[1].area_m2, 9.0, 0.2);
+    int thick = 0;
+    for (const auto& wall : level.walls) {
+        if (wall.thickness_m) {
+            ++thick;
+            EXPECT_NEAR(*wall.thickness_m, 0.15, 0.015);
+        }
+    }
+    EXPECT_EQ(thick, 1);
+    int doors = 0;
+    for (const auto& o : level.openings) {
+        if (o.type != model::OpeningType::kDoor) continue;
+        ++doors;
+        EXPECT_LT((o.center - rotated(door.center, 33)).norm(), 0.1);
+        EXPECT_NEAR(o.width_m, 0.9, 0.1);
+        EXPECT_NEAR(o.top_m, 2.05, 0.1);
+    }
+    EXPECT_EQ(doors, 1);
+}
+
+TEST(Pipeline, ClutterBelowTheBandIsIgnored) {
+    SyntheticScene scene;
+    scene.rooms = {cloud::rectangle(0, 0, 5, 4)};
+    scene.boxes = {{{0.1, 0.1}, {2.0, 0.7}, 0.8},
+                   {{4.3, 1.0}, {4.9, 3.0}, 0.9},
+                   {{2.0, 2.0}, {3.0, 3.0}, 0.75}};
+    scene.rotation_deg = 61;
+    model::FloorPlan plan = plan_from_cloud(cloud::make_synthetic_scan(scene), quiet_options());
+    ASSERT_EQ(plan.levels.size(), 1u);
+    ASSERT_EQ(plan.levels[0].rooms.size(), 1u);
+    const auto& room = plan.levels[0].rooms[0];
+    EXPECT_NEAR(room.width_m, 4.0, 0.04);
+    EXPECT_NEAR(room.length_m, 5.0, 0.05);
+    EXPECT_EQ(plan.levels[0].walls.size(), 4u);
+}
+
+TEST(Pipeline, DoubledFacesFromDriftMergeIntoOneWall) {
+    SyntheticScene scene;
+    scene.rooms = {cloud::rectangle(0, 0, 4.5, 3.5)};
+    scene.drift = 0.03;
+    scene.rotation_deg = 14;
+    model::FloorPlan plan = plan_from_cloud(cloud::make_synthetic_scan(scene), quiet_options());
+    ASSERT_EQ(plan.levels.size(), 1u);
+    ASSERT_EQ(plan.levels[0].rooms.size(), 1u);
+    EXPECT_EQ(plan.levels[0].walls.size(), 4u);
+    const auto& room = plan.levels[0].rooms[0];
+    // The two copies are 3 cm apart; the merged face lies between them.
+    EXPECT_NEAR(room.width_m, 3.5, 0.035);
+    EXPECT_NEAR(room.length_m, 4.5, 0.045);
+}
+
+TEST(Pipeline, SingleWallIsAClearError) {
+    PointCloud cloud;
+    for (int i = 0; i < 20000; ++i) {
+        float s = (i % 200) * 0.02f, z = (i / 200) * 0.025f;
+        cloud.positions.emplace_back(s, 0.0f, z);
+        cloud.positions.emplace_back(s, 0.5f + (i % 37) * 0.05f, 0.0f);
+    }
+    EXPECT_THROW(plan_from_cloud(cloud, quiet_options()), ProcessingError);
+}
+
+TEST(Pipeline, FlatCloudWithoutWallsIsAClearError) {
+    PointCloud cloud;
+    for (int i = 0; i < 40000; ++i) cloud.positions.emplace_back((i % 200) * 0.03f, (i / 200) * 0.03f, 0.0f);
+    try {
+        plan_from_cloud(cloud, quiet_options());
+        FAIL() << "expected a ProcessingError";
+    } catch (const ProcessingError& e) {
+        EXPECT_NE(std::string(e.what()).find("indoor"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
+    std::string dir = testing::temp_dir("out");
+    SyntheticScene scene;
+    scene.rooms = {cloud::rectangle(0, 0, 3.5, 3)};
+    scene.rotation_deg = 40;
+    io::write_ply(dir + "/scan.ply", cloud::make_synthetic_scan(scene));
+    PlanOptions options;
+    options.debug = true;
+    model::FloorPlan plan = run_plan(dir + "/scan.ply", dir + "/plan", options);
+    ASSERT_EQ(plan.levels.size(), 1u);
+    for (const char* name : {"plan.json", "options.json", "plan.svg", "plan.png", "plan.pdf"}) {
+        EXPECT_TRUE(std::filesystem::exists(dir + "/plan/" + name)) << name;
+    }
+    EXPECT_TRUE(std::filesystem::exists(dir + "/plan/debug/level1_rooms.png"));
+    model::FloorPlan loaded = model::load_plan(dir + "/plan/plan.json");
+    ASSERT_EQ(loaded.levels.size(), 1u);
+    EXPECT_NEAR(loaded.levels[0].rooms[0].area_m2, 10.5, 0.2);
+
+    PointCloud flat;
+    for (int i = 0; i < 40000; ++i) flat.positions.emplace_back((i % 200) * 0.03f, (i / 200) * 0.03f, 0.0f);
+    io::write_ply(dir + "/flat.ply", flat);
+    EXPECT_THROW(run_plan(dir + "/flat.ply", dir + "/bad", options), ProcessingError);
+    EXPECT_TRUE(std::filesystem::is_empty(dir + "/bad"));
+}
+
+}  // namespace
+}  // namespace floorscan::plan

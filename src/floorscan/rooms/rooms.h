@@ -1,0 +1,45 @@
+#pragma once
+
+#include <vector>
+
+#include "floorscan/core/point_cloud.h"
+#include "floorscan/model/floor_plan.h"
+#include "floorscan/walls/faces.h"
+#include "floorscan/walls/raster.h"
+
+namespace floorscan::rooms {
+
+struct RoomOptions {
+    double cell = 0.05;              // m, raster cell for the free-space segmentation
+    int free_close_cells = 2;        // closing of the floor/ceiling evidence (sparse scans)
+    double wall_extension = 0.2;     // m, faces are drawn this much longer to close corners
+    int wall_pixels = 2;             // drawn face thickness in cells
+    double min_area = 1.0;           // m2, smaller spaces are dropped
+    double min_wall_contact = 0.4;   // share of a room's outline along drawn walls
+    double snap_distance = 0.25;     // m, an outline edge snaps to a face this close
+    double snap_angle_deg = 15;      // and this parallel
+    double corridor_max_width = 1.8; // m, a narrow long room is named "Corridor"
+    double corridor_min_aspect = 2.5;
+    void validate() const;
+};
+
+struct RoomSegmentation {
+    std::vector<model::Room> rooms;
+    walls::Raster labels;  // CV_32S: 0 = not a room, k = rooms[k - 1]
+    walls::Raster walls;   // CV_8U, the drawn faces
+    walls::Raster free;    // CV_8U, free space before the walls were cut out
+};
+
+// Rooms as the connected free-space regions that walls (faces drawn over their supported
+// length, lintels included, so doorways stay closed) separate; each outline is regularised by
+// snapping its edges to the least-squares face lines and intersecting consecutive lines.
+RoomSegmentation segment_rooms(const std::vector<walls::Face>& faces,
+                               const std::vector<walls::Direction>& directions,
+                               const walls::Raster& free_space, const RoomOptions& options);
+
+// Ceiling height per room (median, 5th and 95th percentile above floor_z) from the near-horizontal
+// points above the wall band that fall inside the room's label.
+void assign_ceilings(RoomSegmentation& segmentation, const PointCloud& levelled, double floor_z,
+                     double z_from, double z_to);
+
+}  // namespace floorscan::rooms

@@ -1,0 +1,91 @@
+#pragma once
+
+#include <vector>
+
+#include "floorscan/core/point_cloud.h"
+#include "floorscan/walls/raster.h"
+
+namespace floorscan::walls {
+
+struct WallOptions {
+    double vertical_max_nz = 0.3;        // |normal.z| below this: a vertical surface point
+    double band_height = 0.6;            // m, the wall band ends this far below the lowest ceiling
+    double band_top_margin = 0.06;       // m, gap between band and ceiling (ceiling corner noise)
+    double band_min_above_floor = 1.4;   // m, the band never reaches lower (furniture)
+    double direction_bin_deg = 0.5;
+    double direction_tolerance_deg = 8;  // a point belongs to a direction within this angle
+    double min_direction_share = 0.03;   // of the vertical points, for a dominant direction
+    int max_directions = 8;
+    double offset_bin = 0.01;            // m, histogram bin across a direction
+    double inlier_distance = 0.035;      // m, points this close to a face line fit it
+    double merge_distance = 0.07;        // m, parallel same-side faces closer than this merge
+    double along_bin = 0.05;             // m, support bins along a face
+    double gap_bridge = 0.3;             // m, band gaps shorter than this are bridged
+    double min_length = 0.3;             // m, shorter faces are dropped
+    double min_band_coverage = 0.2;      // share of the band a face must cover
+    double free_probe = 0.06;            // m, offset at which a face's free side is probed
+    double side_cell = 0.02;             // m, cell of the free-space image for side probes
+    double min_thickness = 0.04;         // m, opposite faces this far apart form a wall
+    double max_thickness = 0.45;         // m
+    double default_thickness = 0.1;      // m, single faces: centre line offset by half of this
+    double corner_join = 0.35;           // m, wall ends this close to another wall's line join it
+    void validate() const;
+};
+
+// A dominant wall direction: the angle of the face normals, modulo 180 degrees.
+struct Direction {
+    double angle = 0;  // radians in [0, pi)
+    double share = 0;  // of the vertical points
+    Vec2d normal() const { return {std::cos(angle), std::sin(angle)}; }
+};
+
+// One observed wall face: the vertical plane normal . p = offset, seen from the side its normal
+// points to (the free side, into a room), supported over [s_min, s_max] along tangent().
+struct Face {
+    int direction = 0;
+    Vec2d normal = Vec2d::UnitX();
+    double offset = 0;
+    double s_min = 0, s_max = 0;
+    double observed_fraction = 0;  // share of [s_min, s_max] with points at any height
+    double band_coverage = 0;      // share of the band (along x height) with points
+    std::size_t inliers = 0;
+    Vec2d tangent() const { return {-normal.y(), normal.x()}; }
+    double s_of(const Vec2d& p) const { return p.dot(tangent()); }
+    Vec2d at(double s) const { return offset * normal + s * tangent(); }
+    Vec2d start() const { return at(s_min); }
+    Vec2d end() const { return at(s_max); }
+    double length() const { return s_max - s_min; }
+};
+
+// The vertical points of one storey, as 2D positions, heights and horizontal normal angles.
+struct VerticalPoints {
+    std::vector<Vec2d> xy;
+    std::vector<float> z;
+    std::vector<float> angle;  // normal angle modulo pi, radians
+};
+
+VerticalPoints vertical_points(const PointCloud& levelled, double z_min, double z_max,
+                               double vertical_max_nz);
+
+// Peaks of the normal-angle histogram (mod 180 degrees), strongest first.
+std::vector<Direction> dominant_directions(const VerticalPoints& points, const WallOptions& options);
+
+struct FaceInput {
+    const VerticalPoints* points = nullptr;
+    const std::vector<Direction>* directions = nullptr;
+    const Raster* free = nullptr;  // free space at options.side_cell
+    double floor_z = 0;
+    double ceiling_low_z = 0;
+};
+
+// Wall faces: per direction, peaks of the band points' offset histogram, merged when doubled,
+// split into supported intervals along the line, each refitted by least squares on its inliers.
+// The directions are refined first by total least squares over all faces of each; the refined
+// set is stored in `refined` when given (faces refer to it by index).
+std::vector<Face> detect_faces(const FaceInput& input, const WallOptions& options,
+                               std::vector<Direction>* refined = nullptr);
+
+// The wall band [low, high] for a storey.
+std::pair<double, double> wall_band(double floor_z, double ceiling_low_z, const WallOptions& options);
+
+}  // namespace floorscan::walls

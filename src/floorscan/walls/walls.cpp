@@ -1,0 +1,132 @@
+#include "floorscan/walls/walls.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace floorscan::walls {
+
+namespace {
+
+double overlap(double a0, double a1, double b0, double b1) {
+    return std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
+}
+
+// Intersection of the infinite lines through (p, p + u) and (q, q + v); false when parallel.
+bool intersect(const Vec2d& p, const Vec2d& u, const Vec2d& q, const Vec2d& v, Vec2d& out) {
+    double den = u.x() * v.y() - u.y() * v.x();
+    if (std::abs(den) < 1e-9) return false;
+    Vec2d w = q - p;
+    double a = (w.x() * v.y() - w.y() * v.x()) / den;
+    out = p + a * u;
+    return true;
+}
+
+}  // namespace
+
+std::vector<WallFaces> build_walls(const std::vector<Face>& faces, double height_m,
+                                   const WallOptions& options) {
+    // Candidate pairs: anti-parallel, back to back (each behind the other), overlapping.
+    struct Pair {
+        int a, b;
+        double gap;
+    };
+    std::vector<Pair> pairs;
+    for (int i = 0; i < static_cast<int>(faces.size()); ++i) {
+        for (int j = i + 1; j < static_cast<int>(faces.size()); ++j) {
+            const Face& a = faces[i];
+            const Face& b = faces[j];
+            if (a.normal.dot(b.normal) > -0.995) continue;
+            // b's plane behind a: a point of b lies at negative signed distance from a.
+            // b's plane is n_a . p = -b.offset, so it lies this far behind a's.
+            double gap = a.offset + b.offset;
+            if (gap < options.min_thickness || gap > options.max_thickness) continue;
+            // Both faces in a's coordinates along a's tangent (b's tangent is reversed).
+            double ov = overlap(a.s_min, a.s_max, -b.s_max, -b.s_min);
+            if (ov < 0.5 * std::min(a.length(), b.length())) continue;
+            pairs.push_back({i, j, gap});
+        }
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.gap < y.gap; });
+    std::vector<int> partner(faces.size(), -1);
+    for (const auto& p : pairs) {
+        if (partner[p.a] < 0 && partner[p.b] < 0) {
+            partner[p.a] = p.b;
+            partner[p.b] = p.a;
+        }
+    }
+
+    std::vector<WallFaces> walls;
+    for (int i = 0; i < static_cast<int>(faces.size()); ++i) {
+        const Face& a = faces[i];
+        WallFaces w;
+        w.face_a = i;
+        w.wall.height_m = height_m;
+        if (partner[i] >= 0) {
+            if (partner[i] < i) continue;
+            const Face& b = faces[partner[i]];
+            w.face_b = partner[i];
+            double thickness = a.offset + b.offset;
+            double centre = a.offset - thickness / 2;  // along a.normal
+            double s0 = std::min(a.s_min, -b.s_max), s1 = std::max(a.s_max, -b.s_min);
+            w.wall.start = centre * a.normal + s0 * a.tangent();
+            w.wall.end = centre * a.normal + s1 * a.tangent();
+            w.wall.thickness_m = thickness;
+            double observed = a.observed_fraction * a.length() + b.observed_fraction * b.length();
+            w.wall.observed_fraction = std::min(1.0, observed / std::max(1e-9, 2 * (s1 - s0)));
+        } else {
+            double centre = a.offset - options.default_thickness / 2;
+            w.wall.start = centre * a.normal + a.s_min * a.tangent();
+            w.wall.end = centre * a.normal + a.s_max * a.tangent();
+            w.wall.observed_fraction = a.observed_fraction;
+        }
+        walls.push_back(w);
+    }
+
+    // Corner joins: move each end to the nearest crossing with another wall's centre line when
+    // both ends are close to it (centre lines meet at the corner, faces stop short of it).
+    const double join = options.corner_join;
+    std::vector<model::Wall> original;
+    for (const auto& w : walls) original.push_back(w.wall);
+    for (std::size_t i = 0; i < walls.size(); ++i) {
+        const model::Wall& wi = original[i];
+        Vec2d ui = (wi.end - wi.start).normalized();
+        for (int end = 0; end < 2; ++end) {
+            Vec2d p = end == 0 ? wi.start : wi.end;
+            double best = join;
+            Vec2d best_point = p;
+            for (std::size_t j = 0; j < walls.size(); ++j) {
+                if (j == i) continue;
+                const model::Wall& wj = original[j];
+                Vec2d uj = (wj.end - wj.start).normalized();
+                if (std::abs(ui.dot(uj)) > std::cos(20 * M_PI / 180)) continue;
+                Vec2d x;
+                if (!intersect(wi.start, ui, wj.start, uj, x)) continue;
+                double move = (x - p).norm();
+                // The crossing must lie near wall j's extent as well.
+                double sj = (x - wj.start).dot(uj);
+                if (sj < -join || sj > wj.length_m() + join) continue;
+                // And must not cut the wall by more than the join distance.
+                if (move < best) {
+                    best = move;
+                    best_point = x;
+                }
+            }
+            if (end == 0) {
+                walls[i].wall.start = best_point;
+            } else {
+                walls[i].wall.end = best_point;
+            }
+        }
+    }
+    walls.erase(std::remove_if(walls.begin(), walls.end(), [&](const WallFaces& w) {
+                    return w.wall.length_m() < options.min_length;
+                }),
+                walls.end());
+    std::sort(walls.begin(), walls.end(), [](const WallFaces& x, const WallFaces& y) {
+        return x.wall.length_m() > y.wall.length_m();
+    });
+    for (std::size_t i = 0; i < walls.size(); ++i) walls[i].wall.id = "w" + std::to_string(i + 1);
+    return walls;
+}
+
+}  // namespace floorscan::walls

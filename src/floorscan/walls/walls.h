@@ -1,0 +1,25 @@
+#pragma once
+
+#include <vector>
+
+#include "floorscan/model/floor_plan.h"
+#include "floorscan/walls/faces.h"
+
+namespace floorscan::walls {
+
+// A wall built from one face or a back-to-back pair of faces.
+struct WallFaces {
+    model::Wall wall;
+    int face_a = -1;  // index into the faces
+    int face_b = -1;  // the opposite face, or -1 for a wall seen from one side only
+};
+
+// Pairs opposite-facing parallel faces min..max_thickness apart (with no free space between
+// them, which the faces' free sides already guarantee) into walls with thickness. A single face
+// becomes a wall whose centre line lies default_thickness/2 behind it, thickness unknown. Wall
+// ends near another wall's centre line are extended or trimmed to meet it, as centre lines do at
+// corners. Ids are "w1", "w2", ... in order of decreasing length.
+std::vector<WallFaces> build_walls(const std::vector<Face>& faces, double height_m,
+                                   const WallOptions& options);
+
+}  // namespace floorscan::walls
