@@ -95,6 +95,12 @@ std::string format_length(double metres, const std::string& units) {
     return s;
 }
 
+// A generous width for `chars` characters of a CAD font (LibreCAD's stroke fonts and AutoCAD's
+// txt run to about 0.8 of the height per character).
+double text_width(std::size_t chars, double height) {
+    return 0.8 * height * static_cast<double>(chars);
+}
+
 double readable_degrees(const Vec2& direction) {
     double a = std::atan2(direction.y(), direction.x()) * 180 / kPi;
     if (a > 90 + 1e-9) a -= 180;
@@ -278,7 +284,8 @@ private:
     void walls();
     void openings();
     void rooms();
-    void dimension(const Vec2& a, const Vec2& b, const Vec2& normal, double offset);
+    double clearance(const Vec2& at, const Vec2& along, double width) const;
+    void dimension(const Vec2& a, const Vec2& b, Vec2 normal, double offset, bool may_flip);
     void dimensions();
 
     const model::Level& level_;
@@ -287,6 +294,12 @@ private:
     std::vector<PlanWall> walls_;
     std::map<std::string, std::size_t> wall_index_;
     std::vector<const model::Room*> rooms_;
+    std::vector<std::pair<Vec2, Vec2>> labels_;  // room label boxes (min, max corners)
+    struct Value {
+        Vec2 at, along;
+        double width;
+    };
+    std::vector<Value> values_;  // dimension values placed so far
     std::size_t dropped_ = 0;
 };
 
@@ -425,6 +438,11 @@ void LevelWriter::rooms() {
         }
         Vec2 centre = visual_centre(room.polygon);
         double step = options_.text_height_m * 1.5;
+        std::size_t widest = 0;
+        for (const auto& line : lines) widest = std::max(widest, line.size());
+        Vec2 half(0.5 * text_width(widest, options_.text_height_m * 1.2),
+                  0.5 * step * static_cast<double>(lines.size()));
+        labels_.push_back({centre - half, centre + half});
         for (std::size_t i = 0; i < lines.size(); ++i) {
             double y = centre.y() + step * ((lines.size() - 1) / 2.0 - i);
             out_.text("TEXT", Vec2(centre.x(), y), options_.text_height_m * (i == 0 ? 1.2 : 1.0),
@@ -433,13 +451,53 @@ void LevelWriter::rooms() {
     }
 }
 
-// Extension lines from the measured points, the dimension line at `offset` along `normal`
-// with 45° ticks, and the value centred above it.
-void LevelWriter::dimension(const Vec2& a, const Vec2& b, const Vec2& normal, double offset) {
+// How far a dimension value centred at `at` along `along` keeps from the room labels and the
+// other values (negative when it covers one). The value is taken as a row of discs as tall as
+// the text; CAD users move texts freely, so a rough test is enough to avoid the worst.
+double LevelWriter::clearance(const Vec2& at, const Vec2& along, double width) const {
+    double radius = 0.6 * options_.dimension_text_height_m;
+    double best = std::numeric_limits<double>::infinity();
+    for (double t : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
+        Vec2 p = at + along * (t * width);
+        for (const auto& box : labels_) {
+            Vec2 nearest = p.cwiseMax(box.first).cwiseMin(box.second);
+            best = std::min(best, (nearest - p).norm() - radius);
+        }
+        for (const auto& other : values_) {
+            for (double k : {-0.5, -0.25, 0.0, 0.25, 0.5}) {
+                Vec2 q = other.at + other.along * (k * other.width);
+                best = std::min(best, (q - p).norm() - 2 * radius);
+            }
+        }
+    }
+    return best;
+}
+
+// Extension lines from the measured points, the dimension line at `offset` along `normal` (or
+// farther out, or for interior walls on the other side, when its value would cover a label) with
+// 45° ticks, and the value centred above it.
+void LevelWriter::dimension(const Vec2& a, const Vec2& b, Vec2 normal, double offset,
+                            bool may_flip) {
     Vec2 along = b - a;
     double length = along.norm();
     if (!(length > 1e-6)) return;
     along /= length;
+    std::string value = format_length(length, options_.units);
+    double width = text_width(value.size(), options_.dimension_text_height_m);
+    double lift = options_.dimension_text_height_m * 0.9;
+    double best = -std::numeric_limits<double>::infinity(), best_side = 1, best_offset = offset;
+    for (double side : {1.0, -1.0}) {
+        if (side < 0 && !may_flip) break;
+        for (double rows : {0.0, 0.5, 1.0, 1.5}) {
+            double o = offset + rows * options_.dimension_offset_m;
+            double c = clearance(0.5 * (a + b) + normal * (side * (o + lift)), along, width);
+            if (c > best + 1e-9) best = c, best_side = side, best_offset = o;
+            if (c >= 0) break;
+        }
+        if (best >= 0) break;
+    }
+    normal *= best_side;
+    offset = best_offset;
     Vec2 la = a + normal * offset, lb = b + normal * offset;
     double gap = 0.05, overshoot = 0.08;
     out_.line("DIMENSIONS", a + normal * gap, la + normal * overshoot);
@@ -448,9 +506,9 @@ void LevelWriter::dimension(const Vec2& a, const Vec2& b, const Vec2& normal, do
     Vec2 tick = (along + normal).normalized() * kTickM;
     out_.line("DIMENSIONS", la - tick, la + tick);
     out_.line("DIMENSIONS", lb - tick, lb + tick);
-    Vec2 at = 0.5 * (la + lb) + normal * (options_.dimension_text_height_m * 0.9);
-    out_.text("DIMENSIONS", at, options_.dimension_text_height_m,
-              format_length(length, options_.units), readable_degrees(along));
+    Vec2 at = 0.5 * (la + lb) + normal * lift;
+    values_.push_back({at, along, width});
+    out_.text("DIMENSIONS", at, options_.dimension_text_height_m, value, readable_degrees(along));
 }
 
 void LevelWriter::dimensions() {
@@ -473,7 +531,12 @@ void LevelWriter::dimensions() {
         } else {
             side = (0.5 * (w.a + w.b) - centre).dot(w.n) >= 0 ? 1 : -1;
         }
-        dimension(w.a, w.b, w.n * side, w.thickness / 2 + options_.dimension_offset_m);
+        // Exterior walls keep their value outside; interior ones may use either room, starting
+        // closer to the wall where the room's label is.
+        bool interior = left && right;
+        dimension(w.a, w.b, w.n * side,
+                  w.thickness / 2 + options_.dimension_offset_m * (interior ? 0.5 : 1.0),
+                  left == right);
     }
     // Overall extent along the building's axes (the longest wall's direction, folded into
     // [0°, 90°)), below and to the left of everything else.
@@ -488,10 +551,10 @@ void LevelWriter::dimensions() {
     }
     double offset = half_t + 2.5 * options_.dimension_offset_m;
     if (u_hi - u_lo > 1e-3) {
-        dimension(uu * u_lo + vv * v_lo, uu * u_hi + vv * v_lo, -vv, offset);
+        dimension(uu * u_lo + vv * v_lo, uu * u_hi + vv * v_lo, -vv, offset, false);
     }
     if (v_hi - v_lo > 1e-3) {
-        dimension(uu * u_lo + vv * v_hi, uu * u_lo + vv * v_lo, -uu, offset);
+        dimension(uu * u_lo + vv * v_hi, uu * u_lo + vv * v_lo, -uu, offset, false);
     }
 }
 

@@ -274,6 +274,17 @@ TEST(Dxf, DimensionLinesHaveTheWallLengths) {
         }
         EXPECT_TRUE(found) << wall.id;
     }
+    // Values keep clear of the room labels (the apartment's interior walls run past them).
+    for (const auto* value : dxf.of("TEXT", "DIMENSIONS")) {
+        for (const auto* label : dxf.of("TEXT", "TEXT")) {
+            // Label lines are horizontal; about 0.6 of the height per character.
+            Vec2 d = (value->point(11) - label->point(11)).cwiseAbs();
+            double half_width = 0.3 * label->num(40) * label->get(1).size();
+            double half_height = 0.5 * (label->num(40) + value->num(40));
+            EXPECT_TRUE(d.x() > half_width || d.y() > half_height)
+                << value->get(1) << " on " << label->get(1);
+        }
+    }
     // Text reads left to right or bottom to top.
     for (const auto* text : dxf.of("TEXT", "DIMENSIONS")) {
         double angle = text->get(50).empty() ? 0 : text->num(50);
