@@ -27,6 +27,32 @@ void check_size(const std::string& path, long long width, long long height) {
     }
 }
 
+// The fast path for the plain decimals depth CSVs hold ("1234", "1234.56"): digits, an optional
+// fraction, at most 15 digits (exact in a double). Returns nullptr for anything else (signs,
+// exponents, nan), which std::from_chars then handles.
+const char* parse_plain_decimal(const char* p, const char* end, double* out) {
+    static const double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8,
+                                    1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+    std::uint64_t mantissa = 0;
+    int digits = 0, fraction = 0;
+    while (p < end && *p >= '0' && *p <= '9') {
+        mantissa = mantissa * 10 + (*p++ - '0');
+        ++digits;
+    }
+    if (p < end && *p == '.') {
+        ++p;
+        while (p < end && *p >= '0' && *p <= '9') {
+            mantissa = mantissa * 10 + (*p++ - '0');
+            ++digits;
+            ++fraction;
+        }
+    }
+    if (digits == 0 || digits > 15) return nullptr;
+    if (p < end && (*p == 'e' || *p == 'E' || *p == '.')) return nullptr;
+    *out = static_cast<double>(mantissa) / kPow10[fraction];
+    return p;
+}
+
 float checked_mm(double v, const std::string& path, const std::string& where) {
     if (std::isnan(v)) return 0.0f;
     if (!std::isfinite(v) || v < 0 || v > 1e7) {
@@ -41,12 +67,14 @@ std::string read_file_bytes(const std::string& path, const std::string& stage) {
     if (std::filesystem::is_directory(path, ec)) {
         throw InputError(stage, path, "", "is a folder, not a file");
     }
-    std::ifstream in(path, std::ios::binary);
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw InputError(stage, path, "", "cannot open file");
-    std::ostringstream out;
-    out << in.rdbuf();
-    if (in.bad()) throw InputError(stage, path, "", "cannot read file");
-    return out.str();
+    std::streamoff size = in.tellg();
+    if (size < 0) throw InputError(stage, path, "", "cannot read file");
+    std::string out(static_cast<std::size_t>(size), '\0');
+    in.seekg(0);
+    if (size > 0 && !in.read(out.data(), size)) throw InputError(stage, path, "", "cannot read file");
+    return out;
 }
 
 std::string lower_extension(const std::string& path) {
@@ -115,7 +143,13 @@ DepthFrame read_csv_frame(const std::string& path, double value_scale) {
             double v = 0;
             const char* start = q;
             if (*q == '+') ++q;
-            auto [next, ec] = std::from_chars(q, eol, v);
+            const char* next = parse_plain_decimal(q, eol, &v);
+            std::errc ec = std::errc();
+            if (!next) {
+                auto res = std::from_chars(q, eol, v);
+                next = res.ptr;
+                ec = res.ec;
+            }
             if (ec != std::errc()) {
                 if (eol - start >= 3 && (std::strncmp(start, "nan", 3) == 0 ||
                                          std::strncmp(start, "NaN", 3) == 0)) {
@@ -127,7 +161,11 @@ DepthFrame read_csv_frame(const std::string& path, double value_scale) {
                                       "not a number: \"" + token + "\"");
                 }
             }
-            frame.mm.push_back(checked_mm(v * value_scale, path, at_line(line)));
+            v *= value_scale;
+            if (!(v >= 0 && v <= 1e7) && !std::isnan(v)) {
+                throw FormatError("depth", path, at_line(line), "depth value out of range");
+            }
+            frame.mm.push_back(std::isnan(v) ? 0.0f : static_cast<float>(v));
             ++count;
             any = true;
             q = next;
@@ -139,6 +177,9 @@ DepthFrame read_csv_frame(const std::string& path, double value_scale) {
         if (count == 0) continue;  // blank line
         if (width < 0) {
             width = count;
+            // Rows are about as long as the first: reserve once instead of growing.
+            std::size_t first_line = static_cast<std::size_t>(eol - text.data()) + 1;
+            frame.mm.reserve(static_cast<std::size_t>(count) * (text.size() / first_line + 2));
         } else if (count != width) {
             throw FormatError("depth", path, at_line(line),
                               "row has " + std::to_string(count) + " values, the first row has " +

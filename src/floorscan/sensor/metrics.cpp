@@ -325,10 +325,9 @@ DistanceMetrics SeriesAccumulator::finish(bool keep_images) const {
     out.temporal_std_mm = roi_two ? std::sqrt(roi_var / roi_two) : kNaN;
     out.temporal_std_median_mm = median_of(roi_std);
     out.quantization_step_mm = quantization_step(patch_values_);
-    // Sheppard's correction: rounding to a grid of step h adds h^2 / 12 to the variance.
-    double h = out.quantization_step_mm;
-    out.random_error_mm = roi_two ? std::sqrt(std::max(0.0, roi_var / roi_two - h * h / 12.0))
-                                  : kNaN;
+    // Random error as published sensor figures state it: the temporal std of the delivered
+    // (quantised) depths, so the quantisation step is reported beside it, not removed from it.
+    out.random_error_mm = out.temporal_std_mm;
     return out;
 }
 

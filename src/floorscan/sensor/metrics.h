@@ -61,7 +61,7 @@ struct DistanceMetrics {
     double systematic_error_mm = 0;   // mean of per-pixel temporal means - GT
     double temporal_std_mm = 0;       // RMS of per-pixel temporal std (sample std, n - 1)
     double temporal_std_median_mm = 0;
-    double random_error_mm = 0;       // temporal_std_mm with the quantisation variance removed
+    double random_error_mm = 0;       // = temporal_std_mm, quantisation included (as published)
     double quantization_step_mm = 0;  // median gap between distinct depth levels (0 = continuous)
 
     // Images for heat maps (width x height; NaN where a pixel has no value).
