@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include "floorscan/core/error.h"
 
@@ -115,6 +116,12 @@ private:
     std::string source_;
     std::string path_;
 };
+
+std::string metres(double v) {
+    std::ostringstream out;
+    out << v << " m";
+    return out.str();
+}
 
 std::string index_path(const std::string& base, const char* key, std::size_t i) {
     return (base.empty() ? std::string(key) : base + "." + key) + "[" + std::to_string(i) + "]";
@@ -357,7 +364,7 @@ void validate_layout(const Layout& layout, const std::string& source) {
             if (o.at - o.width / 2 < margin || o.at + o.width / 2 > len - margin) {
                 throw FormatError("sim", source, ow + ".at",
                                   "the opening must stay at least one wall thickness from the wall's ends (wall length " +
-                                      std::to_string(len) + " m)");
+                                      metres(len) + ")");
             }
             if (w.height && o.top >= *w.height) throw FormatError("sim", source, ow + ".top", "at or above the wall's height");
             if (o.top >= level.ceiling_z - level.floor_z) throw FormatError("sim", source, ow + ".top", "at or above the ceiling");
