@@ -1,7 +1,9 @@
 #include <lzf.h>
+#include <sys/mman.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -311,10 +313,22 @@ private:
                                std::to_string(packed) +
                                " compressed bytes, more than LZF can encode");
         }
-        std::vector<char> buf(raw);
+        // Uninitialised (LZF overwrites every byte) and in huge pages where the kernel allows:
+        // zeroing and faulting 4 KiB pages cost more than the decompression itself.
+        constexpr std::size_t kHuge = std::size_t{2} << 20;
+        const std::size_t capacity = (std::size_t{raw} + kHuge - 1) / kHuge * kHuge;
+        std::unique_ptr<char, decltype(&std::free)> buffer(
+            static_cast<char*>(raw > 0 ? std::aligned_alloc(kHuge, capacity) : nullptr),
+            &std::free);
+        if (raw > 0 && !buffer) {
+            throw InputError("io", path_, "",
+                             "out of memory for " + std::to_string(raw) + " bytes");
+        }
+        if (raw > 0) ::madvise(buffer.get(), capacity, MADV_HUGEPAGE);
+        char* buf = buffer.get();
         if (raw > 0) {
             window_->advance(off);
-            unsigned got = lzf_decompress(data_ + off + 8, packed, buf.data(), raw);
+            unsigned got = lzf_decompress(data_ + off + 8, packed, buf, raw);
             window_->release_all();
             if (got != raw) {
                 fail_byte(off + 8, "corrupt LZF data: decompressed " + std::to_string(got) +
@@ -333,7 +347,7 @@ private:
         for (std::size_t k = 0; k < header_.fields.size(); ++k) {
             const auto& f = header_.fields[k];
             Role r = role_of_field_[k];
-            if (r != kNone) cols[r] = Column{buf.data() + block, f.bytes(), f.type, f.size};
+            if (r != kNone) cols[r] = Column{buf + block, f.bytes(), f.type, f.size};
             block += f.bytes() * header_.points;
         }
         read_columns(cols, header_.points, false);
