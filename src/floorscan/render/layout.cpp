@@ -178,8 +178,8 @@ std::vector<Vec2> label_candidates(const Polygon& polygon) {
 class LevelLayouter {
 public:
     LevelLayouter(const model::Level& level, const RenderOptions& options,
-                  const TextMeasure& measure)
-        : level_(level), options_(options), measure_(measure) {}
+                  const TextMeasure& measure, std::string empty_note)
+        : level_(level), options_(options), measure_(measure), empty_note_(std::move(empty_note)) {}
 
     LevelLayout run();
 
@@ -200,6 +200,7 @@ private:
     const model::Level& level_;
     const RenderOptions& options_;
     const TextMeasure& measure_;
+    std::string empty_note_;
     LevelLayout out_;
     PageTransform transform_;
     std::vector<PlanWall> walls_;
@@ -440,13 +441,20 @@ void LevelLayouter::place_wall_dimensions(bool exterior) {
 }
 
 void LevelLayouter::place_overall_dimensions() {
-    if (walls_.empty()) return;
-    const PlanWall* longest = &walls_[0];
+    // The building's own axes: the longest wall's direction (or, in a plan of rooms only, the
+    // longest room edge), folded into [0°, 90°).
+    Vec2 direction = Vec2::Zero();
     for (const auto& w : walls_) {
-        if (w.length > longest->length) longest = &w;
+        if (w.length > direction.norm()) direction = w.u * w.length;
     }
-    // The building's own axes: the longest wall's direction, folded into [0°, 90°).
-    double theta = std::fmod(std::atan2(longest->u.y(), longest->u.x()) + 2 * kPi, kPi / 2);
+    for (const auto& room : level_.rooms) {
+        for (std::size_t i = 0; walls_.empty() && i < room.polygon.size(); ++i) {
+            Vec2 edge = room.polygon[(i + 1) % room.polygon.size()] - room.polygon[i];
+            if (edge.norm() > direction.norm()) direction = edge;
+        }
+    }
+    if (!(direction.norm() > 0)) return;
+    double theta = std::fmod(std::atan2(direction.y(), direction.x()) + 2 * kPi, kPi / 2);
     Vec2 uu(std::cos(theta), std::sin(theta)), vv(-uu.y(), uu.x());
     double u_lo = 1e300, u_hi = -1e300, v_lo = 1e300, v_hi = -1e300, half_t = 0;
     auto add = [&](const Vec2& p) {
@@ -459,6 +467,11 @@ void LevelLayouter::place_overall_dimensions() {
         add(w.a);
         add(w.b);
         half_t = std::max(half_t, w.thickness / 2);
+    }
+    if (walls_.empty()) {
+        for (const auto& room : level_.rooms) {
+            for (const auto& p : room.polygon) add(p);
+        }
     }
     double base = half_t * transform_.points_per_metre;
     Vec2 bottom_a = uu * u_lo + vv * v_lo, bottom_b = uu * u_hi + vv * v_lo;
@@ -533,9 +546,7 @@ void LevelLayouter::finish_page() {
         drawing.add(d.line_to);
     }
     if (drawing.empty()) {
-        out_.note = make_block(
-            {{"Nothing to draw: no walls or rooms were found on this level.", 11, false}},
-            measure_);
+        out_.note = make_block({{empty_note_, 11, false}}, measure_);
         out_.note.center = Vec2(out_.note.width / 2 + 20, 60);
         drawing.add(Vec2(0, 0));
         drawing.add(Vec2(out_.note.width + 40, 120));
@@ -645,8 +656,8 @@ Polygon TextBlock::box() const {
 }
 
 LevelLayout layout_level(const model::Level& level, const RenderOptions& options,
-                         const TextMeasure& measure) {
-    return LevelLayouter(level, options, measure).run();
+                         const TextMeasure& measure, const std::string& empty_note) {
+    return LevelLayouter(level, options, measure, empty_note).run();
 }
 
 model::Level finite_level(const model::Level& level) {

@@ -106,8 +106,10 @@ struct PageTransform {
 };
 
 // Lays out one level. `level` must hold only finite coordinates (render_plan filters them).
-LevelLayout layout_level(const model::Level& level, const RenderOptions& options,
-                         const TextMeasure& measure);
+// A level with no walls and no rooms becomes a page carrying `empty_note`.
+LevelLayout layout_level(
+    const model::Level& level, const RenderOptions& options, const TextMeasure& measure,
+    const std::string& empty_note = "Nothing to draw: no walls or rooms were found on this level.");
 
 // Drops walls, rooms and openings with non-finite coordinates, logging how many.
 model::Level finite_level(const model::Level& level);

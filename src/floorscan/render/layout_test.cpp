@@ -214,6 +214,22 @@ TEST(Layout, ManyRoomsStayClear) {
     expect_wall_dimensions(plan.levels[0], l);
 }
 
+TEST(Layout, RoomsWithoutWallsStillGetTheirExtent) {
+    auto plan = test_plans::l_shaped_room();
+    plan.levels[0].walls.clear();
+    plan.levels[0].openings.clear();
+    LevelLayout l = layout(plan);
+    ASSERT_EQ(l.room_labels.size(), 1u);
+    std::vector<double> overall;
+    for (const auto& d : l.dimensions) {
+        if (d.overall) overall.push_back(d.value_m);
+    }
+    ASSERT_EQ(overall.size(), 2u);
+    EXPECT_NEAR(overall[0], 6 - 0.15, 1e-9);  // the interior polygon, inset by half a wall
+    EXPECT_NEAR(overall[1], 5 - 0.15, 1e-9);
+    expect_no_collisions(l);
+}
+
 TEST(Layout, FiniteLevelDropsNonFinite) {
     auto plan = test_plans::rectangular_room();
     double nan = std::nan("");

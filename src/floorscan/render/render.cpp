@@ -157,11 +157,10 @@ void write_png(const std::vector<LevelLayout>& layouts, const std::string& path,
         {scale, options.png_max_side_px / sheet.width, options.png_max_side_px / sheet.height,
          std::sqrt(options.png_max_megapixels * 1e6 / (sheet.width * sheet.height))});
     if (capped < scale) {
-        log::warn(log::str("render: plan.png at ",
-                           std::lround(options.png_pixels_per_metre * capped / scale),
-                           " px per metre instead of ", options.png_pixels_per_metre,
-                           " to stay within ", options.png_max_side_px, " px a side and ",
-                           options.png_max_megapixels, " Mpx"));
+        log::warn(log::str(
+            "render: plan.png at ", std::lround(options.png_pixels_per_metre * capped / scale),
+            " px per metre instead of ", options.png_pixels_per_metre, " to stay within ",
+            options.png_max_side_px, " px a side and ", options.png_max_megapixels, " Mpx"));
     }
     int width = std::max(1, static_cast<int>(sheet.width * capped));
     int height = std::max(1, static_cast<int>(sheet.height * capped));
@@ -242,7 +241,9 @@ void render_plan(const model::FloorPlan& plan, const std::string& out_dir,
             log::str("level ", options.level, " asked for, the plan has ", plan.levels.size()));
     }
     std::vector<model::Level> levels;
+    std::string empty_note = "Nothing to draw: no walls or rooms were found on this level.";
     if (plan.levels.empty()) {
+        empty_note = "Nothing to draw: the plan has no levels.";
         model::Level empty;
         empty.name = "Empty plan";
         levels.push_back(empty);
@@ -254,7 +255,9 @@ void render_plan(const model::FloorPlan& plan, const std::string& out_dir,
     }
     TextMeasure measure = cairo_text_measure();
     std::vector<LevelLayout> layouts;
-    for (const auto& level : levels) layouts.push_back(layout_level(level, options, measure));
+    for (const auto& level : levels) {
+        layouts.push_back(layout_level(level, options, measure, empty_note));
+    }
 
     std::error_code ec;
     std::filesystem::create_directories(out_dir, ec);

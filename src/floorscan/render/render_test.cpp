@@ -149,7 +149,8 @@ TEST(RenderPlan, EmptyPlanIsAPageWithANote) {
     std::string dir = temp_dir("empty");
     render_plan(model::FloorPlan{}, dir);
     expect_outputs(dir);
-    EXPECT_NE(read_text(dir + "/plan.svg").find("Nothing to draw"), std::string::npos);
+    EXPECT_NE(read_text(dir + "/plan.svg").find(">Nothing to draw: the plan has no levels.<"),
+              std::string::npos);
 
     model::FloorPlan plan;
     plan.levels.emplace_back();
@@ -157,6 +158,10 @@ TEST(RenderPlan, EmptyPlanIsAPageWithANote) {
     std::string dir2 = temp_dir("bare");
     render_plan(plan, dir2);
     expect_outputs(dir2);
+    std::string svg = read_text(dir2 + "/plan.svg");
+    EXPECT_NE(svg.find(">Nothing to draw: no walls or rooms were found on this level.<"),
+              std::string::npos);
+    EXPECT_NE(svg.find(">Bare</text>"), std::string::npos);
 }
 
 TEST(RenderPlan, NonFiniteCoordinatesAreDroppedNotDrawn) {
