@@ -24,7 +24,10 @@ std::string plan_json(double dx, bool second_room) {
     walls.push_back({{"id", "w0"}, {"start", point(-0.05, -0.05)}, {"end", point(7.15, -0.05)}});
     walls.push_back({{"id", "w1"}, {"start", point(4.05, -0.05)}, {"end", point(4.05, 3.05)}});
     nlohmann::json openings = nlohmann::json::array();
-    openings.push_back({{"id", "d0"}, {"type", "door"}, {"wall", "w1"}, {"center", point(4.05, 1.5)},
+    openings.push_back({{"id", "d0"},
+                        {"type", "door"},
+                        {"wall", "w1"},
+                        {"center", point(4.05, 1.5)},
                         {"width_m", 0.9}});
     nlohmann::json j = {{"schema", "floorscan.plan/1"},
                         {"levels", {{{"name", "ground"},

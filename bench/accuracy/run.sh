@@ -93,7 +93,8 @@ revision=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
 if [ -n "$(git -C "$root" status --porcelain --untracked-files=no 2>/dev/null)" ]; then
     revision="$revision with uncommitted changes"
 fi
-provenance="Measured $(date -u +%Y-%m-%d) at commit $revision, $(nproc) cores, $points points per scan."
+provenance="Measured $(date -u +%Y-%m-%d) at commit $revision, $(nproc) cores,"
+provenance="$provenance $points points per scan."
 python3 "$here/accuracy.py" report "$out" "$scenes" $subset --command "$reproduce" \
     --provenance "$provenance" \
     --markdown "$out/accuracy.md" --summary "$out/summary.json"

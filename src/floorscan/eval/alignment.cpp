@@ -160,6 +160,95 @@ double iou_score(const std::vector<FitRoom>& plan, const std::vector<FitRoom>& g
     return score;
 }
 
+// Doors and windows break the symmetry of rectangular rooms (a half turn keeps their IoU): each
+// opening matched by type within this distance adds kOpeningBonus to a turn's score.
+constexpr double kOpeningMatch = 0.3;
+constexpr double kOpeningBonus = 0.05;
+
+int matched_openings(const std::vector<LevelPair>& levels, const Rigid2& t) {
+    int count = 0;
+    for (const auto& pair : levels) {
+        const auto& p = pair.plan->openings;
+        const auto& g = pair.gt->openings;
+        Eigen::MatrixXd d(p.size(), g.size());
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const Vec2 c = t.apply(p[i].center);
+            for (std::size_t j = 0; j < g.size(); ++j) {
+                d(i, j) = p[i].type == g[j].type ? (c - g[j].center).norm() : 1e9;
+            }
+        }
+        count += static_cast<int>(match_within(d, kOpeningMatch).size());
+    }
+    return count;
+}
+
+std::vector<Vec2> feature_points(const model::Level& level) {
+    std::vector<Vec2> points;
+    for (const auto& room : level.rooms) {
+        points.insert(points.end(), room.polygon.begin(), room.polygon.end());
+    }
+    for (const auto& wall : level.walls) {
+        points.push_back(wall.start);
+        points.push_back(wall.end);
+    }
+    return points;
+}
+
+double median(std::vector<double> values) {
+    const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+    std::nth_element(values.begin(), mid, values.end());
+    if (values.size() % 2) return *mid;
+    return 0.5 * (*mid + *std::max_element(values.begin(), mid));
+}
+
+// Room centroids move with every misplaced wall of a room. The end of the fit therefore shifts the
+// plan by the median displacement from each GT corner and wall end to its nearest plan feature
+// (within a gate shrinking from 0.3 to 0.1 m), so that the features that agree decide the offset;
+// the shift is kept only if more GT features then have a plan feature within 5 cm.
+Rigid2 refine_translation(const std::vector<LevelPair>& levels, Rigid2 t) {
+    constexpr double kGates[] = {0.3, 0.25, 0.2, 0.15, 0.1, 0.1, 0.1};
+    constexpr double kClose = 0.05;
+    std::vector<std::vector<Vec2>> plan_points, gt_points;
+    for (const auto& pair : levels) {
+        plan_points.push_back(feature_points(*pair.plan));
+        gt_points.push_back(feature_points(*pair.gt));
+    }
+    auto nearest_offsets = [&](const Rigid2& r, double gate, std::vector<double>* dx,
+                               std::vector<double>* dy) {
+        int close = 0;
+        for (std::size_t l = 0; l < levels.size(); ++l) {
+            std::vector<Vec2> moved_plan;
+            for (const auto& p : plan_points[l]) moved_plan.push_back(r.apply(p));
+            for (const auto& g : gt_points[l]) {
+                double best = std::numeric_limits<double>::infinity();
+                Vec2 offset = Vec2::Zero();
+                for (const auto& p : moved_plan) {
+                    const double d = (g - p).norm();
+                    if (d < best) {
+                        best = d;
+                        offset = g - p;
+                    }
+                }
+                if (best <= kClose) ++close;
+                if (dx && best <= gate) {
+                    dx->push_back(offset.x());
+                    dy->push_back(offset.y());
+                }
+            }
+        }
+        return close;
+    };
+    const int close_before = nearest_offsets(t, 0, nullptr, nullptr);
+    Rigid2 refined = t;
+    for (double gate : kGates) {
+        std::vector<double> dx, dy;
+        nearest_offsets(refined, gate, &dx, &dy);
+        if (dx.empty()) break;
+        refined.translation += Vec2(median(dx), median(dy));
+    }
+    return nearest_offsets(refined, 0, nullptr, nullptr) > close_before ? refined : t;
+}
+
 }  // namespace
 
 Vec2 Rigid2::apply(const Vec2& point) const { return rotation(angle_rad) * point + translation; }
@@ -175,7 +264,8 @@ const char* align_mode_name(AlignMode mode) {
 }
 
 AlignMode align_mode_from_name(const std::string& name) {
-    for (AlignMode mode : {AlignMode::kAuto, AlignMode::kFrames, AlignMode::kFit, AlignMode::kNone}) {
+    for (AlignMode mode :
+         {AlignMode::kAuto, AlignMode::kFrames, AlignMode::kFit, AlignMode::kNone}) {
         if (name == align_mode_name(mode)) return mode;
     }
     throw UsageError("eval", "", "--align",
@@ -327,7 +417,7 @@ Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
             t = next;
             if (converged && gate <= kMinGate) break;
         }
-        const double s = iou_score(plan, gt, t);
+        const double s = iou_score(plan, gt, t) + kOpeningBonus * matched_openings(levels, t);
         log::verbose(log::str("eval: fit turn ", turn, ": ", t.angle_rad * 180 / kPi,
                               " degrees, summed IoU ", s));
         if (s > best_score + 1e-9) {
@@ -335,7 +425,8 @@ Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
             best = t;
         }
     }
-    if (score) *score = best_score;
+    best = refine_translation(levels, best);
+    if (score) *score = iou_score(plan, gt, best);
     return best;
 }
 

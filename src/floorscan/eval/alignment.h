@@ -43,7 +43,9 @@ struct LevelPair {
 // Rigid 2D fit of matched rooms: for each of the four 90-degree turns of the dominant-direction
 // alignment, alternate room matching (by centroid) and a weighted Kabsch/Umeyama fit of the matched
 // centroids, then keep the turn with the largest summed IoU of the rooms matched at IoU >= 0.5
-// (`*score` receives it). z_offset aligns the lowest floors.
+// (plus a small bonus per door or window matched, which breaks the symmetry of rectangles), and
+// refine its translation by the median offset of nearby corners and wall ends. `*score` receives
+// the summed IoU. z_offset aligns the lowest floors.
 Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score);
 
 // The plan moved into the GT frame: polygons (re-finished), walls, openings, floor and ceiling z.

@@ -269,6 +269,33 @@ TEST(Evaluate, FitHandlesAnLShapedSingleRoomAndAMissingRoom) {
     EXPECT_DOUBLE_EQ(r.overall.rooms.recall(), 0.5);
 }
 
+TEST(Evaluate, FitIsRobustToNoiseAndAnExtraRoom) {
+    // A three-room GT; the plan jitters every vertex by up to 1 cm, adds a spurious room and is
+    // turned 123 degrees and shifted.
+    auto gt = two_rooms();
+    gt.levels[0].rooms.push_back(make_room("c", rect(0, 3.1, 7.1, 5.0)));
+    auto plan = gt;
+    std::srand(3);
+    for (auto& room : plan.levels[0].rooms) {
+        for (auto& p : room.polygon) {
+            p += Vec2(std::rand() % 21 - 10, std::rand() % 21 - 10) * 0.001;
+        }
+        model::finish_room_geometry(room);
+    }
+    plan.levels[0].rooms.push_back(make_room("junk", rect(8, 8, 10, 9)));
+    const double angle = 123.0 * kPi / 180.0;
+    plan = moved(plan, angle, {-4.0, 7.5});
+    const auto r = evaluate(plan, gt, EvalOptions{});
+    EXPECT_EQ(r.alignment, AlignMode::kFit);
+    EXPECT_NEAR(std::remainder(r.gt_from_plan.angle_rad + angle, 2 * kPi), 0.0, 0.2 * kPi / 180);
+    const Vec2 back = r.gt_from_plan.apply(Eigen::Rotation2Dd(angle) * Vec2(3, 2) +
+                                           Vec2(-4.0, 7.5));
+    EXPECT_LT((back - Vec2(3, 2)).norm(), 0.02);
+    EXPECT_EQ(r.overall.rooms.tp, 3);
+    EXPECT_NEAR(r.overall.rooms.precision(), 0.75, 1e-12);
+    EXPECT_GT(at(r.overall.corners, 0.05).recall(), 0.9);
+}
+
 TEST(Evaluate, CornersIgnoreCollinearVertices) {
     const auto corners = room_corners({{0, 0}, {2, 0}, {4, 0.001}, {4, 3}, {4, 3}, {0, 3}}, 0.005);
     EXPECT_EQ(corners.size(), 4u);
