@@ -105,13 +105,7 @@ void draw_scale_bar(cairo_t* cr, const LevelLayout& l, std::vector<DrawnText>* t
         set(cr, kInk);
         cairo_stroke(cr);
     }
-    for (int i = 0; i <= n; ++i) {
-        if (i != 0 && i != n && seg < 24) continue;
-        double metres = l.scale_bar_metres * i / n;
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%g", l.units == "cm" ? metres * 100 : metres);
-        std::string text = buf;
-        if (i == n) text += units_suffix(l.units);
+    auto label = [&](const std::string& text, const Vec2& center) {
         TextBlock block;
         block.lines = {{text, l.text_pt, false}};
         select_font(cr, l.text_pt, false);
@@ -121,9 +115,29 @@ void draw_scale_bar(cairo_t* cr, const LevelLayout& l, std::vector<DrawnText>* t
         cairo_font_extents(cr, &fe);
         block.width = te.x_advance;
         block.height = fe.ascent + fe.descent;
-        block.center = Vec2(o.x() + i * seg, o.y() + 6 + block.height / 2);
+        block.center = center + Vec2(0, block.height / 2);
         text_block(cr, block, Vec2::Zero(), kInk, kInk, texts);
+        return block.width;
+    };
+    // Numbers under the ticks, every tick when they fit, and the unit once after the bar.
+    auto number = [&](int i) {
+        double metres = l.scale_bar_metres * i / n;
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", l.units == "cm" ? metres * 100 : metres);
+        return std::string(buf);
+    };
+    select_font(cr, l.text_pt, false);
+    cairo_text_extents_t widest;
+    cairo_text_extents(cr, number(n).c_str(), &widest);
+    bool every = seg >= widest.x_advance + 6;
+    for (int i = 0; i <= n; ++i) {
+        if (i == 0 || i == n || every) label(number(i), Vec2(o.x() + i * seg, o.y() + 6));
     }
+    std::string unit = l.units == "cm" ? "cm" : "m";
+    select_font(cr, l.text_pt, false);
+    cairo_text_extents_t te;
+    cairo_text_extents(cr, unit.c_str(), &te);
+    label(unit, Vec2(o.x() + total + widest.x_advance / 2 + 4 + te.x_advance / 2, o.y() + 6));
 }
 
 void draw_title_block(cairo_t* cr, const LevelLayout& l, std::vector<DrawnText>* texts) {
