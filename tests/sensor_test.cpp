@@ -1,0 +1,163 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "support/test_support.h"
+
+namespace floorscan::testing {
+namespace {
+
+nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(read_text(path)); }
+
+bool is_png(const std::string& path) { return read_text(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
+
+TEST(SensorCli, SimulateAnalyzeWritesEveryOutputWithTheSchemaKeys) {
+    std::string dir = temp_dir("sim");
+    auto sim = run_floorscan("sensor simulate --model realsense_d435 --distances 500:2000:500 "
+                             "--frames 12 --width 80 --height 60 -o '" + dir + "/rec'");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    auto an = run_floorscan("sensor analyze '" + dir + "/rec' -o '" + dir + "/out'");
+    ASSERT_EQ(an.exit_code, 0) << an.output;
+    EXPECT_NE(an.output.find("no intrinsics"), std::string::npos) << an.output;
+    nlohmann::json m = read_json(dir + "/out/metrics.json");
+    EXPECT_EQ(m["schema"], "floorscan.sensor/1");
+    EXPECT_EQ(m["sensor"], "realsensed435");
+    ASSERT_EQ(m["distances"].size(), 4u);
+    for (const char* key : {"distance_mm", "frames", "width", "height", "zero_pixels_pct",
+                            "noisy_pixels_pct", "mean_depth_mm", "mean_depth_clean_mm", "offset_pct",
+                            "offset_clean_pct", "avg_range_mm", "avg_range_clean_mm", "range_bins_pct",
+                            "temporal_std_mm", "fill_rate_pct", "plane_fit_rms_mm", "z_accuracy_pct",
+                            "tilt_deg"}) {
+        EXPECT_TRUE(m["distances"][0].contains(key)) << key;
+    }
+    for (const auto& d : m["distances"]) {
+        double sum = 0;
+        for (const char* bin : {"0", "1", "2", "3", "4", "5", "6-10", "11-15", "16-25", "26+"}) {
+            sum += d["range_bins_pct"][bin].get<double>();
+        }
+        EXPECT_NEAR(sum, 100.0, 1e-6);
+        EXPECT_EQ(d["frames"], 12);
+        // D435 model: sigma = z^2 * 0.08 / (424 * 0.05) m.
+        double z = d["distance_mm"].get<double>() / 1000;
+        double sigma = z * z * 0.08 / (424 * 0.05) * 1000;
+        EXPECT_NEAR(d["temporal_std_mm"].get<double>(), sigma, 0.12 * sigma);
+    }
+    for (const char* key : {"a", "b", "c"}) EXPECT_TRUE(m["noise_model"][key].is_number());
+    EXPECT_TRUE(m.contains("bias_model"));
+    EXPECT_EQ(m["usable_range_mm"], 2000.0);
+    for (const char* f : {"report.md", "report.html", "accuracy.csv", "noise.csv", "bins.csv"}) {
+        EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
+    }
+    std::string html = read_text(dir + "/out/report.html");
+    EXPECT_NE(html.find("<svg"), std::string::npos);
+    EXPECT_EQ(html.find("src=\"plots/"), std::string::npos);  // self-contained
+    for (const char* p : {"range_vs_distance", "accuracy_vs_distance", "range_bins", "noise_model",
+                          "heatmap_mean_1000", "heatmap_range_1000", "heatmap_valid_1000"}) {
+        EXPECT_TRUE(is_png(dir + "/out/plots/" + p + ".png")) << p;
+        EXPECT_NE(read_text(dir + "/out/plots/" + p + ".svg").find("<svg"), std::string::npos) << p;
+    }
+    std::string bins = read_text(dir + "/out/bins.csv");
+    EXPECT_EQ(bins.rfind("distance_mm,0,1,2,3,4,5,6-10,11-15,16-25,26+\n", 0), 0u);
+}
+
+TEST(SensorCli, CompareRanksAndSaysWhy) {
+    std::string dir = temp_dir("cmp");
+    for (const char* model : {"tls", "kinect_v1"}) {
+        auto sim = run_floorscan(std::string("sensor simulate --no-scene --model ") + model +
+                                 " --distances 1000:4000:1000 --frames 8 --width 48 --height 36 -o '" +
+                                 dir + "/" + model + "'");
+        ASSERT_EQ(sim.exit_code, 0) << sim.output;
+        auto an = run_floorscan("-q sensor analyze '" + dir + "/" + model + "' -o '" + dir + "/m_" +
+                                model + "'");
+        ASSERT_EQ(an.exit_code, 0) << an.output;
+    }
+    auto cmp = run_floorscan("sensor compare '" + dir + "/m_kinect_v1/metrics.json' '" + dir +
+                             "/m_tls/metrics.json' -o '" + dir + "/cmp'");
+    ASSERT_EQ(cmp.exit_code, 0) << cmp.output;
+    // The terrestrial laser scanner (2 mm, no dropout) ranks first and passes; the Kinect's
+    // per-pixel ranges exceed 25 mm at long range, so it fails on noisy pixels.
+    auto first = cmp.output.find("| 1 | tls |");
+    EXPECT_NE(first, std::string::npos) << cmp.output;
+    EXPECT_NE(cmp.output.find("tls: PASS"), std::string::npos) << cmp.output;
+    EXPECT_NE(cmp.output.find("kinectv1: FAIL"), std::string::npos) << cmp.output;
+    EXPECT_NE(cmp.output.find("noise:"), std::string::npos) << cmp.output;
+    nlohmann::json j = read_json(dir + "/cmp/compare.json");
+    EXPECT_EQ(j["sensors"][0]["sensor"], "tls");
+    EXPECT_EQ(j["sensors"][0]["pass"], true);
+    auto bad = run_floorscan("sensor compare '" + dir + "/cmp/compare.md'");
+    EXPECT_EQ(bad.exit_code, 1) << bad.output;
+}
+
+TEST(SensorCli, BadFramesFailWithTheFileName) {
+    std::string dir = temp_dir("bad");
+    write_text(dir + "/k_1000_0.csv", "1000,1000\n1000,1000\n");
+    write_text(dir + "/k_1000_1.csv", "1000,1000,1000\n1000,1000,1000\n");
+    auto r = run_floorscan("sensor analyze '" + dir + "' -o '" + dir + "/out'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.output.find("k_1000_1.csv"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("mixed resolutions"), std::string::npos) << r.output;
+    std::string empty = temp_dir("empty");
+    write_text(empty + "/k_1000_0.csv", "0,0\n0,0\n");
+    r = run_floorscan("sensor analyze '" + empty + "' -o '" + empty + "/out'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.output.find("k_1000_0.csv"), std::string::npos) << r.output;
+    std::string broken = temp_dir("broken");
+    write_text(broken + "/k_1000_0.png", "\x89PNG\r\n\x1a\ntruncated");
+    r = run_floorscan("sensor analyze '" + broken + "' -o '" + broken + "/out'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.output.find("k_1000_0.png"), std::string::npos) << r.output;
+    r = run_floorscan("sensor simulate --model nokia -o '" + dir + "/x'");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("kinect_v1"), std::string::npos) << r.output;
+}
+
+TEST(SensorCli, RealsenseBagIsReadAndReported) {
+    const std::string rel = "sensor-realsense-d435-bag/single_depth_color_640x480.bag";
+    FLOORSCAN_REQUIRE_SHARED(rel);
+    std::string dir = temp_dir("bag");
+    auto r = run_floorscan("sensor analyze '" + shared_data(rel) + "' --distance 1500 -o '" + dir + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    nlohmann::json m = read_json(dir + "/metrics.json");
+    EXPECT_EQ(m["sensor"], "Intel RealSense D435");
+    EXPECT_EQ(m["intrinsics"]["source"], "bag");
+    EXPECT_NEAR(m["intrinsics"]["fx"].get<double>(), 390.431, 1e-3);
+    EXPECT_NEAR(m["intrinsics"]["baseline_mm"].get<double>(), 50.17, 1e-3);
+    const auto& d = m["distances"][0];
+    EXPECT_EQ(d["frames"], 2);
+    EXPECT_EQ(d["width"], 640);
+    // SOURCE.md: frame 1 has 286,520 valid pixels of 307,200 (6.7 % zero).
+    EXPECT_GT(d["zero_pixels_pct"].get<double>(), 3.0);
+    EXPECT_LT(d["zero_pixels_pct"].get<double>(), 12.0);
+    EXPECT_TRUE(d["subpixel_rms_px"].is_number());
+    EXPECT_GT(d["fill_rate_pct"].get<double>(), 50.0);
+}
+
+TEST(SensorCli, TumAndRedwoodFramesAreReported) {
+    FLOORSCAN_REQUIRE_SHARED("sensor-open3d-rgbd-formats/redwood-5frames/depth/00000.png");
+    std::string dir = temp_dir("redwood");
+    auto r = run_floorscan("sensor analyze '" +
+                           shared_data("sensor-open3d-rgbd-formats/redwood-5frames/depth") +
+                           "' --distance 2000 --sensor redwood -o '" + dir + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    nlohmann::json m = read_json(dir + "/metrics.json");
+    EXPECT_EQ(m["distances"][0]["frames"], 5);
+    // About 38,000 to 40,000 of 307,200 pixels are 0 in each frame (SOURCE.md).
+    EXPECT_NEAR(m["distances"][0]["zero_pixels_pct"].get<double>(), 12.7, 0.7);
+    // PrimeSense disparity steps of 13 to 17 mm near 2 m.
+    double step = m["distances"][0]["quantization_step_mm"].get<double>();
+    EXPECT_GT(step, 5.0);
+    EXPECT_LT(step, 25.0);
+    std::string tum = temp_dir("tum");
+    r = run_floorscan("sensor analyze '" + shared_data("sensor-open3d-rgbd-formats/TUM_depth.png") +
+                      "' --png-scale tum --distance 2400 -o '" + tum + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    nlohmann::json t = read_json(tum + "/metrics.json");
+    EXPECT_NEAR(t["distances"][0]["zero_pixels_pct"].get<double>(), 100.0 * 58950 / 307200, 1e-6);
+    EXPECT_NEAR(t["distances"][0]["mean_depth_mm"].get<double>(), 2700, 900);
+}
+
+}  // namespace
+}  // namespace floorscan::testing
