@@ -127,6 +127,14 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
         io::MeshSamplingOptions sampling;
         sampling.spacing = options.mesh_spacing_m / known;
         cloud = io::sample_mesh(*mesh, sampling);
+        if (cloud.empty()) {
+            // A mesh smaller than one sample keeps its vertices.
+            log::warn(log::str(path, ": the mesh area is below one sample at ", options.mesh_spacing_m,
+                               " m spacing; using its vertices"));
+            for (const auto& v : mesh->vertices) {
+                if (v.allFinite()) cloud.positions.push_back(v);
+            }
+        }
         if (options.voxel_m > 0) cloud = voxel_downsample(cloud, options.voxel_m / known);
         out.info.fields.push_back("nx");
         out.info.fields.push_back("ny");
