@@ -16,6 +16,7 @@
 import json
 import os
 import sys
+import textwrap
 
 
 def read_scenes(path, subset_only):
@@ -119,19 +120,22 @@ def markdown(rows, total, command, subset, provenance):
     def pct(v):
         return f"{100 * v:.2f}"
 
+    def prose(text):
+        return textwrap.fill(text, width=100, break_on_hyphens=False, break_long_words=False)
+
     lines = ["## Accuracy", ""]
-    lines.append(
+    lines.append(prose(
         "`floorscan simulate` + `floorscan plan` + `floorscan eval` over "
         + ("the 3-scene regression subset" if subset else f"{len(rows)} generated scenes")
-        + " (bench/accuracy/scenes.txt). Reproduce with:")
+        + " (bench/accuracy/scenes.txt). Reproduce with:"))
     lines += ["", f"    {command}", ""]
     if provenance:
-        lines += [provenance, ""]
-    lines.append(
+        lines += [prose(provenance), ""]
+    lines.append(prose(
         "Room F1 at IoU >= 0.5; width/length: relative error of matched rooms, mean / max in %; "
         "corners and wall end points: F1 within 10 cm (one-to-one matching); doors: recall "
         "(centre within 0.3 m); short: plan walls < 0.3 m matching no GT wall; s: seconds of "
-        "`floorscan plan`. The total pools the counts of all scenes. Metrics: docs/eval.md.")
+        "`floorscan plan`. The total pools the counts of all scenes. Metrics: docs/eval.md."))
     lines.append("")
     lines.append("| scene | room F1 | width err % | length err % | corner F1@10cm | "
                  "wall end F1@10cm | door recall | short walls | s |")

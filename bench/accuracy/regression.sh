@@ -11,6 +11,11 @@ if [ $# -lt 1 ]; then
     exit 2
 fi
 bin=$1
-out=${2:-$(mktemp -d "${TMPDIR:-/tmp}/floorscan-accuracy.XXXXXX")}
+if [ $# -ge 2 ]; then
+    out=$2
+else
+    out=$(mktemp -d "${TMPDIR:-/tmp}/floorscan-accuracy.XXXXXX")
+    trap 'rm -rf "$out"' EXIT
+fi
 "$here/run.sh" --bin "$bin" --out "$out" --subset >/dev/null
 python3 "$here/accuracy.py" check "$out/summary.json" "$here/thresholds.txt"

@@ -86,7 +86,8 @@ for line in "${lines[@]}"; do
     echo "$status" >"$dir/status"
 done
 
-reproduce="bench/accuracy/run.sh --bin ${bin#"$root"/}${subset:+ --subset}"
+reproduce="make build && bench/accuracy/run.sh${subset:+ --subset}"
+[ "$bin" != "$root/build/release/bin/floorscan" ] && reproduce="$reproduce --bin ${bin#"$root"/}"
 [ "$gt_only" = 1 ] && reproduce="$reproduce --gt-only"
 [ "$points" != 400000 ] && reproduce="$reproduce --points $points"
 revision=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
