@@ -441,6 +441,16 @@ CaptureResult capture_scene(const Scene& scene, const CaptureOptions& options) {
     auto frames = capturer.run(rays, 2, &result.seen);
     std::size_t total = 0;
     for (const auto& f : frames) total += f.points.size();
+    // The pilot's coarse grid can misjudge the yield (flying pixels depend on pixel spacing): top up.
+    for (std::uint64_t pass = 0; total < wanted && total > 0 && pass < 3; ++pass) {
+        double actual = static_cast<double>(total) / rays;
+        double more = 1.1 * static_cast<double>(wanted - total) / actual;
+        for (auto& f : capturer.run(more, 100 + pass, &result.seen)) {
+            total += f.points.size();
+            frames.push_back(std::move(f));
+        }
+        rays += more;
+    }
     if (total < wanted) {
         log::verbose(log::str("simulate: ", total, " points returned, fewer than the ", wanted, " asked for"));
     }

@@ -203,6 +203,7 @@ struct RoomSpec {
     std::string name;
     std::string kind;  // living, bedroom, kitchen, bathroom, study
     double width;      // centre-line width along the corridor, m
+    double ceiling = 0;  // > 0: a lowered flat ceiling, m above the floor
 };
 
 struct ApartmentSpec {
@@ -248,21 +249,38 @@ Layout corridor_apartment(const ApartmentSpec& s) {
     layout.name = s.name;
     LayoutLevel level = make_level("Ground floor", 0, s.height);
     LevelBuilder b(level);
-    double length = 0;
-    for (const auto& r : s.top) length += r.width;
-    double bottom_sum = 0;
+    double top_sum = 0, bottom_sum = 0;
+    for (const auto& r : s.top) top_sum += r.width;
     for (const auto& r : s.bottom) bottom_sum += r.width;
-    length = std::max(length, bottom_sum);
-    double y1 = s.bottom.empty() ? 0 : s.bottom_depth, y2 = y1 + s.corridor, y3 = y2 + s.top_depth;
-    double c = s.chamfer;
+    double length = std::max(top_sum, bottom_sum);
+    // A row shorter by less than 0.8 m stretches its widest room that is not a bathroom; a longer
+    // gap is left to the corridor, which then turns into an L.
+    auto row_end = [&](double sum) { return length - sum < 0.8 ? length : sum; };
+    double top_end = row_end(top_sum), bottom_end = row_end(bottom_sum);
+    double y1 = s.bottom_depth, y2 = y1 + s.corridor, y3 = y2 + s.top_depth;
+    double c = top_end >= length ? s.chamfer : 0;
     std::string w_bottom = b.wall({0, 0}, {length, 0}, s.t_ext);
     std::string w_right = b.wall({length, 0}, {length, y3 - c}, s.t_ext);
     std::string w_oblique = c > 0 ? b.wall({length, y3 - c}, {length - c, y3}, s.t_ext) : "";
     std::string w_top = b.wall({length - c, y3}, {0, y3}, s.t_ext);
     std::string w_left = b.wall({0, y3}, {0, 0}, s.t_ext);
-    std::string w_corr_low = s.bottom.empty() ? w_bottom : b.wall({0, y1}, {length, y1}, s.t_int);
-    std::string w_corr_high = b.wall({0, y2}, {length, y2}, s.t_int);
-    b.room("Corridor", {{0, y1}, {length, y1}, {length, y2}, {0, y2}});
+    std::string w_corr_low = b.wall({0, y1}, {bottom_end, y1}, s.t_int);
+    std::string w_corr_high = b.wall({0, y2}, {top_end, y2}, s.t_int);
+    std::vector<Vec2> corridor{{0, y1}};
+    if (bottom_end < length) {
+        corridor.insert(corridor.end(), {{bottom_end, y1}, {bottom_end, 0}, {length, 0}});
+        b.wall({bottom_end, 0}, {bottom_end, y1}, s.t_int);
+    } else {
+        corridor.push_back({length, y1});
+    }
+    if (top_end < length) {
+        corridor.insert(corridor.end(), {{length, y3}, {top_end, y3}, {top_end, y2}});
+        b.wall({top_end, y2}, {top_end, y3}, s.t_int);
+    } else {
+        corridor.push_back({length, y2});
+    }
+    corridor.push_back({0, y2});
+    b.room("Corridor", corridor);
     b.door(w_left, {0, (y1 + y2) / 2}, 0.9, false, {1, (y1 + y2) / 2});
 
     struct Placed {
@@ -274,9 +292,8 @@ Layout corridor_apartment(const ApartmentSpec& s) {
     std::vector<Placed> placed;
     for (int row = 0; row < 2; ++row) {
         const auto& rooms = row == 0 ? s.top : s.bottom;
-        double sum = 0;
-        for (const auto& r : rooms) sum += r.width;
-        // The widest room that is not a bathroom takes up the difference of the shorter row.
+        double sum = row == 0 ? top_sum : bottom_sum;
+        double end = row == 0 ? top_end : bottom_end;
         std::size_t stretch = 0;
         for (std::size_t i = 0; i < rooms.size(); ++i) {
             bool better = rooms[stretch].kind == "bathroom" ||
@@ -285,7 +302,7 @@ Layout corridor_apartment(const ApartmentSpec& s) {
         }
         double x = 0;
         for (std::size_t i = 0; i < rooms.size(); ++i) {
-            double w = rooms[i].width + (i == stretch ? length - sum : 0);
+            double w = rooms[i].width + (i == stretch ? end - sum : 0);
             double xb = x + w;
             std::string left_wall = i == 0 ? w_left : "";
             if (i > 0) {
@@ -311,6 +328,7 @@ Layout corridor_apartment(const ApartmentSpec& s) {
             outline = {{p.xa, 0}, {p.xb, 0}, {p.xb, y1}, {p.xa, y1}};
         }
         b.room(p.spec.name, outline);
+        if (p.spec.ceiling > 0) b.level().rooms.back().ceiling = LayoutCeiling{p.spec.ceiling, p.spec.ceiling, 0};
         double yc = p.top ? (y2 + y3) / 2 : y1 / 2;
         double xr = p.xa + 0.5 * (p.xb - p.xa);
         Vec2 inside(xr, yc);
@@ -350,9 +368,9 @@ ApartmentSpec apartment_spec(int rooms) {
             s.bottom_depth = 2.6;
             break;
         case 3:
-            s.top = {{"Living room", "living", 4.4}, {"Bedroom", "bedroom", 3.4}};
-            s.bottom = {{"Bathroom", "bathroom", 2.3}};
-            s.bottom_depth = 2.8;
+            s.top = {{"Living room", "living", 5.8}};
+            s.bottom = {{"Bedroom", "bedroom", 3.5}, {"Bathroom", "bathroom", 2.3}};
+            s.bottom_depth = 3.2;
             break;
         case 4:
             s.top = {{"Living room", "living", 4.6}, {"Bedroom", "bedroom", 3.5}};
@@ -362,7 +380,7 @@ ApartmentSpec apartment_spec(int rooms) {
         default:
             s.name = "apartment-6";
             s.top = {{"Living room", "living", 5.0}, {"Bedroom", "bedroom", 3.6}, {"Bedroom 2", "bedroom", 3.2}};
-            s.bottom = {{"Kitchen", "kitchen", 3.4}, {"Bathroom", "bathroom", 2.4}, {"Study", "study", 3.0}};
+            s.bottom = {{"Kitchen", "kitchen", 4.4}, {"Bathroom", "bathroom", 2.4, 2.35}, {"Study", "study", 3.4}};
             s.bottom_depth = 3.2;
             break;
     }
@@ -489,7 +507,7 @@ const std::vector<Entry>& entries() {
         {"apartment-3", "living room, bedroom, bathroom, corridor", [] { return corridor_apartment(apartment_spec(3)); }},
         {"apartment-4", "living room, bedroom, kitchen, bathroom, corridor",
          [] { return corridor_apartment(apartment_spec(4)); }},
-        {"apartment-6", "six rooms on both sides of a corridor", [] { return corridor_apartment(apartment_spec(6)); }},
+        {"apartment-6", "six rooms on both sides of a corridor, the bathroom's ceiling lowered to 2.35 m", [] { return corridor_apartment(apartment_spec(6)); }},
         {"corridor", "a 10 x 1.6 m corridor with six closed doors", corridor_preset},
         {"sloped-ceiling", "a 5 x 4 m room whose ceiling rises from 2.2 to 3.2 m", sloped_ceiling},
         {"two-storey", "two levels of two rooms, split by a 0.3 m floor slab", two_storey},
