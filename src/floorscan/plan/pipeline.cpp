@@ -16,6 +16,7 @@
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/timing.h"
+#include "floorscan/export/dxf.h"
 #include "floorscan/io/writers.h"
 #include "floorscan/plan/png.h"
 #include "floorscan/render/render.h"
@@ -80,6 +81,7 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
                                const Debug& debug) {
     model::FloorPlan plan;
     plan.points_used = cloud.size();
+    log::verbose(log::str(cloud.size(), " points after downsampling and outlier removal"));
     if (cloud.size() < 100) {
         throw ProcessingError("plan", "", "", log::str("only ", cloud.size(),
                                                        " points after filtering: nothing to plan"));
@@ -90,6 +92,10 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     if (debug.on()) io::write_ply(debug.path("cloud_levelled.ply"), cloud);
     log::verbose(log::str("levelled by ", levelled.tilt_deg, " deg; ", levelled.storeys.size(),
                           " storey(s)"));
+    for (const auto& s : levelled.storeys) {
+        log::verbose(log::str("  floor ", s.floor_z, " m, ceiling ", s.ceiling_z, " m (", s.ceiling_low_z,
+                              " to ", s.ceiling_high_z, ")"));
+    }
 
     struct StoreyWork {
         cloud::Storey storey;
@@ -114,8 +120,9 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
             walls::FreeSpaceInput fin{&cloud, w.storey.floor_z, w.storey.ceiling_low_z,
                                       w.storey.ceiling_high_z, lo, hi};
             walls::Raster side_free = walls::free_space(fin, options.walls.side_cell, 1);
-            walls::FaceInput input{&points, &w.directions, &side_free, w.storey.floor_z,
-                                   w.storey.ceiling_low_z};
+            walls::Raster horizontal = walls::horizontal_counts(fin, 0.05);
+            walls::FaceInput input{&points, &w.directions, &side_free, &horizontal,
+                                   w.storey.floor_z, w.storey.ceiling_low_z};
             w.faces = walls::detect_faces(input, options.walls, &w.directions);
             w.walls = walls::build_walls(w.faces, w.storey.ceiling_z - w.storey.floor_z, options.walls);
             if (debug.on()) debug_faces_image(debug, log::str("level", k + 1, "_faces.png"), side_free, w.faces);
@@ -234,6 +241,12 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir, 
     try {
         plan = plan_levelled(cloud, options, steps, debug);
     } catch (const ProcessingError& e) {
+        // The debug folder shows why no plan came out; the plan outputs stay absent.
+        if (debug.on()) {
+            fs::path target = fs::path(out_dir) / "debug";
+            fs::remove_all(target, ec);
+            fs::rename(debug.dir, target, ec);
+        }
         throw ProcessingError(e.stage(), input, e.position(), e.detail());
     }
     plan.frame.rotation = plan.frame.rotation * scan.up_rotation * scan.handedness;
@@ -252,6 +265,9 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir, 
             render::RenderOptions render_options;
             render_options.units = options.display_units;
             render::render_plan(plan, staging, render_options);
+            exporter::DxfOptions dxf_options;
+            dxf_options.units = options.display_units;
+            exporter::write_dxf(plan, staging + "/plan.dxf", dxf_options);
         }
         write_file_atomic(staging + "/options.json", to_json(options).dump(2) + "\n");
     });

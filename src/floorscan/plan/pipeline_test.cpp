@@ -193,7 +193,7 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     options.debug = true;
     model::FloorPlan plan = run_plan(dir + "/scan.ply", dir + "/plan", options);
     ASSERT_EQ(plan.levels.size(), 1u);
-    for (const char* name : {"plan.json", "options.json", "plan.svg", "plan.png", "plan.pdf"}) {
+    for (const char* name : {"plan.json", "options.json", "plan.svg", "plan.png", "plan.pdf", "plan.dxf"}) {
         EXPECT_TRUE(std::filesystem::exists(dir + "/plan/" + name)) << name;
     }
     EXPECT_TRUE(std::filesystem::exists(dir + "/plan/debug/level1_rooms.png"));
@@ -205,7 +205,10 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     for (int i = 0; i < 40000; ++i) flat.positions.emplace_back((i % 200) * 0.03f, (i / 200) * 0.03f, 0.0f);
     io::write_ply(dir + "/flat.ply", flat);
     EXPECT_THROW(run_plan(dir + "/flat.ply", dir + "/bad", options), ProcessingError);
-    EXPECT_TRUE(std::filesystem::is_empty(dir + "/bad"));
+    // Only the debug folder, which shows why, is left; no plan output at all.
+    for (const auto& entry : std::filesystem::directory_iterator(dir + "/bad")) {
+        EXPECT_EQ(entry.path().filename(), "debug");
+    }
 }
 
 }  // namespace

@@ -19,6 +19,7 @@ void RoomOptions::validate() const {
         bad("wall_extension, min_area >= 0 and snap_distance > 0");
     }
     if (!(min_wall_contact >= 0 && min_wall_contact <= 1)) bad("min_wall_contact must be in [0, 1]");
+    if (!(min_free_share >= 0 && min_free_share <= 1)) bad("min_free_share must be in [0, 1]");
     if (!(snap_angle_deg > 0 && snap_angle_deg < 45)) bad("snap_angle_deg must be in (0, 45)");
 }
 
@@ -207,8 +208,33 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
         cv::line(out.walls.image, out.walls.pixel_of(a), out.walls.pixel_of(b), cv::Scalar(255),
                  options.wall_pixels, cv::LINE_8);
     }
-    cv::Mat rooms_mask = free_space.image.clone();
-    rooms_mask.setTo(0, out.walls.image);
+    // Spaces the walls enclose are rooms when enough of them was seen as floor or ceiling (sparse
+    // scans see little floor far from the sensor); spaces open to the outside keep only their
+    // observed part.
+    cv::Mat rooms_mask = cv::Mat::zeros(free_space.rows(), free_space.cols(), CV_8U);
+    {
+        cv::Mat open = out.walls.image == 0;
+        cv::Mat enclosed;
+        int n = cv::connectedComponents(open, enclosed, 4, CV_32S);
+        std::vector<int> area(n, 0), seen(n, 0);
+        std::vector<bool> border(n, false);
+        for (int r = 0; r < enclosed.rows; ++r) {
+            for (int c = 0; c < enclosed.cols; ++c) {
+                int k = enclosed.at<int>(r, c);
+                ++area[k];
+                seen[k] += free_space.image.at<std::uint8_t>(r, c) != 0;
+                if (r == 0 || c == 0 || r == enclosed.rows - 1 || c == enclosed.cols - 1) border[k] = true;
+            }
+        }
+        for (int r = 0; r < enclosed.rows; ++r) {
+            for (int c = 0; c < enclosed.cols; ++c) {
+                int k = enclosed.at<int>(r, c);
+                if (out.walls.image.at<std::uint8_t>(r, c)) continue;
+                bool whole = !border[k] && seen[k] >= options.min_free_share * area[k];
+                if (whole || free_space.image.at<std::uint8_t>(r, c)) rooms_mask.at<std::uint8_t>(r, c) = 255;
+            }
+        }
+    }
     cv::Mat labels, stats, centroids;
     int count = cv::connectedComponentsWithStats(rooms_mask, labels, stats, centroids, 4, CV_32S);
     out.labels = free_space.like(CV_32S);

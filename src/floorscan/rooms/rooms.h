@@ -16,6 +16,7 @@ struct RoomOptions {
     int wall_pixels = 2;             // drawn face thickness in cells
     double min_area = 1.0;           // m2, smaller spaces are dropped
     double min_wall_contact = 0.4;   // share of a room's outline along drawn walls
+    double min_free_share = 0.15;    // share of an enclosed space seen as floor/ceiling
     double snap_distance = 0.25;     // m, an outline edge snaps to a face this close
     double snap_angle_deg = 15;      // and this parallel
     double corridor_max_width = 1.8; // m, a narrow long room is named "Corridor"

@@ -221,6 +221,25 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
             int side = 0;
             if (plus >= 0.15 * probes && plus > 2 * minus) side = 1;
             if (minus >= 0.15 * probes && minus > 2 * plus) side = -1;
+            if (side == 0 && plus + minus < 0.15 * probes && input.horizontal) {
+                // Sparse scans leave the fine free-space image empty near far walls: compare the
+                // floor and ceiling evidence in strips in front of and behind the face instead.
+                const Raster& h = *input.horizontal;
+                double front = 0, behind = 0;
+                std::size_t coarse = std::max<std::size_t>(1, (e - b) / 100);
+                for (std::size_t k = b; k < e; k += coarse) {
+                    Vec2d on_face = u * n + pts[k].s * t;
+                    for (double dist = 0.05; dist < 1.0; dist += h.cell) {
+                        for (int sign : {1, -1}) {
+                            cv::Point px = h.pixel_of(on_face + sign * dist * n);
+                            if (!h.contains(px.y, px.x)) continue;
+                            (sign > 0 ? front : behind) += h.image.at<float>(px.y, px.x);
+                        }
+                    }
+                }
+                if (front > 2 * behind && front > 5) side = 1;
+                if (behind > 2 * front && behind > 5) side = -1;
+            }
             if (side != 0) candidates.push_back({u, side, u - d, u + d});
         }
 

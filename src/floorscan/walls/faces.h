@@ -73,7 +73,8 @@ std::vector<Direction> dominant_directions(const VerticalPoints& points, const W
 struct FaceInput {
     const VerticalPoints* points = nullptr;
     const std::vector<Direction>* directions = nullptr;
-    const Raster* free = nullptr;  // free space at options.side_cell
+    const Raster* free = nullptr;        // free space at options.side_cell
+    const Raster* horizontal = nullptr;  // floor/ceiling point counts (coarser), or null
     double floor_z = 0;
     double ceiling_low_z = 0;
 };

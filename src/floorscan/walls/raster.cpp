@@ -29,8 +29,8 @@ Raster Raster::like(int type) const {
     return r;
 }
 
-Raster free_space(const FreeSpaceInput& input, double cell, int close_cells) {
-    Raster raster(input.min, input.max, cell, CV_8U);
+Raster horizontal_counts(const FreeSpaceInput& input, double cell) {
+    Raster raster(input.min, input.max, cell, CV_32F);
     const PointCloud& cloud = *input.cloud;
     const float min_nz = 0.8f;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -40,8 +40,15 @@ Raster free_space(const FreeSpaceInput& input, double cell, int close_cells) {
         bool ceiling = z > input.ceiling_low_z - 0.15 && z < input.ceiling_high_z + 0.15;
         if (!(floor || ceiling) || std::abs(cloud.normals[i].z()) < min_nz) continue;
         cv::Point px = raster.pixel_of(Vec2d(p.x(), p.y()));
-        if (raster.contains(px.y, px.x)) raster.image.at<std::uint8_t>(px.y, px.x) = 255;
+        if (raster.contains(px.y, px.x)) raster.image.at<float>(px.y, px.x) += 1;
     }
+    return raster;
+}
+
+Raster free_space(const FreeSpaceInput& input, double cell, int close_cells) {
+    Raster counts = horizontal_counts(input, cell);
+    Raster raster = counts.like(CV_8U);
+    raster.image = counts.image > 0;
     if (close_cells > 0) {
         cv::Mat kernel = cv::getStructuringElement(
             cv::MORPH_ELLIPSE, cv::Size(2 * close_cells + 1, 2 * close_cells + 1));

@@ -37,5 +37,7 @@ struct FreeSpaceInput {
     Vec2d min = Vec2d::Zero(), max = Vec2d::Zero();
 };
 Raster free_space(const FreeSpaceInput& input, double cell, int close_cells);
+// The number of those floor and ceiling points per cell (CV_32F).
+Raster horizontal_counts(const FreeSpaceInput& input, double cell);
 
 }  // namespace floorscan::walls
