@@ -72,6 +72,29 @@ TEST(EvalCli, JsonOnStdoutAndFitAlignment) {
     EXPECT_DOUBLE_EQ(j["overall"]["wall_endpoints"][0]["f1"].get<double>(), 1.0);
 }
 
+TEST(EvalCli, SimulatedGroundTruthAgainstItselfIsPerfect) {
+    const std::string dir = temp_dir("eval_sim");
+    auto sim = run_floorscan("-q simulate --preset apartment-2 --sensor ideal --points 20000 "
+                             "--rotate 25 -o '" + dir + "'");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    const std::string gt = "'" + dir + "/gt.json'";
+    for (const char* align : {"auto", "fit"}) {
+        auto r = run_floorscan("-q eval " + gt + " " + gt + " --json --align " + align);
+        ASSERT_EQ(r.exit_code, 0) << r.output;
+        const auto j = nlohmann::json::parse(r.output);
+        EXPECT_EQ(j["alignment"]["method"], std::string(align) == "fit" ? "fit" : "frames");
+        EXPECT_NEAR(j["alignment"]["rotation_deg"].get<double>(), 0.0, 1e-9) << align;
+        const auto& o = j["overall"];
+        EXPECT_GT(o["rooms"]["ground_truth"].get<int>(), 1);
+        EXPECT_DOUBLE_EQ(o["rooms"]["f1"].get<double>(), 1.0) << align;
+        EXPECT_NEAR(o["rooms"]["mean_iou"].get<double>(), 1.0, 1e-9) << align;
+        EXPECT_DOUBLE_EQ(o["corners"][0]["f1"].get<double>(), 1.0) << align;
+        EXPECT_DOUBLE_EQ(o["wall_endpoints"][0]["f1"].get<double>(), 1.0) << align;
+        EXPECT_DOUBLE_EQ(o["doors"]["recall"].get<double>(), 1.0) << align;
+        EXPECT_NEAR(o["area_error"]["max"].get<double>(), 0.0, 1e-12) << align;
+    }
+}
+
 TEST(EvalCli, BadFilesExitOneWithOneLine) {
     const std::string dir = temp_dir("eval_bad");
     write_text(dir + "/gt.json", plan_json(0.0, true));
