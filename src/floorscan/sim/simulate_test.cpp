@@ -127,17 +127,18 @@ Transformed simulate_and_read_back(const std::string& dir, const std::string& pr
 }
 
 // Points near the walls lie on the room polygon edges (the GT inner faces), within the noise.
-void expect_walls_on_gt_faces(const Transformed& t, double tolerance, double median_tolerance) {
+void expect_walls_on_gt_faces(const Transformed& t, double tolerance, double median_tolerance, double z0 = 0.2,
+                              double z1 = 2.0) {
     const model::Level& level = t.gt.levels.at(0);
     std::vector<double> dists;
     for (const auto& p : t.points_in_plan) {
-        if (p.z() < level.floor_z + 0.2 || p.z() > level.floor_z + 2.0) continue;
+        if (p.z() < level.floor_z + z0 || p.z() > level.floor_z + z1) continue;
         for (const auto& room : level.rooms) {
             double d = distance_to_edges(room.polygon, p.head<2>());
             if (d < 0.08) dists.push_back(d);
         }
     }
-    ASSERT_GT(dists.size(), 5000u);
+    ASSERT_GT(dists.size(), 1000u);
     std::sort(dists.begin(), dists.end());
     EXPECT_LT(dists[dists.size() / 2], median_tolerance);
     EXPECT_LT(dists[static_cast<std::size_t>(0.95 * dists.size())], tolerance);
@@ -169,6 +170,16 @@ TEST(Simulate, KinectNoiseStaysNearTheFaces) {
     out.format = "pcd";
     Transformed t = simulate_and_read_back(temp_dir("kinect"), "room-small", "kinect_v1", out);
     expect_walls_on_gt_faces(t, 0.03, 0.008);
+}
+
+TEST(Simulate, ApartmentWallsMeetTheRoomPolygonsAtEveryJoint) {
+    // T junctions, L corridors, lintels: with an ideal sensor the wall points of every room lie on its
+    // GT polygon. The band above the door heads and below the ceiling holds nothing but walls.
+    OutputOptions out;
+    out.rotate_deg = 12;
+    out.format = "ply";
+    Transformed t = simulate_and_read_back(temp_dir("apartment"), "apartment-4", "ideal", out);
+    expect_walls_on_gt_faces(t, 2e-4, 1e-4, 2.15, 2.5);
 }
 
 TEST(Simulate, WritesEveryFormatTheReadersAccept) {
