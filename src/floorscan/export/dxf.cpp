@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "floorscan/core/atomic_file.h"
@@ -21,6 +22,7 @@ using model::Vec2;
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kJunctionToleranceM = 0.03;
 constexpr double kTickM = 0.06;
+constexpr double kParallelSine = 0.26;  // walls turning by less than 15° count as straight on
 
 struct Layer {
     const char* name;
@@ -29,6 +31,8 @@ struct Layer {
 // ACI 7 is black on a white sheet, white on a dark one.
 constexpr Layer kLayers[] = {{"WALLS", 7}, {"DOORS", 30},     {"WINDOWS", 4},
                              {"ROOMS", 8}, {"DIMENSIONS", 5}, {"TEXT", 7}};
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 bool finite(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
 
@@ -249,6 +253,8 @@ struct PlanWall {
     double length = 0, thickness = 0;
     bool assumed = false;
     double extend_a = 0, extend_b = 0;
+    // At an L corner the outline ends on the mitre: corners on the -n and the +n face.
+    std::optional<std::pair<Vec2, Vec2>> mitre_a, mitre_b;
     std::vector<std::pair<double, double>> gaps;
 };
 
@@ -282,6 +288,7 @@ private:
         return inside >= 3;
     }
     void walls();
+    std::optional<std::pair<Vec2, Vec2>> mitre(const PlanWall& w, bool at_start) const;
     void openings();
     void rooms();
     double clearance(const Vec2& at, const Vec2& along, double width) const;
@@ -324,17 +331,70 @@ void LevelWriter::walls() {
     }
     // Ends that meet another wall reach to its far face, so outlines close at corners and tees.
     for (auto& w : walls_) {
+        // An end continued by a collinear wall needs no lengthening: the next outline goes on.
+        bool continued_a = false, continued_b = false;
         for (const auto& other : walls_) {
-            if (&other == &w) continue;
+            if (&other == &w || std::abs(cross(w.u, other.u)) > kParallelSine) continue;
+            for (const Vec2& p : {other.a, other.b}) {
+                continued_a |= (p - w.a).norm() <= kJunctionToleranceM;
+                continued_b |= (p - w.b).norm() <= kJunctionToleranceM;
+            }
+        }
+        for (const auto& other : walls_) {
+            if (&other == &w || std::abs(cross(w.u, other.u)) <= kParallelSine) continue;
             double reach = other.thickness / 2 + kJunctionToleranceM;
-            if (distance_to_segment(w.a, other.a, other.b) <= reach) {
+            if (!continued_a && distance_to_segment(w.a, other.a, other.b) <= reach) {
                 w.extend_a = std::max(w.extend_a, other.thickness / 2);
             }
-            if (distance_to_segment(w.b, other.a, other.b) <= reach) {
+            if (!continued_b && distance_to_segment(w.b, other.a, other.b) <= reach) {
                 w.extend_b = std::max(w.extend_b, other.thickness / 2);
             }
         }
     }
+    for (auto& w : walls_) {
+        w.mitre_a = mitre(w, true);
+        w.mitre_b = mitre(w, false);
+    }
+}
+
+// Where exactly two walls end at one point and turn by a clear angle, the two outlines meet on
+// the mitre line (inner face with inner face, outer with outer) instead of overlapping in a
+// corner square, so a CAD user sees one clean outline.
+std::optional<std::pair<Vec2, Vec2>> LevelWriter::mitre(const PlanWall& w, bool at_start) const {
+    Vec2 end = at_start ? w.a : w.b;
+    Vec2 into = at_start ? w.u : Vec2(-w.u);
+    const PlanWall* partner = nullptr;
+    Vec2 partner_into = Vec2::Zero();
+    for (const auto& other : walls_) {
+        if (&other == &w) continue;
+        double reach = other.thickness / 2 + kJunctionToleranceM;
+        if (distance_to_segment(end, other.a, other.b) > reach) continue;
+        bool starts = (other.a - end).norm() <= kJunctionToleranceM;
+        bool ends = (other.b - end).norm() <= kJunctionToleranceM;
+        if (partner || (!starts && !ends)) return std::nullopt;  // a tee or a crossing
+        partner = &other;
+        partner_into = starts ? other.u : Vec2(-other.u);
+    }
+    if (!partner || std::abs(cross(into, partner_into)) < kParallelSine) {
+        return std::nullopt;  // a free end, or nearly straight on (under 15°)
+    }
+    auto intersect = [](const Vec2& p, const Vec2& d, const Vec2& q, const Vec2& e) {
+        double det = d.x() * e.y() - d.y() * e.x();
+        double t = ((q - p).x() * e.y() - (q - p).y() * e.x()) / det;
+        return Vec2(p + t * d);
+    };
+    // The inner face of each wall is the one on the side of the other wall.
+    double partner_inner = partner->n.dot(into) > 0 ? 1 : -1;
+    auto corner = [&](double sign) {
+        bool inner = (w.n * sign).dot(partner_into) > 0;
+        double other_sign = inner ? partner_inner : -partner_inner;
+        return intersect(end + w.n * (sign * w.thickness / 2), into,
+                         end + partner->n * (other_sign * partner->thickness / 2), partner_into);
+    };
+    Vec2 minus = corner(-1), plus = corner(1);
+    double limit = 3 * std::max(w.thickness, partner->thickness);
+    if ((minus - end).norm() > limit || (plus - end).norm() > limit) return std::nullopt;
+    return std::make_pair(minus, plus);
 }
 
 void LevelWriter::openings() {
@@ -403,7 +463,10 @@ void LevelWriter::openings() {
         auto emit = [&](double s0, double s1) {
             if (s1 - s0 < 1e-4) return;
             Vec2 p0 = w.a + w.u * s0, p1 = w.a + w.u * s1, h = w.n * (w.thickness / 2);
-            out_.polyline("WALLS", {p0 - h, p1 - h, p1 + h, p0 + h}, true,
+            std::pair<Vec2, Vec2> start{p0 - h, p0 + h}, end{p1 - h, p1 + h};
+            if (w.mitre_a && s0 <= -w.extend_a + 1e-9) start = *w.mitre_a;
+            if (w.mitre_b && s1 >= w.length + w.extend_b - 1e-9) end = *w.mitre_b;
+            out_.polyline("WALLS", {start.first, end.first, end.second, start.second}, true,
                           w.assumed ? "DASHED" : nullptr);
         };
         for (const auto& gap : w.gaps) {

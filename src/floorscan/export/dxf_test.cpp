@@ -211,9 +211,19 @@ TEST(Dxf, RectangularRoom) {
         EXPECT_TRUE(w.linetype.empty());
         wall_area += area(w.vertices);
     }
-    // Centre lines 2 × 4.2 + 2 × 3.4, each lengthened 0.1 m at both corners, less the 0.9 m door
-    // and the 1.4 m window, all 0.2 m thick.
-    EXPECT_NEAR(wall_area, (2 * 4.4 + 2 * 3.6 - 0.9 - 1.4) * 0.2, 1e-6);
+    // Mitred at the corners, the outlines tile the ring between the 4.4 × 3.6 m outside and the
+    // 4.0 × 3.2 m inside without overlap, less the 0.9 m door and the 1.4 m window.
+    EXPECT_NEAR(wall_area, 4.4 * 3.6 - 4.0 * 3.2 - (0.9 + 1.4) * 0.2, 1e-6);
+    // Every outline corner lies on a face: the outer or inner rectangle.
+    for (const auto& w : walls) {
+        for (const auto& p : w.vertices) {
+            bool on_x = std::abs(p.x() + 0.1) < 1e-9 || std::abs(p.x() - 4.3) < 1e-9 ||
+                        std::abs(p.x() - 0.1) < 1e-9 || std::abs(p.x() - 4.1) < 1e-9;
+            bool on_y = std::abs(p.y() + 0.1) < 1e-9 || std::abs(p.y() - 3.5) < 1e-9 ||
+                        std::abs(p.y() - 0.1) < 1e-9 || std::abs(p.y() - 3.3) < 1e-9;
+            EXPECT_TRUE(on_x || on_y) << p.transpose();
+        }
+    }
 
     auto arcs = dxf.of("ARC", "DOORS");
     ASSERT_EQ(arcs.size(), 1u);
@@ -312,6 +322,12 @@ TEST(Dxf, RotatedApartmentWithAssumedThickness) {
 TEST(Dxf, LShapedLabelInTheWidePart) {
     auto plan = test_plans::l_shaped_room();
     Dxf dxf = write_and_parse(plan, "l");
+    // Mitred at the five outer corners and the inner one, the outlines tile the ring between the
+    // outer L (6.15 × 2.65 + 3.15 × 2.5) and the room, less the 0.8 m door and 1.2 m window.
+    double wall_area = 0;
+    for (const auto& w : dxf.polylines_on("WALLS")) wall_area += area(w.vertices);
+    double ring = 6.15 * 2.65 + 3.15 * 2.5 - area(plan.levels[0].rooms[0].polygon);
+    EXPECT_NEAR(wall_area, ring - (0.8 + 1.2) * 0.15, 1e-6);
     const auto& polygon = plan.levels[0].rooms[0].polygon;
     for (const auto* text : dxf.of("TEXT", "TEXT")) {
         if (text->get(1) != "Studio") continue;
