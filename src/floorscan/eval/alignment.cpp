@@ -1,6 +1,5 @@
 #include "floorscan/eval/alignment.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
