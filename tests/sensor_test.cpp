@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "floorscan/model/floor_plan.h"
 #include "support/test_support.h"
 
 namespace floorscan::testing {
@@ -157,6 +160,94 @@ TEST(SensorCli, TumAndRedwoodFramesAreReported) {
     nlohmann::json t = read_json(tum + "/metrics.json");
     EXPECT_NEAR(t["distances"][0]["zero_pixels_pct"].get<double>(), 100.0 * 58950 / 307200, 1e-6);
     EXPECT_NEAR(t["distances"][0]["mean_depth_mm"].get<double>(), 2700, 900);
+}
+
+TEST(SensorCli, ResolutionSceneFromSimulation) {
+    std::string dir = temp_dir("res");
+    auto sim = run_floorscan("sensor simulate --model kinect_v2 --distances 1200 --frames 8 "
+                             "--width 96 --height 72 -o '" + dir + "/rec'");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    auto r = run_floorscan("sensor resolution '" + dir + "/rec/scene' --regions '" + dir +
+                           "/rec/scene/regions.json' -o '" + dir + "/res'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    nlohmann::json j = read_json(dir + "/res/resolution.json");
+    ASSERT_EQ(j["regions"].size(), 5u);
+    for (const auto& region : j["regions"]) {
+        EXPECT_NEAR(region["error_mm"].get<double>(), 0.0, 1.5) << region["label"];
+    }
+    EXPECT_LT(j["mean_abs_error_mm"].get<double>(), 1.0);
+}
+
+TEST(SensorCli, RoomCheckReportsDimensionErrors) {
+    std::string dir = temp_dir("room");
+    model::FloorPlan plan;
+    model::Level level;
+    model::Room room;
+    room.id = "r1";
+    room.name = "living";
+    room.polygon = {{0, 0}, {4.05, 0}, {4.05, 3.02}, {0, 3.02}};
+    model::finish_room_geometry(room);
+    room.ceiling_height_m = 2.46;
+    level.rooms.push_back(room);
+    plan.levels.push_back(level);
+    model::save_plan(plan, dir + "/plan.json");
+    auto r = run_floorscan("sensor room --plan '" + dir + "/plan.json' --width 3.00 --length 4.00 "
+                           "--height 2.50 -o '" + dir + "/room.json'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    nlohmann::json j = read_json(dir + "/room.json");
+    EXPECT_NEAR(j["width"]["error_m"].get<double>(), 0.02, 1e-9);
+    EXPECT_NEAR(j["length"]["error_m"].get<double>(), 0.05, 1e-9);
+    EXPECT_NEAR(j["height"]["error_pct"].get<double>(), -1.6, 1e-9);
+    EXPECT_NEAR(j["max_abs_error_m"].get<double>(), 0.05, 1e-9);
+    auto bad = run_floorscan("sensor room --plan '" + dir + "/plan.json' --width 0 --length 4");
+    EXPECT_EQ(bad.exit_code, 2) << bad.output;
+}
+
+// Kinect capture without hardware: libfreenect's fakenect replays a dump of raw 11-bit
+// disparity PGMs (the layout its recorder writes) through the same API.
+TEST(SensorCli, CaptureReplaysAFakenectDump) {
+    const std::string fakenect_lib = "/usr/lib/x86_64-linux-gnu/fakenect";
+    if (!std::filesystem::exists(fakenect_lib + "/libfreenect.so")) {
+        GTEST_SKIP() << "fakenect (libfreenect-bin) is not installed";
+    }
+    std::string dump = temp_dir("dump");
+    std::string raw(640 * 480 * 2, '\0');
+    for (std::size_t i = 0; i < raw.size(); i += 2) {
+        std::uint16_t v = (i / 2) % 640 < 8 ? 2047 : 900;  // a stripe of no-return pixels
+        raw[i] = static_cast<char>(v & 0xFF);
+        raw[i + 1] = static_cast<char>(v >> 8);
+    }
+    std::string index;
+    for (int i = 0; i < 6; ++i) {
+        std::string name = "d-" + std::to_string(1 + i) + ".000000-00000" + std::to_string(i) + ".pgm";
+        write_text(dump + "/" + name, "P5 640 480 65535\n" + raw);
+        index += name + "\n";
+    }
+    write_text(dump + "/INDEX.txt", index);
+    std::string out = temp_dir("captured");
+    setenv("FAKENECT_PATH", dump.c_str(), 1);
+    const char* old_ld = std::getenv("LD_LIBRARY_PATH");
+    std::string saved = old_ld ? old_ld : "";
+    setenv("LD_LIBRARY_PATH", fakenect_lib.c_str(), 1);
+    auto r = run_floorscan("sensor capture --distance 1825 --frames 4 --rate 30 -o '" + out + "'");
+    if (old_ld) {
+        setenv("LD_LIBRARY_PATH", saved.c_str(), 1);
+    } else {
+        unsetenv("LD_LIBRARY_PATH");
+    }
+    unsetenv("FAKENECT_PATH");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_TRUE(std::filesystem::exists(out + "/kinect_1825_0" + std::to_string(i) + ".csv"));
+    }
+    auto an = run_floorscan("sensor analyze '" + out + "' -o '" + out + "/report'");
+    ASSERT_EQ(an.exit_code, 0) << an.output;
+    nlohmann::json m = read_json(out + "/report/metrics.json");
+    const auto& d = m["distances"][0];
+    EXPECT_EQ(d["frames"], 4);
+    // raw 900 -> 351.3 / (1092.5 - 900) m = 1824.9 mm (NYU model); 8 of 640 columns invalid.
+    EXPECT_NEAR(d["mean_depth_mm"].get<double>(), 351.3 / 192.5 * 1000, 0.1);
+    EXPECT_NEAR(d["zero_pixels_pct"].get<double>(), 100.0 * 8 / 640, 1e-6);
 }
 
 }  // namespace
