@@ -187,7 +187,10 @@ Layout single_room_preset(const std::string& name, double w, double d, bool furn
     return layout;
 }
 
-Layout polygon_room_preset(const std::string& name, const std::vector<Vec2>& outline, double t) {
+// One room on a centre-line outline, with a closed door in its first wall and a window in the middle
+// of wall `window_wall`.
+Layout polygon_room_preset(const std::string& name, const std::vector<Vec2>& outline, double t,
+                           std::size_t window_wall, const Vec2& inside) {
     Layout layout;
     layout.name = name;
     LayoutLevel level = make_level("Ground floor", 0, 2.6);
@@ -195,6 +198,11 @@ Layout polygon_room_preset(const std::string& name, const std::vector<Vec2>& out
     std::vector<std::string> ids;
     for (std::size_t i = 0; i < outline.size(); ++i) ids.push_back(b.wall(outline[i], outline[(i + 1) % outline.size()], t));
     b.room("Room", outline);
+    Vec2 d = (outline[1] - outline[0]).normalized();
+    b.door(ids[0], outline[0] + 1.2 * d, 0.85, false, inside);
+    const Vec2& a = outline[window_wall];
+    const Vec2& e = outline[(window_wall + 1) % outline.size()];
+    b.window(ids[window_wall], 0.5 * (a + e), std::min(1.2, (e - a).norm() - 3 * t));
     layout.levels.push_back(level);
     return layout;
 }
@@ -496,12 +504,15 @@ const std::vector<Entry>& entries() {
              l.capture.rotate_deg = 30;
              return l;
          }},
-        {"l-shape", "one L-shaped room (6 x 5 m less a 2.5 x 2 m corner)",
+        {"l-shape", "one L-shaped room (6 x 5 m less a 2.5 x 2 m corner), a door, a window",
          [] {
-             return polygon_room_preset("l-shape", {{0, 0}, {6, 0}, {6, 3}, {3.5, 3}, {3.5, 5}, {0, 5}}, 0.2);
+             return polygon_room_preset("l-shape", {{0, 0}, {6, 0}, {6, 3}, {3.5, 3}, {3.5, 5}, {0, 5}}, 0.2, 4,
+                                        {2, 2});
          }},
-        {"oblique-45", "a 5 x 4 m room with one corner cut by a 45 degree wall",
-         [] { return polygon_room_preset("oblique-45", {{0, 0}, {5, 0}, {5, 2.5}, {3.5, 4}, {0, 4}}, 0.2); }},
+        {"oblique-45", "a 5 x 4 m room with one corner cut by a 45 degree wall (with a window), a door",
+         [] {
+             return polygon_room_preset("oblique-45", {{0, 0}, {5, 0}, {5, 2.5}, {3.5, 4}, {0, 4}}, 0.2, 2, {2, 2});
+         }},
         {"cluttered-room", "a 5 x 4 m room with shelves, cupboards, sofa and bed along every wall", cluttered_room},
         {"apartment-2", "living room and bathroom off a corridor", [] { return corridor_apartment(apartment_spec(2)); }},
         {"apartment-3", "living room, bedroom, bathroom, corridor", [] { return corridor_apartment(apartment_spec(3)); }},
