@@ -69,6 +69,7 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             if (s < s0 || s > s1) continue;
             double da = a.normal.dot(xy) - a.offset;  // > 0 in front of a
             int c = static_cast<int>((s - s0) / cell), r = static_cast<int>(zr / cell);
+            if (c < 0 || c >= g.cols || r < 0 || r >= rows) continue;
             if (std::abs(da) < options.face_distance ||
                 (b && std::abs(da + thickness) < options.face_distance)) {
                 g.occ(c, r) = 1;
@@ -87,7 +88,7 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
         }
         if (median(column_fill) < 0.3) continue;
 
-        const int door_top_row = static_cast<int>(options.min_door_height / cell);
+        const int door_top_row = std::min(rows - 1, static_cast<int>(options.min_door_height / cell));
         const int sill_row = static_cast<int>(options.min_sill / cell);
         const Vec2d wall_dir = (wf.wall.end - wf.wall.start).normalized();
         auto to_wall = [&](double s) {
