@@ -3,6 +3,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -276,13 +277,29 @@ void draw_axes(Canvas& c, const Frame& f, const std::string& title, const std::s
     c.text(22, (f.top + f.bottom) / 2, yl, 14, Anchor::kMiddle, true);
 }
 
-void draw_legend(Canvas& c, const Frame& f, const std::vector<Series>& series, bool bars) {
+// The legend goes into whichever corner of the plot covers the fewest drawn points.
+void draw_legend(Canvas& c, const Frame& f, const std::vector<Series>& series, bool bars,
+                 const std::vector<std::pair<double, double>>& occupied) {
     if (series.empty()) return;
     double w = 0;
     for (const auto& s : series) w = std::max(w, 7.5 * s.name.size());
     w += 40;
     double h = 18.0 * series.size() + 8;
     double x = f.right - w - 8, y = f.top + 8;
+    std::size_t best = SIZE_MAX;
+    for (double cx : {f.right - w - 8, f.left + 8}) {
+        for (double cy : {f.top + 8, f.bottom - h - 8}) {
+            std::size_t n = 0;
+            for (const auto& [px, py] : occupied) {
+                n += px >= cx - 4 && px <= cx + w + 4 && py >= cy - 4 && py <= cy + h + 4;
+            }
+            if (n < best) {
+                best = n;
+                x = cx;
+                y = cy;
+            }
+        }
+    }
     c.rect(x, y, w, h, Color{1, 1, 1}, true);
     for (std::size_t i = 0; i < series.size(); ++i) {
         const auto& s = series[i];
@@ -321,6 +338,7 @@ void draw(Canvas& c, const LineChart& chart) {
     f.y0 = chart.y_from_zero && ylo >= 0 ? 0 : std::min(ylo - ypad, yt.front());
     f.y1 = std::max(yhi + ypad, yt.back()) + (yhi - ylo) * 0.05 * chart.series.size();
     draw_axes(c, f, chart.title, chart.x_label, chart.y_label, true);
+    std::vector<std::pair<double, double>> occupied;
     for (std::size_t k = 0; k < chart.series.size(); ++k) {
         const auto& s = chart.series[k];
         Color col = palette(s.color >= 0 ? s.color : k);
@@ -332,8 +350,17 @@ void draw(Canvas& c, const LineChart& chart) {
         if (s.markers) {
             for (const auto& [x, y] : pts) c.circle(x, y, 4, col);
         }
+        for (std::size_t i = 0; i < pts.size(); ++i) {
+            occupied.push_back(pts[i]);
+            if (i + 1 < pts.size() && s.line) {
+                for (int t = 1; t < 20; ++t) {
+                    occupied.emplace_back(pts[i].first + (pts[i + 1].first - pts[i].first) * t / 20.0,
+                                          pts[i].second + (pts[i + 1].second - pts[i].second) * t / 20.0);
+                }
+            }
+        }
     }
-    draw_legend(c, f, chart.series, false);
+    draw_legend(c, f, chart.series, false, occupied);
 }
 
 void draw(Canvas& c, const BarChart& chart) {
@@ -353,6 +380,7 @@ void draw(Canvas& c, const BarChart& chart) {
     draw_axes(c, f, chart.title, chart.x_label, chart.y_label, false);
     const double group = (f.right - f.left) / f.x1;
     const double bar = group * 0.8 / std::max<std::size_t>(1, chart.series.size());
+    std::vector<std::pair<double, double>> occupied;
     for (std::size_t k = 0; k < chart.categories.size(); ++k) {
         double gx = f.left + group * k + group * 0.1;
         c.text(gx + group * 0.4, f.bottom + 20, chart.categories[k], 12, Anchor::kMiddle);
@@ -361,9 +389,10 @@ void draw(Canvas& c, const BarChart& chart) {
             if (!std::isfinite(v) || v <= 0) continue;
             Color col = palette(chart.series[s].color >= 0 ? chart.series[s].color : s);
             c.rect(gx + bar * s, f.py(v), bar * 0.92, f.bottom - f.py(v), col);
+            for (double yy = f.py(v); yy <= f.bottom; yy += 8) occupied.emplace_back(gx + bar * s, yy);
         }
     }
-    draw_legend(c, f, chart.series, true);
+    draw_legend(c, f, chart.series, true, occupied);
 }
 
 // A perceptually ordered map from dark blue through green to yellow (viridis-like, by its
