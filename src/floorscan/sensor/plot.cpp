@@ -443,8 +443,9 @@ void draw(Canvas& c, const HeatMap& map) {
     double w = iw * scale, h = ih * scale;
     double x = 40 + (area_w - w) / 2, y = 50 + (area_h - h) / 2;
     c.image(x, y, w, h, rgb, iw, ih);
-    c.text(x + w / 2, y + h + 18, std::to_string(iw) + " x " + std::to_string(ih) +
-                                      " px (grey: no data)", 12, Anchor::kMiddle);
+    std::string note = map.note.empty() ? std::to_string(iw) + " x " + std::to_string(ih) + " px"
+                                        : map.note;
+    c.text(x + w / 2, y + h + 18, note + " (grey: no data)", 12, Anchor::kMiddle);
     // Colour bar.
     double bx = kWidth - 130, by = 60, bh = kHeight - 130;
     std::vector<unsigned char> bar(256 * 3);

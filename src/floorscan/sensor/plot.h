@@ -40,6 +40,7 @@ struct HeatMap {
     int width = 0, height = 0;
     std::vector<float> values;
     double lo = 0, hi = 0;  // colour range; equal = from the data (2nd to 98th percentile)
+    std::string note;       // under the image; default: its size
 };
 
 // Every chart renders through cairo to PNG and as plain SVG text (no ids, so several can be

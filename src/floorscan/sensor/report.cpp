@@ -38,6 +38,8 @@ plot::HeatMap heat(const std::vector<float>& img, int w, int h, const std::strin
     m.width = w / f;
     m.height = h / f;
     m.values.assign(static_cast<std::size_t>(m.width) * m.height, NAN);
+    m.note = std::to_string(w) + " x " + std::to_string(h) + " px" +
+             (f > 1 ? ", shown as " + std::to_string(f) + " x " + std::to_string(f) + " block means" : "");
     for (int y = 0; y < m.height; ++y) {
         for (int x = 0; x < m.width; ++x) {
             double s = 0;
