@@ -17,6 +17,22 @@
 #include "floorscan/render/draw.h"
 #include "floorscan/render/layout.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define FLOORSCAN_RENDER_LSAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FLOORSCAN_RENDER_LSAN 1
+#endif
+#endif
+
+#ifdef FLOORSCAN_RENDER_LSAN
+// fontconfig, which cairo's font API initialises, keeps its configuration for the life of the
+// process and never frees it; LeakSanitizer would fail every sanitized run that draws text. The
+// runtime asks every binary for these suppressions; defining them here covers the app and the
+// tests alike, and only fontconfig's own allocations are excused.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+#endif
+
 namespace floorscan::render {
 
 namespace {
