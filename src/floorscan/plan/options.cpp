@@ -26,7 +26,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RoomOptions, cell, free_close_cells, wall_ext
                                    corridor_max_width, corridor_min_aspect)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OpeningOptions, cell, face_distance, min_door_width,
                                    max_door_width, min_door_height, min_window_width, min_sill,
-                                   occluder_depth)
+                                   occluder_depth, recess)
 }  // namespace floorscan::rooms
 
 namespace floorscan::plan {

@@ -60,6 +60,10 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
         g.hidden.assign(g.occupied.size(), 0);
         const Vec2d t = a.tangent();
         const double thickness = b ? a.offset + b->offset : 0.0;
+        // Per cell and face, the mean offset of the points near the face: a closed door's leaf
+        // sits a few cm behind the face plane, so cells whose points are recessed are not wall.
+        std::vector<float> sum_a(g.occupied.size(), 0), sum_b(g.occupied.size(), 0);
+        std::vector<std::uint16_t> n_a(g.occupied.size(), 0), n_b(g.occupied.size(), 0);
         for (std::size_t i = 0; i < levelled.size(); ++i) {
             const Vec3f& p = levelled.positions[i];
             double zr = p.z() - floor_z;
@@ -67,17 +71,26 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             Vec2d xy(p.x(), p.y());
             double s = t.dot(xy);
             if (s < s0 || s > s1) continue;
-            double da = a.normal.dot(xy) - a.offset;  // > 0 in front of a
             int c = static_cast<int>((s - s0) / cell), r = static_cast<int>(zr / cell);
             if (c < 0 || c >= g.cols || r < 0 || r >= rows) continue;
-            if (std::abs(da) < options.face_distance ||
-                (b && std::abs(da + thickness) < options.face_distance)) {
-                g.occ(c, r) = 1;
+            std::size_t k = static_cast<std::size_t>(c) * rows + r;
+            double da = a.normal.dot(xy) - a.offset;  // > 0 in front of a
+            double db = b ? -(da + thickness) : 1e9;  // > 0 in front of b
+            if (std::abs(da) < options.face_distance) {
+                sum_a[k] += static_cast<float>(da);
+                ++n_a[k];
+            } else if (b && std::abs(db) < options.face_distance) {
+                sum_b[k] += static_cast<float>(db);
+                ++n_b[k];
             } else if ((da > options.face_distance && da < options.occluder_depth) ||
-                       (b && -(da + thickness) > options.face_distance &&
-                        -(da + thickness) < options.occluder_depth)) {
-                g.hid(c, r) = 1;
+                       (db > options.face_distance && db < options.occluder_depth)) {
+                g.hidden[k] = 1;
             }
+        }
+        for (std::size_t k = 0; k < g.occupied.size(); ++k) {
+            bool flush_a = n_a[k] > 0 && sum_a[k] / n_a[k] > -options.recess;
+            bool flush_b = n_b[k] > 0 && sum_b[k] / n_b[k] > -options.recess;
+            g.occupied[k] = flush_a || flush_b;
         }
         // The face must be densely observed for its empty cells to mean anything.
         std::vector<double> column_fill;
@@ -86,7 +99,7 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             for (int r = 0; r < rows; ++r) n += g.occ(c, r);
             column_fill.push_back(static_cast<double>(n) / rows);
         }
-        if (median(column_fill) < 0.3) continue;
+        if (median(column_fill) < 0.15) continue;
 
         const int door_top_row = std::min(rows - 1, static_cast<int>(options.min_door_height / cell));
         const int sill_row = static_cast<int>(options.min_sill / cell);
@@ -113,8 +126,11 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
         std::vector<bool> door_col(g.cols, false);
         for (int c = 0; c < g.cols; ++c) {
             int blocked = 0;
-            for (int r = 2; r < door_top_row - 2; ++r) blocked += g.occ(c, r) || g.hid(c, r);
-            door_col[c] = blocked <= 1;
+            // Through a door of a wall seen from both sides the other room shows up in front of
+            // the far face, so only an empty gap in both faces counts there; a wall seen from one
+            // side needs its gap not hidden by furniture.
+            for (int r = 2; r < door_top_row - 2; ++r) blocked += g.occ(c, r) || (!b && g.hid(c, r));
+            door_col[c] = blocked <= std::max(1, static_cast<int>(0.05 / cell));
         }
         std::vector<bool> used(g.cols, false);
         for (int c = 1; c < g.cols - 1;) {
@@ -128,12 +144,12 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             if (width >= options.min_door_width && width <= options.max_door_width) {
                 std::vector<double> tops;
                 for (int k = c; k <= c1; ++k) {
-                    int r = door_top_row - 4;
+                    int r = door_top_row - static_cast<int>(0.2 / cell);
                     while (r < rows && !g.occ(k, r)) ++r;
                     tops.push_back(r < rows ? r * cell : height);
                 }
                 double top = median(tops);
-                bool lintel = top < height - 2 * cell;
+                bool lintel = top < height - 0.1;
                 emit(lintel ? model::OpeningType::kDoor : model::OpeningType::kOpening, c, c1, 0.0,
                      top);
                 for (int k = c; k <= c1; ++k) used[k] = true;
@@ -157,7 +173,7 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 bool below = false, above = false;
                 for (int k = 0; k < r; ++k) below = below || g.occ(c, k) || g.hid(c, k);
                 for (int k = r1 + 1; k < rows; ++k) above = above || g.occ(c, k);
-                if (below && above && r1 - r + 1 >= 6 && r1 - r + 1 > best) {
+                if (below && above && (r1 - r + 1) * cell >= 0.3 && r1 - r + 1 > best) {
                     best = r1 - r + 1;
                     lo[c] = r;
                     hi[c] = r1;
@@ -172,7 +188,7 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             }
             int c1 = c;
             while (c1 + 1 < g.cols - 1 && lo[c1 + 1] >= 0 &&
-                   std::abs(lo[c1 + 1] - lo[c]) <= 4 && std::abs(hi[c1 + 1] - hi[c]) <= 4) {
+                   std::abs(lo[c1 + 1] - lo[c]) * cell <= 0.2 && std::abs(hi[c1 + 1] - hi[c]) * cell <= 0.2) {
                 ++c1;
             }
             double width = (c1 - c + 1) * cell;

@@ -10,7 +10,7 @@
 namespace floorscan::rooms {
 
 struct OpeningOptions {
-    double cell = 0.05;            // m, along-wall x height cells
+    double cell = 0.025;           // m, along-wall x height cells
     double face_distance = 0.05;   // m, points this close to a face are the wall
     double min_door_width = 0.6;   // m
     double max_door_width = 1.6;   // m
@@ -18,6 +18,8 @@ struct OpeningOptions {
     double min_window_width = 0.4; // m
     double min_sill = 0.3;         // m, gaps starting higher are windows
     double occluder_depth = 1.0;   // m, points this far in front of a face hide it
+    double recess = 0.012;         // m, cells whose points lie this far behind the face are a
+                                   // closed door's leaf, not wall
     void validate() const;
 };
 
