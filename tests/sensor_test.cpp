@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -219,7 +220,10 @@ TEST(SensorCli, CaptureReplaysAFakenectDump) {
     }
     std::string index;
     for (int i = 0; i < 6; ++i) {
-        std::string name = "d-" + std::to_string(1 + i) + ".000000-00000" + std::to_string(i) + ".pgm";
+        // fakenect sleeps for the gaps between these timestamps: keep them at 30 frames a second.
+        char name_buf[64];
+        std::snprintf(name_buf, sizeof name_buf, "d-%.6f-%06d.pgm", 1.0 + i / 30.0, i);
+        std::string name = name_buf;
         write_text(dump + "/" + name, "P5 640 480 65535\n" + raw);
         index += name + "\n";
     }
