@@ -21,3 +21,9 @@ if(Python3_FOUND)
     add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# The 3-scene subset of the accuracy benchmark (simulate -> plan -> eval) as a regression guard;
+# thresholds in bench/accuracy/thresholds.txt. "slow": left out of the sanitizer run.
+add_test(NAME accuracy_regression
+         COMMAND ${PROJECT_SOURCE_DIR}/bench/accuracy/regression.sh $<TARGET_FILE:floorscan>)
+set_tests_properties(accuracy_regression PROPERTIES LABELS "slow;accuracy" TIMEOUT 900)
