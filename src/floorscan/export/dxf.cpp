@@ -34,7 +34,14 @@ constexpr Layer kLayers[] = {{"WALLS", 7}, {"DOORS", 30},     {"WINDOWS", 4},
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-bool finite(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
+// Coordinates beyond 10 000 km are no building: treated like NaN, they would only collapse the
+// drawing scale (and overflow the page) for everything else.
+constexpr double kMaxCoordinateM = 1e7;
+
+bool finite(const Vec2& p) {
+    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::abs(p.x()) <= kMaxCoordinateM &&
+           std::abs(p.y()) <= kMaxCoordinateM;
+}
 
 std::string number(double v) {
     if (!std::isfinite(v)) v = 0;
@@ -630,8 +637,9 @@ void LevelWriter::run() {
     rooms();
     if (options_.dimensions) dimensions();
     if (dropped_ > 0) {
-        log::warn(log::str("dxf: level ", level_.name, ": ", dropped_,
-                           " walls, rooms or openings with non-finite coordinates left out"));
+        log::warn(log::str(
+            "dxf: level ", level_.name, ": ", dropped_,
+            " walls, rooms or openings with non-finite or out-of-range coordinates left out"));
     }
 }
 

@@ -407,6 +407,15 @@ TEST(Dxf, NonFiniteGeometryIsLeftOut) {
     EXPECT_EQ(dashed, 2);  // the north wall, split by its window, now of assumed thickness
 }
 
+TEST(Dxf, AbsurdCoordinatesAreLeftOut) {
+    auto plan = test_plans::rectangular_room();
+    plan.levels[0].walls.push_back(test_plans::wall("far", {1e300, 0}, {0, 1}));
+    Dxf dxf = write_and_parse(plan, "far");
+    expect_structure(dxf);
+    EXPECT_EQ(dxf.polylines_on("WALLS").size(), 6u);
+    EXPECT_LT(std::abs(std::stod(dxf.header("$EXTMAX", 10))), 100);
+}
+
 TEST(Dxf, BadOptions) {
     DxfOptions options;
     options.units = "in";

@@ -20,7 +20,14 @@ constexpr double kDimFirstRowPt = 9;  // first dimension line beyond a wall face
 constexpr double kTextPadPt = 1.5;    // clearance kept around every label
 constexpr double kJunctionToleranceM = 0.03;
 
-bool finite(const Vec2& p) { return std::isfinite(p.x()) && std::isfinite(p.y()); }
+// Coordinates beyond 10 000 km are no building: treated like NaN, they would only collapse the
+// drawing scale (and overflow the page) for everything else.
+constexpr double kMaxCoordinateM = 1e7;
+
+bool finite(const Vec2& p) {
+    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::abs(p.x()) <= kMaxCoordinateM &&
+           std::abs(p.y()) <= kMaxCoordinateM;
+}
 
 Vec2 page_vector(const Vec2& plan_vector) { return Vec2(plan_vector.x(), -plan_vector.y()); }
 
@@ -693,8 +700,9 @@ model::Level finite_level(const model::Level& level) {
     if (!std::isfinite(out.floor_z)) out.floor_z = 0;
     if (!std::isfinite(out.ceiling_z)) out.ceiling_z = out.floor_z;
     if (dropped > 0) {
-        log::warn(log::str("render: level ", level.name, ": ", dropped,
-                           " walls, rooms or openings with non-finite coordinates not drawn"));
+        log::warn(log::str(
+            "render: level ", level.name, ": ", dropped,
+            " walls, rooms or openings with non-finite or out-of-range coordinates not drawn"));
     }
     return out;
 }

@@ -111,7 +111,8 @@ LevelLayout layout_level(
     const model::Level& level, const RenderOptions& options, const TextMeasure& measure,
     const std::string& empty_note = "Nothing to draw: no walls or rooms were found on this level.");
 
-// Drops walls, rooms and openings with non-finite coordinates, logging how many.
+// Drops walls, rooms and openings with non-finite coordinates or beyond 10 000 km, logging how
+// many.
 model::Level finite_level(const model::Level& level);
 
 // Display strings, shared by the labels and the tests.

@@ -184,6 +184,20 @@ TEST(RenderPlan, NonFiniteCoordinatesAreDroppedNotDrawn) {
     EXPECT_NE(svg.find(">Living room</text>"), std::string::npos);
 }
 
+TEST(RenderPlan, AbsurdCoordinatesAreDroppedNotDrawn) {
+    model::FloorPlan plan = test_plans::rectangular_room();
+    plan.levels[0].walls.push_back(test_plans::wall("far", {1e300, 0}, {-1e300, 1}));
+    plan.levels[0].rooms.push_back(
+        test_plans::room("far", "Far", {{0, 0}, {1e200, 0}, {1e200, 1e200}}));
+    std::string dir = temp_dir("far");
+    render_plan(plan, dir);
+    expect_outputs(dir);
+    std::string svg = read_text(dir + "/plan.svg");
+    EXPECT_EQ(svg.find(">Far</text>"), std::string::npos);
+    // The rest keeps its 1:50 scale.
+    EXPECT_NE(svg.find("Scale 1:50 "), std::string::npos);
+}
+
 TEST(RenderPlan, BadOptionsAndLevelAreUsageErrors) {
     RenderOptions options;
     options.units = "ft";
