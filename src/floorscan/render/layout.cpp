@@ -233,17 +233,27 @@ void LevelLayouter::collect_walls() {
         walls_.push_back(w);
     }
     // Walls meet at their centre lines; lengthening an end that touches another wall by half of
-    // that wall's thickness fills the corner square and makes T-junctions flush.
-    for (std::size_t i = 0; i < walls_.size(); ++i) {
-        for (std::size_t j = 0; j < walls_.size(); ++j) {
-            if (i == j) continue;
-            const PlanWall& other = walls_[j];
-            double reach = other.thickness / 2 + kJunctionToleranceM;
-            if (distance_to_segment(walls_[i].a, other.a, other.b) <= reach) {
-                walls_[i].extend_a = std::max(walls_[i].extend_a, other.thickness / 2);
+    // that wall's thickness fills the corner square and makes T-junctions flush. An end continued
+    // by a collinear wall is left as it is, so two outlines do not overlap there.
+    auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
+    constexpr double kParallelSine = 0.26;  // under 15°
+    for (auto& w : walls_) {
+        bool continued_a = false, continued_b = false;
+        for (const auto& other : walls_) {
+            if (&other == &w || std::abs(cross(w.u, other.u)) > kParallelSine) continue;
+            for (const Vec2& p : {other.a, other.b}) {
+                continued_a |= (p - w.a).norm() <= kJunctionToleranceM;
+                continued_b |= (p - w.b).norm() <= kJunctionToleranceM;
             }
-            if (distance_to_segment(walls_[i].b, other.a, other.b) <= reach) {
-                walls_[i].extend_b = std::max(walls_[i].extend_b, other.thickness / 2);
+        }
+        for (const auto& other : walls_) {
+            if (&other == &w || std::abs(cross(w.u, other.u)) <= kParallelSine) continue;
+            double reach = other.thickness / 2 + kJunctionToleranceM;
+            if (!continued_a && distance_to_segment(w.a, other.a, other.b) <= reach) {
+                w.extend_a = std::max(w.extend_a, other.thickness / 2);
+            }
+            if (!continued_b && distance_to_segment(w.b, other.a, other.b) <= reach) {
+                w.extend_b = std::max(w.extend_b, other.thickness / 2);
             }
         }
     }
