@@ -23,6 +23,8 @@ public:
     ByteSource& operator=(const ByteSource&) = delete;
 
     bool gzip() const { return gzip_; }
+    // Size of the file on disk (compressed, for gzip).
+    std::size_t file_size() const { return file_.size(); }
     const std::string& path() const { return file_.path(); }
     // The next block; empty at the end. Valid until the next call. Throws FormatError for
     // corrupt or truncated gzip data, naming the compressed byte offset.

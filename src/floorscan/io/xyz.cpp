@@ -498,6 +498,16 @@ void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& optio
         info.left_handed = true;
     }
     info.fields = layout.names;
+    // A count line is checked against the bytes that could hold it before anyone reserves
+    // memory for it: a point line takes at least 6 bytes ("0 0 0\n"), and zlib expands by at
+    // most about 1032:1.
+    const double max_points = static_cast<double>(source.file_size()) / 6.0 * (source.gzip() ? 1032.0 : 1.0);
+    if (layout.pts && static_cast<double>(layout.pts_count) > max_points) {
+        throw FormatError("io", path, at_line(1),
+                          "the PTS count line declares " + std::to_string(layout.pts_count) +
+                              " points, more than a file of " + std::to_string(source.file_size()) +
+                              " bytes can hold");
+    }
     info.declared_points = layout.pts_count;
     XyzReader reader(path, sink, options, info, layout);
     sink.begin(info);

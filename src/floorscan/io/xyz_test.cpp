@@ -141,6 +141,10 @@ TEST(Xyz, PtsCountLineAnd3dtkHeader) {
     std::string msg = expect_format_error(dir + "/bad.pts");
     EXPECT_NE(msg.find("declares 4 points"), std::string::npos) << msg;
 
+    write_text(dir + "/absurd.pts", "4000000000000\n1 2 3\n");
+    msg = expect_format_error(dir + "/absurd.pts");
+    EXPECT_NE(msg.find("more than a file of"), std::string::npos) << msg;
+
     write_text(dir + "/scan000.3d", "360 x 225\n100 50 20\n-100 250.5 3000\n");
     Scan u = read_scan(dir + "/scan000.3d");
     ASSERT_EQ(u.cloud.size(), 2u);
