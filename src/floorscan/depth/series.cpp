@@ -195,12 +195,15 @@ std::vector<SeriesSpec> discover_series(const std::string& input, const InputOpt
         spec.distance_mm = distance;
         spec.sensor = sensor;
         spec.files.push_back(file);
+        spec.file_scales.push_back(intr ? intr->depth_scale_mm : 1.0);
         if (intr && intr->known) spec.intrinsics = intr;
     };
     if (!manifest.empty()) {
         for (const auto& r : read_manifest(manifest)) {
-            add(r.file, r.distance_mm, r.sensor.empty() ? "sensor" : r.sensor,
-                r.intrinsics.known ? std::optional<Intrinsics>(r.intrinsics) : std::nullopt);
+            if (!(r.intrinsics.depth_scale_mm > 0)) {
+                throw FormatError("depth", manifest, r.file, "depth_scale must be positive");
+            }
+            add(r.file, r.distance_mm, r.sensor.empty() ? "sensor" : r.sensor, r.intrinsics);
         }
     } else {
         std::vector<std::string> files;
@@ -253,7 +256,8 @@ void for_each_frame(SeriesSpec& spec, const InputOptions& options,
         ++count;
         consume(frame);
     };
-    for (const auto& file : spec.files) {
+    for (std::size_t fi = 0; fi < spec.files.size(); ++fi) {
+        const std::string& file = spec.files[fi];
         if (options.max_frames && count >= options.max_frames) break;
         if (is_bag(file)) {
             BagRecording rec = read_bag(file, options.max_frames ? options.max_frames - count : 0);
@@ -263,7 +267,12 @@ void for_each_frame(SeriesSpec& spec, const InputOptions& options,
             }
             for (const auto& frame : rec.frames) check(frame);
         } else {
-            check(read_frame(file, options.read));
+            DepthFrame frame = read_frame(file, options.read);
+            double scale = fi < spec.file_scales.size() ? spec.file_scales[fi] : 1.0;
+            if (scale != 1.0) {
+                for (float& v : frame.mm) v = static_cast<float>(v * scale);
+            }
+            check(frame);
         }
     }
     if (count == 0) throw InputError("depth", spec.files.empty() ? "" : spec.files[0], "", "no frames");

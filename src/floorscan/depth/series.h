@@ -15,6 +15,8 @@ struct SeriesSpec {
     double distance_mm = 0;
     std::string sensor;
     std::vector<std::string> files;    // frame files, or one .bag holding all frames
+    // Per file: millimetres per stored unit from the manifest's depth_scale (1 = as read).
+    std::vector<double> file_scales;
     std::optional<Intrinsics> intrinsics;  // from the manifest or the bag
 };
 

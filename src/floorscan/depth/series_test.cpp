@@ -53,12 +53,15 @@ TEST(Series, ReadsJsonAndCsvManifestsWithIntrinsics) {
     EXPECT_FALSE(series[1].intrinsics.has_value());
     std::string csv_dir = temp_dir("manifestcsv");
     write_text(csv_dir + "/a.csv", "1,2\n3,4\n");
-    write_text(csv_dir + "/list.csv", "file,distance_mm,sensor\na.csv,1200,k1\n");
+    write_text(csv_dir + "/list.csv", "file,distance_mm,sensor,depth_scale\na.csv,1200,k1,0.2\n");
     InputOptions opt;
     opt.manifest = csv_dir + "/list.csv";
     auto s2 = discover_series(csv_dir, opt);
     ASSERT_EQ(s2.size(), 1u);
     EXPECT_EQ(s2[0].distance_mm, 1200.0);
+    float last = 0;
+    for_each_frame(s2[0], opt, [&](const DepthFrame& f) { last = f.at(1, 1); });
+    EXPECT_FLOAT_EQ(last, 0.8f);  // 4 stored units x 0.2 mm per unit
     write_text(csv_dir + "/bad.csv", "file,distance_mm\na.csv,far\n");
     opt.manifest = csv_dir + "/bad.csv";
     EXPECT_THROW(discover_series(csv_dir, opt), FormatError);
