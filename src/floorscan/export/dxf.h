@@ -25,9 +25,10 @@ struct DxfOptions {
 // Writes an ASCII DXF R12 (AC1009) file, atomically: layers WALLS, DOORS, WINDOWS, ROOMS,
 // DIMENSIONS, TEXT; walls as closed polyline outlines (gaps at openings, DASHED where the thickness
 // is assumed), doors as leaf line + swing ARC, windows as lines, rooms as closed polylines, wall
-// and overall dimensions as lines + TEXT, room labels as TEXT. Non-finite geometry is left out
-// with a warning; an empty plan gives a valid file carrying only a note. Throws UsageError for bad
-// options and OutputError when the file cannot be written.
+// and overall dimensions as lines + TEXT, room labels as TEXT. Non-finite geometry (and any beyond
+// 10 000 km) is left out with a warning; an empty plan gives a valid file carrying only a note.
+// Throws UsageError for bad options or a level index out of range and OutputError when the file
+// cannot be written. (The namespace is `exporter`: `export` is a C++ keyword.)
 void write_dxf(const model::FloorPlan& plan, const std::string& path,
                const DxfOptions& options = {});
 

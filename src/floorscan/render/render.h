@@ -35,8 +35,9 @@ struct RenderOptions {
 // function, each atomically. The PDF has one page per level; the SVG and PNG put the levels side by
 // side, each with its title block. A plan with no levels, or a level without walls and rooms,
 // is drawn as a page carrying a note rather than refused: the pipeline decides whether that is an
-// error. Non-finite coordinates are dropped with a warning. Throws UsageError for bad options or a
-// level index out of range and OutputError when a file cannot be written.
+// error. Non-finite coordinates (and any beyond 10 000 km) are dropped with a warning. Throws
+// UsageError for bad options or a level index out of range and OutputError when a file cannot be
+// written.
 void render_plan(const model::FloorPlan& plan, const std::string& out_dir,
                  const RenderOptions& options = {});
 
