@@ -430,7 +430,7 @@ CaptureResult capture_scene(const Scene& scene, const CaptureOptions& options) {
     std::size_t wanted = options.points - box_outliers;
     // A sparse pilot pass measures how many rays return a point, so that the real pass casts about
     // the right number.
-    double pilot_rays = std::max(20000.0, 0.03 * wanted);
+    double pilot_rays = std::max(3000.0, 0.03 * wanted);
     std::size_t pilot_points = 0;
     for (const auto& f : capturer.run(pilot_rays, 1, nullptr)) pilot_points += f.points.size();
     double yield = std::max(0.02, static_cast<double>(pilot_points) / pilot_rays);

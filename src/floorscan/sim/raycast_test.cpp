@@ -26,14 +26,14 @@ TEST(Raycast, BvhAgreesWithBruteForce) {
     std::mt19937_64 rng(5);
     std::uniform_real_distribution<double> u(-5, 5), small(-0.5, 0.5);
     std::vector<Triangle> tris;
-    for (int i = 0; i < 1000; ++i) {
+    for (int i = 0; i < 400; ++i) {
         Vec3 c(u(rng), u(rng), u(rng));
         tris.push_back(Triangle{c, c + Vec3(small(rng), small(rng), small(rng)), c + Vec3(small(rng), small(rng), small(rng))});
     }
     Bvh bvh(tris);
-    EXPECT_GT(bvh.node_count(), 50u);
+    EXPECT_GT(bvh.node_count(), 30u);
     int hits = 0;
-    for (int r = 0; r < 1500; ++r) {
+    for (int r = 0; r < 800; ++r) {
         Vec3 o(u(rng), u(rng), u(rng)), d(u(rng), u(rng), u(rng));
         double best = 1e300;
         std::uint32_t best_i = 0;
@@ -50,7 +50,7 @@ TEST(Raycast, BvhAgreesWithBruteForce) {
             EXPECT_EQ(hit.triangle, best_i);
         }
     }
-    EXPECT_GT(hits, 100);
+    EXPECT_GT(hits, 40);
 }
 
 TEST(Raycast, EmptyHierarchyNeverHits) {

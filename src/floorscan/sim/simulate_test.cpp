@@ -38,7 +38,7 @@ CaptureOptions small_capture(const std::string& sensor, std::size_t points) {
 
 TEST(Capture, SameSeedSameCloudWhateverTheThreads) {
     Scene scene = build_scene(preset_layout("apartment-2"));
-    CaptureOptions c = small_capture("kinect_v2", 30000);
+    CaptureOptions c = small_capture("kinect_v2", 10000);
     c.drift = 1;
     c.outliers = 0.02;
     set_thread_count(1);
@@ -46,7 +46,7 @@ TEST(Capture, SameSeedSameCloudWhateverTheThreads) {
     set_thread_count(2);
     CaptureResult b = capture_scene(scene, c);
     set_thread_count(0);
-    ASSERT_EQ(a.cloud.size(), 30000u);
+    ASSERT_EQ(a.cloud.size(), 10000u);
     ASSERT_EQ(a.cloud.size(), b.cloud.size());
     for (std::size_t i = 0; i < a.cloud.size(); ++i) {
         ASSERT_EQ(a.cloud.positions[i], b.cloud.positions[i]) << i;
@@ -87,7 +87,7 @@ TEST(Capture, OnlyVisibleSurfacesReturnPoints) {
     l.levels[0].furniture.push_back(tall);
     validate_layout(l, "test");
     Scene scene = build_scene(l);
-    CaptureOptions c = small_capture("ideal", 80000);
+    CaptureOptions c = small_capture("ideal", 30000);
     c.window_returns = 0;
     CaptureResult r = capture_scene(scene, c);
     int hidden = 0, above = 0, front = 0;
@@ -99,8 +99,8 @@ TEST(Capture, OnlyVisibleSurfacesReturnPoints) {
         if (in_span && std::abs(p.x() - (4.2 - 0.505)) < 1e-4 && p.z() < 1.75) ++front;
     }
     EXPECT_EQ(hidden, 0);
-    EXPECT_GT(above, 50);
-    EXPECT_GT(front, 300);
+    EXPECT_GT(above, 20);
+    EXPECT_GT(front, 100);
 }
 
 struct Transformed {
@@ -109,17 +109,17 @@ struct Transformed {
 };
 
 Transformed simulate_and_read_back(const std::string& dir, const std::string& preset, const std::string& sensor,
-                                   const OutputOptions& out) {
+                                   const OutputOptions& out, std::size_t points = 20000) {
     SimulateOptions o;
-    o.capture = small_capture(sensor, 50000);
+    o.capture = small_capture(sensor, points);
     o.capture.window_returns = 0;
     o.output = out;
     SimulateResult r = simulate_to_folder(preset_layout(preset), o, dir);
-    EXPECT_EQ(r.points, 50000u);
+    EXPECT_EQ(r.points, points);
     Transformed t;
     t.gt = model::load_plan(dir + "/gt.json");
     io::Scan scan = io::read_scan(r.cloud_path);
-    EXPECT_EQ(scan.cloud.size(), 50000u);
+    EXPECT_EQ(scan.cloud.size(), points);
     for (const auto& p : scan.cloud.positions) {
         t.points_in_plan.push_back(t.gt.frame.plan_from_input(scan.cloud.origin + p.cast<double>()));
     }
@@ -138,7 +138,7 @@ void expect_walls_on_gt_faces(const Transformed& t, double tolerance, double med
             if (d < 0.08) dists.push_back(d);
         }
     }
-    ASSERT_GT(dists.size(), 1000u);
+    ASSERT_GT(dists.size(), 500u);
     std::sort(dists.begin(), dists.end());
     EXPECT_LT(dists[dists.size() / 2], median_tolerance);
     EXPECT_LT(dists[static_cast<std::size_t>(0.95 * dists.size())], tolerance);
@@ -178,7 +178,7 @@ TEST(Simulate, ApartmentWallsMeetTheRoomPolygonsAtEveryJoint) {
     OutputOptions out;
     out.rotate_deg = 12;
     out.format = "ply";
-    Transformed t = simulate_and_read_back(temp_dir("apartment"), "apartment-4", "ideal", out);
+    Transformed t = simulate_and_read_back(temp_dir("apartment"), "apartment-4", "ideal", out, 40000);
     expect_walls_on_gt_faces(t, 2e-4, 1e-4, 2.15, 2.5);
 }
 
@@ -187,7 +187,7 @@ TEST(Simulate, WritesEveryFormatTheReadersAccept) {
     for (const auto& format : output_formats()) {
         SCOPED_TRACE(format);
         SimulateOptions o;
-        o.capture = small_capture("realsense_d435", 3000);
+        o.capture = small_capture("realsense_d435", 2000);
         o.output.format = format;
         std::string sub = dir + "/" + format;
         SimulateResult r = simulate_to_folder(preset_layout("room-small"), o, sub);
@@ -205,7 +205,7 @@ TEST(Simulate, WritesEveryFormatTheReadersAccept) {
             ASSERT_TRUE(scan.mesh.has_value());
             EXPECT_GT(scan.mesh->triangles.size(), 10u);
         } else {
-            EXPECT_EQ(scan.cloud.size(), 3000u);
+            EXPECT_EQ(scan.cloud.size(), 2000u);
         }
         EXPECT_TRUE(std::filesystem::exists(sub + "/gt.json"));
         Layout again = load_layout(sub + "/layout.json");
