@@ -103,6 +103,30 @@ TEST(RenderPlan, RectangularRoomWritesThreeAgreeingFiles) {
     EXPECT_EQ(count(svg, ">3.40</text>"), 3u);
 }
 
+double attribute(const std::string& text, const std::string& name) {
+    auto at = text.find(name + "=\"");
+    return at == std::string::npos ? -1 : std::stod(text.substr(at + name.size() + 2));
+}
+
+TEST(RenderPlan, SvgPngAndPdfHaveOnePageSize) {
+    std::string dir = temp_dir("sizes");
+    render_plan(test_plans::l_shaped_room(), dir);
+    std::string svg = read_text(dir + "/plan.svg");
+    double width = attribute(svg, "width"), height = attribute(svg, "height");
+    ASSERT_GT(width, 100);
+    ASSERT_GT(height, 100);
+    std::string pdf = read_text(dir + "/plan.pdf");
+    std::smatch box;
+    ASSERT_TRUE(
+        std::regex_search(pdf, box, std::regex(R"(/MediaBox \[ *0 0 ([0-9.]+) ([0-9.]+) *\])")));
+    EXPECT_NEAR(std::stod(box[1]), width, 1e-3);
+    EXPECT_NEAR(std::stod(box[2]), height, 1e-3);
+    PngSize png = png_size(read_text(dir + "/plan.png"));
+    // The same page, scaled to at least 100 px per plan metre (1:50 puts 56.7 pt in a metre).
+    EXPECT_NEAR(png.width / width, png.height / height, 0.01);
+    EXPECT_GE(png.width / width, 100 / (72 / 0.0254 / 50) - 0.01);
+}
+
 TEST(RenderPlan, CentimetresShowInLabelsAndDimensions) {
     std::string dir = temp_dir("cm");
     RenderOptions options;
