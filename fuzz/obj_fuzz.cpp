@@ -11,8 +11,7 @@
 // libFuzzer entry: the bytes go to a temporary .obj file (the readers take paths and detect
 // the format by content), which is read whole and removed. Only floorscan::Error may escape.
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const std::string path =
-        "/tmp/floorscan_obj_fuzz_" + std::to_string(getpid()) + ".obj";
+    static const std::string path = "/tmp/floorscan_obj_fuzz_" + std::to_string(getpid()) + ".obj";
     if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
         if (size) std::fwrite(data, 1, size, f);
         std::fclose(f);

@@ -12,7 +12,8 @@ namespace {
 PointCloud box_room(float per_metre) {
     PointCloud c;
     auto add = [&](double x, double y, double z) {
-        c.positions.emplace_back(static_cast<float>(x) * per_metre, static_cast<float>(y) * per_metre,
+        c.positions.emplace_back(static_cast<float>(x) * per_metre,
+                                 static_cast<float>(y) * per_metre,
                                  static_cast<float>(z) * per_metre);
     };
     for (double a = 0; a <= 4.0; a += 0.05) {
@@ -84,8 +85,8 @@ TEST(Info, SeveralFilesMakeAListAndOverridesApply) {
     m.vertices = {Vec3f(0, 0, 0), Vec3f(4, 0, 0), Vec3f(4, 3, 0), Vec3f(0, 3, 0)};
     m.triangles = {{0, 1, 2}, {0, 2, 3}};
     io::write_obj(dir + "/b.obj", m);
-    CommandResult r = run_floorscan("info --json --units mm --up -y '" + dir + "/a.xyz' '" + dir +
-                                    "/b.obj'");
+    CommandResult r =
+        run_floorscan("info --json --units mm --up -y '" + dir + "/a.xyz' '" + dir + "/b.obj'");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     // At 1 cm spacing a 4 x 3 mm mesh is below one sample: a warning, then its vertices.
     EXPECT_NE(r.output.find("using its vertices"), std::string::npos) << r.output;

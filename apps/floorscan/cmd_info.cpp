@@ -103,8 +103,8 @@ void print_text(const cloud::LoadedScan& s) {
     std::printf("  format     %s, %s\n", io::format_name(info.format), encoding_of(info).c_str());
     std::printf("  points     %llu", static_cast<unsigned long long>(info.points));
     if (info.faces > 0 || s.from_mesh) {
-        std::printf(", faces %llu (sampled to %zu points)", static_cast<unsigned long long>(info.faces),
-                    s.cloud.size());
+        std::printf(", faces %llu (sampled to %zu points)",
+                    static_cast<unsigned long long>(info.faces), s.cloud.size());
     }
     std::printf("\n  fields    ");
     for (const auto& f : info.fields) std::printf(" %s", f.c_str());

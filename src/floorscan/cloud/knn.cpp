@@ -1,9 +1,8 @@
 #include "floorscan/cloud/knn.h"
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <limits>
+#include <nanoflann.hpp>
 
 #include "floorscan/core/error.h"
 

@@ -25,7 +25,8 @@ TEST(KdTree, KnnMatchesBruteForce) {
     auto queries = random_points(50, 2);
     for (const auto& q : queries) {
         std::vector<std::pair<float, std::uint32_t>> brute;
-        for (std::uint32_t i = 0; i < pts.size(); ++i) brute.push_back({(pts[i] - q).squaredNorm(), i});
+        for (std::uint32_t i = 0; i < pts.size(); ++i)
+            brute.push_back({(pts[i] - q).squaredNorm(), i});
         std::sort(brute.begin(), brute.end());
         auto nn = tree.knn(q, 7);
         ASSERT_EQ(nn.size(), 7u);

@@ -105,7 +105,8 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
     } else if (out.info.unit_to_m && *out.info.unit_to_m > 0) {
         known = *out.info.unit_to_m;
         out.units = "declared";
-        units_evidence = out.info.unit_evidence.empty() ? "declared by the file" : out.info.unit_evidence;
+        units_evidence =
+            out.info.unit_evidence.empty() ? "declared by the file" : out.info.unit_evidence;
         for (const char* u : {"m", "cm", "mm", "in", "ft"}) {
             if (std::abs(unit_scale(u) - known) < 1e-12) out.units = u;
         }
@@ -129,8 +130,8 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
         cloud = io::sample_mesh(*mesh, sampling);
         if (cloud.empty()) {
             // A mesh smaller than one sample keeps its vertices.
-            log::warn(log::str(path, ": the mesh area is below one sample at ", options.mesh_spacing_m,
-                               " m spacing; using its vertices"));
+            log::warn(log::str(path, ": the mesh area is below one sample at ",
+                               options.mesh_spacing_m, " m spacing; using its vertices"));
             for (const auto& v : mesh->vertices) {
                 if (v.allFinite()) cloud.positions.push_back(v);
             }
@@ -150,8 +151,10 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
             out.units = guess.units;
             units_evidence = guess.evidence;
             if (sink.provisional() > 0 && std::abs(sink.provisional() - known) > 1e-12) {
-                log::warn(log::str(path, ": the voxel grid was sized for other units than the "
-                                         "ones finally detected (", out.units, "); voxel size is off by ",
+                log::warn(log::str(path,
+                                   ": the voxel grid was sized for other units than the "
+                                   "ones finally detected (",
+                                   out.units, "); voxel size is off by ",
                                    known / sink.provisional()));
             }
         }
@@ -161,9 +164,9 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
         }
     }
     if (cloud.empty()) {
-        throw InputError("cloud", path, "", "no valid points (" +
-                                                std::to_string(out.info.dropped_invalid) +
-                                                " dropped as NaN/Inf)");
+        throw InputError("cloud", path, "",
+                         "no valid points (" + std::to_string(out.info.dropped_invalid) +
+                             " dropped as NaN/Inf)");
     }
     out.scale_to_m = known;
     out.units_evidence = units_evidence;

@@ -9,10 +9,10 @@
 namespace floorscan::cloud {
 
 struct LoadOptions {
-    std::string units = "auto";   // m|cm|mm|in|ft|auto
-    std::string up = "auto";      // auto|+x|-x|+y|-y|+z|-z
-    double mesh_spacing_m = 0.01; // surface sampling spacing for meshes (m)
-    double voxel_m = 0;           // > 0: downsample while reading (m), bounded memory
+    std::string units = "auto";    // m|cm|mm|in|ft|auto
+    std::string up = "auto";       // auto|+x|-x|+y|-y|+z|-z
+    double mesh_spacing_m = 0.01;  // surface sampling spacing for meshes (m)
+    double voxel_m = 0;            // > 0: downsample while reading (m), bounded memory
     void validate() const;
 };
 
@@ -26,15 +26,15 @@ struct LoadedScan {
     PointCloud cloud;  // metres, z up; meshes are sampled at mesh_spacing_m
     Eigen::Matrix3d up_rotation = Eigen::Matrix3d::Identity();
     double scale_to_m = 1;
-    std::string units;            // the unit chosen, e.g. "cm"
-    std::string units_evidence;   // why
-    std::string up_axis;          // the input axis that points up, e.g. "+y"
-    std::string up_evidence;      // why
+    std::string units;           // the unit chosen, e.g. "cm"
+    std::string units_evidence;  // why
+    std::string up_axis;         // the input axis that points up, e.g. "+y"
+    std::string up_evidence;     // why
     double read_seconds = 0;
     Eigen::Matrix3d handedness = Eigen::Matrix3d::Identity();
     Eigen::Matrix3d plan_from_input = Eigen::Matrix3d::Identity();
-    double spacing_m = 0;         // median nearest-neighbour distance of `cloud` (m)
-    bool from_mesh = false;       // `cloud` was sampled from the file's faces
+    double spacing_m = 0;    // median nearest-neighbour distance of `cloud` (m)
+    bool from_mesh = false;  // `cloud` was sampled from the file's faces
 };
 
 // Reads any supported file (io::read_points), samples meshes, detects or applies units and the

@@ -78,7 +78,8 @@ double median_spacing(const std::vector<Vec3f>& points, std::size_t queries,
     for (std::size_t q = 0; q < n; ++q) {
         std::size_t i = n == pts.size() ? q : pick(rng);
         if (!pts[i].allFinite()) continue;
-        // A few neighbours so that exact duplicates of the query do not hide the nearest distinct one.
+        // A few neighbours so that exact duplicates of the query do not hide the nearest distinct
+        // one.
         tree.knn(pts[i], 8, nn);
         for (const auto& h : nn) {
             if (h.distance_sq > 0) {

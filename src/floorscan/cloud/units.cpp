@@ -18,7 +18,7 @@ struct Unit {
     double prior;  // extra cost: imperial units are the exception in scan files
 };
 constexpr Unit kUnits[] = {
-    {"m", 1.0, 0.0}, {"cm", 0.01, 0.05}, {"mm", 0.001, 0.05},
+    {"m", 1.0, 0.0},     {"cm", 0.01, 0.05},  {"mm", 0.001, 0.05},
     {"ft", 0.3048, 0.6}, {"in", 0.0254, 0.6},
 };
 
@@ -42,7 +42,8 @@ double unit_scale(const std::string& units) {
     for (const auto& u : kUnits) {
         if (units == u.name) return u.scale;
     }
-    throw UsageError("cloud", "", "", "unknown units '" + units + "' (expected m, cm, mm, in, ft or auto)");
+    throw UsageError("cloud", "", "",
+                     "unknown units '" + units + "' (expected m, cm, mm, in, ft or auto)");
 }
 
 Bounds3 robust_bounds(const PointCloud& cloud, double low_fraction, double high_fraction) {
@@ -60,7 +61,8 @@ Bounds3 robust_bounds(const PointCloud& cloud, double low_fraction, double high_
         }
         if (v.empty()) return Bounds3{};
         auto at = [&](double f) {
-            auto k = static_cast<std::size_t>(std::clamp(f, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+            auto k = static_cast<std::size_t>(std::clamp(f, 0.0, 1.0) *
+                                              static_cast<double>(v.size() - 1));
             std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
             return static_cast<double>(v[k]);
         };
@@ -100,7 +102,8 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
     if (candidates[1].cost - candidates[0].cost < 1.0) {
         PointCloud sample;
         std::size_t step = std::max<std::size_t>(1, cloud.size() / 300000);
-        for (std::size_t i = 0; i < cloud.size(); i += step) sample.positions.push_back(cloud.positions[i]);
+        for (std::size_t i = 0; i < cloud.size(); i += step)
+            sample.positions.push_back(cloud.positions[i]);
         for (int c = 0; c < 2; ++c) {
             PointCloud scaled = sample;
             auto k = static_cast<float>(candidates[c].unit->scale);
@@ -120,12 +123,12 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
     UnitsGuess g;
     g.units = u->name;
     g.scale_to_m = u->scale;
-    g.evidence = "robust extent " + fmt(e.x()) + " x " + fmt(e.y()) + " x " + fmt(e.z()) +
-                 " file units";
+    g.evidence =
+        "robust extent " + fmt(e.x()) + " x " + fmt(e.y()) + " x " + fmt(e.z()) + " file units";
     if (spacing > 0) g.evidence += ", spacing " + fmt(spacing);
     if (magnitude >= 250 && magnitude <= 1e4) g.evidence += ", values up to " + fmt(magnitude);
-    g.evidence += std::string("; as ") + u->name + ": " + fmt(largest * u->scale) +
-                  " m across, " + fmt(smallest * u->scale) + " m thinnest";
+    g.evidence += std::string("; as ") + u->name + ": " + fmt(largest * u->scale) + " m across, " +
+                  fmt(smallest * u->scale) + " m thinnest";
     if (spacing > 0) g.evidence += ", spacing " + fmt(spacing * u->scale) + " m";
     if (best.storey > 0) g.evidence += ", floor to ceiling " + fmt(best.storey) + " m";
     if (best.cost > 1.0) {

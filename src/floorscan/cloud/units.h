@@ -10,9 +10,9 @@ namespace floorscan::cloud {
 double unit_scale(const std::string& units);
 
 struct UnitsGuess {
-    std::string units;       // "m", "cm", "mm", "in" or "ft"
-    double scale_to_m = 1;   // metres per file unit
-    std::string evidence;    // the measurements behind the choice
+    std::string units;      // "m", "cm", "mm", "in" or "ft"
+    double scale_to_m = 1;  // metres per file unit
+    std::string evidence;   // the measurements behind the choice
 };
 
 // Guesses the length unit of an indoor scan from its robust extent (1st to 99th percentile per

@@ -16,7 +16,8 @@ PointCloud room(double step, unsigned seed = 1) {
     std::normal_distribution<float> noise(0.0f, 0.003f);
     PointCloud c;
     auto add = [&](double x, double y, double z) {
-        c.positions.emplace_back(static_cast<float>(x) + noise(rng), static_cast<float>(y) + noise(rng),
+        c.positions.emplace_back(static_cast<float>(x) + noise(rng),
+                                 static_cast<float>(y) + noise(rng),
                                  static_cast<float>(z) + noise(rng));
     };
     const double w = 5, d = 4, h = 2.7;

@@ -12,22 +12,22 @@ namespace floorscan::cloud {
 
 namespace {
 
-constexpr double kBin = 0.02;            // histogram bin (m)
-constexpr double kVoxel = 0.05;          // area weighting: one point per 5 cm voxel
-constexpr double kPeakHalfWidth = 0.06;  // a floor or ceiling is thinner than +-6 cm
-constexpr double kMinStorey = 1.5;       // floor and ceiling are at least this far apart (m)
-constexpr double kTypicalStorey = 2.8;   // m
-constexpr double kStoreyTolerance = 1.3; // factor either way without penalty
+constexpr double kBin = 0.02;             // histogram bin (m)
+constexpr double kVoxel = 0.05;           // area weighting: one point per 5 cm voxel
+constexpr double kPeakHalfWidth = 0.06;   // a floor or ceiling is thinner than +-6 cm
+constexpr double kMinStorey = 1.5;        // floor and ceiling are at least this far apart (m)
+constexpr double kTypicalStorey = 2.8;    // m
+constexpr double kStoreyTolerance = 1.3;  // factor either way without penalty
 constexpr std::size_t kMaxInput = 4000000;
 
 struct AxisScore {
     double score = 0;
-    double low_peak = 0, high_peak = 0;    // fraction of points in the end peaks above background
-    double beyond = 0;                     // fraction of points outside the two peaks
-    double normal_fraction = 0;            // fraction of normals within ~18 degrees of the axis
-    double floor_at = 0, ceiling_at = 0;   // peak positions (m)
-    double below_mid = 0, above_mid = 0;   // points between the peaks, lower and upper half
-    double normal_sign = 0;                // mean sign of horizontal normals between the peaks
+    double low_peak = 0, high_peak = 0;   // fraction of points in the end peaks above background
+    double beyond = 0;                    // fraction of points outside the two peaks
+    double normal_fraction = 0;           // fraction of normals within ~18 degrees of the axis
+    double floor_at = 0, ceiling_at = 0;  // peak positions (m)
+    double below_mid = 0, above_mid = 0;  // points between the peaks, lower and upper half
+    double normal_sign = 0;               // mean sign of horizontal normals between the peaks
 };
 
 std::string fmt(double v, const char* f = "%.2f") {
@@ -47,7 +47,8 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     std::vector<float> sorted = v;
     auto at = [&](double f) {
         auto k = static_cast<std::size_t>(f * static_cast<double>(sorted.size() - 1));
-        std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
+        std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k),
+                         sorted.end());
         return static_cast<double>(sorted[k]);
     };
     double lo = at(0.01), hi = at(0.99);
@@ -71,7 +72,8 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     auto sum = [&](std::ptrdiff_t a, std::ptrdiff_t b) {  // bins [a, b]
         a = std::clamp<std::ptrdiff_t>(a, 0, size);
         b = std::clamp<std::ptrdiff_t>(b + 1, 0, size);
-        return b > a ? prefix[static_cast<std::size_t>(b)] - prefix[static_cast<std::size_t>(a)] : 0.0;
+        return b > a ? prefix[static_cast<std::size_t>(b)] - prefix[static_cast<std::size_t>(a)]
+                     : 0.0;
     };
     // A thin peak stands out from the bins 20-50 cm to either side; the emptier side is the
     // reference, so a floor with nothing below it is not penalised for furniture above it.
@@ -81,10 +83,11 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
         double width = static_cast<double>(2 * half + 1);
         double below = sum(i - far, i - near) / static_cast<double>(far - near + 1);
         double above = sum(i + near, i + far) / static_cast<double>(far - near + 1);
-        strength[static_cast<std::size_t>(i)] = std::max(0.0, window - width * std::min(below, above));
+        strength[static_cast<std::size_t>(i)] =
+            std::max(0.0, window - width * std::min(below, above));
     }
-    auto first = static_cast<std::size_t>(
-        std::max_element(strength.begin(), strength.end()) - strength.begin());
+    auto first = static_cast<std::size_t>(std::max_element(strength.begin(), strength.end()) -
+                                          strength.begin());
     const auto gap = static_cast<std::ptrdiff_t>(std::lround(kMinStorey / bin));
     std::size_t second = first;
     double best = -1;
@@ -102,7 +105,8 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     // The peak's position is the mean of its window (flat-topped windows make argmax coarse).
     auto centre = [&](std::size_t i) {
         double weight = 0, moment = 0;
-        for (std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) - half; j <= static_cast<std::ptrdiff_t>(i) + half; ++j) {
+        for (std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) - half;
+             j <= static_cast<std::ptrdiff_t>(i) + half; ++j) {
             if (j < 0 || j >= size) continue;
             double h = hist[static_cast<std::size_t>(j)];
             weight += h;
@@ -116,8 +120,10 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     double inner_lo = s.floor_at + 0.2, inner_hi = s.ceiling_at - 0.2;
     double below = 0, above = 0;
     for (float c : v) {
-        if (c > inner_lo && c < mid) below += 1;
-        else if (c >= mid && c < inner_hi) above += 1;
+        if (c > inner_lo && c < mid)
+            below += 1;
+        else if (c >= mid && c < inner_hi)
+            above += 1;
     }
     s.below_mid = below / n;
     s.above_mid = above / n;
@@ -171,8 +177,9 @@ Eigen::Matrix3d up_rotation(const std::string& axis) {
     } else if (axis == "-x") {
         r << 0, 0, 1, 0, 1, 0, -1, 0, 0;
     } else {
-        throw UsageError("cloud", "", "", "unknown up axis '" + axis +
-                                              "' (expected +x, -x, +y, -y, +z, -z or auto)");
+        throw UsageError(
+            "cloud", "", "",
+            "unknown up axis '" + axis + "' (expected +x, -x, +y, -y, +z, -z or auto)");
     }
     return r;
 }
@@ -227,8 +234,8 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
     g.floor_at = floor_at;
     g.ceiling_at = ceiling_at;
     g.peak_fraction = s.high_peak > 0 ? s.low_peak + s.high_peak : 0.0;
-    g.evidence = std::string("floor/ceiling peaks along ") + names[best] + " at " +
-                 fmt(floor_at) + " and " + fmt(ceiling_at) + " m holding " +
+    g.evidence = std::string("floor/ceiling peaks along ") + names[best] + " at " + fmt(floor_at) +
+                 " and " + fmt(ceiling_at) + " m holding " +
                  fmt(100 * (s.low_peak + s.high_peak), "%.1f") + "% of the surface";
     g.evidence += " (scores x " + fmt(scores[0].score, "%.3f") + ", y " +
                   fmt(scores[1].score, "%.3f") + ", z " + fmt(scores[2].score, "%.3f") + "); ";

@@ -17,7 +17,8 @@ PointCloud room(double step, bool normals) {
     std::normal_distribution<float> noise(0.0f, 0.004f);
     PointCloud c;
     auto add = [&](double x, double y, double z, Vec3f n) {
-        c.positions.emplace_back(static_cast<float>(x) + noise(rng), static_cast<float>(y) + noise(rng),
+        c.positions.emplace_back(static_cast<float>(x) + noise(rng),
+                                 static_cast<float>(y) + noise(rng),
                                  static_cast<float>(z) + noise(rng));
         if (normals) c.normals.push_back(n);
     };
@@ -51,9 +52,9 @@ PointCloud transformed(PointCloud c, const Eigen::Matrix3f& m) {
 }
 
 TEST(UpAxis, RotationsAreProperAndMapTheAxisToZ) {
-    const std::pair<const char*, Vec3d> axes[] = {
-        {"+x", Vec3d::UnitX()}, {"-x", -Vec3d::UnitX()}, {"+y", Vec3d::UnitY()},
-        {"-y", -Vec3d::UnitY()}, {"+z", Vec3d::UnitZ()}, {"-z", -Vec3d::UnitZ()}};
+    const std::pair<const char*, Vec3d> axes[] = {{"+x", Vec3d::UnitX()}, {"-x", -Vec3d::UnitX()},
+                                                  {"+y", Vec3d::UnitY()}, {"-y", -Vec3d::UnitY()},
+                                                  {"+z", Vec3d::UnitZ()}, {"-z", -Vec3d::UnitZ()}};
     for (const auto& [name, axis] : axes) {
         Eigen::Matrix3d r = up_rotation(name);
         EXPECT_NEAR(r.determinant(), 1.0, 1e-12) << name;

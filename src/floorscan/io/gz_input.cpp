@@ -60,7 +60,8 @@ std::string_view ByteSource::next() {
                 break;
             }
             if (!is_gzip(tail)) {
-                throw FormatError("io", path(), at_byte(consumed), "unexpected data after the gzip stream");
+                throw FormatError("io", path(), at_byte(consumed),
+                                  "unexpected data after the gzip stream");
             }
             inflateReset(&z);
             inflater_->member_done = false;
@@ -79,8 +80,9 @@ std::string_view ByteSource::next() {
         }
         if (rc != Z_OK && rc != Z_BUF_ERROR) {
             std::size_t at = static_cast<std::size_t>(z.next_in - base);
-            throw FormatError("io", path(), at_byte(at),
-                              std::string("corrupt gzip data: ") + (z.msg ? z.msg : "inflate failed"));
+            throw FormatError(
+                "io", path(), at_byte(at),
+                std::string("corrupt gzip data: ") + (z.msg ? z.msg : "inflate failed"));
         }
     }
     std::string_view block(out_.data(), produced);

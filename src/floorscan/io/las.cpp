@@ -32,8 +32,16 @@ T get(const char* base, std::size_t offset) {
 }
 
 std::vector<std::string> field_names(int format) {
-    std::vector<std::string> f = {"x", "y", "z", "intensity", "return_number", "number_of_returns",
-                                  "classification", "scan_angle", "user_data", "point_source_id"};
+    std::vector<std::string> f = {"x",
+                                  "y",
+                                  "z",
+                                  "intensity",
+                                  "return_number",
+                                  "number_of_returns",
+                                  "classification",
+                                  "scan_angle",
+                                  "user_data",
+                                  "point_source_id"};
     if (format == 1 || format >= 3) f.push_back("gps_time");
     if (kRgbOffset[format]) {
         f.push_back("red");
@@ -47,22 +55,25 @@ std::vector<std::string> field_names(int format) {
 
 }  // namespace
 
-void read_las(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info) {
+void read_las(const std::string& path, PointSink& sink, const ReadOptions& options,
+              FileInfo& info) {
     MappedFile file(path);
     const char* d = file.data();
     const std::size_t size = file.size();
     info.format = Format::kLas;
     if (size < kHeader12) {
-        throw FormatError("io", path, at_byte(size),
-                          "truncated LAS header (" + std::to_string(size) + " bytes, at least 227 expected)");
+        throw FormatError(
+            "io", path, at_byte(size),
+            "truncated LAS header (" + std::to_string(size) + " bytes, at least 227 expected)");
     }
-    if (std::memcmp(d, "LASF", 4) != 0) throw FormatError("io", path, at_byte(0), "no LASF signature");
+    if (std::memcmp(d, "LASF", 4) != 0)
+        throw FormatError("io", path, at_byte(0), "no LASF signature");
     const int major = get<std::uint8_t>(d, 24);
     const int minor = get<std::uint8_t>(d, 25);
     if (major != 1 || minor > 4) {
         throw FormatError("io", path, at_byte(24),
-                          "unsupported LAS version " + std::to_string(major) + "." + std::to_string(minor) +
-                              " (1.0 to 1.4 expected)");
+                          "unsupported LAS version " + std::to_string(major) + "." +
+                              std::to_string(minor) + " (1.0 to 1.4 expected)");
     }
     const std::size_t header_size = get<std::uint16_t>(d, 94);
     const std::size_t min_header = minor >= 4 ? kHeader14 : minor == 3 ? kHeader13 : kHeader12;
@@ -84,19 +95,21 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
     if (format_byte & 0xC0) refuse_laz(path);
     const int format = format_byte;
     if (format > 10) {
-        throw FormatError("io", path, at_byte(104),
-                          "unknown point data format " + std::to_string(format) + " (0 to 10 expected)");
+        throw FormatError(
+            "io", path, at_byte(104),
+            "unknown point data format " + std::to_string(format) + " (0 to 10 expected)");
     }
     if (format > 5 && minor < 4) {
         throw FormatError("io", path, at_byte(104),
-                          "point data format " + std::to_string(format) + " needs LAS 1.4, file is 1." +
-                              std::to_string(minor));
+                          "point data format " + std::to_string(format) +
+                              " needs LAS 1.4, file is 1." + std::to_string(minor));
     }
     const std::size_t record = get<std::uint16_t>(d, 105);
     if (record < kRecordSize[format]) {
         throw FormatError("io", path, at_byte(105),
-                          "point record length " + std::to_string(record) + " is shorter than format " +
-                              std::to_string(format) + " needs (" + std::to_string(kRecordSize[format]) + ")");
+                          "point record length " + std::to_string(record) +
+                              " is shorter than format " + std::to_string(format) + " needs (" +
+                              std::to_string(kRecordSize[format]) + ")");
     }
     std::uint64_t count = get<std::uint32_t>(d, 107);
     if (minor >= 4) {
@@ -105,7 +118,8 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
             if (count != 0 && count != extended) {
                 throw FormatError("io", path, at_byte(247),
                                   "the legacy point count " + std::to_string(count) +
-                                      " disagrees with the LAS 1.4 count " + std::to_string(extended));
+                                      " disagrees with the LAS 1.4 count " +
+                                      std::to_string(extended));
             }
             count = extended;
         }
@@ -114,8 +128,9 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
     if (count > available) {
         throw FormatError("io", path, at_byte(size),
                           "the header declares " + std::to_string(count) + " points of " +
-                              std::to_string(record) + " bytes from byte " + std::to_string(data_offset) +
-                              ", but the file holds only " + std::to_string(available));
+                              std::to_string(record) + " bytes from byte " +
+                              std::to_string(data_offset) + ", but the file holds only " +
+                              std::to_string(available));
     }
     Vec3d scale(get<double>(d, 131), get<double>(d, 139), get<double>(d, 147));
     Vec3d offset(get<double>(d, 155), get<double>(d, 163), get<double>(d, 171));
@@ -136,7 +151,8 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
         std::uint64_t probe = std::min<std::uint64_t>(count, 100000);
         for (std::uint64_t i = 0; i < probe && !sixteen_bit; ++i) {
             const char* r = points + i * record + rgb;
-            for (int c = 0; c < 3; ++c) sixteen_bit = sixteen_bit || get<std::uint16_t>(r, 2 * c) > 255;
+            for (int c = 0; c < 3; ++c)
+                sixteen_bit = sixteen_bit || get<std::uint16_t>(r, 2 * c) > 255;
         }
     }
     Vec3d origin = Vec3d::Zero();
@@ -150,7 +166,8 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
     sink.begin(info);
     PointCloud chunk;
     chunk.origin = origin;
-    std::size_t chunk_size = std::min<std::uint64_t>(options.chunk_points, std::max<std::uint64_t>(count, 1));
+    std::size_t chunk_size =
+        std::min<std::uint64_t>(options.chunk_points, std::max<std::uint64_t>(count, 1));
     chunk.positions.reserve(chunk_size);
     for (std::uint64_t i = 0; i < count; ++i) {
         const char* r = points + i * record;

@@ -63,16 +63,20 @@ std::string make_las(int minor, int format, const std::vector<LasPoint>& pts, do
     return s;
 }
 
-const std::vector<LasPoint> kPoints = {
-    {1000, 2000, 3000, 10, 65535, 0, 256 * 7}, {-1500, 0, 250, 20, 0, 65535, 0}, {0, 1, 2, 30, 0, 0, 0}};
+const std::vector<LasPoint> kPoints = {{1000, 2000, 3000, 10, 65535, 0, 256 * 7},
+                                       {-1500, 0, 250, 20, 0, 65535, 0},
+                                       {0, 1, 2, 30, 0, 0, 0}};
 
 TEST(Las, FormatsWithScaleAndOffset) {
     auto dir = temp_dir("las");
-    struct Case { int minor, format; };
+    struct Case {
+        int minor, format;
+    };
     for (Case c : {Case{2, 0}, Case{2, 1}, Case{2, 2}, Case{2, 3}, Case{0, 1}, Case{3, 3},
                    Case{4, 6}, Case{4, 7}, Case{4, 8}, Case{4, 10}}) {
         SCOPED_TRACE("LAS 1." + std::to_string(c.minor) + " format " + std::to_string(c.format));
-        std::string path = dir + "/f" + std::to_string(c.format) + "_" + std::to_string(c.minor) + ".las";
+        std::string path =
+            dir + "/f" + std::to_string(c.format) + "_" + std::to_string(c.minor) + ".las";
         write_text(path, make_las(c.minor, c.format, kPoints, 0.001, Vec3d(10, 20, 30), 3));
         EXPECT_EQ(detect_format(path), Format::kLas);
         Scan s = read_scan(path);
@@ -177,12 +181,14 @@ TEST(Las, BadHeadersAreRejectedBeforeAllocating) {
     std::string format = good;
     put_at<std::uint8_t>(format, 104, 11);
     write_text(dir + "/format.las", format);
-    EXPECT_NE(error_of(dir + "/format.las").find("unknown point data format 11"), std::string::npos);
+    EXPECT_NE(error_of(dir + "/format.las").find("unknown point data format 11"),
+              std::string::npos);
 
     std::string version = good;
     put_at<std::uint8_t>(version, 25, 9);
     write_text(dir + "/version.las", version);
-    EXPECT_NE(error_of(dir + "/version.las").find("unsupported LAS version 1.9"), std::string::npos);
+    EXPECT_NE(error_of(dir + "/version.las").find("unsupported LAS version 1.9"),
+              std::string::npos);
 
     std::string scale = good;
     put_at<double>(scale, 131, 0.0);

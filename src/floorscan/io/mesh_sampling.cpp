@@ -12,8 +12,8 @@ namespace floorscan::io {
 
 namespace {
 
-bool corners(const TriangleMesh& mesh, const std::array<std::uint32_t, 3>& t, Vec3d& a,
-             Vec3d& b, Vec3d& c) {
+bool corners(const TriangleMesh& mesh, const std::array<std::uint32_t, 3>& t, Vec3d& a, Vec3d& b,
+             Vec3d& c) {
     const auto n = mesh.vertices.size();
     if (t[0] >= n || t[1] >= n || t[2] >= n) return false;
     a = mesh.vertices[t[0]].cast<double>();
@@ -50,8 +50,8 @@ PointCloud sample_mesh(const TriangleMesh& mesh, const MeshSamplingOptions& opti
     if (expected > static_cast<double>(options.max_samples)) {
         cell = area / static_cast<double>(options.max_samples);
         log::warn(log::str("mesh sampling: ", static_cast<std::uint64_t>(expected),
-                           " samples at spacing ", options.spacing, " exceed the limit; using spacing ",
-                           std::sqrt(cell)));
+                           " samples at spacing ", options.spacing,
+                           " exceed the limit; using spacing ", std::sqrt(cell)));
         expected = static_cast<double>(options.max_samples);
     }
     const bool colors = mesh.vertex_colors.size() == mesh.vertices.size() && !mesh.vertices.empty();
@@ -98,7 +98,8 @@ PointCloud sample_mesh(const TriangleMesh& mesh, const MeshSamplingOptions& opti
                 Rgb8 col{};
                 for (int ch = 0; ch < 3; ++ch) {
                     double value = (1 - u - v) * mesh.vertex_colors[t[0]][ch] +
-                                   u * mesh.vertex_colors[t[1]][ch] + v * mesh.vertex_colors[t[2]][ch];
+                                   u * mesh.vertex_colors[t[1]][ch] +
+                                   v * mesh.vertex_colors[t[2]][ch];
                     col[ch] = static_cast<std::uint8_t>(std::lround(std::clamp(value, 0.0, 255.0)));
                 }
                 out.colors.push_back(col);

@@ -7,9 +7,9 @@
 namespace floorscan::io {
 
 struct MeshSamplingOptions {
-    double spacing = 0.01;                   // mean distance between samples, mesh units (m)
-    std::uint64_t seed = 1;                  // same seed, same samples
-    std::size_t max_samples = 100'000'000;   // the spacing is widened (with a warning) beyond this
+    double spacing = 0.01;                  // mean distance between samples, mesh units (m)
+    std::uint64_t seed = 1;                 // same seed, same samples
+    std::size_t max_samples = 100'000'000;  // the spacing is widened (with a warning) beyond this
     void validate() const;
 };
 

@@ -11,7 +11,8 @@ namespace {
 // A w x h rectangle at height z as two triangles, winding facing +z or -z.
 void add_rect(TriangleMesh& m, float w, float h, float z, bool up) {
     auto base = static_cast<std::uint32_t>(m.vertices.size());
-    m.vertices.insert(m.vertices.end(), {Vec3f(0, 0, z), Vec3f(w, 0, z), Vec3f(w, h, z), Vec3f(0, h, z)});
+    m.vertices.insert(m.vertices.end(),
+                      {Vec3f(0, 0, z), Vec3f(w, 0, z), Vec3f(w, h, z), Vec3f(0, h, z)});
     if (up) {
         m.triangles.push_back({base, base + 1, base + 2});
         m.triangles.push_back({base, base + 2, base + 3});

@@ -47,12 +47,14 @@ public:
                 if (v >= mesh_.vertices.size()) {
                     throw FormatError("io", path_, at_line(face_line_of_max_),
                                       "face refers to vertex " + std::to_string(max_index_ + 1) +
-                                          " but the file has " + std::to_string(mesh_.vertices.size()));
+                                          " but the file has " +
+                                          std::to_string(mesh_.vertices.size()));
                 }
             }
         }
         if (mesh_.vertices.empty()) {
-            throw FormatError("io", path_, at_line(last_line), "no vertices (\"v x y z\" lines) found");
+            throw FormatError("io", path_, at_line(last_line),
+                              "no vertices (\"v x y z\" lines) found");
         }
         if (info_.points == 0) {
             throw InputError("io", path_, at_line(last_line),
@@ -61,8 +63,8 @@ public:
         }
         info_.encoding = "ascii";
         if (objects_ || groups_) {
-            info_.encoding += ", " + std::to_string(objects_) + " objects, " + std::to_string(groups_) +
-                              " groups";
+            info_.encoding += ", " + std::to_string(objects_) + " objects, " +
+                              std::to_string(groups_) + " groups";
         }
         if (!colors_) mesh_.vertex_colors.clear();
         if (!mesh_.triangles.empty()) sink_.mesh(std::move(mesh_));
@@ -79,7 +81,8 @@ private:
             if (s >= end) break;
             const char* after = parse_number(s, end, v[n]);
             if (!after || (after < end && !is_blank(*after))) {
-                throw FormatError("io", path_, at_line(line_no), "expected a number in a \"v\" line");
+                throw FormatError("io", path_, at_line(line_no),
+                                  "expected a number in a \"v\" line");
             }
             s = after;
             ++n;
@@ -97,7 +100,8 @@ private:
             bool unit = v[3] <= 1.0 && v[4] <= 1.0 && v[5] <= 1.0;
             for (int k = 0; k < 3; ++k) {
                 double x = unit ? v[3 + k] * 255.0 : v[3 + k];
-                c[k] = static_cast<std::uint8_t>(std::lround(std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 255.0)));
+                c[k] = static_cast<std::uint8_t>(
+                    std::lround(std::clamp(std::isfinite(x) ? x : 0.0, 0.0, 255.0)));
             }
             // The first vertex decides the layout of every chunk; later vertices without a
             // colour are black.
@@ -124,24 +128,33 @@ private:
             bool negative = false;
             if (*s == '-' || *s == '+') negative = *s++ == '-';
             const char* digits = s;
-            while (s < end && *s >= '0' && *s <= '9' && s - digits < 12) index = index * 10 + (*s++ - '0');
+            while (s < end && *s >= '0' && *s <= '9' && s - digits < 12)
+                index = index * 10 + (*s++ - '0');
             if (s == digits || index == 0) {
-                throw FormatError("io", path_, at_line(line_no),
-                                  "bad face corner \"" + std::string(start, static_cast<std::size_t>(std::min<std::ptrdiff_t>(end - start, 20))) +
-                                      "\" (expected v, v/vt, v//vn or v/vt/vn with v != 0)");
+                throw FormatError(
+                    "io", path_, at_line(line_no),
+                    "bad face corner \"" +
+                        std::string(start, static_cast<std::size_t>(
+                                               std::min<std::ptrdiff_t>(end - start, 20))) +
+                        "\" (expected v, v/vt, v//vn or v/vt/vn with v != 0)");
             }
             // The texture and normal references are not needed.
             while (s < end && !is_blank(*s)) {
                 if (*s != '/' && *s != '-' && (*s < '0' || *s > '9')) {
-                    throw FormatError("io", path_, at_line(line_no), "bad face corner \"" +
-                                      std::string(start, static_cast<std::size_t>(std::min<std::ptrdiff_t>(end - start, 20))) + "\"");
+                    throw FormatError(
+                        "io", path_, at_line(line_no),
+                        "bad face corner \"" +
+                            std::string(start, static_cast<std::size_t>(
+                                                   std::min<std::ptrdiff_t>(end - start, 20))) +
+                            "\"");
                 }
                 ++s;
             }
             long long resolved = negative ? count - index : index - 1;
             if (resolved < 0) {
                 throw FormatError("io", path_, at_line(line_no),
-                                  "relative vertex index -" + std::to_string(index) + " reaches before the first vertex");
+                                  "relative vertex index -" + std::to_string(index) +
+                                      " reaches before the first vertex");
             }
             if (resolved >= (1ll << 32) - 1) {
                 throw FormatError("io", path_, at_line(line_no), "vertex index too large");
@@ -153,8 +166,9 @@ private:
             corners_.push_back(static_cast<std::uint32_t>(resolved));
         }
         if (corners_.size() < 3) {
-            throw FormatError("io", path_, at_line(line_no),
-                              "a face needs at least 3 corners, found " + std::to_string(corners_.size()));
+            throw FormatError(
+                "io", path_, at_line(line_no),
+                "a face needs at least 3 corners, found " + std::to_string(corners_.size()));
         }
         ++info_.faces;
         // Fan triangulation (exact for the convex polygons that scanners and modellers write).
@@ -188,7 +202,8 @@ private:
 
 }  // namespace
 
-void read_obj(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info) {
+void read_obj(const std::string& path, PointSink& sink, const ReadOptions& options,
+              FileInfo& info) {
     ByteSource source(path);
     info.format = Format::kObj;
     info.gzip = source.gzip();
@@ -202,7 +217,8 @@ void read_obj(const std::string& path, PointSink& sink, const ReadOptions& optio
         const char* p = block.data();
         const char* end = p + block.size();
         while (p < end) {
-            const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+            const char* nl =
+                static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
             if (!nl) {
                 carry.append(p, end);
                 if (carry.size() > (64u << 20)) {

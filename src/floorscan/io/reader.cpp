@@ -18,14 +18,22 @@ namespace floorscan::io {
 
 const char* format_name(Format format) {
     switch (format) {
-        case Format::kPly: return "PLY";
-        case Format::kPcd: return "PCD";
-        case Format::kObj: return "OBJ";
-        case Format::kXyz: return "XYZ";
-        case Format::kLas: return "LAS";
-        case Format::kLaz: return "LAZ";
-        case Format::kE57: return "E57";
-        case Format::kUnknown: break;
+        case Format::kPly:
+            return "PLY";
+        case Format::kPcd:
+            return "PCD";
+        case Format::kObj:
+            return "OBJ";
+        case Format::kXyz:
+            return "XYZ";
+        case Format::kLas:
+            return "LAS";
+        case Format::kLaz:
+            return "LAZ";
+        case Format::kE57:
+            return "E57";
+        case Format::kUnknown:
+            break;
     }
     return "unknown";
 }
@@ -87,7 +95,8 @@ Format detect_content(std::string_view head, const std::string& ext) {
     }
     if (starts_with(head, "LASF")) {
         // Point data format byte at offset 104 (LAS 1.0-1.4); LAZ sets bit 7 (and often 6).
-        if (head.size() > 104 && (static_cast<unsigned char>(head[104]) & 0xC0) != 0) return Format::kLaz;
+        if (head.size() > 104 && (static_cast<unsigned char>(head[104]) & 0xC0) != 0)
+            return Format::kLaz;
         if (ext == "laz") return Format::kLaz;
         return Format::kLas;
     }
@@ -103,8 +112,8 @@ Format detect_content(std::string_view head, const std::string& ext) {
         if (!pcd_words.empty() && pcd_words[0] == key) return Format::kPcd;
     }
     if (!looks_like_text(head.substr(0, 4096))) return Format::kUnknown;
-    static const char* const kObjKeys[] = {"v", "vn", "vt", "vp", "f", "o", "g", "s", "l",
-                                           "mtllib", "usemtl"};
+    static const char* const kObjKeys[] = {"v", "vn", "vt", "vp",     "f",     "o",
+                                           "g", "s",  "l",  "mtllib", "usemtl"};
     auto words = first_words(head, '#', 8);
     bool obj = !words.empty();
     for (auto w : words) {
@@ -121,7 +130,8 @@ Format detect_content(std::string_view head, const std::string& ext) {
     try {
         throw;
     } catch (const FormatError& e) {
-        throw FormatError(e.stage(), path, e.position(), e.detail() + " (in the gzip-decompressed data)");
+        throw FormatError(e.stage(), path, e.position(),
+                          e.detail() + " (in the gzip-decompressed data)");
     } catch (const InputError& e) {
         throw InputError(e.stage(), path, e.position(), e.detail());
     }
@@ -138,8 +148,9 @@ public:
         name.push_back('\0');
         int fd = ::mkstemp(name.data());
         if (fd < 0) {
-            throw InputError("io", path, "", std::string("cannot create a temporary file: ") +
-                                                 std::strerror(errno));
+            throw InputError(
+                "io", path, "",
+                std::string("cannot create a temporary file: ") + std::strerror(errno));
         }
         path_ = name.data();
         detail::ByteSource source(path);
@@ -150,8 +161,9 @@ public:
                 if (n <= 0) {
                     int err = errno;
                     ::close(fd);
-                    throw InputError("io", path, "", std::string("cannot decompress to ") + dir +
-                                                         ": " + std::strerror(err));
+                    throw InputError(
+                        "io", path, "",
+                        std::string("cannot decompress to ") + dir + ": " + std::strerror(err));
                 }
                 done += static_cast<std::size_t>(n);
             }
@@ -175,8 +187,8 @@ Format detect_format(const std::string& path) {
     bool gzip = false;
     std::string head = detail::read_head(path, kSniffBytes, &gzip);
     if (head.empty()) {
-        throw InputError("io", path, "", gzip ? "the gzip file decompresses to nothing"
-                                              : "the file is empty");
+        throw InputError("io", path, "",
+                         gzip ? "the gzip file decompresses to nothing" : "the file is empty");
     }
     Format f = detect_content(head, lower_extension(path, gzip));
     if (f == Format::kUnknown && !gzip) {
@@ -204,9 +216,12 @@ FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions
             if (gzip) {
                 TempInflated temp(path);
                 try {
-                    if (info.format == Format::kPly) detail::read_ply(temp.path(), sink, options, info);
-                    else if (info.format == Format::kPcd) detail::read_pcd(temp.path(), sink, options, info);
-                    else detail::read_las(temp.path(), sink, options, info);
+                    if (info.format == Format::kPly)
+                        detail::read_ply(temp.path(), sink, options, info);
+                    else if (info.format == Format::kPcd)
+                        detail::read_pcd(temp.path(), sink, options, info);
+                    else
+                        detail::read_las(temp.path(), sink, options, info);
                 } catch (const InputError&) {
                     rethrow_for(path);
                 }
@@ -214,14 +229,23 @@ FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions
                 info.gzip = true;
                 break;
             }
-            if (info.format == Format::kPly) detail::read_ply(path, sink, options, info);
-            else if (info.format == Format::kPcd) detail::read_pcd(path, sink, options, info);
-            else detail::read_las(path, sink, options, info);
+            if (info.format == Format::kPly)
+                detail::read_ply(path, sink, options, info);
+            else if (info.format == Format::kPcd)
+                detail::read_pcd(path, sink, options, info);
+            else
+                detail::read_las(path, sink, options, info);
             break;
-        case Format::kObj: detail::read_obj(path, sink, options, info); break;
-        case Format::kXyz: detail::read_xyz(path, sink, options, info); break;
-        case Format::kLaz: detail::refuse_laz(path);
-        case Format::kE57: detail::refuse_e57(path);
+        case Format::kObj:
+            detail::read_obj(path, sink, options, info);
+            break;
+        case Format::kXyz:
+            detail::read_xyz(path, sink, options, info);
+            break;
+        case Format::kLaz:
+            detail::refuse_laz(path);
+        case Format::kE57:
+            detail::refuse_e57(path);
         case Format::kUnknown:
             throw FormatError("io", path, at_byte(0),
                               "unrecognised file format (expected PLY, PCD, OBJ, LAS, E57, LAZ "
@@ -246,7 +270,8 @@ public:
         c.positions.insert(c.positions.end(), chunk.positions.begin(), chunk.positions.end());
         c.normals.insert(c.normals.end(), chunk.normals.begin(), chunk.normals.end());
         c.colors.insert(c.colors.end(), chunk.colors.begin(), chunk.colors.end());
-        c.intensities.insert(c.intensities.end(), chunk.intensities.begin(), chunk.intensities.end());
+        c.intensities.insert(c.intensities.end(), chunk.intensities.begin(),
+                             chunk.intensities.end());
     }
     void mesh(TriangleMesh&& m) override { scan_.mesh = std::move(m); }
 

@@ -17,17 +17,17 @@ const char* format_name(Format format);
 struct FileInfo {
     std::string path;
     Format format = Format::kUnknown;
-    std::string encoding;                // "ascii", "binary_little_endian", "binary_compressed", ...
-    bool gzip = false;                   // the file was gzip-compressed
-    std::uint64_t declared_points = 0;   // count from the header, known at begin() (0 = unknown)
-    std::uint64_t points = 0;            // points (or mesh vertices) delivered
-    std::uint64_t faces = 0;             // polygons in the file (before triangulation)
-    std::uint64_t dropped_invalid = 0;   // points dropped for NaN/Inf coordinates
-    std::vector<std::string> fields;     // per-point fields as named in the file
-    std::vector<std::string> comments;   // header comments (PLY comment/obj_info, PCD #)
-    std::uint32_t width = 0, height = 0; // organised clouds (PCD WIDTH x HEIGHT), else 0
-    std::optional<double> unit_to_m;     // scale declared by the file itself, if any
-    std::string unit_evidence;           // why unit_to_m was set
+    std::string encoding;               // "ascii", "binary_little_endian", "binary_compressed", ...
+    bool gzip = false;                  // the file was gzip-compressed
+    std::uint64_t declared_points = 0;  // count from the header, known at begin() (0 = unknown)
+    std::uint64_t points = 0;           // points (or mesh vertices) delivered
+    std::uint64_t faces = 0;            // polygons in the file (before triangulation)
+    std::uint64_t dropped_invalid = 0;  // points dropped for NaN/Inf coordinates
+    std::vector<std::string> fields;    // per-point fields as named in the file
+    std::vector<std::string> comments;  // header comments (PLY comment/obj_info, PCD #)
+    std::uint32_t width = 0, height = 0;  // organised clouds (PCD WIDTH x HEIGHT), else 0
+    std::optional<double> unit_to_m;      // scale declared by the file itself, if any
+    std::string unit_evidence;            // why unit_to_m was set
     // The file's axes form a left-handed frame (3DTK .3d scans: x right, y up, z forward), so
     // cloud/ mirrors one axis before levelling to keep plans unmirrored.
     bool left_handed = false;

@@ -81,7 +81,8 @@ TEST(Reader, GzipWrapsEveryFormat) {
 
 TEST(Reader, UnknownEmptyAndMissingFiles) {
     auto dir = temp_dir("unknown");
-    write_text(dir + "/bin.dat", std::string("\x01\x02\x00\x03\xff\xfe", 6) + std::string(200, '\0'));
+    write_text(dir + "/bin.dat",
+               std::string("\x01\x02\x00\x03\xff\xfe", 6) + std::string(200, '\0'));
     EXPECT_EQ(detect_format(dir + "/bin.dat"), Format::kUnknown);
     try {
         read_scan(dir + "/bin.dat");

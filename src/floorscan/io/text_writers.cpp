@@ -153,7 +153,7 @@ void write_las(const std::string& path, const PointCloud& cloud) {
     h += "LASF";
     put<std::uint16_t>(h, 0);  // file source id
     put<std::uint16_t>(h, 0);  // global encoding
-    h.append(16, '\0');         // project GUID
+    h.append(16, '\0');        // project GUID
     put<std::uint8_t>(h, 1);
     put<std::uint8_t>(h, 2);
     put_text(h, "floorscan", 32);

@@ -16,22 +16,22 @@ namespace floorscan::io::detail {
 namespace {
 
 enum Role { kX, kY, kZ, kI, kR, kG, kB, kNx, kNy, kNz, kRoles };
-const char* const kRoleNames[kRoles] = {"x", "y", "z", "intensity", "red", "green",
-                                        "blue", "nx", "ny", "nz"};
+const char* const kRoleNames[kRoles] = {"x",     "y",    "z",  "intensity", "red",
+                                        "green", "blue", "nx", "ny",        "nz"};
 
 constexpr std::size_t kSniffLines = 200;
 constexpr std::size_t kSampleLines = 64;
 constexpr double kOriginThreshold = 1e4;
 
 struct Layout {
-    char delimiter = 0;          // 0: blanks (spaces, tabs)
-    bool decimal_comma = false;  // "1,5;2,25;0,75"
-    int columns = 0;             // tokens in a data line
-    int role_column[kRoles];     // column of each role, -1 when absent
-    bool color_unit = false;     // colours given as 0..1
-    std::uint64_t pts_count = 0; // PTS count line
+    char delimiter = 0;           // 0: blanks (spaces, tabs)
+    bool decimal_comma = false;   // "1,5;2,25;0,75"
+    int columns = 0;              // tokens in a data line
+    int role_column[kRoles];      // column of each role, -1 when absent
+    bool color_unit = false;      // colours given as 0..1
+    std::uint64_t pts_count = 0;  // PTS count line
     bool pts = false;
-    bool uos = false;            // 3DTK "W x H" raster line
+    bool uos = false;  // 3DTK "W x H" raster line
     std::vector<std::string> names;
     Layout() { std::fill(std::begin(role_column), std::end(role_column), -1); }
 };
@@ -172,12 +172,14 @@ Layout sniff(const std::string& path, std::string_view head, bool is_3d_extensio
         pos = eol + 1;
         ++line_no;
         if (line.empty()) continue;
-        bool comment = line[0] == '#' || line[0] == '%' || (line.size() > 1 && line[0] == '/' && line[1] == '/');
+        bool comment = line[0] == '#' || line[0] == '%' ||
+                       (line.size() > 1 && line[0] == '/' && line[1] == '/');
         char delimiter = guess_delimiter(line);
         auto tokens = split(line, delimiter);
         if (comment) {
             std::string_view body = line;
-            while (!body.empty() && (body[0] == '#' || body[0] == '%' || body[0] == '/')) body.remove_prefix(1);
+            while (!body.empty() && (body[0] == '#' || body[0] == '%' || body[0] == '/'))
+                body.remove_prefix(1);
             auto names = split(trim(body), guess_delimiter(body));
             int found = 0;
             for (auto n : names) found += role_of(n) >= 0 && role_of(n) <= kZ;
@@ -210,7 +212,8 @@ Layout sniff(const std::string& path, std::string_view head, bool is_3d_extensio
             layout.delimiter = delimiter;
             layout.decimal_comma = comma_decimal;
             layout.columns = static_cast<int>(tokens.size());
-        } else if (static_cast<int>(tokens.size()) != layout.columns || delimiter != layout.delimiter) {
+        } else if (static_cast<int>(tokens.size()) != layout.columns ||
+                   delimiter != layout.delimiter) {
             continue;
         }
         rows.push_back(values);
@@ -229,9 +232,11 @@ Layout sniff(const std::string& path, std::string_view head, bool is_3d_extensio
         Layout named = layout;
         for (std::size_t c = 0; c < header.size() && static_cast<int>(c) < layout.columns; ++c) {
             int role = role_of(header[c]);
-            if (role >= 0 && named.role_column[role] < 0) named.role_column[role] = static_cast<int>(c);
+            if (role >= 0 && named.role_column[role] < 0)
+                named.role_column[role] = static_cast<int>(c);
         }
-        if (named.role_column[kX] >= 0 && named.role_column[kY] >= 0 && named.role_column[kZ] >= 0) {
+        if (named.role_column[kX] >= 0 && named.role_column[kY] >= 0 &&
+            named.role_column[kZ] >= 0) {
             layout = named;
             for (auto h : header) layout.names.emplace_back(trim(h));
         }
@@ -253,13 +258,23 @@ Layout sniff(const std::string& path, std::string_view head, bool is_3d_extensio
         layout.role_column[kZ] = 2;
         int n = layout.columns;
         auto set = [&](int role, int col) { layout.role_column[role] = col; };
-        auto set_rgb = [&](int from) { set(kR, from); set(kG, from + 1); set(kB, from + 2); };
-        auto set_normals = [&](int from) { set(kNx, from); set(kNy, from + 1); set(kNz, from + 2); };
+        auto set_rgb = [&](int from) {
+            set(kR, from);
+            set(kG, from + 1);
+            set(kB, from + 2);
+        };
+        auto set_normals = [&](int from) {
+            set(kNx, from);
+            set(kNy, from + 1);
+            set(kNz, from + 2);
+        };
         if (n == 4) {
             set(kI, 3);
         } else if (n == 6) {
-            if (normal_like(rows, stats, 3)) set_normals(3);
-            else if (rgb_like(stats, 3)) set_rgb(3);
+            if (normal_like(rows, stats, 3))
+                set_normals(3);
+            else if (rgb_like(stats, 3))
+                set_rgb(3);
         } else if (n == 7) {
             if (rgb_like(stats, 4)) {
                 set(kI, 3);
@@ -322,7 +337,8 @@ public:
             column_role_[c] = role;
             max_column_ = std::max(max_column_, c);
         }
-        intensity_ = column_role_[std::max(0, layout.role_column[kI])] == kI && layout.role_column[kI] >= 0;
+        intensity_ =
+            column_role_[std::max(0, layout.role_column[kI])] == kI && layout.role_column[kI] >= 0;
         colors_ = layout.role_column[kR] >= 0 && column_role_[layout.role_column[kR]] == kR;
         normals_ = layout.role_column[kNx] >= 0 && column_role_[layout.role_column[kNx]] == kNx;
         chunk_.positions.reserve(options.chunk_points);
@@ -352,8 +368,8 @@ public:
                     return;
                 }
                 throw FormatError("io", path_, at_line(line_no),
-                                  "expected " + std::to_string(max_column_ + 1) + " columns, found " +
-                                      std::to_string(column));
+                                  "expected " + std::to_string(max_column_ + 1) +
+                                      " columns, found " + std::to_string(column));
             }
             int role = column_role_[column];
             if (role >= 0) {
@@ -365,7 +381,8 @@ public:
                 }
                 if (!after || (after < end && !is_blank(*after) && *after != delimiter)) {
                     std::size_t len = 0;
-                    while (s + len < end && !is_blank(s[len]) && s[len] != delimiter && len < 24) ++len;
+                    while (s + len < end && !is_blank(s[len]) && s[len] != delimiter && len < 24)
+                        ++len;
                     throw FormatError("io", path_, at_line(line_no),
                                       "expected a number in column " + std::to_string(column + 1) +
                                           ", found \"" + std::string(s, len) + "\"");
@@ -394,7 +411,8 @@ public:
         if (!origin_set_) {
             origin_set_ = true;
             for (int k = 0; k < 3; ++k) {
-                if (std::abs(v[k]) > kOriginThreshold) origin_[k] = std::round(v[k] / 1000.0) * 1000.0;
+                if (std::abs(v[k]) > kOriginThreshold)
+                    origin_[k] = std::round(v[k] / 1000.0) * 1000.0;
             }
             chunk_.origin = origin_;
         }
@@ -404,7 +422,8 @@ public:
         if (intensity_) chunk_.intensities.push_back(static_cast<float>(v[kI]));
         if (colors_) {
             double scale = layout_.color_unit ? 255.0 : 1.0;
-            chunk_.colors.push_back({to_u8(v[kR] * scale), to_u8(v[kG] * scale), to_u8(v[kB] * scale)});
+            chunk_.colors.push_back(
+                {to_u8(v[kR] * scale), to_u8(v[kG] * scale), to_u8(v[kB] * scale)});
         }
         if (normals_) {
             chunk_.normals.emplace_back(static_cast<float>(v[kNx]), static_cast<float>(v[kNy]),
@@ -432,7 +451,8 @@ private:
 
     // The first data line is the first with three numbers (headers and count lines come first).
     bool is_data_line(const char* p, const char* end) const {
-        auto tokens = split(std::string_view(p, static_cast<std::size_t>(end - p)), layout_.delimiter);
+        auto tokens =
+            split(std::string_view(p, static_cast<std::size_t>(end - p)), layout_.delimiter);
         if (static_cast<int>(tokens.size()) < 3) return false;
         int numeric = 0;
         double v;
@@ -477,7 +497,8 @@ bool has_extension(const std::string& path, const char* ext) {
 
 }  // namespace
 
-void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info) {
+void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& options,
+              FileInfo& info) {
     ByteSource source(path);
     info.format = Format::kXyz;
     info.gzip = source.gzip();
@@ -487,7 +508,7 @@ void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& optio
     if (layout.columns > 256) {
         throw FormatError("io", path, "", "more than 256 columns per line");
     }
-    std::string delimiter = layout.delimiter == ',' ? "comma-separated"
+    std::string delimiter = layout.delimiter == ','   ? "comma-separated"
                             : layout.delimiter == ';' ? "semicolon-separated"
                                                       : "whitespace-separated";
     info.encoding = "ascii " + delimiter;
@@ -501,7 +522,8 @@ void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& optio
     // A count line is checked against the bytes that could hold it before anyone reserves
     // memory for it: a point line takes at least 6 bytes ("0 0 0\n"), and zlib expands by at
     // most about 1032:1.
-    const double max_points = static_cast<double>(source.file_size()) / 6.0 * (source.gzip() ? 1032.0 : 1.0);
+    const double max_points =
+        static_cast<double>(source.file_size()) / 6.0 * (source.gzip() ? 1032.0 : 1.0);
     if (layout.pts && static_cast<double>(layout.pts_count) > max_points) {
         throw FormatError("io", path, at_line(1),
                           "the PTS count line declares " + std::to_string(layout.pts_count) +
@@ -533,7 +555,8 @@ void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& optio
             p = nl + 1;
         }
         while (p < end) {
-            const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+            const char* nl =
+                static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
             if (!nl) break;
             reader.line(p, nl, ++line_no);
             p = nl + 1;
@@ -550,9 +573,9 @@ void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& optio
                               " points but the file has " + std::to_string(reader.lines()));
     }
     if (info.points == 0) {
-        throw InputError("io", path, at_line(line_no),
-                         "no valid points (" + std::to_string(info.dropped_invalid) +
-                             " dropped as NaN/Inf)");
+        throw InputError(
+            "io", path, at_line(line_no),
+            "no valid points (" + std::to_string(info.dropped_invalid) + " dropped as NaN/Inf)");
     }
     sink.end(info);
 }

@@ -8,7 +8,9 @@
 // and std::from_chars for everything else (exponents, long mantissas, nan, inf).
 namespace floorscan::io::detail {
 
-inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+inline bool is_blank(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 // Parses a number at [p, end). Returns the first byte after it, or nullptr when there is none.
 // A decimal with at most 19 digits whose mantissa is below 2^53 and at most 22 fraction digits

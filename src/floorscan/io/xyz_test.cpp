@@ -223,7 +223,8 @@ TEST(Xyz, WriterRoundTripAllAttributes) {
     }
     for (char delimiter : {' ', ','}) {
         for (bool header : {false, true}) {
-            std::string path = dir + "/rt" + std::to_string(header) + (delimiter == ',' ? ".csv" : ".xyz");
+            std::string path =
+                dir + "/rt" + std::to_string(header) + (delimiter == ',' ? ".csv" : ".xyz");
             write_xyz(path, c, delimiter, header);
             Scan s = read_scan(path);
             ASSERT_EQ(s.cloud.size(), c.size());
