@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "floorscan/core/error.h"
-#include "floorscan/export/test_plans.h"
+#include "support/sample_plans.h"
 #include "support/test_support.h"
 
 namespace floorscan::exporter {

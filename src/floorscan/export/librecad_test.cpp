@@ -7,7 +7,7 @@
 #include <string>
 
 #include "floorscan/export/dxf.h"
-#include "floorscan/export/test_plans.h"
+#include "support/sample_plans.h"
 #include "support/test_support.h"
 
 // Opens plan.dxf in a real CAD program: LibreCAD's dxf2pdf (Debian package librecad, installed by

@@ -3,7 +3,7 @@
 #include <cairo.h>
 #include <gtest/gtest.h>
 
-#include "floorscan/render/test_plans.h"
+#include "support/sample_plans.h"
 
 namespace floorscan::render {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "floorscan/render/test_plans.h"
+#include "support/sample_plans.h"
 
 namespace floorscan::render {
 namespace {

@@ -9,7 +9,7 @@
 #include <regex>
 
 #include "floorscan/core/error.h"
-#include "floorscan/render/test_plans.h"
+#include "support/sample_plans.h"
 #include "support/test_support.h"
 
 namespace floorscan::render {

@@ -6,9 +6,8 @@
 
 #include "floorscan/model/floor_plan.h"
 
-// Hand-made plans for the render tests (the export tests have their own: the layer table does
-// not let export/ include render/).
-namespace floorscan::render::test_plans {
+// Hand-made plans with known geometry, shared by the render and export tests.
+namespace floorscan::test_plans {
 
 using model::Vec2;
 
@@ -152,4 +151,4 @@ inline model::FloorPlan two_levels() {
     return plan;
 }
 
-}  // namespace floorscan::render::test_plans
+}  // namespace floorscan::test_plans
