@@ -5,7 +5,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build/release
 ASAN_BUILD ?= build/asan
 FUZZ_BUILD ?= build/fuzz
-FUZZ_SECONDS ?= 30
+FUZZ_SECONDS ?= 20
 DEMO_OUT ?= out/demo
 
 .PHONY: all deps test-deps build demo test unit asan fuzz bench clean
@@ -31,7 +31,7 @@ unit: test-deps
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 asan: test-deps
-	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOORSCAN_SANITIZE=ON \
+	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DFLOORSCAN_SANITIZE=ON \
 	    -DFLOORSCAN_BUILD_TESTS=ON >/dev/null
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -1,28 +1,8 @@
-#include <unistd.h>
-
-#include <cstddef>
-#include <cstdint>
-#include <cstdio>
-#include <string>
-
-#include "floorscan/core/error.h"
 #include "floorscan/depth/bag.h"
+#include "fuzz_file.h"
 
-// libFuzzer entry: the bytes go to a temporary file (the readers take paths), which is read and
-// removed. Only floorscan::Error may escape the reader; anything else is a bug.
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const std::string path =
-        "/tmp/floorscan_bag_fuzz_" + std::to_string(getpid()) + ".bag";
-    if (std::FILE* f = std::fopen(path.c_str(), "wb")) {
-        if (size) std::fwrite(data, 1, size, f);
-        std::fclose(f);
-    } else {
-        return 0;
-    }
-    try {
+    return floorscan::fuzz::read_as_file(data, size, "bag.bag", [](const std::string& path) {
         floorscan::depth::read_bag(path, 8);
-    } catch (const floorscan::Error&) {
-    }
-    std::remove(path.c_str());
-    return 0;
+    });
 }
