@@ -18,6 +18,8 @@ constexpr double kPeakHalfWidth = 0.06;   // a floor or ceiling is thinner than 
 constexpr double kMinStorey = 1.5;        // floor and ceiling are at least this far apart (m)
 constexpr double kTypicalStorey = 2.8;    // m
 constexpr double kStoreyTolerance = 1.3;  // factor either way without penalty
+constexpr double kLowStoreyPenalty = 4.0;
+constexpr double kZUpPrior = 1.25;
 constexpr std::size_t kMaxInput = 4000000;
 
 struct AxisScore {
@@ -154,9 +156,15 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     double separation = s.ceiling_at - s.floor_at;
     if (high != low) {
         double off = std::abs(std::log(separation / kTypicalStorey)) - std::log(kStoreyTolerance);
+        // Below ~2.15 m no storey is that low, but a corridor's two long walls are: penalise
+        // short separations much harder than tall ones (halls and atria are tall).
+        if (separation < kTypicalStorey) off *= kLowStoreyPenalty;
         s.score *= std::exp(-std::max(0.0, off));
     }
     if (cloud.has_normals()) s.score *= 0.25 + s.normal_fraction;
+    // Scanners, SLAM exports (PCL, RTAB-Map) and LAS write z up; y up (graphics, ARKit) must
+    // win clearly, so that a room whose two long walls outweigh its floor stays upright.
+    if (axis == 2) s.score *= kZUpPrior;
     return s;
 }
 
