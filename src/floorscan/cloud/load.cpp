@@ -8,6 +8,7 @@
 #include "floorscan/cloud/up_axis.h"
 #include "floorscan/cloud/voxel.h"
 #include "floorscan/core/error.h"
+#include "floorscan/core/memory.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/timing.h"
 #include "floorscan/io/mesh_sampling.h"
@@ -41,7 +42,7 @@ public:
         if (scale_ <= 0 && info.unit_to_m && *info.unit_to_m > 0) scale_ = *info.unit_to_m;
         if (voxel_m_ > 0 && scale_ > 0) grid_.emplace(voxel_m_ / scale_);
         if (voxel_m_ <= 0 && info.declared_points > 0 && info.declared_points < (1ull << 32)) {
-            buffer_.positions.reserve(info.declared_points);
+            reserve_huge(buffer_.positions, info.declared_points);
         }
     }
     void consume(const PointCloud& chunk) override {

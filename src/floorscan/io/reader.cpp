@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/memory.h"
 #include "floorscan/io/formats.h"
 #include "floorscan/io/gz_input.h"
 
@@ -261,7 +262,7 @@ public:
     // Reserving the declared count keeps peak memory at the final cloud (no doubling on growth).
     void begin(const FileInfo& info) override {
         if (info.declared_points > 0 && info.declared_points < (1ull << 32)) {
-            scan_.cloud.positions.reserve(info.declared_points);
+            reserve_huge(scan_.cloud.positions, info.declared_points);
         }
     }
     void consume(const PointCloud& chunk) override {
