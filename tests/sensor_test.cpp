@@ -204,6 +204,25 @@ TEST(SensorCli, RoomCheckReportsDimensionErrors) {
     EXPECT_EQ(bad.exit_code, 2) << bad.output;
 }
 
+// The room-modelling check with a reconstruction: the app plans the cloud, then compares the
+// largest room with the tape (here the simulator's exact 4.2 x 3.6 x 2.6 m room).
+TEST(SensorCli, RoomCheckPlansACloud) {
+    std::string dir = temp_dir("room_cloud");
+    auto sim = run_floorscan("-q simulate --preset room-medium --points 150000 --sensor kinect_v1 -o '" +
+                             dir + "/scan'");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    auto r = run_floorscan("sensor room --cloud '" + dir + "/scan/scan.ply' --plan-dir '" + dir +
+                           "/plan' --width 3.6 --length 4.2 --height 2.6 -o '" + dir + "/room.json'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/plan/plan.json"));
+    nlohmann::json j = read_json(dir + "/room.json");
+    EXPECT_LT(std::abs(j["width"]["error_pct"].get<double>()), 1.0);
+    EXPECT_LT(std::abs(j["length"]["error_pct"].get<double>()), 1.0);
+    EXPECT_LT(std::abs(j["height"]["error_pct"].get<double>()), 1.0);
+    auto both = run_floorscan("sensor room --cloud a.ply --plan b.json --width 3 --length 4");
+    EXPECT_EQ(both.exit_code, 2) << both.output;
+}
+
 // Kinect capture without hardware: libfreenect's fakenect replays a dump of raw 11-bit
 // disparity PGMs (the layout its recorder writes) through the same API.
 TEST(SensorCli, CaptureReplaysAFakenectDump) {

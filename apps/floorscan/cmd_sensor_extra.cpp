@@ -11,9 +11,11 @@
 #include "commands.h"
 #include "floorscan/core/atomic_file.h"
 #include "floorscan/core/error.h"
+#include "floorscan/core/log.h"
 #include "floorscan/depth/capture.h"
 #include "floorscan/depth/series.h"
 #include "floorscan/model/floor_plan.h"
+#include "floorscan/plan/pipeline.h"
 #include "floorscan/sensor/analysis.h"
 #include "floorscan/sensor/resolution.h"
 #include "floorscan/sensor/room.h"
@@ -72,12 +74,28 @@ int run_resolution(ResolutionArgs& a) {
 }
 
 struct RoomArgs {
-    std::string plan, room, out;
+    std::string plan, cloud, plan_dir, room, out;
     sensor::RoomDimensions tape;
 };
 
+// The room-modelling check of a sensor: its reconstruction of a room, planned by the floor-plan
+// pipeline (the app joins the two halves; sensor/ does not include plan/), or a plan made before.
+model::FloorPlan plan_for_room_check(const RoomArgs& a) {
+    if (a.cloud.empty() == a.plan.empty()) {
+        throw UsageError("sensor", "", "", "give either --cloud (a reconstruction) or --plan");
+    }
+    if (a.plan.empty()) {
+        std::string dir = a.plan_dir.empty() ? a.cloud + ".plan" : a.plan_dir;
+        log::info("sensor room: planning " + a.cloud + " into " + dir);
+        const plan::PlanOptions defaults;
+        return plan::run_plan(a.cloud, dir, defaults);
+    }
+    return model::load_plan(a.plan);
+}
+
 int run_room(const RoomArgs& a) {
-    model::FloorPlan plan = model::load_plan(a.plan);
+    model::FloorPlan plan = plan_for_room_check(a);
+    const std::string& source = a.plan.empty() ? a.cloud : a.plan;
     const model::Room* chosen = nullptr;
     for (const auto& level : plan.levels) {
         for (const auto& room : level.rooms) {
@@ -86,7 +104,7 @@ int run_room(const RoomArgs& a) {
         }
     }
     if (!chosen) {
-        throw InputError("sensor", a.plan, "", a.room.empty() ? "the plan has no rooms"
+        throw InputError("sensor", source, "", a.room.empty() ? "the plan has no rooms"
                                                               : "no room \"" + a.room + "\" in the plan");
     }
     sensor::RoomDimensions modelled{chosen->width_m, chosen->length_m, chosen->ceiling_height_m};
@@ -95,6 +113,7 @@ int run_room(const RoomArgs& a) {
     nlohmann::json j;
     j["schema"] = "floorscan.sensor-room/1";
     j["plan"] = a.plan;
+    j["cloud"] = a.cloud;
     j["room"] = chosen->id;
     for (const auto& d : c.dims) {
         if (!d.compared) {
@@ -127,7 +146,11 @@ void define_sensor_extra(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>
 
     auto ro = std::make_shared<RoomArgs>();
     CLI::App* room = sub.add_subcommand("room", "Room dimensions of a plan against tape measurements");
-    room->add_option("--plan", ro->plan, "plan.json made from the sensor's reconstruction")->required();
+    CLI::Option* plan_option =
+        room->add_option("--plan", ro->plan, "plan.json made from the sensor's reconstruction");
+    room->add_option("--cloud", ro->cloud, "The sensor's reconstruction of the room: plan it first")
+        ->excludes(plan_option);
+    room->add_option("--plan-dir", ro->plan_dir, "Where --cloud's plan goes (default CLOUD.plan)");
     room->add_option("--width", ro->tape.width_m, "Tape-measured width (m)")->required();
     room->add_option("--length", ro->tape.length_m, "Tape-measured length (m)")->required();
     room->add_option("--height", ro->tape.height_m, "Tape-measured height (m)");
