@@ -211,5 +211,35 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     }
 }
 
+// The largest room of the first level of a real scan's plan.
+model::Room largest_room_of(const std::string& relative) {
+    model::FloorPlan plan = run_plan(testing::shared_data(relative),
+                                     testing::temp_dir(relative.substr(relative.rfind('/') + 1)),
+                                     quiet_options());
+    EXPECT_FALSE(plan.levels.empty());
+    if (plan.levels.empty() || plan.levels[0].rooms.empty()) return model::Room();
+    return plan.levels[0].rooms[0];
+}
+
+// Both PCL scans see the same room from two positions without walls at its ends: the open sides
+// close along the seen floor and the width between the two long walls agrees. The lengths do not
+// (each viewpoint sees the floor to a different depth), so they are not asserted.
+TEST(Pipeline, RealPclRoomScansGiveTheSameRoomWidth) {
+    FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan1.pcd");
+    FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan2.pcd");
+    model::Room first = largest_room_of("pcl-room-scans/room_scan1.pcd");
+    model::Room second = largest_room_of("pcl-room-scans/room_scan2.pcd");
+    EXPECT_GT(first.width_m, 4.0);
+    EXPECT_LT(first.width_m, 5.2);
+    EXPECT_NEAR(second.width_m, first.width_m, 0.02 * first.width_m);
+}
+
+// A 180-degree corridor scan whose walls do not close still gives a room.
+TEST(Pipeline, RealCorridorScanGivesARoom) {
+    FLOORSCAN_REQUIRE_SHARED("3dtk-corridor-scans/scan000.3d");
+    model::Room room = largest_room_of("3dtk-corridor-scans/scan000.3d");
+    EXPECT_GT(room.area_m2, 1.0);
+}
+
 }  // namespace
 }  // namespace floorscan::plan

@@ -179,6 +179,37 @@ std::vector<Vec2d> regularise(const std::vector<Vec2d>& outline, const std::vect
     return clean_polygon(poly);
 }
 
+// The outline of a space the walls do not close: the rectangle along the first dominant direction
+// over the robust extent (1 to 99 %) of its observed cells, so that partial scans still give a
+// room whose open sides run along the edge of the seen floor; regularise() then moves the sides
+// that have walls onto them.
+std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
+                                      const std::vector<walls::Direction>& directions) {
+    const Vec2d n(std::cos(directions[0].angle), std::sin(directions[0].angle));
+    const Vec2d t(-n.y(), n.x());
+    std::vector<double> us, vs;
+    for (int r = 0; r < mask.rows; ++r) {
+        for (int c = 0; c < mask.cols; ++c) {
+            if (!mask.at<std::uint8_t>(r, c)) continue;
+            Vec2d p = raster.center_of(r, c);
+            us.push_back(n.dot(p));
+            vs.push_back(t.dot(p));
+        }
+    }
+    if (us.size() < 3) return {};
+    auto quantile = [](std::vector<double>& v, double q) {
+        auto it = v.begin() + static_cast<long>(q * static_cast<double>(v.size() - 1));
+        std::nth_element(v.begin(), it, v.end());
+        return *it;
+    };
+    const double half = 0.5 * raster.cell;
+    double u0 = quantile(us, 0.01) - half, u1 = quantile(us, 0.99) + half;
+    double v0 = quantile(vs, 0.01) - half, v1 = quantile(vs, 0.99) + half;
+    std::vector<Vec2d> rect = {u0 * n + v0 * t, u1 * n + v0 * t, u1 * n + v1 * t, u0 * n + v1 * t};
+    if (model::polygon_area(rect) < 0) std::reverse(rect.begin(), rect.end());
+    return rect;
+}
+
 }  // namespace
 
 RoomSegmentation segment_rooms(const std::vector<Face>& faces,
@@ -212,6 +243,21 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
     // scans see little floor far from the sensor); spaces open to the outside keep only their
     // observed part.
     cv::Mat rooms_mask = cv::Mat::zeros(free_space.rows(), free_space.cols(), CV_8U);
+    // Real single-position scans also see floor beyond the walls (through openings, at grazing
+    // angles), as sparse scan rings that join the room to the outside. Open spaces keep only the
+    // solidly observed floor: cells near a 0.5 m neighbourhood that is nearly all free.
+    cv::Mat solid;
+    {
+        const int window = std::max(3, static_cast<int>(std::lround(0.5 / free_space.cell)) | 1);
+        cv::Mat share;
+        cv::boxFilter(free_space.image, share, CV_32F, cv::Size(window, window), cv::Point(-1, -1),
+                      true, cv::BORDER_CONSTANT);
+        solid = (share >= 0.9f * 255) & (free_space.image != 0);
+        // The window shrinks the solid floor near walls; grow it back over the free cells.
+        cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window));
+        cv::dilate(solid, solid, square);
+        solid &= free_space.image != 0;
+    }
     {
         cv::Mat open = out.walls.image == 0;
         cv::Mat enclosed;
@@ -231,7 +277,11 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
                 int k = enclosed.at<int>(r, c);
                 if (out.walls.image.at<std::uint8_t>(r, c)) continue;
                 bool whole = !border[k] && seen[k] >= options.min_free_share * area[k];
-                if (whole || free_space.image.at<std::uint8_t>(r, c)) rooms_mask.at<std::uint8_t>(r, c) = 255;
+                if (whole) {
+                    rooms_mask.at<std::uint8_t>(r, c) = 255;
+                } else if (solid.at<std::uint8_t>(r, c)) {
+                    rooms_mask.at<std::uint8_t>(r, c) = 128;
+                }
             }
         }
     }
@@ -268,12 +318,21 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
             }
             touching += near;
         }
-        if (touching < options.min_wall_contact * static_cast<double>(contour.size())) continue;
-        std::vector<cv::Point> approx;
-        cv::approxPolyDP(contour, approx, 1.5, true);
-        if (approx.size() < 3) continue;
+        // A partial scan's room is bounded by walls on some sides only; the rest is the edge of
+        // the seen floor.
+        const bool open = !directions.empty() &&
+                          cv::countNonZero(mask & (rooms_mask == 128)) > cv::countNonZero(mask) / 2;
+        const double contact = open ? 0.3 * options.min_wall_contact : options.min_wall_contact;
+        if (touching < contact * static_cast<double>(contour.size())) continue;
         std::vector<Vec2d> outline;
-        for (const auto& p : approx) outline.push_back(free_space.center_of(p.y, p.x));
+        if (open) {
+            outline = observed_rectangle(mask, free_space, directions);
+        } else {
+            std::vector<cv::Point> approx;
+            cv::approxPolyDP(contour, approx, 1.5, true);
+            for (const auto& p : approx) outline.push_back(free_space.center_of(p.y, p.x));
+        }
+        if (outline.size() < 3) continue;
         if (model::polygon_area(outline) < 0) std::reverse(outline.begin(), outline.end());
         double raster_area = stats.at<int>(k, cv::CC_STAT_AREA) * cell_area;
         std::vector<Vec2d> polygon = regularise(outline, faces, directions, options);
