@@ -234,11 +234,13 @@ TEST(Pipeline, RealPclRoomScansGiveTheSameRoomWidth) {
     EXPECT_NEAR(second.width_m, first.width_m, 0.02 * first.width_m);
 }
 
-// A 180-degree corridor scan whose walls do not close still gives a room.
-TEST(Pipeline, RealCorridorScanGivesARoom) {
+// A 180-degree corridor scan whose walls do not close still gives the corridor (about 2.4 m wide),
+// without the floor seen through its doorway.
+TEST(Pipeline, RealCorridorScanGivesTheCorridorWidth) {
     FLOORSCAN_REQUIRE_SHARED("3dtk-corridor-scans/scan000.3d");
     model::Room room = largest_room_of("3dtk-corridor-scans/scan000.3d");
-    EXPECT_GT(room.area_m2, 1.0);
+    EXPECT_GT(room.width_m, 2.0);
+    EXPECT_LT(room.width_m, 2.6);
 }
 
 }  // namespace

@@ -326,7 +326,13 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
         if (touching < contact * static_cast<double>(contour.size())) continue;
         std::vector<Vec2d> outline;
         if (open) {
-            outline = observed_rectangle(mask, free_space, directions);
+            // Arms reaching through doorways into neighbouring space are narrower than a room.
+            const int side = static_cast<int>(std::lround(1.0 / free_space.cell)) | 1;
+            cv::Mat body;
+            cv::morphologyEx(mask, body, cv::MORPH_OPEN,
+                             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
+            outline = observed_rectangle(cv::countNonZero(body) > 0 ? body : mask, free_space,
+                                         directions);
         } else {
             std::vector<cv::Point> approx;
             cv::approxPolyDP(contour, approx, 1.5, true);
