@@ -211,12 +211,15 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     }
 }
 
-// The largest room of the first level of a real scan's plan.
-model::Room largest_room_of(const std::string& relative) {
+// The only room of the first level of a real scan's plan.
+model::Room only_room_of(const std::string& relative) {
     model::FloorPlan plan = run_plan(testing::shared_data(relative),
                                      testing::temp_dir(relative.substr(relative.rfind('/') + 1)),
                                      quiet_options());
-    EXPECT_FALSE(plan.levels.empty());
+    EXPECT_EQ(plan.levels.size(), 1u);
+    if (!plan.levels.empty()) {
+        EXPECT_EQ(plan.levels[0].rooms.size(), 1u) << relative;
+    }
     if (plan.levels.empty() || plan.levels[0].rooms.empty()) return model::Room();
     return plan.levels[0].rooms[0];
 }
@@ -227,8 +230,8 @@ model::Room largest_room_of(const std::string& relative) {
 TEST(Pipeline, RealPclRoomScansGiveTheSameRoomWidth) {
     FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan1.pcd");
     FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan2.pcd");
-    model::Room first = largest_room_of("pcl-room-scans/room_scan1.pcd");
-    model::Room second = largest_room_of("pcl-room-scans/room_scan2.pcd");
+    model::Room first = only_room_of("pcl-room-scans/room_scan1.pcd");
+    model::Room second = only_room_of("pcl-room-scans/room_scan2.pcd");
     EXPECT_GT(first.width_m, 4.0);
     EXPECT_LT(first.width_m, 5.2);
     EXPECT_NEAR(second.width_m, first.width_m, 0.02 * first.width_m);
@@ -238,7 +241,7 @@ TEST(Pipeline, RealPclRoomScansGiveTheSameRoomWidth) {
 // without the floor seen through its doorway.
 TEST(Pipeline, RealCorridorScanGivesTheCorridorWidth) {
     FLOORSCAN_REQUIRE_SHARED("3dtk-corridor-scans/scan000.3d");
-    model::Room room = largest_room_of("3dtk-corridor-scans/scan000.3d");
+    model::Room room = only_room_of("3dtk-corridor-scans/scan000.3d");
     EXPECT_GT(room.width_m, 2.0);
     EXPECT_LT(room.width_m, 2.6);
 }

@@ -324,6 +324,8 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
                           cv::countNonZero(mask & (rooms_mask == 128)) > cv::countNonZero(mask) / 2;
         const double contact = open ? 0.3 * options.min_wall_contact : options.min_wall_contact;
         if (touching < contact * static_cast<double>(contour.size())) continue;
+        // With so little wall, small open pieces are mostly scraps of floor beside the room.
+        if (open && stats.at<int>(k, cv::CC_STAT_AREA) * cell_area < 2 * options.min_area) continue;
         std::vector<Vec2d> outline;
         if (open) {
             // Arms reaching through doorways into neighbouring space are narrower than a room.
