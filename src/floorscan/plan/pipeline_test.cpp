@@ -211,5 +211,40 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     }
 }
 
+// The only room of the first level of a real scan's plan.
+model::Room only_room_of(const std::string& relative) {
+    model::FloorPlan plan = run_plan(testing::shared_data(relative),
+                                     testing::temp_dir(relative.substr(relative.rfind('/') + 1)),
+                                     quiet_options());
+    EXPECT_EQ(plan.levels.size(), 1u);
+    if (!plan.levels.empty()) {
+        EXPECT_EQ(plan.levels[0].rooms.size(), 1u) << relative;
+    }
+    if (plan.levels.empty() || plan.levels[0].rooms.empty()) return model::Room();
+    return plan.levels[0].rooms[0];
+}
+
+// Both PCL scans see the same room from two positions without walls at its ends: the open sides
+// close along the seen floor and the width between the two long walls agrees. The lengths do not
+// (each viewpoint sees the floor to a different depth), so they are not asserted.
+TEST(Pipeline, RealPclRoomScansGiveTheSameRoomWidth) {
+    FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan1.pcd");
+    FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan2.pcd");
+    model::Room first = only_room_of("pcl-room-scans/room_scan1.pcd");
+    model::Room second = only_room_of("pcl-room-scans/room_scan2.pcd");
+    EXPECT_GT(first.width_m, 4.0);
+    EXPECT_LT(first.width_m, 5.2);
+    EXPECT_NEAR(second.width_m, first.width_m, 0.02 * first.width_m);
+}
+
+// A 180-degree corridor scan whose walls do not close still gives the corridor (about 2.4 m wide),
+// without the floor seen through its doorway.
+TEST(Pipeline, RealCorridorScanGivesTheCorridorWidth) {
+    FLOORSCAN_REQUIRE_SHARED("3dtk-corridor-scans/scan000.3d");
+    model::Room room = only_room_of("3dtk-corridor-scans/scan000.3d");
+    EXPECT_GT(room.width_m, 2.0);
+    EXPECT_LT(room.width_m, 2.6);
+}
+
 }  // namespace
 }  // namespace floorscan::plan
