@@ -3,6 +3,11 @@
 # floorscan_NAME; every *_test.cpp goes into floorscan_NAME_tests, run by ctest.
 function(floorscan_warnings target)
     target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+    if(FLOORSCAN_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+        # GCC 12 reports maybe-uninitialized inside libstdc++ (std::regex, std::function) once
+        # the sanitizers instrument it: false positives that -Werror would make a failed build.
+        target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+    endif()
 endfunction()
 
 function(floorscan_stage name)
