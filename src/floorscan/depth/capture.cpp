@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -56,8 +57,13 @@ void on_depth(freenect_device* dev, void* data, std::uint32_t) {
     frame.width = state->width;
     frame.height = state->height;
     frame.mm.resize(static_cast<std::size_t>(frame.width) * frame.height);
-    const auto* raw = static_cast<const std::uint16_t*>(data);
-    for (std::size_t i = 0; i < frame.mm.size(); ++i) frame.mm[i] = kinect_disparity_to_mm(raw[i] & 0x7FF);
+    // fakenect hands over its file buffer, which need not be 2-byte aligned: copy each sample.
+    const auto* raw = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < frame.mm.size(); ++i) {
+        std::uint16_t sample;
+        std::memcpy(&sample, raw + 2 * i, sizeof sample);
+        frame.mm[i] = kinect_disparity_to_mm(sample & 0x7FF);
+    }
     std::ostringstream name;
     name << state->options->sensor << "_" << std::llround(state->options->distance_mm) << "_";
     name.width(2);
