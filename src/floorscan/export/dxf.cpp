@@ -17,6 +17,9 @@ namespace floorscan::exporter {
 
 namespace {
 
+using model::distance_to_segment;
+using model::point_in_polygon;
+
 using model::Vec2;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -117,26 +120,6 @@ double readable_degrees(const Vec2& direction) {
     if (a > 90 + 1e-9) a -= 180;
     if (a <= -90 + 1e-9) a += 180;
     return a;
-}
-
-bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& polygon) {
-    bool inside = false;
-    for (std::size_t i = 0, n = polygon.size(), j = n - 1; i < n; j = i++) {
-        const Vec2& a = polygon[i];
-        const Vec2& b = polygon[j];
-        if ((a.y() > p.y()) != (b.y() > p.y()) &&
-            p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-            inside = !inside;
-        }
-    }
-    return inside;
-}
-
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
-    Vec2 d = b - a;
-    double len2 = d.squaredNorm();
-    double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-    return (a + t * d - p).norm();
 }
 
 // The interior point farthest from the boundary on a fine grid: room labels go there, which for

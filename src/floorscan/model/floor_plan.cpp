@@ -96,6 +96,26 @@ std::pair<double, double> min_area_rect_size(const std::vector<Vec2>& polygon) {
     return best;
 }
 
+bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& polygon) {
+    bool inside = false;
+    for (std::size_t i = 0, n = polygon.size(), j = n - 1; i < n; j = i++) {
+        const Vec2& a = polygon[i];
+        const Vec2& b = polygon[j];
+        if ((a.y() > p.y()) != (b.y() > p.y()) &&
+            p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
+            inside = !inside;
+        }
+    }
+    return inside;
+}
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+    Vec2 d = b - a;
+    double len2 = d.squaredNorm();
+    double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    return (a + t * d - p).norm();
+}
+
 void finish_room_geometry(Room& room) {
     if (polygon_area(room.polygon) < 0) std::reverse(room.polygon.begin(), room.polygon.end());
     room.area_m2 = polygon_area(room.polygon);

@@ -88,6 +88,9 @@ double polygon_area(const std::vector<Vec2>& polygon);  // signed, > 0 when coun
 double polygon_perimeter(const std::vector<Vec2>& polygon);
 // Width (shorter) and length (longer) of the minimum-area enclosing rectangle (rotating calipers).
 std::pair<double, double> min_area_rect_size(const std::vector<Vec2>& polygon);
+// Even-odd rule; points on an edge may fall either way.
+bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& polygon);
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
 // Fills area, perimeter, width, length and makes the polygon counter-clockwise.
 void finish_room_geometry(Room& room);
 

@@ -64,26 +64,6 @@ bool convex_overlap(const Polygon& a, const Polygon& b) {
     return !separated_by_edges_of(a, b) && !separated_by_edges_of(b, a);
 }
 
-bool point_in_polygon(const Vec2& p, const Polygon& polygon) {
-    bool inside = false;
-    for (std::size_t i = 0, n = polygon.size(), j = n - 1; i < n; j = i++) {
-        const Vec2& a = polygon[i];
-        const Vec2& b = polygon[j];
-        if ((a.y() > p.y()) != (b.y() > p.y()) &&
-            p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-            inside = !inside;
-        }
-    }
-    return inside;
-}
-
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
-    Vec2 d = b - a;
-    double len2 = d.squaredNorm();
-    double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-    return (a + t * d - p).norm();
-}
-
 double distance_to_boundary(const Vec2& p, const Polygon& polygon) {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {

@@ -35,8 +35,8 @@ Polygon segment_rect(const Vec2& a, const Vec2& b, double half_width);
 
 // Separating-axis test of two convex polygons; touching edges do not count as overlap.
 bool convex_overlap(const Polygon& a, const Polygon& b);
-bool point_in_polygon(const Vec2& p, const Polygon& polygon);
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
+using model::distance_to_segment;
+using model::point_in_polygon;
 double distance_to_boundary(const Vec2& p, const Polygon& polygon);
 bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d);
 // True when the convex polygon lies inside `polygon` (which may be concave).
