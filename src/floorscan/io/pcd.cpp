@@ -1,6 +1,3 @@
-#include <lzf.h>
-#include <sys/mman.h>
-
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdlib>
@@ -14,6 +11,7 @@
 #include "floorscan/core/log.h"
 #include "floorscan/io/binary_io.h"
 #include "floorscan/io/formats.h"
+#include "floorscan/io/lzf_stream.h"
 #include "floorscan/io/mapped_file.h"
 #include "floorscan/io/pcd_header.h"
 #include "floorscan/io/ply_pcd_support.h"
@@ -313,28 +311,6 @@ private:
                                std::to_string(packed) +
                                " compressed bytes, more than LZF can encode");
         }
-        // Uninitialised (LZF overwrites every byte) and in huge pages where the kernel allows:
-        // zeroing and faulting 4 KiB pages cost more than the decompression itself.
-        constexpr std::size_t kHuge = std::size_t{2} << 20;
-        const std::size_t capacity = (std::size_t{raw} + kHuge - 1) / kHuge * kHuge;
-        std::unique_ptr<char, decltype(&std::free)> buffer(
-            static_cast<char*>(raw > 0 ? std::aligned_alloc(kHuge, capacity) : nullptr),
-            &std::free);
-        if (raw > 0 && !buffer) {
-            throw InputError("io", path_, "",
-                             "out of memory for " + std::to_string(raw) + " bytes");
-        }
-        if (raw > 0) ::madvise(buffer.get(), capacity, MADV_HUGEPAGE);
-        char* buf = buffer.get();
-        if (raw > 0) {
-            window_->advance(off);
-            unsigned got = lzf_decompress(data_ + off + 8, packed, buf, raw);
-            window_->release_all();
-            if (got != raw) {
-                fail_byte(off + 8, "corrupt LZF data: decompressed " + std::to_string(got) +
-                                       " of " + std::to_string(raw) + " bytes");
-            }
-        }
         const std::size_t end = off + 8 + packed;
         if (end < size_) {
             // PCL's own writer leaves such padding (room_scan1.pcd from PCL's data repository
@@ -342,15 +318,86 @@ private:
             log::verbose(
                 log::str(path_, ": ", size_ - end, " bytes after the compressed PCD data ignored"));
         }
-        Column cols[kRoles];
-        std::size_t block = 0;
+        if (raw == 0) return;
+        decode_columns(off + 8, packed, raw);
+    }
+
+    // The block holds each field for all points, one field after another. Decompressing it
+    // whole would double the peak memory, so one pass checks the whole stream and keeps a copy
+    // of the decoder at the start of every field that is read, then those copies advance side
+    // by side, a slice of points at a time.
+    void decode_columns(std::size_t at, std::size_t packed, std::uint64_t raw) {
+        const auto* in = reinterpret_cast<const unsigned char*>(data_ + at);
+        auto corrupt = [&](const LzfCorrupt& e) {
+            fail_byte(at + e.input_offset, std::string("corrupt LZF data: ") + e.what());
+        };
+        std::vector<std::uint64_t> block_of(header_.fields.size());
+        std::uint64_t block = 0;
         for (std::size_t k = 0; k < header_.fields.size(); ++k) {
-            const auto& f = header_.fields[k];
-            Role r = role_of_field_[k];
-            if (r != kNone) cols[r] = Column{buf + block, f.bytes(), f.type, f.size};
-            block += f.bytes() * header_.points;
+            block_of[k] = block;
+            block += header_.fields[k].bytes() * header_.points;
         }
-        read_columns(cols, header_.points, false);
+        std::vector<LzfStream> at_field;
+        std::vector<std::size_t> field_of_stream;
+        try {
+            LzfStream check(in, packed, raw);
+            PageWindow window(data_, size_);
+            for (std::size_t k = 0; k < header_.fields.size(); ++k) {
+                if (role_of_field_[k] == kNone) continue;
+                skip_watched(check, window, at, block_of[k] - check.position());
+                at_field.push_back(check);
+                field_of_stream.push_back(k);
+            }
+            skip_watched(check, window, at, raw - check.position());
+            if (!check.finished()) {
+                fail_byte(at + check.input_position(),
+                          "corrupt LZF data: " + std::to_string(packed - check.input_position()) +
+                              " compressed bytes left after the declared " + std::to_string(raw) +
+                              " bytes");
+            }
+            window.release_all();
+        } catch (const LzfCorrupt& e) {
+            corrupt(e);
+        }
+
+        // Several streams read at once: each keeps a smaller part of the file mapped.
+        constexpr std::size_t kStreamWindow = std::size_t{1} << 20;
+        constexpr std::uint64_t kSlice = 65536;
+        std::vector<std::vector<char>> slices(at_field.size());
+        std::vector<std::unique_ptr<PageWindow>> windows;
+        for (std::size_t s = 0; s < at_field.size(); ++s) {
+            slices[s].resize(kSlice * header_.fields[field_of_stream[s]].bytes());
+            windows.push_back(std::make_unique<PageWindow>(data_, size_, kStreamWindow));
+        }
+        try {
+            for (std::uint64_t done = 0; done < header_.points; done += kSlice) {
+                const std::uint64_t m = std::min(kSlice, header_.points - done);
+                Column cols[kRoles];
+                for (std::size_t s = 0; s < at_field.size(); ++s) {
+                    const auto& f = header_.fields[field_of_stream[s]];
+                    windows[s]->advance(at + at_field[s].input_position());
+                    at_field[s].read(slices[s].data(), m * f.bytes());
+                    cols[role_of_field_[field_of_stream[s]]] =
+                        Column{slices[s].data(), f.bytes(), f.type, f.size};
+                }
+                read_columns(cols, m, false);
+            }
+        } catch (const LzfCorrupt& e) {
+            corrupt(e);
+        }
+        for (auto& w : windows) w->release_all();
+    }
+
+    // `at`: where the stream's input starts in the file, for the page window.
+    static void skip_watched(LzfStream& stream, PageWindow& window, std::size_t at,
+                             std::uint64_t n) {
+        constexpr std::uint64_t kPiece = std::uint64_t{1} << 20;
+        while (n > 0) {
+            window.advance(at + stream.input_position());
+            const std::uint64_t piece = std::min(n, kPiece);
+            stream.skip(piece);
+            n -= piece;
+        }
     }
 
     // Ascii -------------------------------------------------------------------------------------

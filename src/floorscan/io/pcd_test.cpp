@@ -214,6 +214,21 @@ TEST(ReadPcd, RoundTripEveryEncoding) {
     }
 }
 
+// More points than one decoding slice, so that the per-field LZF streams cross slice and
+// field boundaries; every attribute must come back unchanged.
+TEST(ReadPcd, CompressedLargerThanOneSlice) {
+    PointCloud c = attribute_cloud(150001);
+    for (std::size_t i = 0; i < c.size(); i += 7) c.positions[i].z() = 1.0f;  // runs compress
+    auto dir = temp_dir("pcd");
+    write_pcd(dir + "/big.pcd", c, PcdEncoding::kBinaryCompressed);
+    auto scan = read_scan(dir + "/big.pcd");
+    ASSERT_EQ(scan.cloud.size(), c.size());
+    EXPECT_EQ(scan.cloud.positions, c.positions);
+    EXPECT_EQ(scan.cloud.normals, c.normals);
+    EXPECT_EQ(scan.cloud.colors, c.colors);
+    EXPECT_EQ(scan.cloud.intensities, c.intensities);
+}
+
 TEST(ReadPcd, RealPclRoomScan) {
     FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan1.pcd");
     auto scan = read_scan(floorscan::testing::shared_data("pcl-room-scans/room_scan1.pcd"));

@@ -140,29 +140,33 @@ private:
 // Both are hints: a kernel without MADV_POPULATE_READ simply faults the pages in.
 class PageWindow {
 public:
-    PageWindow(const char* data, std::size_t size) : data_(data), size_(size) {}
+    static constexpr std::size_t kWindow = std::size_t{4} << 20;
+
+    // `window`: bytes kept behind the read position and half of what is mapped ahead of it.
+    PageWindow(const char* data, std::size_t size, std::size_t window = kWindow)
+        : data_(data), size_(size), window_(window) {}
     PageWindow(const PageWindow&) = delete;
     PageWindow& operator=(const PageWindow&) = delete;
-
-    static constexpr std::size_t kWindow = std::size_t{4} << 20;
 
     // Call with the offset about to be read; cheap when nothing needs doing.
     void advance(std::size_t offset) {
         if (offset < next_check_) return;
         const std::size_t page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
         const std::size_t here = offset / page * page;
-        if (here > released_ + kWindow) {
-            const std::size_t upto = here - kWindow;
+        if (here > released_ + window_) {
+            const std::size_t upto = here - window_;
             ::madvise(const_cast<char*>(data_) + released_, upto - released_, MADV_DONTNEED);
             released_ = upto;
         }
-        if (populated_ < size_) {
-            const std::size_t from = std::max(populated_, here);
-            const std::size_t to = std::min(size_, from + 2 * kWindow);
+        // Up to two windows ahead of the read position, never further: pages mapped far ahead
+        // would count in the resident set as much as pages left behind.
+        const std::size_t from = std::max(populated_, here);
+        const std::size_t to = std::min(size_, here + 2 * window_);
+        if (from < to) {
             ::madvise(const_cast<char*>(data_) + from, to - from, kPopulateRead);
             populated_ = to;
         }
-        next_check_ = offset + kWindow;
+        next_check_ = offset + window_;
     }
     // Drops every page read so far (after a one-shot consumer such as LZF decompression).
     void release_all() {
@@ -182,6 +186,7 @@ private:
 #endif
     const char* data_;
     std::size_t size_;
+    std::size_t window_;
     std::size_t released_ = 0;
     std::size_t populated_ = 0;
     std::size_t next_check_ = 0;
