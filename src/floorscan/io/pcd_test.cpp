@@ -186,17 +186,20 @@ PointCloud attribute_cloud(std::size_t n) {
     return c;
 }
 
+void expect_same_points(const PointCloud& got, const PointCloud& want) {
+    ASSERT_EQ(got.size(), want.size());
+    EXPECT_EQ(got.positions, want.positions);
+    EXPECT_EQ(got.normals, want.normals);
+    EXPECT_EQ(got.colors, want.colors);
+    EXPECT_EQ(got.intensities, want.intensities);
+}
+
 TEST(ReadPcd, RoundTripEveryEncoding) {
     const PointCloud c = attribute_cloud(500);
     auto dir = temp_dir("pcd");
     for (auto enc : {PcdEncoding::kAscii, PcdEncoding::kBinary, PcdEncoding::kBinaryCompressed}) {
         write_pcd(dir + "/rt.pcd", c, enc);
-        auto scan = read_scan(dir + "/rt.pcd");
-        ASSERT_EQ(scan.cloud.size(), c.size());
-        EXPECT_EQ(scan.cloud.positions, c.positions);
-        EXPECT_EQ(scan.cloud.normals, c.normals);
-        EXPECT_EQ(scan.cloud.colors, c.colors);
-        EXPECT_EQ(scan.cloud.intensities, c.intensities);
+        expect_same_points(read_scan(dir + "/rt.pcd").cloud, c);
     }
     PointCloud far;
     far.origin = Vec3d(700000.0, 4100000.0, 0.0);
@@ -221,12 +224,7 @@ TEST(ReadPcd, CompressedLargerThanOneSlice) {
     for (std::size_t i = 0; i < c.size(); i += 7) c.positions[i].z() = 1.0f;  // runs compress
     auto dir = temp_dir("pcd");
     write_pcd(dir + "/big.pcd", c, PcdEncoding::kBinaryCompressed);
-    auto scan = read_scan(dir + "/big.pcd");
-    ASSERT_EQ(scan.cloud.size(), c.size());
-    EXPECT_EQ(scan.cloud.positions, c.positions);
-    EXPECT_EQ(scan.cloud.normals, c.normals);
-    EXPECT_EQ(scan.cloud.colors, c.colors);
-    EXPECT_EQ(scan.cloud.intensities, c.intensities);
+    expect_same_points(read_scan(dir + "/big.pcd").cloud, c);
 }
 
 TEST(ReadPcd, RealPclRoomScan) {
