@@ -12,6 +12,7 @@
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/version.h"
+#include "floorscan/model/wall_outline.h"
 
 namespace floorscan::exporter {
 
@@ -23,9 +24,9 @@ using model::point_in_polygon;
 using model::Vec2;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kJunctionToleranceM = 0.03;
 constexpr double kTickM = 0.06;
-constexpr double kParallelSine = 0.26;  // walls turning by less than 15° count as straight on
+using model::kStraightOnSine;
+using model::kWallJunctionToleranceM;
 
 struct Layer {
     const char* name;
@@ -37,14 +38,7 @@ constexpr Layer kLayers[] = {{"WALLS", 7}, {"DOORS", 30},     {"WINDOWS", 4},
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-// Coordinates beyond 10 000 km are no building: treated like NaN, they would only collapse the
-// drawing scale (and overflow the page) for everything else.
-constexpr double kMaxCoordinateM = 1e7;
-
-bool finite(const Vec2& p) {
-    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::abs(p.x()) <= kMaxCoordinateM &&
-           std::abs(p.y()) <= kMaxCoordinateM;
-}
+using model::drawable;
 
 std::string number(double v) {
     if (!std::isfinite(v)) v = 0;
@@ -238,14 +232,9 @@ private:
     std::size_t texts_ = 0;
 };
 
-struct PlanWall {
-    Vec2 a, b, u, n;
-    double length = 0, thickness = 0;
-    bool assumed = false;
-    double extend_a = 0, extend_b = 0;
+struct PlanWall : model::WallOutline {
     // At an L corner the outline ends on the mitre: corners on the -n and the +n face.
     std::optional<std::pair<Vec2, Vec2>> mitre_a, mitre_b;
-    std::vector<std::pair<double, double>> gaps;
 };
 
 class LevelWriter {
@@ -257,7 +246,7 @@ public:
     static bool usable(const model::Room& room) {
         if (room.polygon.size() < 3) return false;
         for (const auto& p : room.polygon) {
-            if (!finite(p)) return false;
+            if (!drawable(p)) return false;
         }
         return true;
     }
@@ -270,12 +259,8 @@ private:
         return false;
     }
     bool faces_room(const PlanWall& w, double side) const {
-        int inside = 0;
-        for (double t : {0.2, 0.35, 0.5, 0.65, 0.8}) {
-            inside +=
-                inside_any_room(w.a + (w.b - w.a) * t + w.n * (side * (w.thickness / 2 + 0.25)));
-        }
-        return inside >= 3;
+        return model::wall_side_faces(w, side > 0 ? 1 : -1,
+                                      [this](const Vec2& p) { return inside_any_room(p); });
     }
     void walls();
     std::optional<std::pair<Vec2, Vec2>> mitre(const PlanWall& w, bool at_start) const;
@@ -289,7 +274,7 @@ private:
     const DxfOptions& options_;
     Entities& out_;
     std::vector<PlanWall> walls_;
-    std::map<std::string, std::size_t> wall_index_;
+    std::vector<model::OpeningOnWall> placed_;
     std::vector<const model::Room*> rooms_;
     std::vector<std::pair<Vec2, Vec2>> labels_;  // room label boxes (min, max corners)
     struct Value {
@@ -301,45 +286,16 @@ private:
 };
 
 void LevelWriter::walls() {
-    for (const auto& wall : level_.walls) {
-        if (!finite(wall.start) || !finite(wall.end)) {
-            ++dropped_;
-            continue;
-        }
-        PlanWall w;
-        w.a = wall.start;
-        w.b = wall.end;
-        w.length = (w.b - w.a).norm();
-        if (!(w.length > 1e-6)) continue;
-        w.u = (w.b - w.a) / w.length;
-        w.n = Vec2(-w.u.y(), w.u.x());
-        w.assumed =
-            !(wall.thickness_m && std::isfinite(*wall.thickness_m) && *wall.thickness_m > 0);
-        w.thickness = w.assumed ? options_.default_wall_thickness_m : *wall.thickness_m;
-        wall_index_[wall.id] = walls_.size();
-        walls_.push_back(w);
+    model::LevelOutlines outlines = model::wall_outlines(level_, options_.default_wall_thickness_m);
+    dropped_ += outlines.dropped_walls + outlines.dropped_openings;
+    for (std::size_t k : outlines.unplaced_openings) {
+        log::warn(log::str("dxf: opening ", level_.openings[k].id, " is on no wall; not written"));
     }
-    // Ends that meet another wall reach to its far face, so outlines close at corners and tees.
-    for (auto& w : walls_) {
-        // An end continued by a collinear wall needs no lengthening: the next outline goes on.
-        bool continued_a = false, continued_b = false;
-        for (const auto& other : walls_) {
-            if (&other == &w || std::abs(cross(w.u, other.u)) > kParallelSine) continue;
-            for (const Vec2& p : {other.a, other.b}) {
-                continued_a |= (p - w.a).norm() <= kJunctionToleranceM;
-                continued_b |= (p - w.b).norm() <= kJunctionToleranceM;
-            }
-        }
-        for (const auto& other : walls_) {
-            if (&other == &w || std::abs(cross(w.u, other.u)) <= kParallelSine) continue;
-            double reach = other.thickness / 2 + kJunctionToleranceM;
-            if (!continued_a && distance_to_segment(w.a, other.a, other.b) <= reach) {
-                w.extend_a = std::max(w.extend_a, other.thickness / 2);
-            }
-            if (!continued_b && distance_to_segment(w.b, other.a, other.b) <= reach) {
-                w.extend_b = std::max(w.extend_b, other.thickness / 2);
-            }
-        }
+    placed_ = std::move(outlines.openings);
+    for (auto& outline : outlines.walls) {
+        PlanWall w;
+        static_cast<model::WallOutline&>(w) = std::move(outline);
+        walls_.push_back(std::move(w));
     }
     for (auto& w : walls_) {
         w.mitre_a = mitre(w, true);
@@ -357,15 +313,15 @@ std::optional<std::pair<Vec2, Vec2>> LevelWriter::mitre(const PlanWall& w, bool 
     Vec2 partner_into = Vec2::Zero();
     for (const auto& other : walls_) {
         if (&other == &w) continue;
-        double reach = other.thickness / 2 + kJunctionToleranceM;
+        double reach = other.thickness / 2 + kWallJunctionToleranceM;
         if (distance_to_segment(end, other.a, other.b) > reach) continue;
-        bool starts = (other.a - end).norm() <= kJunctionToleranceM;
-        bool ends = (other.b - end).norm() <= kJunctionToleranceM;
+        bool starts = (other.a - end).norm() <= kWallJunctionToleranceM;
+        bool ends = (other.b - end).norm() <= kWallJunctionToleranceM;
         if (partner || (!starts && !ends)) return std::nullopt;  // a tee or a crossing
         partner = &other;
         partner_into = starts ? other.u : Vec2(-other.u);
     }
-    if (!partner || std::abs(cross(into, partner_into)) < kParallelSine) {
+    if (!partner || std::abs(cross(into, partner_into)) < kStraightOnSine) {
         return std::nullopt;  // a free end, or nearly straight on (under 15°)
     }
     auto intersect = [](const Vec2& p, const Vec2& d, const Vec2& q, const Vec2& e) {
@@ -388,33 +344,10 @@ std::optional<std::pair<Vec2, Vec2>> LevelWriter::mitre(const PlanWall& w, bool 
 }
 
 void LevelWriter::openings() {
-    for (const auto& opening : level_.openings) {
-        if (!finite(opening.center) || !std::isfinite(opening.width_m) || !(opening.width_m > 0)) {
-            ++dropped_;
-            continue;
-        }
-        std::size_t index = walls_.size();
-        auto it = wall_index_.find(opening.wall);
-        if (it != wall_index_.end()) {
-            index = it->second;
-        } else {
-            double best = 0.5;
-            for (std::size_t i = 0; i < walls_.size(); ++i) {
-                double d = distance_to_segment(opening.center, walls_[i].a, walls_[i].b);
-                if (d < best) best = d, index = i;
-            }
-        }
-        if (index >= walls_.size()) {
-            log::warn(log::str("dxf: opening ", opening.id, " is on no wall; not written"));
-            continue;
-        }
-        PlanWall& w = walls_[index];
-        double s = (opening.center - w.a).dot(w.u);
-        double s0 = std::clamp(s - opening.width_m / 2, 0.0, w.length);
-        double s1 = std::clamp(s + opening.width_m / 2, 0.0, w.length);
-        if (s1 - s0 < 1e-3) continue;
-        w.gaps.push_back({s0, s1});
-
+    for (const auto& placed : placed_) {
+        const model::Opening& opening = level_.openings[placed.opening];
+        const PlanWall& w = walls_[placed.outline];
+        const double s0 = placed.s0, s1 = placed.s1;
         Vec2 mid = w.a + w.u * (0.5 * (s0 + s1));
         double probe = w.thickness / 2 + 0.3;
         double side =
@@ -448,7 +381,6 @@ void LevelWriter::openings() {
         }
     }
     for (auto& w : walls_) {
-        std::sort(w.gaps.begin(), w.gaps.end());
         double cursor = -w.extend_a;
         auto emit = [&](double s0, double s1) {
             if (s1 - s0 < 1e-4) return;
@@ -631,10 +563,10 @@ bool level_extent(const model::Level& level, Vec2& lo, Vec2& hi) {
     lo = Vec2::Constant(std::numeric_limits<double>::infinity());
     hi = -lo;
     auto add = [&](const Vec2& p) {
-        if (finite(p)) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+        if (drawable(p)) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     };
     for (const auto& w : level.walls) {
-        if (finite(w.start) && finite(w.end)) add(w.start), add(w.end);
+        if (drawable(w.start) && drawable(w.end)) add(w.start), add(w.end);
     }
     for (const auto& r : level.rooms) {
         if (LevelWriter::usable(r)) {

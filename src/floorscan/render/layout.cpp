@@ -7,6 +7,7 @@
 
 #include "floorscan/core/log.h"
 #include "floorscan/core/version.h"
+#include "floorscan/model/wall_outline.h"
 
 namespace floorscan::render {
 
@@ -18,16 +19,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kDimRowPt = 15;      // spacing of stacked dimension lines
 constexpr double kDimFirstRowPt = 9;  // first dimension line beyond a wall face
 constexpr double kTextPadPt = 1.5;    // clearance kept around every label
-constexpr double kJunctionToleranceM = 0.03;
 
-// Coordinates beyond 10 000 km are no building: treated like NaN, they would only collapse the
-// drawing scale (and overflow the page) for everything else.
-constexpr double kMaxCoordinateM = 1e7;
-
-bool finite(const Vec2& p) {
-    return std::isfinite(p.x()) && std::isfinite(p.y()) && std::abs(p.x()) <= kMaxCoordinateM &&
-           std::abs(p.y()) <= kMaxCoordinateM;
-}
+using model::drawable;
 
 Vec2 page_vector(const Vec2& plan_vector) { return Vec2(plan_vector.x(), -plan_vector.y()); }
 
@@ -100,14 +93,7 @@ private:
     Occupancy lines_;
 };
 
-struct PlanWall {
-    Vec2 a, b, u, n;  // plan frame; n is u turned left
-    double length = 0;
-    double thickness = 0;
-    bool assumed = false;
-    double extend_a = 0, extend_b = 0;
-    std::vector<std::pair<double, double>> gaps;  // along u from a
-};
+using PlanWall = model::WallOutline;
 
 struct PlanOpening {
     model::OpeningType type;
@@ -191,8 +177,7 @@ public:
     LevelLayout run();
 
 private:
-    void collect_walls();
-    void collect_openings();
+    void collect_walls();  // and the openings on them
     void build_shapes();
     bool faces_room(const PlanWall& wall, int side) const;
     int preferred_side(const PlanWall& wall) const;
@@ -219,76 +204,14 @@ private:
 };
 
 void LevelLayouter::collect_walls() {
-    for (const auto& wall : level_.walls) {
-        PlanWall w;
-        w.a = wall.start;
-        w.b = wall.end;
-        w.length = (w.b - w.a).norm();
-        if (!(w.length > 1e-6)) continue;
-        w.u = (w.b - w.a) / w.length;
-        w.n = Vec2(-w.u.y(), w.u.x());
-        w.assumed =
-            !(wall.thickness_m && std::isfinite(*wall.thickness_m) && *wall.thickness_m > 0);
-        w.thickness = w.assumed ? options_.default_wall_thickness_m : *wall.thickness_m;
-        walls_.push_back(w);
+    model::LevelOutlines outlines = model::wall_outlines(level_, options_.default_wall_thickness_m);
+    for (std::size_t k : outlines.unplaced_openings) {
+        log::warn(log::str("render: opening ", level_.openings[k].id, " is on no wall; not drawn"));
     }
-    // Walls meet at their centre lines; lengthening an end that touches another wall by half of
-    // that wall's thickness fills the corner square and makes T-junctions flush. An end continued
-    // by a collinear wall is left as it is, so two outlines do not overlap there.
-    auto cross = [](const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); };
-    constexpr double kParallelSine = 0.26;  // under 15°
-    for (auto& w : walls_) {
-        bool continued_a = false, continued_b = false;
-        for (const auto& other : walls_) {
-            if (&other == &w || std::abs(cross(w.u, other.u)) > kParallelSine) continue;
-            for (const Vec2& p : {other.a, other.b}) {
-                continued_a |= (p - w.a).norm() <= kJunctionToleranceM;
-                continued_b |= (p - w.b).norm() <= kJunctionToleranceM;
-            }
-        }
-        for (const auto& other : walls_) {
-            if (&other == &w || std::abs(cross(w.u, other.u)) <= kParallelSine) continue;
-            double reach = other.thickness / 2 + kJunctionToleranceM;
-            if (!continued_a && distance_to_segment(w.a, other.a, other.b) <= reach) {
-                w.extend_a = std::max(w.extend_a, other.thickness / 2);
-            }
-            if (!continued_b && distance_to_segment(w.b, other.a, other.b) <= reach) {
-                w.extend_b = std::max(w.extend_b, other.thickness / 2);
-            }
-        }
+    for (const auto& o : outlines.openings) {
+        openings_.push_back({level_.openings[o.opening].type, o.outline, o.s0, o.s1});
     }
-}
-
-void LevelLayouter::collect_openings() {
-    std::map<std::string, std::size_t> by_id;
-    std::size_t k = 0;
-    for (const auto& wall : level_.walls) {
-        if ((wall.end - wall.start).norm() > 1e-6) by_id[wall.id] = k++;
-    }
-    for (const auto& opening : level_.openings) {
-        std::size_t index = walls_.size();
-        auto it = by_id.find(opening.wall);
-        if (it != by_id.end()) {
-            index = it->second;
-        } else {
-            double best = 0.5;
-            for (std::size_t i = 0; i < walls_.size(); ++i) {
-                double d = distance_to_segment(opening.center, walls_[i].a, walls_[i].b);
-                if (d < best) best = d, index = i;
-            }
-        }
-        if (index >= walls_.size() || !(opening.width_m > 0)) {
-            log::warn(log::str("render: opening ", opening.id, " is on no wall; not drawn"));
-            continue;
-        }
-        PlanWall& wall = walls_[index];
-        double s = (opening.center - wall.a).dot(wall.u);
-        double s0 = std::clamp(s - opening.width_m / 2, 0.0, wall.length);
-        double s1 = std::clamp(s + opening.width_m / 2, 0.0, wall.length);
-        if (s1 - s0 < 1e-3) continue;
-        wall.gaps.push_back({s0, s1});
-        openings_.push_back({opening.type, index, s0, s1});
-    }
+    walls_ = std::move(outlines.walls);
 }
 
 bool LevelLayouter::inside_any_room(const Vec2& p) const {
@@ -298,16 +221,8 @@ bool LevelLayouter::inside_any_room(const Vec2& p) const {
     return false;
 }
 
-// Whether the wall's left (side = 1) or right (-1) side faces a room along most of its length;
-// probing several points keeps a wall whose middle meets a cross wall from looking exterior.
 bool LevelLayouter::faces_room(const PlanWall& wall, int side) const {
-    double probe = wall.thickness / 2 + 0.25;
-    int inside = 0, probes = 0;
-    for (double t : {0.2, 0.35, 0.5, 0.65, 0.8}) {
-        ++probes;
-        inside += inside_any_room(wall.a + (wall.b - wall.a) * t + wall.n * (side * probe));
-    }
-    return 2 * inside > probes;
+    return model::wall_side_faces(wall, side, [this](const Vec2& p) { return inside_any_room(p); });
 }
 
 // +1 when the wall's left side (n) faces out of the rooms, -1 for its right side.
@@ -323,8 +238,6 @@ void LevelLayouter::build_shapes() {
     const PageTransform& t = transform_;
     auto page = [&](const Vec2& p) { return t.to_page(p); };
     for (const auto& w : walls_) {
-        auto gaps = w.gaps;
-        std::sort(gaps.begin(), gaps.end());
         double cursor = -w.extend_a;
         auto emit = [&](double s0, double s1) {
             if (s1 - s0 < 1e-4) return;
@@ -332,7 +245,7 @@ void LevelLayouter::build_shapes() {
             out_.walls.push_back(
                 {{page(p0 - h), page(p1 - h), page(p1 + h), page(p0 + h)}, w.assumed});
         };
-        for (const auto& gap : gaps) {
+        for (const auto& gap : w.gaps) {
             emit(cursor, gap.first);
             cursor = std::max(cursor, gap.second);
         }
@@ -654,7 +567,6 @@ LevelLayout LevelLayouter::run() {
     transform_.plan_max = plan.max;
 
     collect_walls();
-    collect_openings();
     build_shapes();
     if (options_.show_dimensions) {
         place_overall_dimensions();
@@ -684,7 +596,7 @@ model::Level finite_level(const model::Level& level) {
     out.openings.clear();
     std::size_t dropped = 0;
     for (auto wall : level.walls) {
-        if (!finite(wall.start) || !finite(wall.end)) {
+        if (!drawable(wall.start) || !drawable(wall.end)) {
             ++dropped;
             continue;
         }
@@ -693,7 +605,7 @@ model::Level finite_level(const model::Level& level) {
     }
     for (const auto& room : level.rooms) {
         bool ok = room.polygon.size() >= 3;
-        for (const auto& p : room.polygon) ok = ok && finite(p);
+        for (const auto& p : room.polygon) ok = ok && drawable(p);
         if (ok) {
             out.rooms.push_back(room);
         } else {
@@ -701,7 +613,7 @@ model::Level finite_level(const model::Level& level) {
         }
     }
     for (const auto& opening : level.openings) {
-        if (finite(opening.center) && std::isfinite(opening.width_m)) {
+        if (drawable(opening.center) && std::isfinite(opening.width_m)) {
             out.openings.push_back(opening);
         } else {
             ++dropped;
