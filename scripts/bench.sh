@@ -1,13 +1,19 @@
 #!/usr/bin/env bash
 # Builds and runs the benchmarks under bench/ and prints markdown tables.
-#   scripts/bench.sh              every benchmark (bench/io compares the readers with PCL)
+#   scripts/bench.sh              every benchmark (bench/io compares the readers with PCL,
+#                                 bench/plan times `floorscan plan` against a PCL pipeline)
+#   scripts/bench.sh plan         only the named groups: readers, plan, other (the bench_* rest)
 #   REPS=5 scripts/bench.sh       more repetitions (the median is reported)
-# PCL is needed by bench/io only and is installed here, never by setup-deps.sh.
+# PCL is needed by bench/io and bench/plan only and is installed here, never by setup-deps.sh.
 # FLOORSCAN_BENCH_POINTS / FLOORSCAN_BENCH_ASCII_POINTS change the generated file sizes.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build="$root/build/bench"
 reps=${REPS:-3}
+groups=" ${*:-readers plan other} "
+for g in $groups; do
+    case $g in readers | plan | other) ;; *) echo "bench: unknown group $g" >&2; exit 2 ;; esac
+done
 
 missing=()
 for pkg in libpcl-dev libbenchmark-dev python3; do
@@ -31,6 +37,7 @@ cmake --build "$build" -j"$(nproc)" --target benchmarks >/dev/null
 out="$build/results"
 mkdir -p "$out"
 readers="$build/bench/bench_io_readers"
+if [[ $groups == *" readers "* ]]; then
 echo "bench: readers ($reps repetitions each; generating the input files on the first run)" >&2
 "$readers" --benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true \
     --benchmark_out="$out/readers.json" --benchmark_out_format=json >&2
@@ -88,7 +95,18 @@ for fmt, r in rows.items():
               f"{t['points'] / t['cpu'] / 1e3:.1f} | {mb('floorscan_thp/' + fmt)} / {mb('pcl/' + fmt)} "
               f"| {t['points'] * 12 / 2**20:.0f} |")
 EOF
+fi
 
+if [[ $groups == *" plan "* ]]; then
+    echo "bench: plan speed ($reps repetitions each; bench/plan/run.sh)" >&2
+    echo
+    echo "### Plan speed"
+    echo
+    REPS="$reps" FLOORSCAN="$build/bin/floorscan" BASELINE="$build/bench/pcl_dissertation_baseline" \
+        OUT="$out/plan" "$root/bench/plan/run.sh"
+fi
+
+[[ $groups == *" other "* ]] || exit 0
 for exe in "$build"/bench/bench_*; do
     [ -x "$exe" ] && [ "$exe" != "$readers" ] || continue
     echo
