@@ -73,10 +73,16 @@ for f in plan.json plan.png plan.svg plan.pdf plan.dxf; do
     [ -s "$out/floorscan-1/plan/$f" ] || { echo "plan bench: floorscan wrote no $f" >&2; exit 1; }
 done
 
+# The commit of the tree that holds the floorscan binary (a build directory inside a checkout).
 commit=$(git -C "$(dirname "$floorscan")" rev-parse --short HEAD 2>/dev/null || echo unknown)
+if [ -n "$(git -C "$(dirname "$floorscan")" status --porcelain --untracked-files=no 2>/dev/null)" ]
+then
+    commit="$commit with uncommitted changes"
+fi
+summary=$(head -1 "$out/floorscan-1/log.txt")
 export OUT_DIR="$out" REPS_DONE="$reps" STARTED="$started" LOAD_START="$load_start"
 export LOAD_END="$load_end" COMMIT="$commit" SCAN_POINTS="$scan_points" SCAN_MB="$scan_mb"
-export WALL_LIMIT_S="$wall_limit_s" RSS_LIMIT_MB="$rss_limit_mb" CORES="$(nproc)"
+export SUMMARY="$summary" WALL_LIMIT_S="$wall_limit_s" RSS_LIMIT_MB="$rss_limit_mb" CORES="$(nproc)"
 export CPU_MODEL="$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
 python3 - <<'EOF' | tee "$out/table.md"
 import os, re, statistics
@@ -120,6 +126,8 @@ for rep in range(1, reps + 1):
         m = re.match(r"step (\S+)\s+wall_ms\s+(\S+)\s+cpu_ms\s+(\S+)(?:\s+points\s+(\d+))?", line)
         if m:
             steps.setdefault(m[1], []).append((float(m[2]), float(m[3]), m[4]))
+print(f"floorscan's plan (run 1): {e['SUMMARY']}")
+print()
 print("PCL baseline per step (its own timers; median ms, points after the step in run 1):")
 print()
 print("| step | wall ms | CPU ms | points |")
