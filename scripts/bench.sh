@@ -102,8 +102,8 @@ if [[ $groups == *" plan "* ]]; then
     echo
     echo "### Plan speed"
     echo
-    REPS="$reps" FLOORSCAN="$build/bin/floorscan" BASELINE="$build/bench/pcl_dissertation_baseline" \
-        OUT="$out/plan" "$root/bench/plan/run.sh"
+    REPS="$reps" FLOORSCAN="$build/bin/floorscan" OUT="$out/plan" \
+        BASELINE="$build/bench/pcl_dissertation_baseline" "$root/bench/plan/run.sh"
 fi
 
 [[ $groups == *" other "* ]] || exit 0

@@ -21,7 +21,9 @@ wall_limit_s=5
 rss_limit_mb=2048
 
 for exe in "$floorscan" "$baseline" /usr/bin/time; do
-    [ -x "$exe" ] || { echo "plan bench: $exe not found (build with scripts/bench.sh)" >&2; exit 1; }
+    [ -x "$exe" ] && continue
+    echo "plan bench: $exe not found (build with scripts/bench.sh)" >&2
+    exit 1
 done
 mkdir -p "$out"
 load_start=$(cut -d' ' -f1-3 /proc/loadavg)
@@ -41,9 +43,10 @@ else
     echo "$stamp" >"$out/input.stamp"
 fi
 scan="$scan_dir/scan.ply"
-head -c 200 "$scan" | grep -aq '^format binary_little_endian' ||
+header=$(sed -n '/^end_header/q;p' "$scan")
+[[ $header == *$'\nformat binary_little_endian '* ]] ||
     { echo "plan bench: $scan is not a binary PLY" >&2; exit 1; }
-scan_points=$(head -c 2000 "$scan" | grep -a '^element vertex' | head -1 | cut -d' ' -f3)
+scan_points=$(sed -n 's/^element vertex //p' <<<"$header")
 scan_mb=$(( $(stat -c %s "$scan") / 1048576 ))
 # Both programs read the file warm.
 cat "$scan" >/dev/null
