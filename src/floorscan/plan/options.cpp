@@ -25,8 +25,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RoomOptions, cell, free_close_cells, wall_ext
                                    min_area, min_wall_contact, min_free_share, snap_distance, snap_angle_deg,
                                    corridor_max_width, corridor_min_aspect)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OpeningOptions, cell, face_distance, min_door_width,
-                                   max_door_width, min_door_height, min_window_width, min_sill,
-                                   occluder_depth, recess)
+                                   max_door_width, min_door_height, max_door_height, min_window_width,
+                                   min_sill, occluder_depth, recess, max_recess, min_fill)
 }  // namespace floorscan::rooms
 
 namespace floorscan::plan {

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <string>
+#include <cstdio>
+#include <cstdlib>
 
 #include "floorscan/core/error.h"
 
@@ -12,23 +16,136 @@ void OpeningOptions::validate() const {
     if (!(cell > 0.005 && cell <= 0.2)) bad("cell must be in (0.005, 0.2] m");
     if (!(face_distance > 0)) bad("face_distance must be > 0");
     if (!(min_door_width > 0 && max_door_width > min_door_width)) bad("need 0 < min_door_width < max_door_width");
-    if (!(min_door_height > 0 && min_window_width > 0 && min_sill > 0 && occluder_depth > 0)) {
-        bad("door height, window width, sill and occluder depth must be > 0");
+    if (!(min_door_height > 0 && max_door_height > min_door_height)) {
+        bad("need 0 < min_door_height < max_door_height");
     }
+    if (!(min_window_width > 0 && min_sill > 0 && occluder_depth > 0)) {
+        bad("window width, sill and occluder depth must be > 0");
+    }
+    if (!(recess > 0 && max_recess > recess)) bad("need 0 < recess < max_recess");
+    if (!(min_fill > 0 && min_fill <= 1)) bad("min_fill must be in (0, 1]");
 }
 
 namespace {
 
-struct Grid {
-    int cols = 0, rows = 0;
-    std::vector<std::uint8_t> occupied, hidden;
-    std::uint8_t& occ(int c, int r) { return occupied[static_cast<std::size_t>(c) * rows + r]; }
-    std::uint8_t& hid(int c, int r) { return hidden[static_cast<std::size_t>(c) * rows + r]; }
+// A point near one face: position along the wall, height above the floor, offset from the face
+// (> 0 in front of it), the offset later measured from the fitted face line.
+struct Near {
+    float s, z, d;
+};
+
+struct FaceData {
+    bool present = false;
+    std::vector<Near> near;  // sorted by s
+    std::vector<std::uint32_t> n_near, n_front;
+    std::vector<std::uint8_t> obs, hid;
+    std::vector<double> ref;  // per column, the local median count of the occupied cells
 };
 
 double median(std::vector<double> v) {
+    if (v.empty()) return 0;
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
     return v[v.size() / 2];
+}
+
+// The near points of `f` with s in [s_lo, s_hi) and z in [z_lo, z_hi).
+template <typename F>
+void for_near(const FaceData& f, double s_lo, double s_hi, double z_lo, double z_hi, F&& fn) {
+    auto it = std::lower_bound(f.near.begin(), f.near.end(), s_lo,
+                               [](const Near& p, double s) { return p.s < s; });
+    for (; it != f.near.end() && it->s < s_hi; ++it) {
+        if (it->z >= z_lo && it->z < z_hi) fn(*it);
+    }
+}
+
+// Least-squares step between two offset levels along a sorted coordinate: points on the `flush`
+// side score d - level/2 > 0 when they look like the face, the split maximising the summed score
+// of the points on the flush side is the edge (midway between the two points around it).
+double step_edge(std::vector<std::pair<double, double>> pos_d, double level, bool flush_low) {
+    std::sort(pos_d.begin(), pos_d.end());
+    if (!flush_low) std::reverse(pos_d.begin(), pos_d.end());
+    double sum = 0, best = 0;
+    std::size_t best_k = 0;
+    const double clip = std::abs(level);
+    for (std::size_t k = 0; k < pos_d.size(); ++k) {
+        sum += std::clamp(pos_d[k].second - level / 2, -clip, clip);
+        if (sum > best) {
+            best = sum;
+            best_k = k + 1;
+        }
+    }
+    if (best_k == 0) return pos_d.front().first;
+    if (best_k >= pos_d.size()) return pos_d.back().first;
+    return 0.5 * (pos_d[best_k - 1].first + pos_d[best_k].first);
+}
+
+// The highest of `positions` (points of a surface that ends at a gap above them, `lambda` points
+// per metre) with at least half the expected points within the spacing-scaled window below it: the
+// end of the surface, not an isolated stray point beyond it. NaN when there is none.
+double dense_edge(std::vector<double>& positions, double lambda) {
+    std::sort(positions.begin(), positions.end());
+    const double window = std::max(0.02, 3 / lambda);
+    const double need = std::max(2.0, 0.5 * lambda * window);
+    for (std::size_t i = positions.size(); i-- > 0;) {
+        auto first = std::lower_bound(positions.begin(), positions.end(), positions[i] - window);
+        if (static_cast<double>(positions.begin() + i - first + 1) >= need) return positions[i];
+    }
+    return std::nan("");
+}
+
+// The two edges of a gap around u_mid in points (u, v, behind the face): rows of height `row`
+// over [v_lo, v_hi), per row the dense edge on each side, the median over rows. Where the wall
+// has depth, its reveal (jamb, sill, lintel underside) is a band of points behind the face plane
+// right at the edge, which marks it; without a reveal the last sample of the face lies on average
+// one mean spacing (1 / lambda) short of the true edge, and the edge is moved by that.
+struct Gap {
+    double lo = 0, hi = 0;
+    bool lo_ok = false, hi_ok = false;
+};
+
+struct EdgePoint {
+    double u, v;
+    bool behind;  // deeper than noise behind the face: a reveal's point
+};
+
+Gap measure_gap(const std::vector<EdgePoint>& points, double u_mid, double v_lo, double v_hi, double row,
+                double lambda) {
+    Gap gap;
+    const int rows = std::max(1, static_cast<int>(std::ceil((v_hi - v_lo) / row - 1e-9)));
+    std::vector<std::vector<double>> low(rows), high(rows);
+    for (const auto& p : points) {
+        if (p.v < v_lo || p.v >= v_hi) continue;
+        int r = std::min(rows - 1, static_cast<int>((p.v - v_lo) / row));
+        (p.u < u_mid ? low[r] : high[r]).push_back(p.u < u_mid ? p.u : -p.u);
+    }
+    auto side = [&](std::vector<std::vector<double>>& per_row, double sign, double& edge) {
+        std::vector<double> ends;
+        for (auto& v : per_row) {
+            double e = dense_edge(v, lambda);
+            if (std::isfinite(e)) ends.push_back(e);
+        }
+        if (ends.size() < 5) return false;
+        const double end = median(ends);
+        // Points behind the face within 1 cm of the end, against the same count in a 4 cm strip
+        // of the face before it (noise puts some everywhere).
+        double at_end = 0, before = 0;
+        for (const auto& p : points) {
+            if (!p.behind || p.v < v_lo || p.v >= v_hi || (p.u < u_mid) != (sign > 0)) continue;
+            double u = sign * p.u;
+            if (std::abs(u - end) <= 0.01) {
+                ++at_end;
+            } else if (u < end - 0.02 && u >= end - 0.06) {
+                ++before;
+            }
+        }
+        const bool reveal = at_end >= 0.5 * ends.size() && at_end / 0.02 > 3 * before / 0.04;
+        edge = reveal ? end : end + std::min(0.02, 1 / lambda);
+        edge *= sign;
+        return true;
+    };
+    gap.lo_ok = side(low, 1, gap.lo);
+    gap.hi_ok = side(high, -1, gap.hi);
+    return gap;
 }
 
 }  // namespace
@@ -43,6 +160,7 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
     const double height = ceiling_z - floor_z;
     const int rows = static_cast<int>(height / cell);
     if (rows < 10) return out;
+    auto row_of = [&](double z) { return std::clamp(static_cast<int>(z / cell), 0, rows - 1); };
     int doors = 0, windows = 0, openings = 0;
     for (const auto& wf : walls) {
         const walls::Face& a = faces[wf.face_a];
@@ -52,68 +170,135 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             s0 = std::min(s0, -b->s_max);
             s1 = std::max(s1, -b->s_min);
         }
-        Grid g;
-        g.cols = static_cast<int>((s1 - s0) / cell) + 1;
-        g.rows = rows;
-        if (g.cols < 3) continue;
-        g.occupied.assign(static_cast<std::size_t>(g.cols) * rows, 0);
-        g.hidden.assign(g.occupied.size(), 0);
+        const int cols = static_cast<int>((s1 - s0) / cell) + 1;
+        if (cols < 3) continue;
+        const std::size_t cells = static_cast<std::size_t>(cols) * rows;
+        auto at = [&](int c, int r) { return static_cast<std::size_t>(c) * rows + r; };
+        auto col_of = [&](double s) { return std::clamp(static_cast<int>((s - s0) / cell), 0, cols - 1); };
+        auto s_of_col = [&](int c) { return s0 + c * cell; };
         const Vec2d t = a.tangent();
         const double thickness = b ? a.offset + b->offset : 0.0;
-        // Per cell and face, the mean offset of the points near the face: a closed door's leaf
-        // sits a few cm behind the face plane, so cells whose points are recessed are not wall.
-        std::vector<float> sum_a(g.occupied.size(), 0), sum_b(g.occupied.size(), 0);
-        std::vector<std::uint16_t> n_a(g.occupied.size(), 0), n_b(g.occupied.size(), 0);
+        const double back = options.max_recess + 0.02;
+
+        FaceData face[2];
+        face[0].present = true;
+        face[1].present = b != nullptr;
+        for (auto& f : face) {
+            f.n_near.assign(cells, 0);
+            f.n_front.assign(cells, 0);
+        }
         for (std::size_t i = 0; i < levelled.size(); ++i) {
             const Vec3f& p = levelled.positions[i];
             double zr = p.z() - floor_z;
-            if (zr < 0.05 || zr >= height) continue;
+            if (zr < 0.02 || zr >= height) continue;
             Vec2d xy(p.x(), p.y());
             double s = t.dot(xy);
             if (s < s0 || s > s1) continue;
-            int c = static_cast<int>((s - s0) / cell), r = static_cast<int>(zr / cell);
-            if (c < 0 || c >= g.cols || r < 0 || r >= rows) continue;
-            std::size_t k = static_cast<std::size_t>(c) * rows + r;
             double da = a.normal.dot(xy) - a.offset;  // > 0 in front of a
-            double db = b ? -(da + thickness) : 1e9;  // > 0 in front of b
-            if (std::abs(da) < options.face_distance) {
-                sum_a[k] += static_cast<float>(da);
-                ++n_a[k];
-            } else if (b && std::abs(db) < options.face_distance) {
-                sum_b[k] += static_cast<float>(db);
-                ++n_b[k];
-            } else if ((da > options.face_distance && da < options.occluder_depth) ||
-                       (db > options.face_distance && db < options.occluder_depth)) {
-                g.hidden[k] = 1;
+            double db = -(da + thickness);            // > 0 in front of b
+            // Each point belongs to the nearer face, so points inside a thin wall count once.
+            int k = b && std::abs(db) < std::abs(da) ? 1 : 0;
+            double d = k ? db : da;
+            std::size_t idx = at(col_of(s), row_of(zr));
+            if (d >= -back && d <= options.face_distance) {
+                face[k].near.push_back({static_cast<float>(s), static_cast<float>(zr), static_cast<float>(d)});
+                ++face[k].n_near[idx];
+            } else if (d > options.face_distance && d < options.occluder_depth) {
+                ++face[k].n_front[idx];
             }
         }
-        for (std::size_t k = 0; k < g.occupied.size(); ++k) {
-            bool flush_a = n_a[k] > 0 && sum_a[k] / n_a[k] > -options.recess;
-            bool flush_b = n_b[k] > 0 && sum_b[k] / n_b[k] > -options.recess;
-            g.occupied[k] = flush_a || flush_b;
+
+        // Observed and hidden cells relative to the local median count of the face's occupied
+        // cells (within 0.75 m along the wall), so a stray point is not wall at 10 M points and a
+        // sparsely seen wall is still wall at 0.4 M.
+        const int half_window = std::max(1, static_cast<int>(0.75 / cell));
+        for (auto& f : face) {
+            f.obs.assign(cells, 0);
+            f.hid.assign(cells, 0);
+            if (!f.present) continue;
+            std::sort(f.near.begin(), f.near.end(), [](const Near& p, const Near& q) { return p.s < q.s; });
+            std::vector<double>& column_count = f.ref;
+            column_count.assign(cols, 0);
+            std::vector<double> nonzero;
+            for (int c = 0; c < cols; c += 4) {
+                nonzero.clear();
+                for (int k = std::max(0, c - half_window); k <= std::min(cols - 1, c + half_window); ++k) {
+                    for (int r = 0; r < rows; ++r) {
+                        if (f.n_near[at(k, r)]) nonzero.push_back(f.n_near[at(k, r)]);
+                    }
+                }
+                double ref = median(nonzero);
+                for (int k = c; k < std::min(cols, c + 4); ++k) column_count[k] = ref;
+            }
+            for (int c = 0; c < cols; ++c) {
+                double threshold = std::max(1.0, std::ceil(options.min_fill * column_count[c] - 1e-9));
+                for (int r = 0; r < rows; ++r) {
+                    f.obs[at(c, r)] = f.n_near[at(c, r)] >= threshold;
+                    f.hid[at(c, r)] = f.n_front[at(c, r)] >= threshold;
+                }
+            }
+            // The face line: a trimmed least-squares fit of the column medians of the offsets.
+            std::vector<double> cs, ms;
+            for (int c = 0; c < cols; ++c) {
+                std::vector<double> d;
+                for_near(f, s_of_col(c), s_of_col(c + 1), 0.1, height - 0.1,
+                         [&](const Near& p) { d.push_back(p.d); });
+                if (d.size() >= 8) {
+                    cs.push_back(s_of_col(c) + 0.5 * cell);
+                    ms.push_back(median(d));
+                }
+            }
+            // It starts level at the median (the face was fitted by least squares already), so a
+            // recessed door cannot tilt it.
+            double c0 = median(ms), c1 = 0;
+            const double s_mid = 0.5 * (s0 + s1);
+            std::vector<bool> keep(cs.size(), true);
+            for (int iteration = 0; iteration < 4 && cs.size() >= 5; ++iteration) {
+                std::vector<double> res;
+                for (std::size_t k = 0; k < cs.size(); ++k) res.push_back(std::abs(ms[k] - c0 - c1 * (cs[k] - s_mid)));
+                double limit = std::max(0.004, 3 * 1.4826 * median(res));
+                for (std::size_t k = 0; k < cs.size(); ++k) keep[k] = res[k] <= limit;
+                double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+                for (std::size_t k = 0; k < cs.size(); ++k) {
+                    if (!keep[k]) continue;
+                    double x = cs[k] - s_mid;
+                    n += 1;
+                    sx += x;
+                    sy += ms[k];
+                    sxx += x * x;
+                    sxy += x * ms[k];
+                }
+                if (n < 5) break;
+                double den = n * sxx - sx * sx;
+                c1 = den > 1e-12 ? (n * sxy - sx * sy) / den : 0.0;
+                c0 = (sy - c1 * sx) / n;
+            }
+            for (auto& p : f.near) p.d -= static_cast<float>(c0 + c1 * (p.s - s_mid));
         }
+        FaceData& fa = face[0];
+        FaceData& fb = face[1];
+        auto obs_any = [&](int c, int r) { return fa.obs[at(c, r)] || (b && fb.obs[at(c, r)]); };
+
         // The face must be densely observed for its empty cells to mean anything.
         std::vector<double> column_fill;
-        for (int c = 0; c < g.cols; ++c) {
+        for (int c = 0; c < cols; ++c) {
             int n = 0;
-            for (int r = 0; r < rows; ++r) n += g.occ(c, r);
+            for (int r = 0; r < rows; ++r) n += obs_any(c, r);
             column_fill.push_back(static_cast<double>(n) / rows);
         }
         if (median(column_fill) < 0.15) continue;
 
-        const int door_top_row = std::min(rows - 1, static_cast<int>(options.min_door_height / cell));
-        const int sill_row = static_cast<int>(options.min_sill / cell);
         const Vec2d wall_dir = (wf.wall.end - wf.wall.start).normalized();
         auto to_wall = [&](double s) {
             Vec2d p = a.at(s);
             return Vec2d(wf.wall.start + (p - wf.wall.start).dot(wall_dir) * wall_dir);
         };
-        auto emit = [&](model::OpeningType type, int c0, int c1, double bottom, double top) {
+        auto emit = [&](model::OpeningType type, double left, double right, double bottom, double top) {
             model::Opening o;
             o.type = type;
             o.wall = wf.wall.id;
-            o.width_m = (c1 - c0 + 1) * cell;
-            o.center = to_wall(s0 + (c0 + c1 + 1) * 0.5 * cell);
+            o.width_m = right - left;
+            o.center = to_wall(0.5 * (left + right));
             o.bottom_m = bottom;
             o.top_m = top;
             if (type == model::OpeningType::kDoor) o.id = "d" + std::to_string(++doors);
@@ -122,57 +307,201 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             out.push_back(o);
         };
 
-        // Doors: columns empty (and not hidden) from just above the floor to door height.
-        std::vector<bool> door_col(g.cols, false);
-        for (int c = 0; c < g.cols; ++c) {
-            int blocked = 0;
-            // Through a door of a wall seen from both sides the other room shows up in front of
-            // the far face, so only an empty gap in both faces counts there; a wall seen from one
-            // side needs its gap not hidden by furniture.
-            for (int r = 2; r < door_top_row - 2; ++r) blocked += g.occ(c, r) || (!b && g.hid(c, r));
-            door_col[c] = blocked <= std::max(1, static_cast<int>(0.05 / cell));
+        // The edges of a gap [left, right] (in s) over heights [z_lo, z_hi), each face on its
+        // own; the widest pair counts (a leaf standing in a doorway narrows one face only).
+        const double reveal_depth = 0.025;
+        auto gap_edges = [&](double left, double right, double z_lo, double z_hi, double& out_l, double& out_r) {
+            bool any_l = false, any_r = false;
+            double l_best = left, r_best = right;
+            for (const auto& f : face) {
+                if (!f.present) continue;
+                std::vector<EdgePoint> pts;
+                for_near(f, left - 0.35, right + 0.35, z_lo, z_hi,
+                         [&](const Near& p) { pts.push_back({p.s, p.z, p.d < -reveal_depth}); });
+                double lambda = f.ref[col_of(0.5 * (left + right))] / cell;
+                if (lambda <= 0) continue;
+                Gap g = measure_gap(pts, 0.5 * (left + right), z_lo, z_hi, cell, lambda);
+                if (g.lo_ok) l_best = any_l ? std::min(l_best, g.lo) : g.lo;
+                if (g.hi_ok) r_best = any_r ? std::max(r_best, g.hi) : g.hi;
+                any_l = any_l || g.lo_ok;
+                any_r = any_r || g.hi_ok;
+            }
+            out_l = l_best;
+            out_r = r_best;
+        };
+        // Sill and head of a gap over [left, right] (either may be missing: sill for a door).
+        auto gap_heights = [&](double left, double right, double z_lo, double z_hi, double z_mid, double& sill,
+                               double& head) {
+            bool any_s = false, any_h = false;
+            for (const auto& f : face) {
+                if (!f.present) continue;
+                std::vector<EdgePoint> pts;
+                for_near(f, left + 0.05, right - 0.05, z_lo, z_hi,
+                         [&](const Near& p) { pts.push_back({p.z, p.s, p.d < -reveal_depth}); });
+                double lambda = f.ref[col_of(0.5 * (left + right))] / cell;
+                if (lambda <= 0) continue;
+                Gap g = measure_gap(pts, z_mid, left + 0.05, right - 0.05, cell, lambda);
+                if (g.lo_ok) sill = any_s ? std::min(sill, g.lo) : g.lo;
+                if (g.hi_ok) head = any_h ? std::max(head, g.hi) : g.hi;
+                any_s = any_s || g.lo_ok;
+                any_h = any_h || g.hi_ok;
+            }
+        };
+
+        // Doors: columns empty (and not hidden) from just above the floor to door height, or
+        // recessed behind the face there.
+        const int band_r0 = row_of(0.1), band_r1 = row_of(options.min_door_height - 0.05);
+        const int band_rows = band_r1 - band_r0;
+        const int tolerance = std::max(1, static_cast<int>(std::lround(0.075 / cell)));
+        const double band_z0 = band_r0 * cell, band_z1 = band_r1 * cell;
+        std::vector<char> kind(cols, 0);  // 'e' empty, 'a'/'b' recessed behind that face
+        std::vector<double> col_median[2];
+        for (int k = 0; k < 2; ++k) {
+            col_median[k].assign(cols, 0);
+            for (int c = 0; c < cols && face[k].present; ++c) {
+                std::vector<double> d;
+                for_near(face[k], s_of_col(c), s_of_col(c + 1), band_z0, band_z1,
+                         [&](const Near& p) { d.push_back(p.d); });
+                col_median[k][c] = median(d);
+            }
         }
-        std::vector<bool> used(g.cols, false);
-        for (int c = 1; c < g.cols - 1;) {
-            if (!door_col[c]) {
+        for (int c = 0; c < cols; ++c) {
+            int blocked = 0, hidden = 0, seen[2] = {0, 0};
+            for (int r = band_r0; r < band_r1; ++r) {
+                // Through a door of a wall seen from both sides the other room shows up in front
+                // of the far face, so only an empty gap in both faces counts there; a wall seen
+                // from one side needs its gap not hidden by furniture.
+                blocked += obs_any(c, r) || (!b && fa.hid[at(c, r)]);
+                hidden += fa.hid[at(c, r)];
+                seen[0] += fa.obs[at(c, r)];
+                if (b) seen[1] += fb.obs[at(c, r)];
+            }
+            if (blocked <= tolerance) {
+                kind[c] = 'e';
+                continue;
+            }
+            for (int k = 0; k < 2; ++k) {
+                if (!face[k].present || seen[k] < 0.6 * band_rows) continue;
+                if (col_median[k][c] > -0.66 * options.recess) continue;
+                if (!b && hidden > tolerance) continue;
+                int other = 1 - k;
+                bool other_flush = face[other].present && seen[other] >= 0.5 * band_rows &&
+                                   col_median[other][c] > -0.66 * options.recess;
+                if (!other_flush) kind[c] = k ? 'b' : 'a';
+            }
+        }
+        // A single odd column inside a run is noise.
+        for (int c = 1; c + 1 < cols; ++c) {
+            if (!kind[c] && kind[c - 1] && kind[c + 1]) kind[c] = kind[c - 1];
+        }
+
+        std::vector<bool> used(cols, false);
+        for (int c = 1; c < cols - 1;) {
+            if (!kind[c]) {
                 ++c;
                 continue;
             }
             int c1 = c;
-            while (c1 + 1 < g.cols - 1 && door_col[c1 + 1]) ++c1;
-            double width = (c1 - c + 1) * cell;
-            if (width >= options.min_door_width && width <= options.max_door_width) {
+            while (c1 + 1 < cols - 1 && kind[c1 + 1]) ++c1;
+            const int c0 = c;
+            c = c1 + 1;
+            int counts[3] = {0, 0, 0};
+            for (int k = c0; k <= c1; ++k) ++counts[kind[k] == 'e' ? 0 : kind[k] == 'a' ? 1 : 2];
+            const double run_l = s_of_col(c0), run_r = s_of_col(c1 + 1);
+            if (run_r - run_l < options.min_door_width - 0.1 || run_r - run_l > options.max_door_width + 0.1) continue;
+            const int n_run = c1 - c0 + 1;
+            if (counts[0] >= 0.5 * n_run) {
                 std::vector<double> tops;
-                for (int k = c; k <= c1; ++k) {
-                    int r = door_top_row - static_cast<int>(0.2 / cell);
-                    while (r < rows && !g.occ(k, r)) ++r;
+                for (int k = c0; k <= c1; ++k) {
+                    int r = row_of(options.min_door_height - 0.2);
+                    while (r < rows && !obs_any(k, r)) ++r;
                     tops.push_back(r < rows ? r * cell : height);
                 }
                 double top = median(tops);
+                double left = run_l, right = run_r;
+                gap_edges(run_l, run_r, band_z0, band_z1, left, right);
+                if (top < height - 0.1) {
+                    double unused = 0;
+                    gap_heights(left, right, top - 0.35, std::min(height, top + 0.35), top - 0.2, unused, top);
+                }
+                double width = right - left;
+                if (width < options.min_door_width || width > options.max_door_width) continue;
                 bool lintel = top < height - 0.1;
-                emit(lintel ? model::OpeningType::kDoor : model::OpeningType::kOpening, c, c1, 0.0,
-                     top);
-                for (int k = c; k <= c1; ++k) used[k] = true;
+                emit(lintel ? model::OpeningType::kDoor : model::OpeningType::kOpening, left, right, 0.0, top);
+                for (int k = c0; k <= c1; ++k) used[k] = true;
+                continue;
             }
-            c = c1 + 1;
+            // A closed door: the leaf's face, recessed by a consistent depth.
+            const int k_face = counts[1] >= counts[2] ? 0 : 1;
+            if (counts[1 + k_face] < 0.5 * n_run) continue;
+            const FaceData& f = face[k_face];
+            std::vector<double> inner;
+            for_near(f, run_l + 0.05, run_r - 0.05, band_z0, band_z1, [&](const Near& p) { inner.push_back(p.d); });
+            if (inner.size() < 20) continue;
+            const double depth = median(inner);
+            if (depth > -options.recess || depth < -options.max_recess) continue;
+            int consistent = 0, inner_cols = 0;
+            for (int k = col_of(run_l + 0.05); k <= col_of(run_r - 0.05); ++k) {
+                ++inner_cols;
+                if (std::abs(col_median[k_face][k] - depth) <= std::max(0.008, 0.35 * std::abs(depth))) ++consistent;
+            }
+            if (consistent < 0.7 * inner_cols) continue;
+            std::vector<std::pair<double, double>> pd;
+            for_near(f, run_l - 0.15, run_l + 0.15, band_z0, band_z1, [&](const Near& p) { pd.push_back({p.s, p.d}); });
+            if (pd.size() < 20) continue;
+            const double left = step_edge(pd, depth, true);
+            pd.clear();
+            for_near(f, run_r - 0.15, run_r + 0.15, band_z0, band_z1, [&](const Near& p) { pd.push_back({p.s, p.d}); });
+            if (pd.size() < 20) continue;
+            const double right = step_edge(pd, depth, false);
+            const double width = right - left;
+            if (width < options.min_door_width || width > options.max_door_width) continue;
+            // Flush face beside the leaf on both sides (a recessed panel, not the end of a wall or
+            // a setback of the face), and reaching down to the floor.
+            auto flush_level = [&](double lo, double hi, double z_lo, double z_hi, bool& ok) {
+                std::vector<double> d;
+                for_near(f, lo, hi, z_lo, z_hi, [&](const Near& p) { d.push_back(p.d); });
+                ok = d.size() >= 10;
+                return median(d);
+            };
+            bool ok_l = false, ok_r = false, ok_low = false;
+            double beside_l = flush_level(left - 0.15, left - 0.03, band_z0, band_z1, ok_l);
+            double beside_r = flush_level(right + 0.03, right + 0.15, band_z0, band_z1, ok_r);
+            double low = flush_level(left + 0.05, right - 0.05, 0.05, 0.4, ok_low);
+            if (!ok_l || !ok_r || !ok_low) continue;
+            if (beside_l < depth / 2 || beside_r < depth / 2 || low > depth / 2) continue;
+            // The head: a step in height from the leaf to the lintel.
+            pd.clear();
+            for_near(f, left + 0.05, right - 0.05, options.min_door_height - 0.3, height,
+                     [&](const Near& p) { pd.push_back({p.z, p.d}); });
+            if (pd.size() < 20) continue;
+            const double top = step_edge(pd, depth, false);
+            if (top < options.min_door_height || top > options.max_door_height || top > height - 0.1) continue;
+            bool ok_lintel = false;
+            double lintel = flush_level(left + 0.05, right - 0.05, top + 0.03, height, ok_lintel);
+            if (!ok_lintel || lintel < depth / 2) continue;
+            emit(model::OpeningType::kDoor, left, right, 0.0, top);
+            for (int k = c0; k <= c1; ++k) used[k] = true;
         }
 
         // Windows: per column the longest empty run starting above the sill with wall (or
         // something hiding it) below and wall above.
-        std::vector<int> lo(g.cols, -1), hi(g.cols, -1);
-        for (int c = 0; c < g.cols; ++c) {
+        const int sill_row = row_of(options.min_sill);
+        std::vector<int> lo(cols, -1), hi(cols, -1);
+        auto blocked_w = [&](int c, int r) { return obs_any(c, r) || fa.hid[at(c, r)] || (b && fb.hid[at(c, r)]); };
+        for (int c = 0; c < cols; ++c) {
             if (used[c]) continue;
             int best = 0;
             for (int r = sill_row; r < rows - 2;) {
-                if (g.occ(c, r) || g.hid(c, r)) {
+                if (blocked_w(c, r)) {
                     ++r;
                     continue;
                 }
                 int r1 = r;
-                while (r1 + 1 < rows && !g.occ(c, r1 + 1) && !g.hid(c, r1 + 1)) ++r1;
+                while (r1 + 1 < rows && !blocked_w(c, r1 + 1)) ++r1;
                 bool below = false, above = false;
-                for (int k = 0; k < r; ++k) below = below || g.occ(c, k) || g.hid(c, k);
-                for (int k = r1 + 1; k < rows; ++k) above = above || g.occ(c, k);
+                for (int k = 0; k < r; ++k) below = below || blocked_w(c, k);
+                for (int k = r1 + 1; k < rows; ++k) above = above || obs_any(c, k);
                 if (below && above && (r1 - r + 1) * cell >= 0.3 && r1 - r + 1 > best) {
                     best = r1 - r + 1;
                     lo[c] = r;
@@ -181,26 +510,31 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 r = r1 + 1;
             }
         }
-        for (int c = 1; c < g.cols - 1;) {
+        for (int c = 1; c < cols - 1;) {
             if (lo[c] < 0) {
                 ++c;
                 continue;
             }
             int c1 = c;
-            while (c1 + 1 < g.cols - 1 && lo[c1 + 1] >= 0 &&
-                   std::abs(lo[c1 + 1] - lo[c]) * cell <= 0.2 && std::abs(hi[c1 + 1] - hi[c]) * cell <= 0.2) {
+            while (c1 + 1 < cols - 1 && lo[c1 + 1] >= 0 && std::abs(lo[c1 + 1] - lo[c]) * cell <= 0.2 &&
+                   std::abs(hi[c1 + 1] - hi[c]) * cell <= 0.2) {
                 ++c1;
             }
-            double width = (c1 - c + 1) * cell;
-            if (width >= options.min_window_width) {
-                std::vector<double> bottoms, tops;
-                for (int k = c; k <= c1; ++k) {
-                    bottoms.push_back(lo[k] * cell);
-                    tops.push_back((hi[k] + 1) * cell);
-                }
-                emit(model::OpeningType::kWindow, c, c1, median(bottoms), median(tops));
-            }
+            const int c0 = c;
             c = c1 + 1;
+            if ((c1 - c0 + 1) * cell < options.min_window_width - 0.05) continue;
+            std::vector<double> bottoms, tops;
+            for (int k = c0; k <= c1; ++k) {
+                bottoms.push_back(lo[k] * cell);
+                tops.push_back((hi[k] + 1) * cell);
+            }
+            double bottom = median(bottoms), top = median(tops);
+            double left = s_of_col(c0), right = s_of_col(c1 + 1);
+            gap_edges(left, right, bottom + 0.05, top - 0.05, left, right);
+            if (right - left < options.min_window_width) continue;
+            double sill = bottom, head = top;
+            gap_heights(left, right, bottom - 0.35, std::min(height, top + 0.35), 0.5 * (bottom + top), sill, head);
+            emit(model::OpeningType::kWindow, left, right, sill, head);
         }
     }
     return out;

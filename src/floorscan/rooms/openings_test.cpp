@@ -1,0 +1,215 @@
+#include "floorscan/rooms/openings.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "floorscan/cloud/level.h"
+#include "floorscan/cloud/normals.h"
+#include "floorscan/cloud/synthetic.h"
+#include "floorscan/cloud/voxel.h"
+#include "floorscan/core/error.h"
+#include "floorscan/walls/faces.h"
+#include "floorscan/walls/walls.h"
+
+namespace floorscan::rooms {
+namespace {
+
+// A closed door's leaf behind a hole in the face of the wall along y = 0 (room at y > 0): a panel
+// `recess` behind the face from 1 cm above the floor to 5 mm below the head, as the simulator
+// and real doors have it, and the jambs between the face and the leaf.
+struct Leaf {
+    double x0 = 0, x1 = 0, top = 2.05, recess = 0.02;
+};
+
+void add_leaf(PointCloud& cloud, const Leaf& leaf, const cloud::SyntheticScene& scene) {
+    std::mt19937 rng(scene.seed + 99);
+    std::uniform_real_distribution<double> unit(0, 1);
+    std::normal_distribution<double> noise(0, scene.noise);
+    const double density = 1 / (scene.spacing * scene.spacing);
+    const double z0 = scene.floor_z + 0.01, z1 = scene.floor_z + leaf.top - 0.005;
+    auto add = [&](double x, double y, double z) {
+        cloud.positions.emplace_back(x + noise(rng), y + noise(rng), z + noise(rng));
+    };
+    auto n_leaf = static_cast<std::size_t>((leaf.x1 - leaf.x0) * (z1 - z0) * density);
+    for (std::size_t k = 0; k < n_leaf; ++k) {
+        add(leaf.x0 + unit(rng) * (leaf.x1 - leaf.x0), -leaf.recess, z0 + unit(rng) * (z1 - z0));
+    }
+    auto n_jamb = static_cast<std::size_t>(leaf.recess * leaf.top * density);
+    for (double x : {leaf.x0, leaf.x1}) {
+        for (std::size_t k = 0; k < n_jamb; ++k) {
+            add(x, -unit(rng) * leaf.recess, scene.floor_z + unit(rng) * leaf.top);
+        }
+    }
+}
+
+// The plan pipeline's steps up to the openings (voxel grid, normals, levelling, faces, walls).
+std::vector<model::Opening> openings_of(const PointCloud& scan, const OpeningOptions& options = {}) {
+    PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
+    cloud::estimate_normals(cloud);
+    auto storey = cloud::level_cloud(cloud).storeys.at(0);
+    walls::WallOptions wall_options;
+    auto points = walls::vertical_points(cloud, storey.floor_z + 0.05, storey.ceiling_high_z,
+                                         wall_options.vertical_max_nz);
+    auto directions = walls::dominant_directions(points, wall_options);
+    Bounds3 b = bounds_of(cloud);
+    walls::FreeSpaceInput fin{&cloud, storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
+                              b.min.head<2>(), b.max.head<2>()};
+    walls::Raster free = walls::free_space(fin, wall_options.side_cell, 1);
+    walls::FaceInput input{&points, &directions, &free, nullptr, storey.floor_z, storey.ceiling_low_z};
+    auto faces = walls::detect_faces(input, wall_options, &directions);
+    auto wall_list = walls::build_walls(faces, storey.ceiling_z - storey.floor_z, wall_options);
+    return find_openings(wall_list, faces, cloud, storey.floor_z, storey.ceiling_low_z, options);
+}
+
+std::vector<model::Opening> of_type(const std::vector<model::Opening>& all, model::OpeningType type) {
+    std::vector<model::Opening> out;
+    for (const auto& o : all) {
+        if (o.type == type) out.push_back(o);
+    }
+    return out;
+}
+
+cloud::SyntheticScene room(double noise, double spacing = 0.02) {
+    cloud::SyntheticScene scene;
+    scene.rooms = {cloud::rectangle(0, 0, 4, 3)};
+    scene.noise = noise;
+    scene.spacing = spacing;
+    return scene;
+}
+
+cloud::SyntheticOpening door_at(double x, double width) {
+    cloud::SyntheticOpening o;
+    o.center = Vec2d(x, 0);
+    o.width = width;
+    o.bottom = 0;
+    o.top = 2.05;
+    o.depth = 0.1;
+    return o;
+}
+
+TEST(Openings, OpenDoorAndWindowWithTheirSizes) {
+    auto scene = room(0.003);
+    scene.openings.push_back(door_at(1.5, 0.9));
+    cloud::SyntheticOpening window;
+    window.center = Vec2d(2.2, 3);
+    window.width = 1.2;
+    window.bottom = 0.9;
+    window.top = 2.1;
+    window.depth = 0.1;
+    scene.openings.push_back(window);
+    auto found = openings_of(cloud::make_synthetic_scan(scene));
+    auto doors = of_type(found, model::OpeningType::kDoor);
+    auto windows = of_type(found, model::OpeningType::kWindow);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_NEAR(doors[0].center.x(), 1.5, 0.03);
+    EXPECT_NEAR(doors[0].width_m, 0.9, 0.03);
+    EXPECT_NEAR(doors[0].top_m, 2.05, 0.05);
+    ASSERT_EQ(windows.size(), 1u);
+    EXPECT_NEAR(windows[0].center.x(), 2.2, 0.03);
+    EXPECT_NEAR(windows[0].width_m, 1.2, 0.03);
+    EXPECT_NEAR(windows[0].bottom_m, 0.9, 0.03);
+    EXPECT_NEAR(windows[0].top_m, 2.1, 0.03);
+}
+
+TEST(Openings, DoorBetweenTwoRoomsWithinThreeCentimetres) {
+    cloud::SyntheticScene scene = room(0.003);
+    scene.rooms.push_back(cloud::rectangle(0, 3.15, 4, 6));
+    cloud::SyntheticOpening door = door_at(2.6, 0.8);
+    door.center = Vec2d(2.6, 3.075);
+    door.depth = 0.15;
+    scene.openings.push_back(door);
+    auto doors = of_type(openings_of(cloud::make_synthetic_scan(scene)), model::OpeningType::kDoor);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_NEAR(doors[0].center.x(), 2.6, 0.03);
+    EXPECT_NEAR(doors[0].center.y(), 3.075, 0.03);
+    EXPECT_NEAR(doors[0].width_m, 0.8, 0.03);
+}
+
+TEST(Openings, ClosedDoorIsARecessedLeafUnderALintel) {
+    for (double noise : {0.003, 0.012}) {
+        SCOPED_TRACE(noise);
+        auto scene = room(noise);
+        scene.openings.push_back(door_at(1.2, 0.85));
+        PointCloud scan = cloud::make_synthetic_scan(scene);
+        add_leaf(scan, {0.775, 1.625, 2.05, 0.02}, scene);
+        auto found = openings_of(scan);
+        auto doors = of_type(found, model::OpeningType::kDoor);
+        ASSERT_EQ(doors.size(), 1u);
+        EXPECT_NEAR(doors[0].center.x(), 1.2, 0.03);
+        EXPECT_NEAR(doors[0].center.y(), 0, 0.1);
+        EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
+        EXPECT_NEAR(doors[0].top_m, 2.05, 0.05);
+        EXPECT_EQ(of_type(found, model::OpeningType::kWindow).size(), 0u);
+    }
+}
+
+TEST(Openings, NothingOnPlainWallsWithFurnitureInFront) {
+    for (double noise : {0.003, 0.015}) {
+        SCOPED_TRACE(noise);
+        auto scene = room(noise);
+        // A cupboard against one wall, a low sideboard and a sofa against others.
+        scene.boxes.push_back({Vec2d(1.0, 0.02), Vec2d(2.0, 0.6), 1.9});
+        scene.boxes.push_back({Vec2d(3.4, 0.5), Vec2d(3.98, 1.7), 0.9});
+        scene.boxes.push_back({Vec2d(0.8, 2.1), Vec2d(2.8, 2.98), 0.85});
+        auto found = openings_of(cloud::make_synthetic_scan(scene));
+        EXPECT_EQ(found.size(), 0u);
+    }
+}
+
+TEST(Openings, ShallowOrDeepPanelsAreNoDoor) {
+    // A panel only 5 mm behind the face (a plaster setback) is no closed door.
+    auto scene = room(0.003);
+    scene.openings.push_back(door_at(1.2, 0.85));
+    PointCloud scan = cloud::make_synthetic_scan(scene);
+    add_leaf(scan, {0.775, 1.625, 2.05, 0.005}, scene);
+    EXPECT_EQ(of_type(openings_of(scan), model::OpeningType::kDoor).size(), 0u);
+}
+
+TEST(Openings, SameOpeningsAtAnyDensity) {
+    std::vector<std::vector<model::Opening>> results;
+    for (double spacing : {0.02, 0.012, 0.006}) {
+        auto scene = room(0.004, spacing);
+        scene.openings.push_back(door_at(1.2, 0.85));
+        cloud::SyntheticOpening window;
+        window.center = Vec2d(4, 1.5);
+        window.width = 1.0;
+        window.bottom = 0.8;
+        window.top = 2.0;
+        window.depth = 0.1;
+        scene.openings.push_back(window);
+        PointCloud scan = cloud::make_synthetic_scan(scene);
+        // Stray points in the doorway, in a share of the scan (like mixed pixels at depth edges).
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> unit(0, 1);
+        for (std::size_t k = 0; k < scan.size() / 20000; ++k) {
+            scan.positions.emplace_back(0.8 + 0.8 * unit(rng), 0.03 * unit(rng) - 0.015, 0.1 + 1.8 * unit(rng));
+        }
+        results.push_back(openings_of(scan));
+    }
+    for (std::size_t i = 0; i < results.size(); ++i) {
+        SCOPED_TRACE(i);
+        const auto& found = results[i];
+        auto doors = of_type(found, model::OpeningType::kDoor);
+        auto windows = of_type(found, model::OpeningType::kWindow);
+        ASSERT_EQ(doors.size(), 1u);
+        ASSERT_EQ(windows.size(), 1u);
+        EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
+        EXPECT_NEAR(windows[0].width_m, 1.0, 0.03);
+        EXPECT_NEAR(windows[0].bottom_m, 0.8, 0.03);
+        EXPECT_NEAR(windows[0].top_m, 2.0, 0.03);
+    }
+}
+
+TEST(Openings, OptionsAreValidated) {
+    OpeningOptions options;
+    EXPECT_NO_THROW(options.validate());
+    options.max_recess = options.recess / 2;
+    EXPECT_THROW(options.validate(), UsageError);
+    options = OpeningOptions{};
+    options.min_fill = 0;
+    EXPECT_THROW(options.validate(), UsageError);
+}
+
+}  // namespace
+}  // namespace floorscan::rooms
