@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <string>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "floorscan/core/error.h"
 
@@ -15,7 +15,8 @@ void OpeningOptions::validate() const {
     auto bad = [](const char* what) { throw UsageError("openings", "", "", what); };
     if (!(cell > 0.005 && cell <= 0.2)) bad("cell must be in (0.005, 0.2] m");
     if (!(face_distance > 0)) bad("face_distance must be > 0");
-    if (!(min_door_width > 0 && max_door_width > min_door_width)) bad("need 0 < min_door_width < max_door_width");
+    if (!(min_door_width > 0 && max_door_width > min_door_width))
+        bad("need 0 < min_door_width < max_door_width");
     if (!(min_door_height > 0 && max_door_height > min_door_height)) {
         bad("need 0 < min_door_height < max_door_height");
     }
@@ -108,8 +109,8 @@ struct EdgePoint {
     bool behind;  // deeper than noise behind the face: a reveal's point
 };
 
-Gap measure_gap(const std::vector<EdgePoint>& points, double u_mid, double v_lo, double v_hi, double row,
-                double lambda) {
+Gap measure_gap(const std::vector<EdgePoint>& points, double u_mid, double v_lo, double v_hi,
+                double row, double lambda) {
     Gap gap;
     const int rows = std::max(1, static_cast<int>(std::ceil((v_hi - v_lo) / row - 1e-9)));
     std::vector<std::vector<double>> low(rows), high(rows);
@@ -174,7 +175,9 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
         if (cols < 3) continue;
         const std::size_t cells = static_cast<std::size_t>(cols) * rows;
         auto at = [&](int c, int r) { return static_cast<std::size_t>(c) * rows + r; };
-        auto col_of = [&](double s) { return std::clamp(static_cast<int>((s - s0) / cell), 0, cols - 1); };
+        auto col_of = [&](double s) {
+            return std::clamp(static_cast<int>((s - s0) / cell), 0, cols - 1);
+        };
         auto s_of_col = [&](int c) { return s0 + c * cell; };
         const Vec2d t = a.tangent();
         const double thickness = b ? a.offset + b->offset : 0.0;
@@ -201,7 +204,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             double d = k ? db : da;
             std::size_t idx = at(col_of(s), row_of(zr));
             if (d >= -back && d <= options.face_distance) {
-                face[k].near.push_back({static_cast<float>(s), static_cast<float>(zr), static_cast<float>(d)});
+                face[k].near.push_back(
+                    {static_cast<float>(s), static_cast<float>(zr), static_cast<float>(d)});
                 ++face[k].n_near[idx];
             } else if (d > options.face_distance && d < options.occluder_depth) {
                 ++face[k].n_front[idx];
@@ -216,13 +220,15 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             f.obs.assign(cells, 0);
             f.hid.assign(cells, 0);
             if (!f.present) continue;
-            std::sort(f.near.begin(), f.near.end(), [](const Near& p, const Near& q) { return p.s < q.s; });
+            std::sort(f.near.begin(), f.near.end(),
+                      [](const Near& p, const Near& q) { return p.s < q.s; });
             std::vector<double>& column_count = f.ref;
             column_count.assign(cols, 0);
             std::vector<double> nonzero;
             for (int c = 0; c < cols; c += 4) {
                 nonzero.clear();
-                for (int k = std::max(0, c - half_window); k <= std::min(cols - 1, c + half_window); ++k) {
+                for (int k = std::max(0, c - half_window); k <= std::min(cols - 1, c + half_window);
+                     ++k) {
                     for (int r = 0; r < rows; ++r) {
                         if (f.n_near[at(k, r)]) nonzero.push_back(f.n_near[at(k, r)]);
                     }
@@ -231,7 +237,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 for (int k = c; k < std::min(cols, c + 4); ++k) column_count[k] = ref;
             }
             for (int c = 0; c < cols; ++c) {
-                double threshold = std::max(1.0, std::ceil(options.min_fill * column_count[c] - 1e-9));
+                double threshold =
+                    std::max(1.0, std::ceil(options.min_fill * column_count[c] - 1e-9));
                 for (int r = 0; r < rows; ++r) {
                     f.obs[at(c, r)] = f.n_near[at(c, r)] >= threshold;
                     f.hid[at(c, r)] = f.n_front[at(c, r)] >= threshold;
@@ -255,7 +262,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             std::vector<bool> keep(cs.size(), true);
             for (int iteration = 0; iteration < 4 && cs.size() >= 5; ++iteration) {
                 std::vector<double> res;
-                for (std::size_t k = 0; k < cs.size(); ++k) res.push_back(std::abs(ms[k] - c0 - c1 * (cs[k] - s_mid)));
+                for (std::size_t k = 0; k < cs.size(); ++k)
+                    res.push_back(std::abs(ms[k] - c0 - c1 * (cs[k] - s_mid)));
                 double limit = std::max(0.004, 3 * 1.4826 * median(res));
                 for (std::size_t k = 0; k < cs.size(); ++k) keep[k] = res[k] <= limit;
                 double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
@@ -293,7 +301,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             Vec2d p = a.at(s);
             return Vec2d(wf.wall.start + (p - wf.wall.start).dot(wall_dir) * wall_dir);
         };
-        auto emit = [&](model::OpeningType type, double left, double right, double bottom, double top) {
+        auto emit = [&](model::OpeningType type, double left, double right, double bottom,
+                        double top) {
             model::Opening o;
             o.type = type;
             o.wall = wf.wall.id;
@@ -310,14 +319,16 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
         // The edges of a gap [left, right] (in s) over heights [z_lo, z_hi), each face on its
         // own; the widest pair counts (a leaf standing in a doorway narrows one face only).
         const double reveal_depth = 0.025;
-        auto gap_edges = [&](double left, double right, double z_lo, double z_hi, double& out_l, double& out_r) {
+        auto gap_edges = [&](double left, double right, double z_lo, double z_hi, double& out_l,
+                             double& out_r) {
             bool any_l = false, any_r = false;
             double l_best = left, r_best = right;
             for (const auto& f : face) {
                 if (!f.present) continue;
                 std::vector<EdgePoint> pts;
-                for_near(f, left - 0.35, right + 0.35, z_lo, z_hi,
-                         [&](const Near& p) { pts.push_back({p.s, p.z, p.d < -reveal_depth}); });
+                for_near(f, left - 0.35, right + 0.35, z_lo, z_hi, [&](const Near& p) {
+                    pts.push_back({p.s, p.z, p.d < -reveal_depth});
+                });
                 double lambda = f.ref[col_of(0.5 * (left + right))] / cell;
                 if (lambda <= 0) continue;
                 Gap g = measure_gap(pts, 0.5 * (left + right), z_lo, z_hi, cell, lambda);
@@ -330,14 +341,15 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             out_r = r_best;
         };
         // Sill and head of a gap over [left, right] (either may be missing: sill for a door).
-        auto gap_heights = [&](double left, double right, double z_lo, double z_hi, double z_mid, double& sill,
-                               double& head) {
+        auto gap_heights = [&](double left, double right, double z_lo, double z_hi, double z_mid,
+                               double& sill, double& head) {
             bool any_s = false, any_h = false;
             for (const auto& f : face) {
                 if (!f.present) continue;
                 std::vector<EdgePoint> pts;
-                for_near(f, left + 0.05, right - 0.05, z_lo, z_hi,
-                         [&](const Near& p) { pts.push_back({p.z, p.s, p.d < -reveal_depth}); });
+                for_near(f, left + 0.05, right - 0.05, z_lo, z_hi, [&](const Near& p) {
+                    pts.push_back({p.z, p.s, p.d < -reveal_depth});
+                });
                 double lambda = f.ref[col_of(0.5 * (left + right))] / cell;
                 if (lambda <= 0) continue;
                 Gap g = measure_gap(pts, z_mid, left + 0.05, right - 0.05, cell, lambda);
@@ -351,19 +363,33 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
         // Doors: columns empty (and not hidden) from just above the floor to door height, or
         // recessed behind the face there.
         const int band_r0 = row_of(0.1), band_r1 = row_of(options.min_door_height - 0.05);
-        const int band_rows = band_r1 - band_r0;
         const int tolerance = std::max(1, static_cast<int>(std::lround(0.075 / cell)));
         const double band_z0 = band_r0 * cell, band_z1 = band_r1 * cell;
         std::vector<char> kind(cols, 0);  // 'e' empty, 'a'/'b' recessed behind that face
         std::vector<double> col_median[2];
+        std::vector<int> col_points[2];
         for (int k = 0; k < 2; ++k) {
             col_median[k].assign(cols, 0);
+            col_points[k].assign(cols, 0);
             for (int c = 0; c < cols && face[k].present; ++c) {
                 std::vector<double> d;
                 for_near(face[k], s_of_col(c), s_of_col(c + 1), band_z0, band_z1,
                          [&](const Near& p) { d.push_back(p.d); });
                 col_median[k][c] = median(d);
+                col_points[k][c] = static_cast<int>(d.size());
             }
+        }
+        // How many band rows a column of each face typically has observed: scanners with sparse
+        // scan lines (a laser scanner far away) leave rows out everywhere, the leaf included.
+        double typical_seen[2] = {0, 0};
+        for (int k = 0; k < 2; ++k) {
+            std::vector<double> counts;
+            for (int c = 0; c < cols && face[k].present; ++c) {
+                int n = 0;
+                for (int r = band_r0; r < band_r1; ++r) n += face[k].obs[at(c, r)];
+                if (n > 0) counts.push_back(n);
+            }
+            typical_seen[k] = median(counts);
         }
         for (int c = 0; c < cols; ++c) {
             int blocked = 0, hidden = 0, seen[2] = {0, 0};
@@ -381,11 +407,12 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 continue;
             }
             for (int k = 0; k < 2; ++k) {
-                if (!face[k].present || seen[k] < 0.6 * band_rows) continue;
+                if (!face[k].present || seen[k] < std::max(5.0, 0.35 * typical_seen[k])) continue;
                 if (col_median[k][c] > -0.66 * options.recess) continue;
                 if (!b && hidden > tolerance) continue;
                 int other = 1 - k;
-                bool other_flush = face[other].present && seen[other] >= 0.5 * band_rows &&
+                bool other_flush = face[other].present &&
+                                   seen[other] >= 0.5 * typical_seen[other] &&
                                    col_median[other][c] > -0.66 * options.recess;
                 if (!other_flush) kind[c] = k ? 'b' : 'a';
             }
@@ -403,12 +430,25 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             }
             int c1 = c;
             while (c1 + 1 < cols - 1 && kind[c1 + 1]) ++c1;
-            const int c0 = c;
+            int c0 = c;
             c = c1 + 1;
             int counts[3] = {0, 0, 0};
             for (int k = c0; k <= c1; ++k) ++counts[kind[k] == 'e' ? 0 : kind[k] == 'a' ? 1 : 2];
+            if (counts[0] < counts[1] + counts[2]) {
+                // A leaf's columns seen by few scan lines still lie at its depth: take them in.
+                const int k_face = counts[1] >= counts[2] ? 0 : 1;
+                auto leaf_like = [&](int k) {
+                    return k > 0 && k < cols - 1 && col_points[k_face][k] >= 5 &&
+                           col_median[k_face][k] <= -0.66 * options.recess;
+                };
+                while (leaf_like(c0 - 1)) --c0, ++counts[1 + k_face];
+                while (leaf_like(c1 + 1)) ++c1, ++counts[1 + k_face];
+                c = std::max(c, c1 + 1);
+            }
             const double run_l = s_of_col(c0), run_r = s_of_col(c1 + 1);
-            if (run_r - run_l < options.min_door_width - 0.1 || run_r - run_l > options.max_door_width + 0.1) continue;
+            if (run_r - run_l < options.min_door_width - 0.1 ||
+                run_r - run_l > options.max_door_width + 0.1)
+                continue;
             const int n_run = c1 - c0 + 1;
             if (counts[0] >= 0.5 * n_run) {
                 std::vector<double> tops;
@@ -422,12 +462,14 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 gap_edges(run_l, run_r, band_z0, band_z1, left, right);
                 if (top < height - 0.1) {
                     double unused = 0;
-                    gap_heights(left, right, top - 0.35, std::min(height, top + 0.35), top - 0.2, unused, top);
+                    gap_heights(left, right, top - 0.35, std::min(height, top + 0.35), top - 0.2,
+                                unused, top);
                 }
                 double width = right - left;
                 if (width < options.min_door_width || width > options.max_door_width) continue;
                 bool lintel = top < height - 0.1;
-                emit(lintel ? model::OpeningType::kDoor : model::OpeningType::kOpening, left, right, 0.0, top);
+                emit(lintel ? model::OpeningType::kDoor : model::OpeningType::kOpening, left, right,
+                     0.0, top);
                 for (int k = c0; k <= c1; ++k) used[k] = true;
                 continue;
             }
@@ -436,22 +478,32 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             if (counts[1 + k_face] < 0.5 * n_run) continue;
             const FaceData& f = face[k_face];
             std::vector<double> inner;
-            for_near(f, run_l + 0.05, run_r - 0.05, band_z0, band_z1, [&](const Near& p) { inner.push_back(p.d); });
+            for_near(f, run_l + 0.05, run_r - 0.05, band_z0, band_z1,
+                     [&](const Near& p) { inner.push_back(p.d); });
             if (inner.size() < 20) continue;
             const double depth = median(inner);
             if (depth > -options.recess || depth < -options.max_recess) continue;
             int consistent = 0, inner_cols = 0;
             for (int k = col_of(run_l + 0.05); k <= col_of(run_r - 0.05); ++k) {
+                // Columns without points (a leaf seen by few scan lines) neither confirm nor
+                // refute.
+                if (col_points[k_face][k] < 5) continue;
                 ++inner_cols;
-                if (std::abs(col_median[k_face][k] - depth) <= std::max(0.008, 0.35 * std::abs(depth))) ++consistent;
+                if (std::abs(col_median[k_face][k] - depth) <=
+                    std::max(0.008, 0.35 * std::abs(depth)))
+                    ++consistent;
             }
-            if (consistent < 0.7 * inner_cols) continue;
+            if (inner_cols < 5 || consistent < 0.7 * inner_cols) continue;
             std::vector<std::pair<double, double>> pd;
-            for_near(f, run_l - 0.15, run_l + 0.15, band_z0, band_z1, [&](const Near& p) { pd.push_back({p.s, p.d}); });
+            for_near(f, run_l - 0.15, run_l + 0.15, band_z0, band_z1, [&](const Near& p) {
+                pd.push_back({p.s, p.d});
+            });
             if (pd.size() < 20) continue;
             const double left = step_edge(pd, depth, true);
             pd.clear();
-            for_near(f, run_r - 0.15, run_r + 0.15, band_z0, band_z1, [&](const Near& p) { pd.push_back({p.s, p.d}); });
+            for_near(f, run_r - 0.15, run_r + 0.15, band_z0, band_z1, [&](const Near& p) {
+                pd.push_back({p.s, p.d});
+            });
             if (pd.size() < 20) continue;
             const double right = step_edge(pd, depth, false);
             const double width = right - left;
@@ -473,10 +525,14 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             // The head: a step in height from the leaf to the lintel.
             pd.clear();
             for_near(f, left + 0.05, right - 0.05, options.min_door_height - 0.3, height,
-                     [&](const Near& p) { pd.push_back({p.z, p.d}); });
+                     [&](const Near& p) {
+                         pd.push_back({p.z, p.d});
+                     });
             if (pd.size() < 20) continue;
             const double top = step_edge(pd, depth, false);
-            if (top < options.min_door_height || top > options.max_door_height || top > height - 0.1) continue;
+            if (top < options.min_door_height || top > options.max_door_height ||
+                top > height - 0.1)
+                continue;
             bool ok_lintel = false;
             double lintel = flush_level(left + 0.05, right - 0.05, top + 0.03, height, ok_lintel);
             if (!ok_lintel || lintel < depth / 2) continue;
@@ -488,7 +544,9 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
         // something hiding it) below and wall above.
         const int sill_row = row_of(options.min_sill);
         std::vector<int> lo(cols, -1), hi(cols, -1);
-        auto blocked_w = [&](int c, int r) { return obs_any(c, r) || fa.hid[at(c, r)] || (b && fb.hid[at(c, r)]); };
+        auto blocked_w = [&](int c, int r) {
+            return obs_any(c, r) || fa.hid[at(c, r)] || (b && fb.hid[at(c, r)]);
+        };
         for (int c = 0; c < cols; ++c) {
             if (used[c]) continue;
             int best = 0;
@@ -516,7 +574,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 continue;
             }
             int c1 = c;
-            while (c1 + 1 < cols - 1 && lo[c1 + 1] >= 0 && std::abs(lo[c1 + 1] - lo[c]) * cell <= 0.2 &&
+            while (c1 + 1 < cols - 1 && lo[c1 + 1] >= 0 &&
+                   std::abs(lo[c1 + 1] - lo[c]) * cell <= 0.2 &&
                    std::abs(hi[c1 + 1] - hi[c]) * cell <= 0.2) {
                 ++c1;
             }
@@ -533,7 +592,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             gap_edges(left, right, bottom + 0.05, top - 0.05, left, right);
             if (right - left < options.min_window_width) continue;
             double sill = bottom, head = top;
-            gap_heights(left, right, bottom - 0.35, std::min(height, top + 0.35), 0.5 * (bottom + top), sill, head);
+            gap_heights(left, right, bottom - 0.35, std::min(height, top + 0.35),
+                        0.5 * (bottom + top), sill, head);
             emit(model::OpeningType::kWindow, left, right, sill, head);
         }
     }

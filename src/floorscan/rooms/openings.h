@@ -10,20 +10,20 @@
 namespace floorscan::rooms {
 
 struct OpeningOptions {
-    double cell = 0.025;           // m, along-wall x height cells
-    double face_distance = 0.05;   // m, points up to this far in front of a face are the wall
-    double min_door_width = 0.6;   // m
-    double max_door_width = 1.6;   // m
-    double min_door_height = 1.8;  // m, a door's gap reaches at least this high from the floor
-    double max_door_height = 2.4;  // m, a closed door's leaf ends below this (lintel above)
-    double min_window_width = 0.4; // m
-    double min_sill = 0.3;         // m, gaps starting higher are windows
-    double occluder_depth = 1.0;   // m, points this far in front of a face hide it
-    double recess = 0.015;         // m, a closed door's leaf lies at least this far behind the face
-    double max_recess = 0.08;      // m, ... and at most this far
-    double min_fill = 0.25;        // share of the local median point count that makes a cell
-                                   // observed (relative, so that stray points do not count
-                                   // at any density)
+    double cell = 0.025;            // m, along-wall x height cells
+    double face_distance = 0.05;    // m, points up to this far in front of a face are the wall
+    double min_door_width = 0.6;    // m
+    double max_door_width = 1.6;    // m
+    double min_door_height = 1.8;   // m, a door's gap reaches at least this high from the floor
+    double max_door_height = 2.4;   // m, a closed door's leaf ends below this (lintel above)
+    double min_window_width = 0.4;  // m
+    double min_sill = 0.3;          // m, gaps starting higher are windows
+    double occluder_depth = 1.0;    // m, points this far in front of a face hide it
+    double recess = 0.015;     // m, a closed door's leaf lies at least this far behind the face
+    double max_recess = 0.08;  // m, ... and at most this far
+    double min_fill = 0.25;    // share of the local median point count that makes a cell
+                               // observed (relative, so that stray points do not count
+                               // at any density)
     void validate() const;
 };
 

@@ -44,7 +44,8 @@ void add_leaf(PointCloud& cloud, const Leaf& leaf, const cloud::SyntheticScene& 
 }
 
 // The plan pipeline's steps up to the openings (voxel grid, normals, levelling, faces, walls).
-std::vector<model::Opening> openings_of(const PointCloud& scan, const OpeningOptions& options = {}) {
+std::vector<model::Opening> openings_of(const PointCloud& scan,
+                                        const OpeningOptions& options = {}) {
     PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
     cloud::estimate_normals(cloud);
     auto storey = cloud::level_cloud(cloud).storeys.at(0);
@@ -53,16 +54,19 @@ std::vector<model::Opening> openings_of(const PointCloud& scan, const OpeningOpt
                                          wall_options.vertical_max_nz);
     auto directions = walls::dominant_directions(points, wall_options);
     Bounds3 b = bounds_of(cloud);
-    walls::FreeSpaceInput fin{&cloud, storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
-                              b.min.head<2>(), b.max.head<2>()};
+    walls::FreeSpaceInput fin{
+        &cloud,          storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
+        b.min.head<2>(), b.max.head<2>()};
     walls::Raster free = walls::free_space(fin, wall_options.side_cell, 1);
-    walls::FaceInput input{&points, &directions, &free, nullptr, storey.floor_z, storey.ceiling_low_z};
+    walls::FaceInput input{&points, &directions,    &free,
+                           nullptr, storey.floor_z, storey.ceiling_low_z};
     auto faces = walls::detect_faces(input, wall_options, &directions);
     auto wall_list = walls::build_walls(faces, storey.ceiling_z - storey.floor_z, wall_options);
     return find_openings(wall_list, faces, cloud, storey.floor_z, storey.ceiling_low_z, options);
 }
 
-std::vector<model::Opening> of_type(const std::vector<model::Opening>& all, model::OpeningType type) {
+std::vector<model::Opening> of_type(const std::vector<model::Opening>& all,
+                                    model::OpeningType type) {
     std::vector<model::Opening> out;
     for (const auto& o : all) {
         if (o.type == type) out.push_back(o);
@@ -183,7 +187,8 @@ TEST(Openings, SameOpeningsAtAnyDensity) {
         std::mt19937 rng(5);
         std::uniform_real_distribution<double> unit(0, 1);
         for (std::size_t k = 0; k < scan.size() / 20000; ++k) {
-            scan.positions.emplace_back(0.8 + 0.8 * unit(rng), 0.03 * unit(rng) - 0.015, 0.1 + 1.8 * unit(rng));
+            scan.positions.emplace_back(0.8 + 0.8 * unit(rng), 0.03 * unit(rng) - 0.015,
+                                        0.1 + 1.8 * unit(rng));
         }
         results.push_back(openings_of(scan));
     }
