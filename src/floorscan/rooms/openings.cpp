@@ -495,15 +495,17 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             }
             if (inner_cols < 5 || consistent < 0.7 * inner_cols) continue;
             std::vector<std::pair<double, double>> pd;
-            for_near(f, run_l - 0.15, run_l + 0.15, band_z0, band_z1, [&](const Near& p) {
-                pd.push_back({p.s, p.d});
-            });
+            for_near(f, run_l - 0.4, std::min(run_l + 0.3, 0.5 * (run_l + run_r)), band_z0, band_z1,
+                     [&](const Near& p) {
+                         pd.push_back({p.s, p.d});
+                     });
             if (pd.size() < 20) continue;
             const double left = step_edge(pd, depth, true);
             pd.clear();
-            for_near(f, run_r - 0.15, run_r + 0.15, band_z0, band_z1, [&](const Near& p) {
-                pd.push_back({p.s, p.d});
-            });
+            for_near(f, std::max(run_r - 0.3, 0.5 * (run_l + run_r)), run_r + 0.4, band_z0, band_z1,
+                     [&](const Near& p) {
+                         pd.push_back({p.s, p.d});
+                     });
             if (pd.size() < 20) continue;
             const double right = step_edge(pd, depth, false);
             const double width = right - left;
