@@ -18,7 +18,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLevelTolerance = 1.0;  // m between matched floor heights
-constexpr double kFar = 1e9;             // distance of pairs that may never match
 // A short plan wall is genuine when a GT wall has both end points this close.
 constexpr double kShortWallMatch = 0.1;
 

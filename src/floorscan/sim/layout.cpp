@@ -102,7 +102,8 @@ public:
         return at(key);
     }
     void only(std::initializer_list<const char*> keys) const {
-        for (const auto& [k, v] : j_.items()) {
+        for (const auto& item : j_.items()) {
+            const std::string& k = item.key();
             if (std::none_of(keys.begin(), keys.end(), [&](const char* s) { return k == s; })) {
                 fail("unknown field \"" + k + "\"", k);
             }

@@ -243,11 +243,9 @@ TEST(RandomApartment, PlausibleForManySeeds) {
             const auto& level = gt.levels.at(0);
             std::size_t expected_rooms = rooms == 1 ? 1 : rooms + 1;
             ASSERT_EQ(level.rooms.size(), expected_rooms);
-            double area = 0;
             bool bathroom = false, corridor = false;
             for (const auto& r : level.rooms) {
                 EXPECT_GT(r.area_m2, 2.0);
-                area += r.area_m2;
                 bathroom |= r.name == "Bathroom";
                 corridor |= r.name == "Corridor";
             }

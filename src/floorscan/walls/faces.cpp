@@ -150,7 +150,8 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
                               std::vector<Scatter>& scatter) {
     const VerticalPoints& points = *input.points;
     const Raster& free = *input.free;
-    const auto [band_lo, band_hi] = wall_band(input.floor_z, input.ceiling_low_z, options);
+    const auto band = wall_band(input.floor_z, input.ceiling_low_z, options);
+    const double band_lo = band.first, band_hi = band.second;
     const double tolerance = options.direction_tolerance_deg * M_PI / 180;
     const double d = options.inlier_distance;
     std::vector<Face> faces;
@@ -260,7 +261,8 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
         }
 
         for (const auto& c : merged) {
-            auto [b, e] = range_of(pts, c.lo, c.hi);
+            const auto range = range_of(pts, c.lo, c.hi);
+            const std::size_t b = range.first, e = range.second;
             // Support along the line from the band points.
             double smin = std::numeric_limits<double>::infinity(), smax = -smin;
             for (std::size_t k = b; k < e; ++k) {
