@@ -145,7 +145,9 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
     } else {
         bool voxelized = sink.voxelized();
         cloud = sink.take_points();
-        if (!voxelized) spacing = median_spacing(cloud.positions, 20000, 1000000);
+        if (!voxelized && (known <= 0 || options.estimate_spacing)) {
+            spacing = median_spacing(cloud.positions, 20000, 1000000);
+        }
         if (known <= 0) {
             UnitsGuess guess = detect_units(cloud, spacing);
             known = guess.scale_to_m;
@@ -195,7 +197,11 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
     cloud.origin = out.up_rotation * cloud.origin;
     out.plan_from_input = out.up_rotation * known * out.handedness;
 
-    if (spacing <= 0) spacing = median_spacing(cloud.positions, 20000, 1000000) / known;
+    // A spacing measured on `cloud` before scaling and levelling is kept: both are similarities,
+    // so nearest-neighbour distances only scale.
+    if (spacing <= 0 && options.estimate_spacing) {
+        spacing = median_spacing(cloud.positions, 20000, 1000000) / known;
+    }
     out.spacing_m = spacing * known;
     out.cloud = std::move(cloud);
     out.read_seconds = watch.seconds();

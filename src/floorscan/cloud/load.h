@@ -13,6 +13,7 @@ struct LoadOptions {
     std::string up = "auto";       // auto|+x|-x|+y|-y|+z|-z
     double mesh_spacing_m = 0.01;  // surface sampling spacing for meshes (m)
     double voxel_m = 0;            // > 0: downsample while reading (m), bounded memory
+    bool estimate_spacing = true;  // fill LoadedScan::spacing_m (a KD-tree over <= 1 M points)
     void validate() const;
 };
 
@@ -33,7 +34,7 @@ struct LoadedScan {
     double read_seconds = 0;
     Eigen::Matrix3d handedness = Eigen::Matrix3d::Identity();
     Eigen::Matrix3d plan_from_input = Eigen::Matrix3d::Identity();
-    double spacing_m = 0;    // median nearest-neighbour distance of `cloud` (m)
+    double spacing_m = 0;    // median nearest-neighbour distance of `cloud` (m); 0: not estimated
     bool from_mesh = false;  // `cloud` was sampled from the file's faces
 };
 

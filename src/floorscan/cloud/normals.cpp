@@ -20,21 +20,60 @@ void NormalOptions::validate() const {
 
 namespace {
 
+// Sums of the offsets q and of their products; the covariance is symmetric, so only its six
+// distinct products are accumulated (the same values as the full outer product).
 struct Moments {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+    double sx = 0, sy = 0, sz = 0;
+    double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
     int count = 0;
-    void add(const Eigen::Vector3d& q) {
-        sum += q;
-        outer += q * q.transpose();
+    void add(const Eigen::Vector3d& q) { add(q.x(), q.y(), q.z()); }
+    void add(double x, double y, double z) {
+        sx += x;
+        sy += y;
+        sz += z;
+        xx += x * x;
+        xy += x * y;
+        xz += x * z;
+        yy += y * y;
+        yz += y * z;
+        zz += z * z;
         ++count;
     }
     Vec3f normal() const {
-        Eigen::Vector3d mean = sum / count;
+        Eigen::Vector3d mean = Eigen::Vector3d(sx, sy, sz) / count;
+        Eigen::Matrix3d outer;
+        outer << xx, xy, xz, xy, yy, yz, xz, yz, zz;
         Eigen::Matrix3d cov = outer / count - mean * mean.transpose();
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
         solver.computeDirect(cov);
         return solver.eigenvectors().col(0).cast<float>().normalized();
+    }
+};
+
+// The points of the 27 cells around one cell, in the order GridIndex::for_each_within visits
+// them, as separate coordinate arrays so that the distance test runs over contiguous memory.
+struct Candidates {
+    std::vector<float> x, y, z;
+    void gather(const GridIndex& index, std::uint32_t cell, const std::vector<Vec3f>& positions) {
+        x.clear();
+        y.clear();
+        z.clear();
+        int cx, cy, cz;
+        index.cell_coords(cell, cx, cy, cz);
+        for (int dx = -1; dx <= 1; ++dx) {
+            for (int dy = -1; dy <= 1; ++dy) {
+                for (int dz = -1; dz <= 1; ++dz) {
+                    std::uint32_t other = index.find(cx + dx, cy + dy, cz + dz);
+                    if (other == GridIndex::kNoCell) continue;
+                    for (const std::uint32_t* j = index.cell_begin(other); j != index.cell_end(other); ++j) {
+                        const Vec3f& q = positions[*j];
+                        x.push_back(q.x());
+                        y.push_back(q.y());
+                        z.push_back(q.z());
+                    }
+                }
+            }
+        }
     }
 };
 
@@ -44,24 +83,54 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
     options.validate();
     const auto& positions = cloud.positions;
     const float radius = static_cast<float>(options.radius);
+    const float radius2 = radius * radius;
     GridIndex index(positions, radius);
     cloud.normals.assign(positions.size(), Vec3f::Zero());
     std::vector<std::uint8_t> sparse(positions.size(), 0);
     const long n = static_cast<long>(positions.size());
+    const long cells = static_cast<long>(index.cells());
     long sparse_count = 0;
-#pragma omp parallel for schedule(dynamic, 4096) reduction(+ : sparse_count)
-    for (long i = 0; i < n; ++i) {
-        const Vec3f& p = positions[i];
-        Moments m;
-        // All neighbours: a capped subset would come from the first cells visited, one side of
-        // the query, and tilt the fit where two surfaces are close (doubled walls).
-        index.for_each_within(p, radius, [&](std::uint32_t j) { m.add((positions[j] - p).cast<double>()); });
-        if (m.count < options.min_neighbors) {
-            sparse[i] = 1;
-            ++sparse_count;
-            continue;
+    // Cell by cell: the queries of a cell share their candidates. Neighbours are summed in the
+    // order for_each_within visits them, so the result does not depend on this batching.
+#pragma omp parallel reduction(+ : sparse_count)
+    {
+        Candidates cand;
+        std::vector<float> dx, dy, dz;
+#pragma omp for schedule(dynamic, 16)
+        for (long c = 0; c < cells; ++c) {
+            const auto cell = static_cast<std::uint32_t>(c);
+            cand.gather(index, cell, positions);
+            const std::size_t m = cand.x.size();
+            dx.resize(m);
+            dy.resize(m);
+            dz.resize(m);
+            for (const std::uint32_t* it = index.cell_begin(cell); it != index.cell_end(cell); ++it) {
+                const std::uint32_t i = *it;
+                const Vec3f& p = positions[i];
+                const float px = p.x(), py = p.y(), pz = p.z();
+                for (std::size_t k = 0; k < m; ++k) {
+                    dx[k] = cand.x[k] - px;
+                    dy[k] = cand.y[k] - py;
+                    dz[k] = cand.z[k] - pz;
+                }
+                // All neighbours: a capped subset would come from the first cells visited, one
+                // side of the query, and tilt the fit where two surfaces are close (doubled walls).
+                Moments mom;
+                for (std::size_t k = 0; k < m; ++k) {
+                    // Summed as Eigen's squaredNorm sums three terms, so the test is bit-for-bit the same.
+                    if (dx[k] * dx[k] + (dy[k] * dy[k] + dz[k] * dz[k]) <= radius2) {
+                        mom.add(static_cast<double>(dx[k]), static_cast<double>(dy[k]),
+                                static_cast<double>(dz[k]));
+                    }
+                }
+                if (mom.count < options.min_neighbors) {
+                    sparse[i] = 1;
+                    ++sparse_count;
+                    continue;
+                }
+                cloud.normals[i] = mom.normal();
+            }
         }
-        cloud.normals[i] = m.normal();
     }
     if (sparse_count == 0) return;
     // Sparse regions (far from the sensor, scan-line patterns): the k nearest within a larger

@@ -1,5 +1,6 @@
 #include "floorscan/cloud/voxel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -16,42 +17,55 @@ std::size_t hash_key(std::int64_t x, std::int64_t y, std::int64_t z) {
     h ^= static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
     return static_cast<std::size_t>(h ^ (h >> 29));
 }
+
+// A table entry: the slot in the low 32 bits, the hash's high 32 bits above it.
+constexpr std::uint64_t kEmptyEntry = ~std::uint64_t{0};
+constexpr std::uint64_t kTagMask = 0xFFFFFFFF00000000ull;
+std::uint64_t entry(std::size_t hash, std::uint32_t slot) {
+    return (static_cast<std::uint64_t>(hash) & kTagMask) | slot;
+}
 }  // namespace
 
 VoxelGrid::VoxelGrid(double voxel) : voxel_(voxel), inv_(1.0 / voxel) {
     if (!(voxel > 0) || !std::isfinite(voxel)) {
         throw UsageError("cloud", "", "", "voxel size must be positive and finite");
     }
-    table_.assign(1024, kEmpty);
+    table_.assign(1024, kEmptyEntry);
     mask_ = table_.size() - 1;
 }
 
 void VoxelGrid::grow() {
-    std::vector<std::uint32_t> table(table_.size() * 2, kEmpty);
+    std::vector<std::uint64_t> table(table_.size() * 2, kEmptyEntry);
     std::size_t mask = table.size() - 1;
     for (std::uint32_t s = 0; s < keys_.size(); ++s) {
         const Key& k = keys_[s];
-        std::size_t h = hash_key(k.x, k.y, k.z) & mask;
-        while (table[h] != kEmpty) h = (h + 1) & mask;
-        table[h] = s;
+        std::size_t hash = hash_key(k.x, k.y, k.z);
+        std::size_t h = hash & mask;
+        while (table[h] != kEmptyEntry) h = (h + 1) & mask;
+        table[h] = entry(hash, s);
     }
     table_.swap(table);
     mask_ = mask;
 }
 
-std::uint32_t VoxelGrid::slot_for(const Key& key) {
-    std::size_t h = hash_key(key.x, key.y, key.z) & mask_;
+std::uint32_t VoxelGrid::slot_for(const Key& key, std::size_t hash) {
+    std::size_t h = hash & mask_;
+    const std::uint64_t tag = entry(hash, 0);
     while (true) {
-        std::uint32_t s = table_[h];
-        if (s == kEmpty) break;
-        if (keys_[s] == key) return s;
+        const std::uint64_t e = table_[h];
+        if (e == kEmptyEntry) break;
+        // The hash's high bits, kept beside the slot, spare most reads of keys_ that would miss.
+        if ((e & kTagMask) == tag) {
+            const auto s = static_cast<std::uint32_t>(e);
+            if (keys_[s] == key) return s;
+        }
         h = (h + 1) & mask_;
     }
     if (keys_.size() >= kEmpty - 1) {
         throw ProcessingError("cloud", "", "", "too many occupied voxels (2^32)");
     }
     auto s = static_cast<std::uint32_t>(keys_.size());
-    table_[h] = s;
+    table_[h] = entry(hash, s);
     keys_.push_back(key);
     count_.push_back(0);
     sum_.emplace_back(Vec3d::Zero());
@@ -74,23 +88,50 @@ void VoxelGrid::add(const PointCloud& cloud) {
     // Chunks announced with one layout; a chunk that lacks an attribute contributes zeros.
     const Vec3d shift = cloud.origin - origin_;
     constexpr double kMaxIndex = 4e18;
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-        const Vec3f& p = cloud.positions[i];
-        if (!p.allFinite()) continue;
-        Vec3d local = p.cast<double>() + shift;
-        Vec3d abs = local + origin_;
-        Vec3d f = (abs * inv_).array().floor();
-        if (!(f.cwiseAbs().maxCoeff() < kMaxIndex)) continue;
-        Key key{static_cast<std::int64_t>(f.x()), static_cast<std::int64_t>(f.y()),
-                static_cast<std::int64_t>(f.z())};
-        std::uint32_t s = slot_for(key);
-        ++count_[s];
-        sum_[s] += local;
-        if (normals_ && cloud.has_normals()) normal_sum_[s] += cloud.normals[i];
-        if (colors_ && cloud.has_colors()) {
-            for (int k = 0; k < 3; ++k) color_sum_[s][k] += cloud.colors[i][k];
+    // In batches: the keys of a batch first, prefetching their table entries, then the updates.
+    // The table is far larger than the caches, and its misses were most of the time spent here.
+    constexpr std::size_t kBatch = 256;
+    struct Pending {
+        Key key;
+        std::size_t hash;
+        std::uint32_t index;
+    };
+    Pending batch[kBatch];
+    std::uint32_t last = kEmpty;
+    Key last_key{0, 0, 0};
+    for (std::size_t first = 0; first < cloud.size(); first += kBatch) {
+        const std::size_t stop = std::min(cloud.size(), first + kBatch);
+        std::size_t pending = 0;
+        for (std::size_t i = first; i < stop; ++i) {
+            const Vec3f& p = cloud.positions[i];
+            if (!p.allFinite()) continue;
+            Vec3d local = p.cast<double>() + shift;
+            Vec3d abs = local + origin_;
+            Vec3d f = (abs * inv_).array().floor();
+            if (!(f.cwiseAbs().maxCoeff() < kMaxIndex)) continue;
+            Pending& q = batch[pending++];
+            q.key = Key{static_cast<std::int64_t>(f.x()), static_cast<std::int64_t>(f.y()),
+                        static_cast<std::int64_t>(f.z())};
+            q.hash = hash_key(q.key.x, q.key.y, q.key.z);
+            q.index = static_cast<std::uint32_t>(i - first);
+            __builtin_prefetch(&table_[q.hash & mask_]);
         }
-        if (intensities_ && cloud.has_intensities()) intensity_sum_[s] += cloud.intensities[i];
+        for (std::size_t b = 0; b < pending; ++b) {
+            const Pending& q = batch[b];
+            const std::size_t i = first + q.index;
+            // Scans visit a surface in order, so a point often lands in the previous one's voxel.
+            std::uint32_t s = last != kEmpty && q.key == last_key ? last : slot_for(q.key, q.hash);
+            last = s;
+            last_key = q.key;
+            Vec3d local = cloud.positions[i].cast<double>() + shift;
+            ++count_[s];
+            sum_[s] += local;
+            if (normals_ && cloud.has_normals()) normal_sum_[s] += cloud.normals[i];
+            if (colors_ && cloud.has_colors()) {
+                for (int k = 0; k < 3; ++k) color_sum_[s][k] += cloud.colors[i][k];
+            }
+            if (intensities_ && cloud.has_intensities()) intensity_sum_[s] += cloud.intensities[i];
+        }
     }
     added_ += cloud.size();
 }

@@ -27,7 +27,7 @@ private:
         std::int64_t x, y, z;
         bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
     };
-    std::uint32_t slot_for(const Key& key);
+    std::uint32_t slot_for(const Key& key, std::size_t hash);
     void grow();
 
     double voxel_;
@@ -36,9 +36,9 @@ private:
     bool normals_ = false, colors_ = false, intensities_ = false;
     Vec3d origin_ = Vec3d::Zero();
     std::size_t added_ = 0;
-    // Open-addressing table from voxel key to accumulator slot.
+    // Open-addressing table from voxel key to accumulator slot (and a tag of the key's hash).
     std::vector<Key> keys_;
-    std::vector<std::uint32_t> table_;
+    std::vector<std::uint64_t> table_;
     std::size_t mask_ = 0;
     std::vector<std::uint32_t> count_;
     std::vector<Vec3d> sum_;

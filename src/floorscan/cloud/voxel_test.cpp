@@ -2,12 +2,94 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+#include <map>
 #include <random>
+#include <tuple>
 
 #include "floorscan/core/error.h"
 
 namespace floorscan::cloud {
 namespace {
+
+// The definition, plainly: a map from voxel coordinates to sums, in order of first occupation.
+PointCloud reference_downsample(const PointCloud& cloud, double voxel) {
+    std::map<std::tuple<std::int64_t, std::int64_t, std::int64_t>, std::size_t> slot;
+    std::vector<Vec3d> sum;
+    std::vector<std::array<double, 3>> normal;
+    std::vector<double> intensity;
+    std::vector<double> count;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const Vec3f& p = cloud.positions[i];
+        if (!p.allFinite()) continue;
+        Vec3d local = p.cast<double>();
+        Vec3d abs = local + cloud.origin;
+        Vec3d f = abs * (1.0 / voxel);
+        auto key = std::make_tuple(static_cast<std::int64_t>(std::floor(f.x())),
+                                   static_cast<std::int64_t>(std::floor(f.y())),
+                                   static_cast<std::int64_t>(std::floor(f.z())));
+        auto [it, fresh] = slot.emplace(key, sum.size());
+        if (fresh) {
+            sum.emplace_back(Vec3d::Zero());
+            normal.push_back({0, 0, 0});
+            intensity.push_back(0);
+            count.push_back(0);
+        }
+        std::size_t s = it->second;
+        sum[s] += local;
+        for (int k = 0; k < 3; ++k) normal[s][k] += cloud.normals[i][k];
+        intensity[s] += cloud.intensities[i];
+        count[s] += 1;
+    }
+    PointCloud out;
+    out.origin = cloud.origin;
+    for (std::size_t s = 0; s < sum.size(); ++s) {
+        out.positions.push_back((sum[s] / count[s]).cast<float>());
+        Vec3d n(normal[s][0], normal[s][1], normal[s][2]);
+        out.normals.push_back(n.norm() > 1e-6 ? Vec3f(n.normalized().cast<float>()) : Vec3f::Zero());
+        out.intensities.push_back(static_cast<float>(intensity[s] / count[s]));
+    }
+    return out;
+}
+
+TEST(Voxel, MatchesAPlainMapOnRandomScanLikeInput) {
+    // Runs of nearby points (scan lines) and jumps, over negative and positive coordinates, with
+    // a few invalid points: enough voxels to grow the table many times.
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(-6.0f, 6.0f);
+    std::normal_distribution<float> step(0.0f, 0.004f);
+    PointCloud c;
+    c.origin = Vec3d(2.5, -1.0, 0.25);
+    Vec3f p(0, 0, 0);
+    for (int i = 0; i < 300000; ++i) {
+        if (i % 97 == 0) p = Vec3f(u(rng), u(rng), u(rng) / 3);
+        p += Vec3f(step(rng), step(rng), step(rng));
+        c.positions.push_back(i % 5003 == 0 ? Vec3f(NAN, 0, 0) : p);
+        c.normals.push_back(Vec3f(u(rng), u(rng), u(rng)));
+        c.intensities.push_back(u(rng));
+    }
+    PointCloud expected = reference_downsample(c, 0.02);
+    PointCloud got = voxel_downsample(c, 0.02);
+    ASSERT_EQ(got.size(), expected.size());
+    EXPECT_GT(got.size(), 50000u);
+    for (std::size_t i = 0; i < got.size(); ++i) {
+        ASSERT_NEAR((got.positions[i] - expected.positions[i]).norm(), 0.0f, 1e-6f) << i;
+        ASSERT_NEAR((got.normals[i] - expected.normals[i]).norm(), 0.0f, 1e-4f) << i;
+        ASSERT_NEAR(got.intensities[i], expected.intensities[i], 1e-4f) << i;
+    }
+    // Chunked as a reader delivers it: the same bits.
+    VoxelGrid grid(0.02);
+    for (std::size_t start = 0; start < c.size(); start += 4099) {
+        PointCloud chunk;
+        chunk.origin = c.origin;
+        for (std::size_t i = start; i < std::min(c.size(), start + 4099); ++i) chunk.push_back_from(c, i);
+        grid.add(chunk);
+    }
+    PointCloud streamed = grid.take();
+    ASSERT_EQ(streamed.size(), got.size());
+    for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(streamed.positions[i], got.positions[i]);
+}
 
 TEST(Voxel, CentroidPerVoxel) {
     PointCloud c;

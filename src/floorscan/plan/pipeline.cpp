@@ -231,6 +231,7 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir, 
     StepRunner steps(kSteps);
     cloud::LoadOptions load = options.load;
     load.voxel_m = options.voxel;
+    load.estimate_spacing = false;  // the plan steps do not use it
     cloud::LoadedScan scan = steps.run("read and downsample", [&] { return cloud::load_scan(input, load); });
     PointCloud& cloud = scan.cloud;
     if (debug.on()) io::write_ply(debug.path("cloud_downsampled.ply"), cloud);
