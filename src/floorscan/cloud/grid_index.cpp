@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/memory.h"
 
 namespace floorscan::cloud {
 
@@ -22,12 +23,14 @@ GridIndex::GridIndex(const std::vector<Vec3f>& positions, float cell_size)
     if (positions.size() >= std::numeric_limits<std::uint32_t>::max()) {
         throw ProcessingError("cloud", "", "", "too many points for the grid index (2^32)");
     }
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(positions.size());
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed;
+    reserve_huge(keyed, positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) {
         auto c = cell_of(positions[i]);
-        keyed[i] = {key(c.x, c.y, c.z), static_cast<std::uint32_t>(i)};
+        keyed.emplace_back(key(c.x, c.y, c.z), static_cast<std::uint32_t>(i));
     }
     std::sort(keyed.begin(), keyed.end());
+    reserve_huge(order_, keyed.size());
     order_.resize(keyed.size());
     for (std::size_t k = 0; k < keyed.size();) {
         std::size_t end = k;

@@ -5,6 +5,7 @@
 #include "floorscan/cloud/grid_index.h"
 #include "floorscan/cloud/knn.h"
 #include "floorscan/core/error.h"
+#include "floorscan/core/log.h"
 
 namespace floorscan::cloud {
 
@@ -95,7 +96,8 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
 #pragma omp parallel reduction(+ : sparse_count)
     {
         Candidates cand;
-        std::vector<float> dx, dy, dz;
+        std::vector<float> dx, dy, dz, d2;
+        std::vector<std::uint32_t> hits;
 #pragma omp for schedule(dynamic, 16)
         for (long c = 0; c < cells; ++c) {
             const auto cell = static_cast<std::uint32_t>(c);
@@ -104,24 +106,33 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
             dx.resize(m);
             dy.resize(m);
             dz.resize(m);
+            d2.resize(m);
+            hits.resize(m);
             for (const std::uint32_t* it = index.cell_begin(cell); it != index.cell_end(cell); ++it) {
                 const std::uint32_t i = *it;
                 const Vec3f& p = positions[i];
                 const float px = p.x(), py = p.y(), pz = p.z();
+                // Summed as Eigen's squaredNorm sums three terms, so the test is bit-for-bit the
+                // one of GridIndex::for_each_within.
                 for (std::size_t k = 0; k < m; ++k) {
                     dx[k] = cand.x[k] - px;
                     dy[k] = cand.y[k] - py;
                     dz[k] = cand.z[k] - pz;
+                    d2[k] = dx[k] * dx[k] + (dy[k] * dy[k] + dz[k] * dz[k]);
+                }
+                // The hits without a branch per candidate: which ones pass follows no predictable pattern.
+                std::size_t found = 0;
+                for (std::size_t k = 0; k < m; ++k) {
+                    hits[found] = static_cast<std::uint32_t>(k);
+                    found += d2[k] <= radius2 ? 1 : 0;
                 }
                 // All neighbours: a capped subset would come from the first cells visited, one
                 // side of the query, and tilt the fit where two surfaces are close (doubled walls).
                 Moments mom;
-                for (std::size_t k = 0; k < m; ++k) {
-                    // Summed as Eigen's squaredNorm sums three terms, so the test is bit-for-bit the same.
-                    if (dx[k] * dx[k] + (dy[k] * dy[k] + dz[k] * dz[k]) <= radius2) {
-                        mom.add(static_cast<double>(dx[k]), static_cast<double>(dy[k]),
-                                static_cast<double>(dz[k]));
-                    }
+                for (std::size_t h = 0; h < found; ++h) {
+                    const std::uint32_t k = hits[h];
+                    mom.add(static_cast<double>(dx[k]), static_cast<double>(dy[k]),
+                            static_cast<double>(dz[k]));
                 }
                 if (mom.count < options.min_neighbors) {
                     sparse[i] = 1;
@@ -133,6 +144,9 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
         }
     }
     if (sparse_count == 0) return;
+    log::verbose(log::str("normals: ", sparse_count, " of ", n, " points have fewer than ",
+                          options.min_neighbors, " neighbours within ", options.radius,
+                          " m; their ", options.sparse_k, " nearest are used"));
     // Sparse regions (far from the sensor, scan-line patterns): the k nearest within a larger
     // radius instead.
     KdTree tree(positions);

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "floorscan/cloud/grid_index.h"
+#include "floorscan/cloud/knn.h"
 
 namespace floorscan::cloud {
 namespace {
@@ -31,9 +32,18 @@ PointCloud test_cloud(unsigned seed) {
     return c;
 }
 
-// The estimate point by point, with the grid's own radius search and full outer products.
-std::vector<Vec3f> reference_dense_normals(const PointCloud& cloud, const NormalOptions& options,
-                                           std::vector<bool>& sparse) {
+Vec3f fit(const Eigen::Vector3d& sum, const Eigen::Matrix3d& outer, int count) {
+    Eigen::Vector3d mean = sum / count;
+    Eigen::Matrix3d cov = outer / count - mean * mean.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
+    solver.computeDirect(cov);
+    return solver.eigenvectors().col(0).cast<float>().normalized();
+}
+
+// The estimate point by point, with the grid's own radius search, full outer products, and a
+// KD-tree's k nearest for the sparse points.
+std::vector<Vec3f> reference_normals(const PointCloud& cloud, const NormalOptions& options,
+                                     std::vector<bool>& sparse) {
     const float radius = static_cast<float>(options.radius);
     GridIndex index(cloud.positions, radius);
     std::vector<Vec3f> out(cloud.size(), Vec3f::Zero());
@@ -53,29 +63,42 @@ std::vector<Vec3f> reference_dense_normals(const PointCloud& cloud, const Normal
             sparse[i] = true;
             continue;
         }
-        Eigen::Vector3d mean = sum / count;
-        Eigen::Matrix3d cov = outer / count - mean * mean.transpose();
-        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-        solver.computeDirect(cov);
-        out[i] = solver.eigenvectors().col(0).cast<float>().normalized();
+        out[i] = fit(sum, outer, count);
+    }
+    KdTree tree(cloud.positions);
+    const auto max_d2 = static_cast<float>(options.sparse_radius * options.sparse_radius);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (!sparse[i]) continue;
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+        int count = 0;
+        for (const auto& nb : tree.knn(cloud.positions[i], static_cast<std::size_t>(options.sparse_k))) {
+            if (nb.distance_sq > max_d2) continue;
+            Eigen::Vector3d q = (cloud.positions[nb.index] - cloud.positions[i]).cast<double>();
+            sum += q;
+            outer += q * q.transpose();
+            ++count;
+        }
+        if (count >= options.min_neighbors) out[i] = fit(sum, outer, count);
     }
     return out;
 }
 
-TEST(Normals, CellBatchesGiveTheSameBitsAsPointQueries) {
+TEST(Normals, CellBatchesAndGridNeighboursGiveTheSameBitsAsPointQueries) {
     PointCloud cloud = test_cloud(3);
     NormalOptions options;
     std::vector<bool> sparse;
-    std::vector<Vec3f> expected = reference_dense_normals(cloud, options, sparse);
+    std::vector<Vec3f> expected = reference_normals(cloud, options, sparse);
     estimate_normals(cloud, options);
     ASSERT_EQ(cloud.normals.size(), expected.size());
-    std::size_t dense = 0;
+    std::size_t dense = 0, sparse_with_normal = 0;
     for (std::size_t i = 0; i < expected.size(); ++i) {
-        if (sparse[i]) continue;
-        ++dense;
         ASSERT_EQ(cloud.normals[i], expected[i]) << "point " << i;
+        if (!sparse[i]) ++dense;
+        if (sparse[i] && expected[i] != Vec3f::Zero()) ++sparse_with_normal;
     }
     EXPECT_GT(dense, cloud.size() * 9 / 10);
+    EXPECT_GT(sparse_with_normal, 20u);  // the scattered points near the planes
 }
 
 TEST(Normals, PlanesGetTheirNormalsAndIsolatedPointsNone) {
@@ -114,7 +137,9 @@ TEST(GridIndex, CellsPartitionThePointsAndFindTheirCells) {
         EXPECT_EQ(index.find(x, y, z), c);
         std::uint32_t previous = 0;
         for (const std::uint32_t* it = index.cell_begin(c); it != index.cell_end(c); ++it) {
-            if (it != index.cell_begin(c)) EXPECT_GT(*it, previous);
+            if (it != index.cell_begin(c)) {
+                EXPECT_GT(*it, previous);
+            }
             previous = *it;
             ++seen[*it];
             const Vec3f& p = cloud.positions[*it];

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/memory.h"
 
 namespace floorscan::cloud {
 
@@ -35,10 +36,14 @@ VoxelGrid::VoxelGrid(double voxel) : voxel_(voxel), inv_(1.0 / voxel) {
 }
 
 void VoxelGrid::grow() {
-    std::vector<std::uint64_t> table(table_.size() * 2, kEmptyEntry);
+    // Huge pages before the first touch: faulting tens of MB in 4 KiB pages costs more than
+    // filling them.
+    std::vector<std::uint64_t> table;
+    reserve_huge(table, table_.size() * 2);
+    table.assign(table_.size() * 2, kEmptyEntry);
     std::size_t mask = table.size() - 1;
-    for (std::uint32_t s = 0; s < keys_.size(); ++s) {
-        const Key& k = keys_[s];
+    for (std::uint32_t s = 0; s < voxels_; ++s) {
+        const Key& k = acc(s).key;
         std::size_t hash = hash_key(k.x, k.y, k.z);
         std::size_t h = hash & mask;
         while (table[h] != kEmptyEntry) h = (h + 1) & mask;
@@ -54,25 +59,31 @@ std::uint32_t VoxelGrid::slot_for(const Key& key, std::size_t hash) {
     while (true) {
         const std::uint64_t e = table_[h];
         if (e == kEmptyEntry) break;
-        // The hash's high bits, kept beside the slot, spare most reads of keys_ that would miss.
+        // The hash's high bits, kept beside the slot, spare most reads of accumulators that would miss.
         if ((e & kTagMask) == tag) {
             const auto s = static_cast<std::uint32_t>(e);
-            if (keys_[s] == key) return s;
+            if (acc(s).key == key) return s;
         }
         h = (h + 1) & mask_;
     }
-    if (keys_.size() >= kEmpty - 1) {
+    if (voxels_ >= kEmpty - 1) {
         throw ProcessingError("cloud", "", "", "too many occupied voxels (2^32)");
     }
-    auto s = static_cast<std::uint32_t>(keys_.size());
+    auto s = static_cast<std::uint32_t>(voxels_);
     table_[h] = entry(hash, s);
-    keys_.push_back(key);
-    count_.push_back(0);
-    sum_.emplace_back(Vec3d::Zero());
+    if ((s >> kBlockBits) == blocks_.size()) {
+        // Left uninitialised (each accumulator is written when its voxel is first occupied),
+        // so that huge pages can be advised before the first touch.
+        constexpr std::size_t kBlock = std::size_t{1} << kBlockBits;
+        blocks_.emplace_back(new Accum[kBlock]);
+        advise_huge_pages(blocks_.back().get(), kBlock * sizeof(Accum));
+    }
+    acc(s) = Accum{key, 0, Vec3d::Zero()};
+    ++voxels_;
     if (normals_) normal_sum_.emplace_back(Vec3f::Zero());
     if (colors_) color_sum_.push_back({0, 0, 0});
     if (intensities_) intensity_sum_.push_back(0.0);
-    if (keys_.size() * 2 > table_.size()) grow();
+    if (voxels_ * 2 > table_.size()) grow();
     return s;
 }
 
@@ -116,7 +127,13 @@ void VoxelGrid::add(const PointCloud& cloud) {
             q.index = static_cast<std::uint32_t>(i - first);
             __builtin_prefetch(&table_[q.hash & mask_]);
         }
+        constexpr std::size_t kAhead = 8;
         for (std::size_t b = 0; b < pending; ++b) {
+            if (b + kAhead < pending) {
+                // Its table entry has arrived by now: fetch the accumulator it names.
+                const std::uint64_t e = table_[batch[b + kAhead].hash & mask_];
+                if (e != kEmptyEntry) __builtin_prefetch(&acc(static_cast<std::uint32_t>(e)));
+            }
             const Pending& q = batch[b];
             const std::size_t i = first + q.index;
             // Scans visit a surface in order, so a point often lands in the previous one's voxel.
@@ -124,8 +141,9 @@ void VoxelGrid::add(const PointCloud& cloud) {
             last = s;
             last_key = q.key;
             Vec3d local = cloud.positions[i].cast<double>() + shift;
-            ++count_[s];
-            sum_[s] += local;
+            Accum& a = acc(s);
+            ++a.count;
+            a.sum += local;
             if (normals_ && cloud.has_normals()) normal_sum_[s] += cloud.normals[i];
             if (colors_ && cloud.has_colors()) {
                 for (int k = 0; k < 3; ++k) color_sum_[s][k] += cloud.colors[i][k];
@@ -139,14 +157,14 @@ void VoxelGrid::add(const PointCloud& cloud) {
 PointCloud VoxelGrid::take() {
     PointCloud out;
     out.origin = origin_;
-    std::size_t n = count_.size();
+    const auto n = static_cast<std::uint32_t>(voxels_);
     out.positions.resize(n);
     if (normals_) out.normals.resize(n);
     if (colors_) out.colors.resize(n);
     if (intensities_) out.intensities.resize(n);
-    for (std::size_t s = 0; s < n; ++s) {
-        double c = count_[s];
-        out.positions[s] = (sum_[s] / c).cast<float>();
+    for (std::uint32_t s = 0; s < n; ++s) {
+        double c = acc(s).count;
+        out.positions[s] = (acc(s).sum / c).cast<float>();
         if (normals_) {
             float len = normal_sum_[s].norm();
             out.normals[s] = len > 1e-6f ? Vec3f(normal_sum_[s] / len) : Vec3f::Zero();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -18,7 +19,7 @@ public:
     explicit VoxelGrid(double voxel);
     void add(const PointCloud& cloud);
     std::size_t points_added() const { return added_; }
-    std::size_t voxels() const { return count_.size(); }
+    std::size_t voxels() const { return voxels_; }
     // The centroids; the grid is empty afterwards.
     PointCloud take();
 
@@ -36,12 +37,22 @@ private:
     bool normals_ = false, colors_ = false, intensities_ = false;
     Vec3d origin_ = Vec3d::Zero();
     std::size_t added_ = 0;
+    // The key and the sums of one voxel side by side: one cache line to fetch per point.
+    struct Accum {
+        Key key;
+        std::uint32_t count;
+        Vec3d sum;
+    };
     // Open-addressing table from voxel key to accumulator slot (and a tag of the key's hash).
-    std::vector<Key> keys_;
     std::vector<std::uint64_t> table_;
     std::size_t mask_ = 0;
-    std::vector<std::uint32_t> count_;
-    std::vector<Vec3d> sum_;
+    // Accumulators in fixed blocks: a growing vector would copy them all at every doubling.
+    static constexpr unsigned kBlockBits = 18;
+    Accum& acc(std::uint32_t slot) {
+        return blocks_[slot >> kBlockBits][slot & ((1u << kBlockBits) - 1)];
+    }
+    std::vector<std::unique_ptr<Accum[]>> blocks_;
+    std::size_t voxels_ = 0;
     std::vector<Vec3f> normal_sum_;
     std::vector<std::array<std::uint32_t, 3>> color_sum_;
     std::vector<double> intensity_sum_;

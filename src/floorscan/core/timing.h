@@ -8,8 +8,8 @@
 
 namespace floorscan {
 
-// Runs the numbered, named steps of a pipeline: logs "[i/n] name" and its wall time, and keeps the
-// seconds per step for the run's statistics.
+// Runs the numbered, named steps of a pipeline: logs "[i/n] name" and its wall and CPU time, and
+// keeps the (wall) seconds per step for the run's statistics.
 class StepRunner {
 public:
     explicit StepRunner(int total_steps) : total_(total_steps) {}
@@ -30,6 +30,7 @@ private:
         StepRunner& runner;
         std::string name;
         std::chrono::steady_clock::time_point start;
+        double cpu_start;  // s, process CPU time
     };
 
     int total_;
