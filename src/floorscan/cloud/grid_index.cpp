@@ -72,7 +72,8 @@ void GridIndex::cell_coords(std::uint32_t cell, int& x, int& y, int& z) const {
 }
 
 GridIndex::Cell3 GridIndex::cell_of(const Vec3f& p) const {
-    return {static_cast<int>(std::floor(p.x() / cell_)), static_cast<int>(std::floor(p.y() / cell_)),
+    return {static_cast<int>(std::floor(p.x() / cell_)),
+            static_cast<int>(std::floor(p.y() / cell_)),
             static_cast<int>(std::floor(p.z() / cell_))};
 }
 

@@ -41,8 +41,12 @@ public:
     float cell_size() const { return cell_; }
     std::size_t cells() const { return keys_.size(); }
     // The point indices of cell `cell` (< cells()), increasing.
-    const std::uint32_t* cell_begin(std::uint32_t cell) const { return order_.data() + start_[cell]; }
-    const std::uint32_t* cell_end(std::uint32_t cell) const { return order_.data() + start_[cell + 1]; }
+    const std::uint32_t* cell_begin(std::uint32_t cell) const {
+        return order_.data() + start_[cell];
+    }
+    const std::uint32_t* cell_end(std::uint32_t cell) const {
+        return order_.data() + start_[cell + 1];
+    }
     // The integer coordinates of cell `cell`, as cell_of gives them for its points.
     void cell_coords(std::uint32_t cell, int& x, int& y, int& z) const;
     // The cell with these integer coordinates, or kNoCell when it holds no point.
@@ -57,11 +61,11 @@ private:
 
     const std::vector<Vec3f>& positions_;
     float cell_;
-    std::vector<std::uint32_t> order_;   // point indices sorted by cell, then by index
-    std::vector<std::uint64_t> keys_;    // cell keys, increasing
-    std::vector<std::uint32_t> start_;   // cell c holds order_[start_[c], start_[c + 1])
-    std::vector<Cell3> coords_;          // cell coordinates
-    std::vector<std::uint32_t> table_;   // open addressing: key hash -> cell, kNoCell when empty
+    std::vector<std::uint32_t> order_;  // point indices sorted by cell, then by index
+    std::vector<std::uint64_t> keys_;   // cell keys, increasing
+    std::vector<std::uint32_t> start_;  // cell c holds order_[start_[c], start_[c + 1])
+    std::vector<Cell3> coords_;         // cell coordinates
+    std::vector<std::uint32_t> table_;  // open addressing: key hash -> cell, kNoCell when empty
     std::uint64_t mask_ = 0;
 };
 

@@ -66,7 +66,8 @@ struct Candidates {
                 for (int dz = -1; dz <= 1; ++dz) {
                     std::uint32_t other = index.find(cx + dx, cy + dy, cz + dz);
                     if (other == GridIndex::kNoCell) continue;
-                    for (const std::uint32_t* j = index.cell_begin(other); j != index.cell_end(other); ++j) {
+                    for (const std::uint32_t* j = index.cell_begin(other);
+                         j != index.cell_end(other); ++j) {
                         const Vec3f& q = positions[*j];
                         x.push_back(q.x());
                         y.push_back(q.y());
@@ -108,7 +109,8 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
             dz.resize(m);
             d2.resize(m);
             hits.resize(m);
-            for (const std::uint32_t* it = index.cell_begin(cell); it != index.cell_end(cell); ++it) {
+            for (const std::uint32_t* it = index.cell_begin(cell); it != index.cell_end(cell);
+                 ++it) {
                 const std::uint32_t i = *it;
                 const Vec3f& p = positions[i];
                 const float px = p.x(), py = p.y(), pz = p.z();
@@ -120,7 +122,8 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
                     dz[k] = cand.z[k] - pz;
                     d2[k] = dx[k] * dx[k] + (dy[k] * dy[k] + dz[k] * dz[k]);
                 }
-                // The hits without a branch per candidate: which ones pass follows no predictable pattern.
+                // The hits without a branch per candidate: which ones pass follows no predictable
+                // pattern.
                 std::size_t found = 0;
                 for (std::size_t k = 0; k < m; ++k) {
                     hits[found] = static_cast<std::uint32_t>(k);

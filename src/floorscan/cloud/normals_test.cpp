@@ -72,7 +72,8 @@ std::vector<Vec3f> reference_normals(const PointCloud& cloud, const NormalOption
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
         Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
         int count = 0;
-        for (const auto& nb : tree.knn(cloud.positions[i], static_cast<std::size_t>(options.sparse_k))) {
+        for (const auto& nb :
+             tree.knn(cloud.positions[i], static_cast<std::size_t>(options.sparse_k))) {
             if (nb.distance_sq > max_d2) continue;
             Eigen::Vector3d q = (cloud.positions[nb.index] - cloud.positions[i]).cast<double>();
             sum += q;

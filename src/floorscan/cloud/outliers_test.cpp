@@ -32,7 +32,8 @@ TEST(Outliers, KeepsExactlyThePointsWithEnoughOthersInTheirBlock) {
         for (std::size_t j = 0; j < c.size(); ++j) {
             if (j == i) continue;
             bool near = true;
-            for (int a = 0; a < 3; ++a) near = near && std::labs(cell(c.positions[j], a) - cell(c.positions[i], a)) <= 1;
+            for (int a = 0; a < 3; ++a)
+                near = near && std::labs(cell(c.positions[j], a) - cell(c.positions[i], a)) <= 1;
             if (near) ++others;
         }
         if (others >= options.min_neighbors) expected.push_back(i);

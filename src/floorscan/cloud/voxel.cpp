@@ -59,7 +59,8 @@ std::uint32_t VoxelGrid::slot_for(const Key& key, std::size_t hash) {
     while (true) {
         const std::uint64_t e = table_[h];
         if (e == kEmptyEntry) break;
-        // The hash's high bits, kept beside the slot, spare most reads of accumulators that would miss.
+        // The hash's high bits, kept beside the slot, spare most reads of accumulators that
+        // would miss.
         if ((e & kTagMask) == tag) {
             const auto s = static_cast<std::uint32_t>(e);
             if (acc(s).key == key) return s;

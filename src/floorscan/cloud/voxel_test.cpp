@@ -47,7 +47,8 @@ PointCloud reference_downsample(const PointCloud& cloud, double voxel) {
     for (std::size_t s = 0; s < sum.size(); ++s) {
         out.positions.push_back((sum[s] / count[s]).cast<float>());
         Vec3d n(normal[s][0], normal[s][1], normal[s][2]);
-        out.normals.push_back(n.norm() > 1e-6 ? Vec3f(n.normalized().cast<float>()) : Vec3f::Zero());
+        out.normals.push_back(n.norm() > 1e-6 ? Vec3f(n.normalized().cast<float>())
+                                              : Vec3f::Zero());
         out.intensities.push_back(static_cast<float>(intensity[s] / count[s]));
     }
     return out;
@@ -83,7 +84,8 @@ TEST(Voxel, MatchesAPlainMapOnRandomScanLikeInput) {
     for (std::size_t start = 0; start < c.size(); start += 4099) {
         PointCloud chunk;
         chunk.origin = c.origin;
-        for (std::size_t i = start; i < std::min(c.size(), start + 4099); ++i) chunk.push_back_from(c, i);
+        for (std::size_t i = start; i < std::min(c.size(), start + 4099); ++i)
+            chunk.push_back_from(c, i);
         grid.add(chunk);
     }
     PointCloud streamed = grid.take();
