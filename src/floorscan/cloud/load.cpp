@@ -1,15 +1,22 @@
 #include "floorscan/cloud/load.h"
 
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <memory>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 #include "floorscan/cloud/spacing.h"
 #include "floorscan/cloud/units.h"
 #include "floorscan/cloud/up_axis.h"
 #include "floorscan/cloud/voxel.h"
 #include "floorscan/core/error.h"
-#include "floorscan/core/memory.h"
 #include "floorscan/core/log.h"
+#include "floorscan/core/memory.h"
+#include "floorscan/core/threads.h"
 #include "floorscan/core/timing.h"
 #include "floorscan/io/mesh_sampling.h"
 
@@ -34,20 +41,86 @@ void append(PointCloud& to, const PointCloud& chunk) {
     to.intensities.insert(to.intensities.end(), chunk.intensities.begin(), chunk.intensities.end());
 }
 
+// Adds chunks to a voxel grid on a second thread while the reader parses the next ones: the grid
+// gets the same chunks in the same order, so the result is the one of adding them in line.
+class GridFeeder {
+public:
+    explicit GridFeeder(VoxelGrid& grid) : grid_(grid), thread_([this] { run(); }) {}
+    ~GridFeeder() { stop(false); }
+    GridFeeder(const GridFeeder&) = delete;
+    GridFeeder& operator=(const GridFeeder&) = delete;
+
+    void push(PointCloud chunk) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        space_.wait(lock, [&] { return queue_.size() < kQueued || error_; });
+        if (error_) std::rethrow_exception(error_);
+        queue_.push_back(std::move(chunk));
+        ready_.notify_one();
+    }
+    // Returns once every chunk pushed is in the grid; rethrows what adding one threw.
+    void finish() {
+        stop(true);
+        if (error_) std::rethrow_exception(error_);
+    }
+
+private:
+    static constexpr std::size_t kQueued = 4;  // chunks waiting, bounding the memory held
+
+    void stop(bool drain) {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (!drain) queue_.clear();
+            done_ = true;
+        }
+        ready_.notify_one();
+        if (thread_.joinable()) thread_.join();
+    }
+    void run() {
+        while (true) {
+            PointCloud chunk;
+            {
+                std::unique_lock<std::mutex> lock(mutex_);
+                ready_.wait(lock, [&] { return !queue_.empty() || done_; });
+                if (queue_.empty()) return;
+                chunk = std::move(queue_.front());
+                queue_.pop_front();
+            }
+            space_.notify_one();
+            try {
+                grid_.add(chunk);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(mutex_);
+                error_ = std::current_exception();
+                queue_.clear();
+                space_.notify_all();
+                return;
+            }
+        }
+    }
+
+    VoxelGrid& grid_;
+    std::mutex mutex_;
+    std::condition_variable ready_, space_;
+    std::deque<PointCloud> queue_;
+    bool done_ = false;
+    std::exception_ptr error_;
+    std::thread thread_;  // last: starts once the members above exist
+};
+
 class LoadSink : public io::PointSink {
 public:
     LoadSink(double voxel_m, double known_scale) : voxel_m_(voxel_m), scale_(known_scale) {}
 
     void begin(const io::FileInfo& info) override {
         if (scale_ <= 0 && info.unit_to_m && *info.unit_to_m > 0) scale_ = *info.unit_to_m;
-        if (voxel_m_ > 0 && scale_ > 0) grid_.emplace(voxel_m_ / scale_);
+        if (voxel_m_ > 0 && scale_ > 0) start_grid(voxel_m_ / scale_);
         if (voxel_m_ <= 0 && info.declared_points > 0 && info.declared_points < (1ull << 32)) {
             reserve_huge(buffer_.positions, info.declared_points);
         }
     }
     void consume(const PointCloud& chunk) override {
         if (grid_) {
-            grid_->add(chunk);
+            add(chunk);
             return;
         }
         append(buffer_, chunk);
@@ -56,8 +129,12 @@ public:
             provisional_ = guess.scale_to_m;
             log::verbose(log::str("voxel grid: units look like ", guess.units, " (", guess.evidence,
                                   ") after ", buffer_.size(), " points"));
-            grid_.emplace(voxel_m_ / provisional_);
-            grid_->add(buffer_);
+            start_grid(voxel_m_ / provisional_);
+            if (feeder_) {
+                feeder_->push(std::move(buffer_));
+            } else {
+                grid_->add(buffer_);
+            }
             buffer_ = PointCloud{};
         }
     }
@@ -66,14 +143,33 @@ public:
     double scale() const { return scale_; }
     double provisional() const { return provisional_; }
     bool voxelized() const { return grid_.has_value(); }
-    PointCloud take_points() { return grid_ ? grid_->take() : std::move(buffer_); }
+    PointCloud take_points() {
+        if (feeder_) {
+            feeder_->finish();
+            feeder_.reset();
+        }
+        return grid_ ? grid_->take() : std::move(buffer_);
+    }
     std::optional<TriangleMesh>& mesh_data() { return mesh_; }
 
 private:
+    void start_grid(double voxel) {
+        grid_.emplace(voxel);
+        if (thread_count() > 1) feeder_ = std::make_unique<GridFeeder>(*grid_);
+    }
+    void add(const PointCloud& chunk) {
+        if (feeder_) {
+            feeder_->push(chunk);  // a copy: the reader reuses its chunk
+        } else {
+            grid_->add(chunk);
+        }
+    }
+
     double voxel_m_;
     double scale_;
     double provisional_ = 0;
     std::optional<VoxelGrid> grid_;
+    std::unique_ptr<GridFeeder> feeder_;  // after grid_: stops before the grid goes
     PointCloud buffer_;
     std::optional<TriangleMesh> mesh_;
 };

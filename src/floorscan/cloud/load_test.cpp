@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <random>
 
+#include "floorscan/cloud/voxel.h"
 #include "floorscan/core/error.h"
+#include "floorscan/core/threads.h"
 #include "floorscan/io/text_writers.h"
 #include "support/test_support.h"
 
@@ -132,6 +134,31 @@ TEST(LoadScan, OverridesAndVoxelGrid) {
     bad = LoadOptions{};
     bad.voxel_m = -1;
     EXPECT_THROW(bad.validate(), UsageError);
+}
+
+TEST(LoadScan, VoxelGridWhileReadingEqualsVoxelGridAfterwards) {
+    // Units given, so the grid is built while the file streams in (on a second thread when there
+    // are two), chunk by chunk; the result must be the grid of the whole cloud.
+    auto dir = temp_dir("stream");
+    PointCloud metric = room(0.01);
+    io::write_xyz(dir + "/room.xyz", metric);
+    LoadOptions whole;
+    whole.units = "m";
+    whole.up = "+z";
+    PointCloud expected = voxel_downsample(load_scan(dir + "/room.xyz", whole).cloud, 0.03);
+    for (int threads : {1, 2}) {
+        set_thread_count(threads);
+        LoadOptions streamed = whole;
+        streamed.voxel_m = 0.03;
+        streamed.estimate_spacing = false;
+        LoadedScan s = load_scan(dir + "/room.xyz", streamed);
+        EXPECT_EQ(s.spacing_m, 0.0);
+        ASSERT_EQ(s.cloud.size(), expected.size()) << threads << " thread(s)";
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+            ASSERT_EQ(s.cloud.positions[i], expected.positions[i]) << i;
+        }
+    }
+    set_thread_count(0);
 }
 
 TEST(LoadScan, MeshesAreSampled) {
