@@ -40,6 +40,27 @@ public:
         std::size_t h = probe(k);
         return keys_[h] == kEmpty ? 0 : counts_[h];
     }
+    // The verdict of every cell, once: the counts of its 3x3x3 block, less the point itself.
+    // Neighbour keys are formed part by part modulo 2^21, as key() forms them from coordinates.
+    void decide(int min_neighbors) {
+        inlier_.assign(keys_.size(), 0);
+        for (std::size_t e = 0; e < keys_.size(); ++e) {
+            const std::uint64_t k = keys_[e];
+            if (k == kEmpty) continue;
+            const std::uint64_t px = (k >> 42) & kPart, py = (k >> 21) & kPart, pz = k & kPart;
+            int total = -1;
+            for (int dx = -1; dx <= 1; ++dx) {
+                for (int dy = -1; dy <= 1; ++dy) {
+                    for (int dz = -1; dz <= 1; ++dz) {
+                        total += count((((px + dx) & kPart) << 42) | (((py + dy) & kPart) << 21) |
+                                       ((pz + dz) & kPart));
+                    }
+                }
+            }
+            inlier_[e] = total >= min_neighbors;
+        }
+    }
+    bool inlier(std::uint64_t k) const { return inlier_[probe(k)] != 0; }
 
 private:
     static std::size_t hash(std::uint64_t k) {
@@ -68,8 +89,10 @@ private:
         counts_.swap(counts);
         mask_ = mask;
     }
+    static constexpr std::uint64_t kPart = 0x1FFFFF;
     std::vector<std::uint64_t> keys_;
     std::vector<int> counts_;
+    std::vector<std::uint8_t> inlier_;
     std::size_t mask_;
     std::size_t size_ = 0;
 };
@@ -89,31 +112,13 @@ std::vector<std::size_t> inlier_indices(const PointCloud& cloud, const OutlierOp
     }
     CellCounts counts;
     for (const auto& c : cells) counts.add(key(c[0], c[1], c[2]));
-    // The verdict depends only on the cell; points come in runs of one cell, so it is kept for
-    // the run. Read-only lookups from here on, in parallel.
+    counts.decide(options.min_neighbors);
+    // Read-only lookups from here on, in parallel.
     std::vector<std::uint8_t> inlier(cloud.size(), 0);
-#pragma omp parallel
-    {
-        std::uint64_t last = CellCounts::kEmpty;
-        bool verdict = false;
-#pragma omp for schedule(static)
-        for (long i = 0; i < n; ++i) {
-            const auto& c = cells[static_cast<std::size_t>(i)];
-            std::uint64_t k = key(c[0], c[1], c[2]);
-            if (k != last) {
-                int total = -1;  // not counting the point itself
-                for (int dx = -1; dx <= 1; ++dx) {
-                    for (int dy = -1; dy <= 1; ++dy) {
-                        for (int dz = -1; dz <= 1; ++dz) {
-                            total += counts.count(key(c[0] + dx, c[1] + dy, c[2] + dz));
-                        }
-                    }
-                }
-                verdict = total >= options.min_neighbors;
-                last = k;
-            }
-            inlier[static_cast<std::size_t>(i)] = verdict;
-        }
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i) {
+        const auto& c = cells[static_cast<std::size_t>(i)];
+        inlier[static_cast<std::size_t>(i)] = counts.inlier(key(c[0], c[1], c[2]));
     }
     std::vector<std::size_t> out;
     out.reserve(cloud.size());
