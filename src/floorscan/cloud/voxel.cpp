@@ -1,9 +1,11 @@
 #include "floorscan/cloud/voxel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/memory.h"
 
 namespace floorscan::cloud {
 
@@ -16,49 +18,73 @@ std::size_t hash_key(std::int64_t x, std::int64_t y, std::int64_t z) {
     h ^= static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull + (h << 6) + (h >> 2);
     return static_cast<std::size_t>(h ^ (h >> 29));
 }
+
+// A table entry: the slot in the low 32 bits, the hash's high 32 bits above it.
+constexpr std::uint64_t kEmptyEntry = ~std::uint64_t{0};
+constexpr std::uint64_t kTagMask = 0xFFFFFFFF00000000ull;
+std::uint64_t entry(std::size_t hash, std::uint32_t slot) {
+    return (static_cast<std::uint64_t>(hash) & kTagMask) | slot;
+}
 }  // namespace
 
 VoxelGrid::VoxelGrid(double voxel) : voxel_(voxel), inv_(1.0 / voxel) {
     if (!(voxel > 0) || !std::isfinite(voxel)) {
         throw UsageError("cloud", "", "", "voxel size must be positive and finite");
     }
-    table_.assign(1024, kEmpty);
+    table_.assign(1024, kEmptyEntry);
     mask_ = table_.size() - 1;
 }
 
 void VoxelGrid::grow() {
-    std::vector<std::uint32_t> table(table_.size() * 2, kEmpty);
+    // Huge pages before the first touch: faulting tens of MB in 4 KiB pages costs more than
+    // filling them.
+    std::vector<std::uint64_t> table;
+    reserve_huge(table, table_.size() * 2);
+    table.assign(table_.size() * 2, kEmptyEntry);
     std::size_t mask = table.size() - 1;
-    for (std::uint32_t s = 0; s < keys_.size(); ++s) {
-        const Key& k = keys_[s];
-        std::size_t h = hash_key(k.x, k.y, k.z) & mask;
-        while (table[h] != kEmpty) h = (h + 1) & mask;
-        table[h] = s;
+    for (std::uint32_t s = 0; s < voxels_; ++s) {
+        const Key& k = acc(s).key;
+        std::size_t hash = hash_key(k.x, k.y, k.z);
+        std::size_t h = hash & mask;
+        while (table[h] != kEmptyEntry) h = (h + 1) & mask;
+        table[h] = entry(hash, s);
     }
     table_.swap(table);
     mask_ = mask;
 }
 
-std::uint32_t VoxelGrid::slot_for(const Key& key) {
-    std::size_t h = hash_key(key.x, key.y, key.z) & mask_;
+std::uint32_t VoxelGrid::slot_for(const Key& key, std::size_t hash) {
+    std::size_t h = hash & mask_;
+    const std::uint64_t tag = entry(hash, 0);
     while (true) {
-        std::uint32_t s = table_[h];
-        if (s == kEmpty) break;
-        if (keys_[s] == key) return s;
+        const std::uint64_t e = table_[h];
+        if (e == kEmptyEntry) break;
+        // The hash's high bits, kept beside the slot, spare most reads of accumulators that
+        // would miss.
+        if ((e & kTagMask) == tag) {
+            const auto s = static_cast<std::uint32_t>(e);
+            if (acc(s).key == key) return s;
+        }
         h = (h + 1) & mask_;
     }
-    if (keys_.size() >= kEmpty - 1) {
+    if (voxels_ >= kEmpty - 1) {
         throw ProcessingError("cloud", "", "", "too many occupied voxels (2^32)");
     }
-    auto s = static_cast<std::uint32_t>(keys_.size());
-    table_[h] = s;
-    keys_.push_back(key);
-    count_.push_back(0);
-    sum_.emplace_back(Vec3d::Zero());
+    auto s = static_cast<std::uint32_t>(voxels_);
+    table_[h] = entry(hash, s);
+    if ((s >> kBlockBits) == blocks_.size()) {
+        // Left uninitialised (each accumulator is written when its voxel is first occupied),
+        // so that huge pages can be advised before the first touch.
+        constexpr std::size_t kBlock = std::size_t{1} << kBlockBits;
+        blocks_.emplace_back(new Accum[kBlock]);
+        advise_huge_pages(blocks_.back().get(), kBlock * sizeof(Accum));
+    }
+    acc(s) = Accum{key, 0, Vec3d::Zero()};
+    ++voxels_;
     if (normals_) normal_sum_.emplace_back(Vec3f::Zero());
     if (colors_) color_sum_.push_back({0, 0, 0});
     if (intensities_) intensity_sum_.push_back(0.0);
-    if (keys_.size() * 2 > table_.size()) grow();
+    if (voxels_ * 2 > table_.size()) grow();
     return s;
 }
 
@@ -74,23 +100,57 @@ void VoxelGrid::add(const PointCloud& cloud) {
     // Chunks announced with one layout; a chunk that lacks an attribute contributes zeros.
     const Vec3d shift = cloud.origin - origin_;
     constexpr double kMaxIndex = 4e18;
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-        const Vec3f& p = cloud.positions[i];
-        if (!p.allFinite()) continue;
-        Vec3d local = p.cast<double>() + shift;
-        Vec3d abs = local + origin_;
-        Vec3d f = (abs * inv_).array().floor();
-        if (!(f.cwiseAbs().maxCoeff() < kMaxIndex)) continue;
-        Key key{static_cast<std::int64_t>(f.x()), static_cast<std::int64_t>(f.y()),
-                static_cast<std::int64_t>(f.z())};
-        std::uint32_t s = slot_for(key);
-        ++count_[s];
-        sum_[s] += local;
-        if (normals_ && cloud.has_normals()) normal_sum_[s] += cloud.normals[i];
-        if (colors_ && cloud.has_colors()) {
-            for (int k = 0; k < 3; ++k) color_sum_[s][k] += cloud.colors[i][k];
+    // In batches: the keys of a batch first, prefetching their table entries, then the updates.
+    // The table is far larger than the caches, and its misses were most of the time spent here.
+    constexpr std::size_t kBatch = 256;
+    struct Pending {
+        Key key;
+        std::size_t hash;
+        std::uint32_t index;
+    };
+    Pending batch[kBatch];
+    std::uint32_t last = kEmpty;
+    Key last_key{0, 0, 0};
+    for (std::size_t first = 0; first < cloud.size(); first += kBatch) {
+        const std::size_t stop = std::min(cloud.size(), first + kBatch);
+        std::size_t pending = 0;
+        for (std::size_t i = first; i < stop; ++i) {
+            const Vec3f& p = cloud.positions[i];
+            if (!p.allFinite()) continue;
+            Vec3d local = p.cast<double>() + shift;
+            Vec3d abs = local + origin_;
+            Vec3d f = (abs * inv_).array().floor();
+            if (!(f.cwiseAbs().maxCoeff() < kMaxIndex)) continue;
+            Pending& q = batch[pending++];
+            q.key = Key{static_cast<std::int64_t>(f.x()), static_cast<std::int64_t>(f.y()),
+                        static_cast<std::int64_t>(f.z())};
+            q.hash = hash_key(q.key.x, q.key.y, q.key.z);
+            q.index = static_cast<std::uint32_t>(i - first);
+            __builtin_prefetch(&table_[q.hash & mask_]);
         }
-        if (intensities_ && cloud.has_intensities()) intensity_sum_[s] += cloud.intensities[i];
+        constexpr std::size_t kAhead = 8;
+        for (std::size_t b = 0; b < pending; ++b) {
+            if (b + kAhead < pending) {
+                // Its table entry has arrived by now: fetch the accumulator it names.
+                const std::uint64_t e = table_[batch[b + kAhead].hash & mask_];
+                if (e != kEmptyEntry) __builtin_prefetch(&acc(static_cast<std::uint32_t>(e)));
+            }
+            const Pending& q = batch[b];
+            const std::size_t i = first + q.index;
+            // Scans visit a surface in order, so a point often lands in the previous one's voxel.
+            std::uint32_t s = last != kEmpty && q.key == last_key ? last : slot_for(q.key, q.hash);
+            last = s;
+            last_key = q.key;
+            Vec3d local = cloud.positions[i].cast<double>() + shift;
+            Accum& a = acc(s);
+            ++a.count;
+            a.sum += local;
+            if (normals_ && cloud.has_normals()) normal_sum_[s] += cloud.normals[i];
+            if (colors_ && cloud.has_colors()) {
+                for (int k = 0; k < 3; ++k) color_sum_[s][k] += cloud.colors[i][k];
+            }
+            if (intensities_ && cloud.has_intensities()) intensity_sum_[s] += cloud.intensities[i];
+        }
     }
     added_ += cloud.size();
 }
@@ -98,14 +158,14 @@ void VoxelGrid::add(const PointCloud& cloud) {
 PointCloud VoxelGrid::take() {
     PointCloud out;
     out.origin = origin_;
-    std::size_t n = count_.size();
+    const auto n = static_cast<std::uint32_t>(voxels_);
     out.positions.resize(n);
     if (normals_) out.normals.resize(n);
     if (colors_) out.colors.resize(n);
     if (intensities_) out.intensities.resize(n);
-    for (std::size_t s = 0; s < n; ++s) {
-        double c = count_[s];
-        out.positions[s] = (sum_[s] / c).cast<float>();
+    for (std::uint32_t s = 0; s < n; ++s) {
+        double c = acc(s).count;
+        out.positions[s] = (acc(s).sum / c).cast<float>();
         if (normals_) {
             float len = normal_sum_[s].norm();
             out.normals[s] = len > 1e-6f ? Vec3f(normal_sum_[s] / len) : Vec3f::Zero();
