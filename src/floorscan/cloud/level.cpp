@@ -22,6 +22,7 @@ void LevelOptions::validate() const {
         bad("need 0.5 < min_storey_height < max_storey_height");
     }
     if (!(max_slab_thickness > 0)) bad("max_slab_thickness must be > 0");
+    if (!(flat_ceiling_share > 0 && flat_ceiling_share <= 1)) bad("flat_ceiling_share must be in (0, 1]");
 }
 
 namespace {
@@ -199,11 +200,23 @@ LevelResult level_cloud(PointCloud& cloud, const LevelOptions& options) {
             double best_mass = 0;
             storey.ceiling_low_z = peaks[ceilings.front()].z;
             storey.ceiling_high_z = peaks[ceilings.back()].z;
+            double peak_mass = 0;
             for (std::size_t j : ceilings) {
+                peak_mass += peaks[j].mass;
                 if (peaks[j].mass > best_mass) {
                     best_mass = peaks[j].mass;
                     storey.ceiling_z = peaks[j].z;
                 }
+            }
+            // A sloped or vaulted ceiling also makes peaks (noise over a spread of heights), but
+            // they hold little of the high horizontal surface: then its quantiles bound the
+            // ceiling, so that the walls under its low end still reach into the wall band.
+            auto zs = horizontal_heights(cloud, std::cos(30 * M_PI / 180),
+                                         storey.floor_z + options.min_storey_height, top);
+            if (zs.size() >= 50 && peak_mass < options.flat_ceiling_share * static_cast<double>(zs.size())) {
+                storey.ceiling_low_z = std::min(storey.ceiling_low_z, quantile(zs, 0.05));
+                storey.ceiling_z = quantile(zs, 0.5);
+                storey.ceiling_high_z = std::max(storey.ceiling_high_z, quantile(zs, 0.98));
             }
         } else {
             // No flat ceiling (sloped, or not scanned): use the spread of the highest horizontal

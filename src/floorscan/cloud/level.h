@@ -15,6 +15,8 @@ struct LevelOptions {
     double min_storey_height = 1.8;        // m, floor to ceiling
     double max_storey_height = 6.0;        // m
     double max_slab_thickness = 0.8;       // m, ceiling of one storey to the floor of the next
+    double flat_ceiling_share = 0.5;       // ceiling peaks holding less of the high horizontal
+                                           // points than this: a sloped ceiling (quantiles used)
     void validate() const;
 };
 

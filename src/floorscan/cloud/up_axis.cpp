@@ -20,6 +20,11 @@ constexpr double kTypicalStorey = 2.8;    // m
 constexpr double kStoreyTolerance = 1.3;  // factor either way without penalty
 constexpr double kLowStoreyPenalty = 4.0;
 constexpr double kZUpPrior = 1.25;
+// How far the points between the peaks must lean to one half to decide the sign: 5 %, but 15 %
+// to turn a z axis upside down (a sloped ceiling puts a whole surface into the upper half, and
+// scanners write z up).
+constexpr double kMinLean = 0.05;
+constexpr double kMinLeanAgainstZUp = 0.15;
 constexpr std::size_t kMaxInput = 4000000;
 
 struct AxisScore {
@@ -226,8 +231,9 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
     } else {
         double total = s.below_mid + s.above_mid;
         double lean = total > 0 ? (s.below_mid - s.above_mid) / total : 0.0;
-        if (std::abs(lean) < 0.05) {
-            sign_why = "points between the peaks are balanced: assuming the positive direction";
+        if (std::abs(lean) < kMinLean || (best == 2 && lean < 0 && -lean < kMinLeanAgainstZUp)) {
+            sign_why = "points between the peaks lean " + fmt(100 * std::abs(lean), "%.0f") +
+                       "% to one half, too little: assuming the positive direction";
         } else {
             positive = lean > 0;
             sign_why = fmt(100 * std::max(s.below_mid, s.above_mid) / total, "%.0f") +

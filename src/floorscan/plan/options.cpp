@@ -8,7 +8,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OutlierOptions, cell, min_neighbors)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NormalOptions, radius, min_neighbors, sparse_k, sparse_radius)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LevelOptions, horizontal_tolerance_deg, bin, significant_fraction,
                                    max_tilt_deg, min_storey_height, max_storey_height,
-                                   max_slab_thickness)
+                                   max_slab_thickness, flat_ceiling_share)
 }  // namespace floorscan::cloud
 
 namespace floorscan::walls {
