@@ -55,6 +55,38 @@ TEST(Level, SplitsTwoStoreysAtTheSlab) {
     EXPECT_NEAR(result.storeys[1].ceiling_z, 5.2, 0.02);
 }
 
+// A 5 x 4 m room whose ceiling rises from 2.2 m (y = 0) to 3.2 m (y = 4), sampled every 2 cm
+// on a grid: the storey spans the whole slope, so that the wall band sits below its low end.
+TEST(Level, SlopedCeilingSpansItsLowAndHighEnds) {
+    PointCloud cloud;
+    const float step = 0.02f;
+    auto ceiling = [](float y) { return 2.2f + 0.25f * y; };
+    for (float x = 0; x <= 5.0f; x += step) {
+        for (float y = 0; y <= 4.0f; y += step) {
+            cloud.positions.emplace_back(x, y, 0.0f);
+            cloud.positions.emplace_back(x, y, ceiling(y));
+        }
+    }
+    for (float t = 0; t <= 5.0f; t += step) {
+        for (float z = 0; z <= 3.2f; z += step) {
+            if (z <= ceiling(0)) cloud.positions.emplace_back(t, 0.0f, z);
+            if (z <= ceiling(4)) cloud.positions.emplace_back(t, 4.0f, z);
+            if (t <= 4.0f && z <= ceiling(t)) {
+                cloud.positions.emplace_back(0.0f, t, z);
+                cloud.positions.emplace_back(5.0f, t, z);
+            }
+        }
+    }
+    estimate_normals(cloud);
+    LevelResult result = level_cloud(cloud);
+    ASSERT_EQ(result.storeys.size(), 1u);
+    const Storey& s = result.storeys[0];
+    EXPECT_NEAR(s.floor_z, 0.0, 0.01);
+    EXPECT_NEAR(s.ceiling_low_z, 2.25, 0.05);
+    EXPECT_NEAR(s.ceiling_z, 2.7, 0.05);
+    EXPECT_NEAR(s.ceiling_high_z, 3.18, 0.05);
+}
+
 TEST(Level, NoHorizontalSurfaceIsAnError) {
     PointCloud cloud;
     for (int i = 0; i < 5000; ++i) cloud.positions.emplace_back((i % 100) * 0.02f, 0.0f, (i / 100) * 0.02f);

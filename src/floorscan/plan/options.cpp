@@ -23,7 +23,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(WallOptions, vertical_max_nz, band_height, ba
 namespace floorscan::rooms {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RoomOptions, cell, free_close_cells, wall_extension, wall_pixels,
                                    min_area, min_wall_contact, min_free_share, snap_distance, snap_angle_deg,
-                                   corridor_max_width, corridor_min_aspect)
+                                   corridor_max_width, corridor_min_aspect, open_side_reach,
+                                   open_side_clip, min_lobe_face, lobe_fill)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OpeningOptions, cell, face_distance, min_door_width,
                                    max_door_width, min_door_height, min_window_width, min_sill,
                                    occluder_depth, recess)

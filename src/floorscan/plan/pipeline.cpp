@@ -104,12 +104,15 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
         std::vector<walls::WallFaces> walls;
         rooms::RoomSegmentation rooms;
         std::vector<model::Opening> openings;
+        walls::RayFreeSpace rays;
     };
     std::vector<StoreyWork> work(levelled.storeys.size());
     Bounds3 bounds = bounds_of(cloud);
     const Vec2d lo = bounds.min.head<2>() - cloud.origin.head<2>();
     const Vec2d hi = bounds.max.head<2>() - cloud.origin.head<2>();
 
+    // The input's origin in the levelled frame: where a single-position scanner stood.
+    const Vec3d viewpoint = levelled.levelled_from_input * (-cloud.origin);
     steps.run("walls", [&] {
         for (std::size_t k = 0; k < work.size(); ++k) {
             StoreyWork& w = work[k];
@@ -121,7 +124,15 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
                                       w.storey.ceiling_high_z, lo, hi};
             walls::Raster side_free = walls::free_space(fin, options.walls.side_cell, 1);
             walls::Raster horizontal = walls::horizontal_counts(fin, 0.05);
+            w.rays = walls::ray_free_space(fin, viewpoint, options.rooms.cell);
+            log::verbose(log::str("storey ", k + 1, ": ", 100 * w.rays.blocked_share,
+                                  " % of the rays from the origin blocked: ",
+                                  w.rays.single_viewpoint ? "a single-position scan" : "not a single-position scan"));
+            if (debug.on() && w.rays.single_viewpoint) {
+                write_png(debug.path(log::str("level", k + 1, "_rays.png")), w.rays.free.image);
+            }
             walls::FaceInput input{&points, &w.directions, &side_free, &horizontal,
+                                   w.rays.single_viewpoint ? &w.rays.free : nullptr,
                                    w.storey.floor_z, w.storey.ceiling_low_z};
             w.faces = walls::detect_faces(input, options.walls, &w.directions);
             w.walls = walls::build_walls(w.faces, w.storey.ceiling_z - w.storey.floor_z, options.walls);
@@ -138,7 +149,10 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
             walls::FreeSpaceInput fin{&cloud, w.storey.floor_z, w.storey.ceiling_low_z,
                                       w.storey.ceiling_high_z, lo, hi};
             walls::Raster free = walls::free_space(fin, options.rooms.cell, options.rooms.free_close_cells);
-            w.rooms = rooms::segment_rooms(w.faces, w.directions, free, options.rooms);
+            if (w.rays.single_viewpoint) free.image |= w.rays.free.image;
+            const Vec2d viewpoint_in_plan = viewpoint.head<2>();
+            w.rooms = rooms::segment_rooms(w.faces, w.directions, free, options.rooms,
+                                           w.rays.single_viewpoint ? &viewpoint_in_plan : nullptr);
             auto band = walls::wall_band(w.storey.floor_z, w.storey.ceiling_low_z, options.walls);
             rooms::assign_ceilings(w.rooms, cloud, w.storey.floor_z, band.second,
                                    w.storey.ceiling_high_z + 0.2);

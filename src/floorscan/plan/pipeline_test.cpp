@@ -224,10 +224,11 @@ model::Room only_room_of(const std::string& relative) {
     return plan.levels[0].rooms[0];
 }
 
-// Both PCL scans see the same room from two positions without walls at its ends: the open sides
-// close along the seen floor and the width between the two long walls agrees. The lengths do not
-// (each viewpoint sees the floor to a different depth), so they are not asserted.
-TEST(Pipeline, RealPclRoomScansGiveTheSameRoomWidth) {
+// Both PCL scans see the same room from two positions, the second turned by about 40 degrees.
+// The far short walls are seen in a few scan lines only, and the floor between them partly; the
+// rays from the scanner still show the room reaching them. Issue #4: width, length and area
+// agree within 2 %.
+TEST(Pipeline, RealPclRoomScansAgreeWithinTwoPercent) {
     FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan1.pcd");
     FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan2.pcd");
     model::Room first = only_room_of("pcl-room-scans/room_scan1.pcd");
@@ -235,6 +236,8 @@ TEST(Pipeline, RealPclRoomScansGiveTheSameRoomWidth) {
     EXPECT_GT(first.width_m, 4.0);
     EXPECT_LT(first.width_m, 5.2);
     EXPECT_NEAR(second.width_m, first.width_m, 0.02 * first.width_m);
+    EXPECT_NEAR(second.length_m, first.length_m, 0.02 * first.length_m);
+    EXPECT_NEAR(second.area_m2, first.area_m2, 0.02 * first.area_m2);
 }
 
 // A 180-degree corridor scan whose walls do not close still gives the corridor (about 2.4 m wide),

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "floorscan/core/error.h"
@@ -21,6 +22,7 @@ void RoomOptions::validate() const {
     if (!(min_wall_contact >= 0 && min_wall_contact <= 1)) bad("min_wall_contact must be in [0, 1]");
     if (!(min_free_share >= 0 && min_free_share <= 1)) bad("min_free_share must be in [0, 1]");
     if (!(snap_angle_deg > 0 && snap_angle_deg < 45)) bad("snap_angle_deg must be in (0, 45)");
+    if (!(open_side_reach >= 0 && open_side_clip > 0)) bad("open_side_reach >= 0 and open_side_clip > 0");
 }
 
 namespace {
@@ -184,7 +186,8 @@ std::vector<Vec2d> regularise(const std::vector<Vec2d>& outline, const std::vect
 // room whose open sides run along the edge of the seen floor; regularise() then moves the sides
 // that have walls onto them.
 std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
-                                      const std::vector<walls::Direction>& directions) {
+                                      const std::vector<walls::Direction>& directions,
+                                      const std::vector<Face>& faces, const RoomOptions& options) {
     const Vec2d n(std::cos(directions[0].angle), std::sin(directions[0].angle));
     const Vec2d t(-n.y(), n.x());
     std::vector<double> us, vs;
@@ -197,7 +200,7 @@ std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
         }
     }
     if (us.size() < 3) return {};
-    auto quantile = [](std::vector<double>& v, double q) {
+    auto quantile = [](std::vector<double> v, double q) {  // a copy: us[i], vs[i] stay paired
         auto it = v.begin() + static_cast<long>(q * static_cast<double>(v.size() - 1));
         std::nth_element(v.begin(), it, v.end());
         return *it;
@@ -205,6 +208,59 @@ std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
     const double half = 0.5 * raster.cell;
     double u0 = quantile(us, 0.01) - half, u1 = quantile(us, 0.99) + half;
     double v0 = quantile(vs, 0.01) - half, v1 = quantile(vs, 0.99) + half;
+    // The seen floor of an open space may pass a wall through its gaps (the floor beyond a wall
+    // seen through its openings, or past its unseen end) or stop short of a far wall that was
+    // seen sparsely: each side moves onto the parallel face, free side in, that runs along half
+    // of it (or open_side_clip) inside the rectangle (the longest such), else onto one that runs
+    // along a quarter of it (or 1 m) a little outside.
+    struct Side {
+        double* at;
+        Vec2d inward;  // unit, into the rectangle
+    };
+    Side sides[4] = {{&u0, n}, {&u1, -n}, {&v0, t}, {&v1, -t}};
+    for (const Side& side : sides) {
+        const bool on_u = std::abs(side.inward.dot(n)) > 0.5;
+        const double lo = on_u ? v0 : u0, hi = on_u ? v1 : u1;
+        const double centre = on_u ? 0.5 * (u0 + u1) : 0.5 * (v0 + v1);
+        const double sign = side.inward.dot(on_u ? n : t);  // +1: the low side
+        double clip = std::numeric_limits<double>::quiet_NaN(), extend = clip, clip_overlap = 0;
+        for (const Face& f : faces) {
+            if (f.normal.dot(side.inward) < 0.99) continue;
+            const Vec2d axis = on_u ? t : n;
+            const double a = axis.dot(f.start()), b = axis.dot(f.end());
+            const double ov = std::max(0.0, std::min(hi, std::max(a, b)) - std::max(lo, std::min(a, b)));
+            const double at = f.offset * sign;  // the face line in u (or v)
+            const double depth = sign * (at - *side.at);  // > 0: inside the rectangle
+            // Or a shorter face when the floor beyond it is a side lobe: it fills less than
+            // lobe_fill of the rectangle beyond the face (a hall glimpsed through a corridor's
+            // side opening, fans of floor through a gap).
+            auto lobe = [&] {
+                const std::vector<double>& across = on_u ? us : vs;
+                const std::vector<double>& along = on_u ? vs : us;
+                double beyond = 0;
+                for (std::size_t i = 0; i < across.size(); ++i) {
+                    if (sign * (across[i] - at) < 0 && along[i] >= lo && along[i] <= hi) beyond += 1;
+                }
+                const double cell_area = raster.cell * raster.cell;
+                return beyond * cell_area < options.lobe_fill * depth * (hi - lo);
+            };
+            if (depth > 0 && sign * (centre - at) > 0 &&
+                (ov >= std::min(options.open_side_clip, 0.5 * (hi - lo)) || (ov >= options.min_lobe_face && lobe()))) {
+                if (std::isnan(clip) || ov > clip_overlap) {
+                    clip = at;
+                    clip_overlap = ov;
+                }
+            } else if (depth <= 0 && -depth < options.open_side_reach &&
+                       ov >= std::min(1.0, 0.25 * (hi - lo))) {
+                if (std::isnan(extend) || sign * (at - extend) > 0) extend = at;
+            }
+        }
+        if (!std::isnan(clip)) {
+            *side.at = clip;
+        } else if (!std::isnan(extend)) {
+            *side.at = extend;
+        }
+    }
     std::vector<Vec2d> rect = {u0 * n + v0 * t, u1 * n + v0 * t, u1 * n + v1 * t, u0 * n + v1 * t};
     if (model::polygon_area(rect) < 0) std::reverse(rect.begin(), rect.end());
     return rect;
@@ -214,7 +270,8 @@ std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
 
 RoomSegmentation segment_rooms(const std::vector<Face>& faces,
                                const std::vector<walls::Direction>& directions,
-                               const Raster& free_space, const RoomOptions& options) {
+                               const Raster& free_space, const RoomOptions& options,
+                               const Vec2d* viewpoint) {
     options.validate();
     RoomSegmentation out;
     out.free = free_space;
@@ -334,7 +391,7 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
             cv::morphologyEx(mask, body, cv::MORPH_OPEN,
                              cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
             outline = observed_rectangle(cv::countNonZero(body) > 0 ? body : mask, free_space,
-                                         directions);
+                                         directions, faces, options);
         } else {
             std::vector<cv::Point> approx;
             cv::approxPolyDP(contour, approx, 1.5, true);
@@ -346,6 +403,17 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
         std::vector<Vec2d> polygon = regularise(outline, faces, directions, options);
         double area = polygon.size() >= 3 ? model::polygon_area(polygon) : 0;
         if (!(area > 0.7 * raster_area && area < 1.6 * raster_area + 1.0)) polygon = outline;
+        // A single-position scan sees open spaces other than its own only through openings: a
+        // glimpse of floor whose far sides were never seen, not a room to measure.
+        // (A half-space scan stands at the edge of what it saw.)
+        if (open && viewpoint && !model::point_in_polygon(*viewpoint, polygon)) {
+            double nearest = std::numeric_limits<double>::infinity();
+            for (std::size_t i = 0; i < polygon.size(); ++i) {
+                nearest = std::min(nearest, model::distance_to_segment(*viewpoint, polygon[i],
+                                                                       polygon[(i + 1) % polygon.size()]));
+            }
+            if (nearest > 1.0) continue;
+        }
         Found f;
         f.room.polygon = polygon;
         f.label = k;

@@ -21,6 +21,10 @@ struct RoomOptions {
     double snap_angle_deg = 15;      // and this parallel
     double corridor_max_width = 1.8; // m, a narrow long room is named "Corridor"
     double corridor_min_aspect = 2.5;
+    double open_side_reach = 2.5;    // m, an open space's side moves out onto a face this far
+    double open_side_clip = 1.5;     // m, or in onto a face this long (or half the side)
+    double min_lobe_face = 0.3;      // m, or onto a shorter face past which only a side lobe lies
+    double lobe_fill = 0.5;          // share of the rectangle beyond that face a lobe fills
     void validate() const;
 };
 
@@ -34,9 +38,13 @@ struct RoomSegmentation {
 // Rooms as the connected free-space regions that walls (faces drawn over their supported
 // length, lintels included, so doorways stay closed) separate; each outline is regularised by
 // snapping its edges to the least-squares face lines and intersecting consecutive lines.
+// Spaces the walls do not close become the rectangle of their solidly seen floor, each side moved
+// onto the wall face that runs along it. `viewpoint`: where a single-position scan was taken (or
+// null); open spaces that do not contain it are dropped.
 RoomSegmentation segment_rooms(const std::vector<walls::Face>& faces,
                                const std::vector<walls::Direction>& directions,
-                               const walls::Raster& free_space, const RoomOptions& options);
+                               const walls::Raster& free_space, const RoomOptions& options,
+                               const Vec2d* viewpoint = nullptr);
 
 // Ceiling height per room (median, 5th and 95th percentile above floor_z) from the near-horizontal
 // points above the wall band that fall inside the room's label.

@@ -134,6 +134,7 @@ struct Candidate {
     double u = 0;
     int side = 0;
     double lo = 0, hi = 0;  // inlier offset range
+    bool by_rays = false;   // free side known only from the rays of a single-position scan
 };
 
 }  // namespace
@@ -219,6 +220,7 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
                 ++probes;
             }
             int side = 0;
+            bool by_rays = false;
             if (plus >= 0.15 * probes && plus > 2 * minus) side = 1;
             if (minus >= 0.15 * probes && minus > 2 * plus) side = -1;
             if (side == 0 && plus + minus < 0.15 * probes && input.horizontal) {
@@ -240,7 +242,25 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
                 if (front > 2 * behind && front > 5) side = 1;
                 if (behind > 2 * front && behind > 5) side = -1;
             }
-            if (side != 0) candidates.push_back({u, side, u - d, u + d});
+            if (side == 0 && input.rays) {
+                // Far walls of a single-position scan: the sensor saw them through free space.
+                const Raster& r = *input.rays;
+                int front = 0, behind = 0;
+                for (std::size_t k = b; k < e; k += stride) {
+                    Vec2d on_face = u * n + pts[k].s * t;
+                    for (double dist = 0.1; dist < 0.6; dist += r.cell) {
+                        for (int sign : {1, -1}) {
+                            cv::Point px = r.pixel_of(on_face + sign * dist * n);
+                            if (!r.contains(px.y, px.x) || !r.image.at<std::uint8_t>(px.y, px.x)) continue;
+                            ++(sign > 0 ? front : behind);
+                        }
+                    }
+                }
+                if (front > 3 * behind && front >= 3) side = 1;
+                if (behind > 3 * front && behind >= 3) side = -1;
+                by_rays = side != 0;
+            }
+            if (side != 0) candidates.push_back({u, side, u - d, u + d, by_rays});
         }
 
         // Doubled faces (SLAM drift): same side, a few cm apart.
@@ -290,7 +310,25 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
             if (nonzero.empty()) continue;
             std::nth_element(nonzero.begin(), nonzero.begin() + nonzero.size() / 2, nonzero.end());
             const int threshold = std::max(1, static_cast<int>(0.1 * nonzero[nonzero.size() / 2]));
-            const int bridge = static_cast<int>(options.gap_bridge / ab);
+            // Sparse faces (far walls of a single-position scan, sampled in scan lines) are
+            // bridged over a few of their own point gaps, dense ones over gap_bridge.
+            double bridge_m = options.gap_bridge;
+            {
+                std::vector<double> along;
+                for (std::size_t k = b; k < e; ++k) {
+                    if (pts[k].z >= band_lo && pts[k].z <= band_hi) along.push_back(pts[k].s);
+                }
+                std::sort(along.begin(), along.end());
+                std::vector<double> gaps;
+                for (std::size_t k = 1; k < along.size(); ++k) {
+                    if (along[k] - along[k - 1] > 0.005) gaps.push_back(along[k] - along[k - 1]);
+                }
+                if (gaps.size() >= 4) {
+                    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+                    bridge_m = std::max(bridge_m, std::min(1.0, 4 * gaps[gaps.size() / 2]));
+                }
+            }
+            const int bridge = static_cast<int>(bridge_m / ab);
             int start = -1, last = -1;
             auto emit = [&](int first_bin, int last_bin) {
                 double s0 = smin + first_bin * ab, s1 = smin + (last_bin + 1) * ab;
@@ -357,7 +395,10 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
                 f.band_coverage = static_cast<double>(covered) / (span * zbins);
                 f.observed_fraction = static_cast<double>(observed) / span;
                 f.inliers = count;
-                if (f.band_coverage < options.min_band_coverage) return;
+                // A far wall seen only through the sensor's rays is sampled in a few scan lines:
+                // its band coverage counts over the bins it was seen in.
+                const double needed = options.min_band_coverage * (c.by_rays ? f.observed_fraction : 1.0);
+                if (f.band_coverage < needed) return;
                 // s along the face's own tangent, which flips with the side.
                 double a = c.side * std::max(s0, ext_lo), z = c.side * std::min(s1, ext_hi);
                 f.s_min = std::min(a, z);

@@ -1,6 +1,8 @@
 #include "floorscan/walls/raster.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 
 namespace floorscan::walls {
@@ -55,6 +57,79 @@ Raster free_space(const FreeSpaceInput& input, double cell, int close_cells) {
         cv::morphologyEx(raster.image, raster.image, cv::MORPH_CLOSE, kernel);
     }
     return raster;
+}
+
+RayFreeSpace ray_free_space(const FreeSpaceInput& input, const Vec3d& viewpoint, double cell,
+                            const RayOptions& options) {
+    RayFreeSpace out;
+    const PointCloud& cloud = *input.cloud;
+    const double z_lo = input.floor_z + 0.1, z_hi = input.ceiling_high_z + 0.1;
+    std::vector<std::size_t> storey;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const double z = cloud.positions[i].z();
+        if (z < z_lo || z > z_hi) continue;
+        if ((cloud.positions[i].cast<double>() - viewpoint).norm() < options.skip_near + options.skip_end) continue;
+        storey.push_back(i);
+    }
+    if (storey.size() < 100) return out;
+
+    // Occupancy of the storey (and the viewpoint) at `voxel`, dense over the bounds; a huge
+    // extent (stray far returns of an outdoor scan) is not worth the memory.
+    const double v = options.voxel;
+    Vec3d lo(input.min.x(), input.min.y(), input.floor_z - 0.1), hi(input.max.x(), input.max.y(), z_hi + 0.1);
+    lo = lo.cwiseMin(viewpoint);
+    hi = hi.cwiseMax(viewpoint);
+    const long nx = static_cast<long>((hi.x() - lo.x()) / v) + 1, ny = static_cast<long>((hi.y() - lo.y()) / v) + 1,
+               nz = static_cast<long>((hi.z() - lo.z()) / v) + 1;
+    if (nx * ny * nz > 200'000'000L) return out;
+    std::vector<std::uint8_t> occupied(static_cast<std::size_t>(nx * ny * nz), 0);
+    auto index = [&](const Vec3d& p) -> long {
+        long x = static_cast<long>((p.x() - lo.x()) / v), y = static_cast<long>((p.y() - lo.y()) / v),
+             z = static_cast<long>((p.z() - lo.z()) / v);
+        if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return -1;
+        return (z * ny + y) * nx + x;
+    };
+    for (const auto& p : cloud.positions) {
+        long k = index(p.cast<double>());
+        if (k >= 0) occupied[static_cast<std::size_t>(k)] = 1;
+    }
+    auto blocked = [&](const Vec3d& p) {
+        const Vec3d d = p - viewpoint;
+        const double length = d.norm();
+        const double step = 0.5 * v;
+        for (double t = options.skip_near; t < length - options.skip_end; t += step) {
+            long k = index(viewpoint + (t / length) * d);
+            if (k >= 0 && occupied[static_cast<std::size_t>(k)]) return true;
+        }
+        return false;
+    };
+    const std::size_t stride = std::max<std::size_t>(1, storey.size() / options.test_rays);
+    std::size_t tested = 0, hit = 0;
+    for (std::size_t k = 0; k < storey.size(); k += stride) {
+        ++tested;
+        hit += blocked(cloud.positions[storey[k]].cast<double>());
+    }
+    out.blocked_share = static_cast<double>(hit) / static_cast<double>(tested);
+    out.single_viewpoint = out.blocked_share <= options.max_blocked_share;
+    if (!out.single_viewpoint) return out;
+
+    out.free = Raster(input.min, input.max, cell, CV_8U);
+    const cv::Point from = out.free.pixel_of(viewpoint.head<2>());
+    for (std::size_t i : storey) {
+        const Vec3d p = cloud.positions[i].cast<double>();
+        // Rays that do meet another surface (a shelf, a lamp, a ray through a window's frame)
+        // carve nothing.
+        if (blocked(p)) continue;
+        const Vec2d d = p.head<2>() - viewpoint.head<2>();
+        const double length = d.norm();
+        if (length <= options.stop_short + cell) continue;
+        const Vec2d end = viewpoint.head<2>() + ((length - options.stop_short) / length) * d;
+        cv::line(out.free.image, from, out.free.pixel_of(end), cv::Scalar(255), 1, cv::LINE_8);
+    }
+    // Far from the sensor neighbouring rays are cells apart: close the fan between them.
+    cv::morphologyEx(out.free.image, out.free.image, cv::MORPH_CLOSE,
+                     cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(3, 3)));
+    return out;
 }
 
 }  // namespace floorscan::walls

@@ -40,4 +40,27 @@ Raster free_space(const FreeSpaceInput& input, double cell, int close_cells);
 // The number of those floor and ceiling points per cell (CV_32F).
 Raster horizontal_counts(const FreeSpaceInput& input, double cell);
 
+// Free space swept by the laser rays of a scan taken from one position: the segment from the
+// viewpoint to each point of the storey is empty, so its plan projection is free up to a short
+// distance before the point (walls reach from floor to ceiling, so a ray that crosses a wall in
+// plan crosses it in 3D too). Whether the scan is such a scan is tested first, in 3D: a sample
+// of rays is marched through an occupancy grid of all points; from the true viewpoint almost no
+// ray meets another surface on its way, from anywhere else (a scan merged from many positions,
+// an origin outside the rooms) many do.
+struct RayOptions {
+    double voxel = 0.1;               // m, occupancy grid of the 3D test
+    double skip_near = 0.4;           // m, the scanner's own body and self-hits are not tested
+    double skip_end = 0.3;            // m, a ray's last stretch (grazing the surface it hits)
+    double max_blocked_share = 0.2;   // more blocked rays: not a single-position scan
+    double stop_short = 0.04;         // m, the carved plan segment ends this far before the point
+    std::size_t test_rays = 4000;     // rays of the 3D test
+};
+struct RayFreeSpace {
+    bool single_viewpoint = false;
+    double blocked_share = 1;  // of the tested rays
+    Raster free;               // CV_8U 0/255, empty unless single_viewpoint
+};
+RayFreeSpace ray_free_space(const FreeSpaceInput& input, const Vec3d& viewpoint, double cell,
+                            const RayOptions& options = {});
+
 }  // namespace floorscan::walls
