@@ -22,7 +22,8 @@ void LevelOptions::validate() const {
         bad("need 0.5 < min_storey_height < max_storey_height");
     }
     if (!(max_slab_thickness > 0)) bad("max_slab_thickness must be > 0");
-    if (!(flat_ceiling_share > 0 && flat_ceiling_share <= 1)) bad("flat_ceiling_share must be in (0, 1]");
+    if (!(flat_ceiling_share > 0 && flat_ceiling_share <= 1))
+        bad("flat_ceiling_share must be in (0, 1]");
 }
 
 namespace {
@@ -213,7 +214,8 @@ LevelResult level_cloud(PointCloud& cloud, const LevelOptions& options) {
             // ceiling, so that the walls under its low end still reach into the wall band.
             auto zs = horizontal_heights(cloud, std::cos(30 * M_PI / 180),
                                          storey.floor_z + options.min_storey_height, top);
-            if (zs.size() >= 50 && peak_mass < options.flat_ceiling_share * static_cast<double>(zs.size())) {
+            if (zs.size() >= 50 &&
+                peak_mass < options.flat_ceiling_share * static_cast<double>(zs.size())) {
                 storey.ceiling_low_z = std::min(storey.ceiling_low_z, quantile(zs, 0.05));
                 storey.ceiling_z = quantile(zs, 0.5);
                 storey.ceiling_high_z = std::max(storey.ceiling_high_z, quantile(zs, 0.98));

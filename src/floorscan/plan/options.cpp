@@ -6,9 +6,9 @@ namespace floorscan::cloud {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LoadOptions, units, up, mesh_spacing_m)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OutlierOptions, cell, min_neighbors)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NormalOptions, radius, min_neighbors, sparse_k, sparse_radius)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LevelOptions, horizontal_tolerance_deg, bin, significant_fraction,
-                                   max_tilt_deg, min_storey_height, max_storey_height,
-                                   max_slab_thickness, flat_ceiling_share)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LevelOptions, horizontal_tolerance_deg, bin,
+                                   significant_fraction, max_tilt_deg, min_storey_height,
+                                   max_storey_height, max_slab_thickness, flat_ceiling_share)
 }  // namespace floorscan::cloud
 
 namespace floorscan::walls {
@@ -22,9 +22,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(WallOptions, vertical_max_nz, band_height, ba
 
 namespace floorscan::rooms {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RoomOptions, cell, free_close_cells, wall_extension, wall_pixels,
-                                   min_area, min_wall_contact, min_free_share, snap_distance, snap_angle_deg,
-                                   corridor_max_width, corridor_min_aspect, open_side_reach,
-                                   open_side_clip, min_lobe_face, lobe_fill)
+                                   min_area, min_wall_contact, min_free_share, snap_distance,
+                                   snap_angle_deg, corridor_max_width, corridor_min_aspect,
+                                   open_side_reach, open_side_clip, min_lobe_face, lobe_fill)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OpeningOptions, cell, face_distance, min_door_width,
                                    max_door_width, min_door_height, min_window_width, min_sill,
                                    occluder_depth, recess)

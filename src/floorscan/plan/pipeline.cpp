@@ -125,15 +125,20 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
             walls::Raster side_free = walls::free_space(fin, options.walls.side_cell, 1);
             walls::Raster horizontal = walls::horizontal_counts(fin, 0.05);
             w.rays = walls::ray_free_space(fin, viewpoint, options.rooms.cell);
-            log::verbose(log::str("storey ", k + 1, ": ", 100 * w.rays.blocked_share,
-                                  " % of the rays from the origin blocked: ",
-                                  w.rays.single_viewpoint ? "a single-position scan" : "not a single-position scan"));
+            log::verbose(log::str(
+                "storey ", k + 1, ": ", 100 * w.rays.blocked_share,
+                " % of the rays from the origin blocked: ",
+                w.rays.single_viewpoint ? "a single-position scan" : "not a single-position scan"));
             if (debug.on() && w.rays.single_viewpoint) {
                 write_png(debug.path(log::str("level", k + 1, "_rays.png")), w.rays.free.image);
             }
-            walls::FaceInput input{&points, &w.directions, &side_free, &horizontal,
+            walls::FaceInput input{&points,
+                                   &w.directions,
+                                   &side_free,
+                                   &horizontal,
                                    w.rays.single_viewpoint ? &w.rays.free : nullptr,
-                                   w.storey.floor_z, w.storey.ceiling_low_z};
+                                   w.storey.floor_z,
+                                   w.storey.ceiling_low_z};
             w.faces = walls::detect_faces(input, options.walls, &w.directions);
             w.walls = walls::build_walls(w.faces, w.storey.ceiling_z - w.storey.floor_z, options.walls);
             if (debug.on()) debug_faces_image(debug, log::str("level", k + 1, "_faces.png"), side_free, w.faces);

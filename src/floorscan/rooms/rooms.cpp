@@ -22,7 +22,8 @@ void RoomOptions::validate() const {
     if (!(min_wall_contact >= 0 && min_wall_contact <= 1)) bad("min_wall_contact must be in [0, 1]");
     if (!(min_free_share >= 0 && min_free_share <= 1)) bad("min_free_share must be in [0, 1]");
     if (!(snap_angle_deg > 0 && snap_angle_deg < 45)) bad("snap_angle_deg must be in (0, 45)");
-    if (!(open_side_reach >= 0 && open_side_clip > 0)) bad("open_side_reach >= 0 and open_side_clip > 0");
+    if (!(open_side_reach >= 0 && open_side_clip > 0))
+        bad("open_side_reach >= 0 and open_side_clip > 0");
 }
 
 namespace {
@@ -228,8 +229,9 @@ std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
             if (f.normal.dot(side.inward) < 0.99) continue;
             const Vec2d axis = on_u ? t : n;
             const double a = axis.dot(f.start()), b = axis.dot(f.end());
-            const double ov = std::max(0.0, std::min(hi, std::max(a, b)) - std::max(lo, std::min(a, b)));
-            const double at = f.offset * sign;  // the face line in u (or v)
+            const double ov =
+                std::max(0.0, std::min(hi, std::max(a, b)) - std::max(lo, std::min(a, b)));
+            const double at = f.offset * sign;            // the face line in u (or v)
             const double depth = sign * (at - *side.at);  // > 0: inside the rectangle
             // Or a shorter face when the floor beyond it is a side lobe: it fills less than
             // lobe_fill of the rectangle beyond the face (a hall glimpsed through a corridor's
@@ -239,13 +241,15 @@ std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
                 const std::vector<double>& along = on_u ? vs : us;
                 double beyond = 0;
                 for (std::size_t i = 0; i < across.size(); ++i) {
-                    if (sign * (across[i] - at) < 0 && along[i] >= lo && along[i] <= hi) beyond += 1;
+                    if (sign * (across[i] - at) < 0 && along[i] >= lo && along[i] <= hi)
+                        beyond += 1;
                 }
                 const double cell_area = raster.cell * raster.cell;
                 return beyond * cell_area < options.lobe_fill * depth * (hi - lo);
             };
             if (depth > 0 && sign * (centre - at) > 0 &&
-                (ov >= std::min(options.open_side_clip, 0.5 * (hi - lo)) || (ov >= options.min_lobe_face && lobe()))) {
+                (ov >= std::min(options.open_side_clip, 0.5 * (hi - lo)) ||
+                 (ov >= options.min_lobe_face && lobe()))) {
                 if (std::isnan(clip) || ov > clip_overlap) {
                     clip = at;
                     clip_overlap = ov;
@@ -409,8 +413,9 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
         if (open && viewpoint && !model::point_in_polygon(*viewpoint, polygon)) {
             double nearest = std::numeric_limits<double>::infinity();
             for (std::size_t i = 0; i < polygon.size(); ++i) {
-                nearest = std::min(nearest, model::distance_to_segment(*viewpoint, polygon[i],
-                                                                       polygon[(i + 1) % polygon.size()]));
+                nearest = std::min(nearest,
+                                   model::distance_to_segment(*viewpoint, polygon[i],
+                                                              polygon[(i + 1) % polygon.size()]));
             }
             if (nearest > 1.0) continue;
         }

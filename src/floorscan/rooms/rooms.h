@@ -21,10 +21,10 @@ struct RoomOptions {
     double snap_angle_deg = 15;      // and this parallel
     double corridor_max_width = 1.8; // m, a narrow long room is named "Corridor"
     double corridor_min_aspect = 2.5;
-    double open_side_reach = 2.5;    // m, an open space's side moves out onto a face this far
-    double open_side_clip = 1.5;     // m, or in onto a face this long (or half the side)
-    double min_lobe_face = 0.3;      // m, or onto a shorter face past which only a side lobe lies
-    double lobe_fill = 0.5;          // share of the rectangle beyond that face a lobe fills
+    double open_side_reach = 2.5;  // m, an open space's side moves out onto a face this far
+    double open_side_clip = 1.5;   // m, or in onto a face this long (or half the side)
+    double min_lobe_face = 0.3;    // m, or onto a shorter face past which only a side lobe lies
+    double lobe_fill = 0.5;        // share of the rectangle beyond that face a lobe fills
     void validate() const;
 };
 

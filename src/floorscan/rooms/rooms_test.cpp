@@ -30,7 +30,8 @@ Face face(const Vec2d& a, const Vec2d& b, const Vec2d& normal) {
 Raster empty_free() { return Raster(Vec2d(-4, -4), Vec2d(16, 8), 0.05, CV_8U); }
 
 void fill(Raster& free, double x0, double y0, double x1, double y1) {
-    cv::rectangle(free.image, free.pixel_of({x0, y0}), free.pixel_of({x1, y1}), cv::Scalar(255), cv::FILLED);
+    cv::rectangle(free.image, free.pixel_of({x0, y0}), free.pixel_of({x1, y1}), cv::Scalar(255),
+                  cv::FILLED);
 }
 
 // Three faces of a room [0, ...] x [0, y1] seen from inside: the wall at x = 0 and the two long

@@ -251,7 +251,8 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
                     for (double dist = 0.1; dist < 0.6; dist += r.cell) {
                         for (int sign : {1, -1}) {
                             cv::Point px = r.pixel_of(on_face + sign * dist * n);
-                            if (!r.contains(px.y, px.x) || !r.image.at<std::uint8_t>(px.y, px.x)) continue;
+                            if (!r.contains(px.y, px.x) || !r.image.at<std::uint8_t>(px.y, px.x))
+                                continue;
                             ++(sign > 0 ? front : behind);
                         }
                     }
@@ -397,7 +398,8 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
                 f.inliers = count;
                 // A far wall seen only through the sensor's rays is sampled in a few scan lines:
                 // its band coverage counts over the bins it was seen in.
-                const double needed = options.min_band_coverage * (c.by_rays ? f.observed_fraction : 1.0);
+                const double needed =
+                    options.min_band_coverage * (c.by_rays ? f.observed_fraction : 1.0);
                 if (f.band_coverage < needed) return;
                 // s along the face's own tangent, which flips with the side.
                 double a = c.side * std::max(s0, ext_lo), z = c.side * std::min(s1, ext_hi);

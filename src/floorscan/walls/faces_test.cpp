@@ -29,7 +29,8 @@ Detected detect(const cloud::SyntheticScene& scene) {
     FreeSpaceInput fin{&cloud, storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
                        b.min.head<2>(), b.max.head<2>()};
     Raster free = free_space(fin, options.side_cell, 1);
-    FaceInput input{&points, &d.directions, &free, nullptr, nullptr, storey.floor_z, storey.ceiling_low_z};
+    FaceInput input{&points,        &d.directions,       &free, nullptr, nullptr,
+                    storey.floor_z, storey.ceiling_low_z};
     d.faces = detect_faces(input, options);
     d.walls = build_walls(d.faces, storey.ceiling_z - storey.floor_z, options);
     return d;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 namespace floorscan::walls {
 
@@ -68,7 +68,9 @@ RayFreeSpace ray_free_space(const FreeSpaceInput& input, const Vec3d& viewpoint,
     for (std::size_t i = 0; i < cloud.size(); ++i) {
         const double z = cloud.positions[i].z();
         if (z < z_lo || z > z_hi) continue;
-        if ((cloud.positions[i].cast<double>() - viewpoint).norm() < options.skip_near + options.skip_end) continue;
+        if ((cloud.positions[i].cast<double>() - viewpoint).norm() <
+            options.skip_near + options.skip_end)
+            continue;
         storey.push_back(i);
     }
     if (storey.size() < 100) return out;
@@ -76,15 +78,18 @@ RayFreeSpace ray_free_space(const FreeSpaceInput& input, const Vec3d& viewpoint,
     // Occupancy of the storey (and the viewpoint) at `voxel`, dense over the bounds; a huge
     // extent (stray far returns of an outdoor scan) is not worth the memory.
     const double v = options.voxel;
-    Vec3d lo(input.min.x(), input.min.y(), input.floor_z - 0.1), hi(input.max.x(), input.max.y(), z_hi + 0.1);
+    Vec3d lo(input.min.x(), input.min.y(), input.floor_z - 0.1),
+        hi(input.max.x(), input.max.y(), z_hi + 0.1);
     lo = lo.cwiseMin(viewpoint);
     hi = hi.cwiseMax(viewpoint);
-    const long nx = static_cast<long>((hi.x() - lo.x()) / v) + 1, ny = static_cast<long>((hi.y() - lo.y()) / v) + 1,
+    const long nx = static_cast<long>((hi.x() - lo.x()) / v) + 1,
+               ny = static_cast<long>((hi.y() - lo.y()) / v) + 1,
                nz = static_cast<long>((hi.z() - lo.z()) / v) + 1;
     if (nx * ny * nz > 200'000'000L) return out;
     std::vector<std::uint8_t> occupied(static_cast<std::size_t>(nx * ny * nz), 0);
     auto index = [&](const Vec3d& p) -> long {
-        long x = static_cast<long>((p.x() - lo.x()) / v), y = static_cast<long>((p.y() - lo.y()) / v),
+        long x = static_cast<long>((p.x() - lo.x()) / v),
+             y = static_cast<long>((p.y() - lo.y()) / v),
              z = static_cast<long>((p.z() - lo.z()) / v);
         if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return -1;
         return (z * ny + y) * nx + x;

@@ -48,12 +48,12 @@ Raster horizontal_counts(const FreeSpaceInput& input, double cell);
 // ray meets another surface on its way, from anywhere else (a scan merged from many positions,
 // an origin outside the rooms) many do.
 struct RayOptions {
-    double voxel = 0.1;               // m, occupancy grid of the 3D test
-    double skip_near = 0.4;           // m, the scanner's own body and self-hits are not tested
-    double skip_end = 0.3;            // m, a ray's last stretch (grazing the surface it hits)
-    double max_blocked_share = 0.2;   // more blocked rays: not a single-position scan
-    double stop_short = 0.04;         // m, the carved plan segment ends this far before the point
-    std::size_t test_rays = 4000;     // rays of the 3D test
+    double voxel = 0.1;              // m, occupancy grid of the 3D test
+    double skip_near = 0.4;          // m, the scanner's own body and self-hits are not tested
+    double skip_end = 0.3;           // m, a ray's last stretch (grazing the surface it hits)
+    double max_blocked_share = 0.2;  // more blocked rays: not a single-position scan
+    double stop_short = 0.04;        // m, the carved plan segment ends this far before the point
+    std::size_t test_rays = 4000;    // rays of the 3D test
 };
 struct RayFreeSpace {
     bool single_viewpoint = false;
