@@ -241,12 +241,14 @@ TEST(Pipeline, RealPclRoomScansAgreeWithinTwoPercent) {
 }
 
 // A 180-degree corridor scan whose walls do not close still gives the corridor (about 2.4 m wide),
-// without the floor seen through its doorway.
-TEST(Pipeline, RealCorridorScanGivesTheCorridorWidth) {
+// without the hall seen through its side opening, and as far along as its floor was seen (its
+// right wall alone is seen for about 6 m).
+TEST(Pipeline, RealCorridorScanGivesTheCorridor) {
     FLOORSCAN_REQUIRE_SHARED("3dtk-corridor-scans/scan000.3d");
     model::Room room = only_room_of("3dtk-corridor-scans/scan000.3d");
     EXPECT_GT(room.width_m, 2.0);
     EXPECT_LT(room.width_m, 2.6);
+    EXPECT_GT(room.length_m, 6.0);
 }
 
 }  // namespace
