@@ -25,6 +25,10 @@ constexpr double kZUpPrior = 1.25;
 // scanners write z up).
 constexpr double kMinLean = 0.05;
 constexpr double kMinLeanAgainstZUp = 0.15;
+// Thin surfaces between the peaks decide first when they hold this share of the surface and
+// lean this much to one half.
+constexpr double kMinThin = 0.02;
+constexpr double kMinThinLean = 0.1;
 constexpr std::size_t kMaxInput = 4000000;
 
 struct AxisScore {
@@ -35,6 +39,7 @@ struct AxisScore {
     double floor_at = 0, ceiling_at = 0;  // peak positions (m)
     double below_mid = 0, above_mid = 0;  // points between the peaks, lower and upper half
     double normal_sign = 0;               // mean sign of horizontal normals between the peaks
+    double thin_below = 0, thin_above = 0;  // thin-peak strength between the peaks, per half
 };
 
 std::string fmt(double v, const char* f = "%.2f") {
@@ -134,6 +139,20 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     }
     s.below_mid = below / n;
     s.above_mid = above / n;
+    // Thin horizontal surfaces between the peaks (local maxima of the peak strength): table tops
+    // and seats, seen from above, lie in the lower half; walls and sloped ceilings spread over
+    // the heights and make no thin peaks.
+    for (std::ptrdiff_t i = 0; i < size; ++i) {
+        double at = start + (static_cast<double>(i) + 0.5) * bin;
+        if (at <= inner_lo || at >= inner_hi) continue;
+        double value = strength[static_cast<std::size_t>(i)];
+        bool is_max = value > 0;
+        for (std::ptrdiff_t j = i - half; j <= i + half && is_max; ++j) {
+            if (j >= 0 && j < size && j != i && strength[static_cast<std::size_t>(j)] > value) is_max = false;
+        }
+        if (!is_max) continue;
+        (at < mid ? s.thin_below : s.thin_above) += value / n;
+    }
     if (cloud.has_normals()) {
         // Floors and ceilings both face into the room, so their normals say nothing about up;
         // horizontal surfaces between them (table tops, seats, shelves) are seen from above
@@ -228,6 +247,11 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
         positive = s.normal_sign > 0;
         sign_why = "horizontal surfaces between floor and ceiling face " +
                    std::string(positive ? "+" : "-") + names[best];
+    } else if (double thin = s.thin_below + s.thin_above;
+               thin >= kMinThin && std::abs(s.thin_below - s.thin_above) >= kMinThinLean * thin) {
+        positive = s.thin_below > s.thin_above;
+        sign_why = "thin horizontal surfaces between floor and ceiling (tables, seats) lie in the " +
+                   std::string(positive ? "lower" : "upper") + " half";
     } else {
         double total = s.below_mid + s.above_mid;
         double lean = total > 0 ? (s.below_mid - s.above_mid) / total : 0.0;
