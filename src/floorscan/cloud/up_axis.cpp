@@ -142,13 +142,23 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     // Thin horizontal surfaces between the peaks (local maxima of the peak strength): table tops
     // and seats, seen from above, lie in the lower half; walls and sloped ceilings spread over
     // the heights and make no thin peaks.
+    // A thin surface stands out from both sides (a step in the walls' density, at a window's head
+    // or a door's lintel, stands out from one side only).
+    std::vector<double> thin(nbins, 0.0);
+    for (std::ptrdiff_t i = 0; i < size; ++i) {
+        double window = sum(i - half, i + half);
+        double width = static_cast<double>(2 * half + 1);
+        double below = sum(i - far, i - near) / static_cast<double>(far - near + 1);
+        double above = sum(i + near, i + far) / static_cast<double>(far - near + 1);
+        thin[static_cast<std::size_t>(i)] = std::max(0.0, window - width * std::max(below, above));
+    }
     for (std::ptrdiff_t i = 0; i < size; ++i) {
         double at = start + (static_cast<double>(i) + 0.5) * bin;
         if (at <= inner_lo || at >= inner_hi) continue;
-        double value = strength[static_cast<std::size_t>(i)];
+        double value = thin[static_cast<std::size_t>(i)];
         bool is_max = value > 0;
         for (std::ptrdiff_t j = i - half; j <= i + half && is_max; ++j) {
-            if (j >= 0 && j < size && j != i && strength[static_cast<std::size_t>(j)] > value) is_max = false;
+            if (j >= 0 && j < size && j != i && thin[static_cast<std::size_t>(j)] > value) is_max = false;
         }
         if (!is_max) continue;
         (at < mid ? s.thin_below : s.thin_above) += value / n;
