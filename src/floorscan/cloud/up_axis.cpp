@@ -158,7 +158,8 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
         double value = thin[static_cast<std::size_t>(i)];
         bool is_max = value > 0;
         for (std::ptrdiff_t j = i - half; j <= i + half && is_max; ++j) {
-            if (j >= 0 && j < size && j != i && thin[static_cast<std::size_t>(j)] > value) is_max = false;
+            if (j >= 0 && j < size && j != i && thin[static_cast<std::size_t>(j)] > value)
+                is_max = false;
         }
         if (!is_max) continue;
         (at < mid ? s.thin_below : s.thin_above) += value / n;
@@ -260,8 +261,9 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
     } else if (double thin = s.thin_below + s.thin_above;
                thin >= kMinThin && std::abs(s.thin_below - s.thin_above) >= kMinThinLean * thin) {
         positive = s.thin_below > s.thin_above;
-        sign_why = "thin horizontal surfaces between floor and ceiling (tables, seats) lie in the " +
-                   std::string(positive ? "lower" : "upper") + " half";
+        sign_why =
+            "thin horizontal surfaces between floor and ceiling (tables, seats) lie in the " +
+            std::string(positive ? "lower" : "upper") + " half";
     } else {
         double total = s.below_mid + s.above_mid;
         double lean = total > 0 ? (s.below_mid - s.above_mid) / total : 0.0;
