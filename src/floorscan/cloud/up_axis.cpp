@@ -28,7 +28,7 @@ constexpr double kMinLeanAgainstZUp = 0.15;
 // Thin surfaces between the peaks decide first when they hold this share of the surface and
 // lean this much to one half.
 constexpr double kMinThin = 0.02;
-constexpr double kMinThinLean = 0.1;
+constexpr double kMinThinLean = 0.25;
 constexpr std::size_t kMaxInput = 4000000;
 
 struct AxisScore {
