@@ -58,8 +58,12 @@ std::vector<model::Opening> openings_of(const PointCloud& scan,
         &cloud,          storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
         b.min.head<2>(), b.max.head<2>()};
     walls::Raster free = walls::free_space(fin, wall_options.side_cell, 1);
-    walls::FaceInput input{&points, &directions,    &free,
-                           nullptr, storey.floor_z, storey.ceiling_low_z};
+    walls::FaceInput input;
+    input.points = &points;
+    input.directions = &directions;
+    input.free = &free;
+    input.floor_z = storey.floor_z;
+    input.ceiling_low_z = storey.ceiling_low_z;
     auto faces = walls::detect_faces(input, wall_options, &directions);
     auto wall_list = walls::build_walls(faces, storey.ceiling_z - storey.floor_z, wall_options);
     return find_openings(wall_list, faces, cloud, storey.floor_z, storey.ceiling_low_z, options);
