@@ -186,6 +186,11 @@ std::vector<Vec2d> regularise(const std::vector<Vec2d>& outline, const std::vect
 // over the robust extent (1 to 99 %) of its observed cells, so that partial scans still give a
 // room whose open sides run along the edge of the seen floor; regularise() then moves the sides
 // that have walls onto them.
+// A face within this of the far face is that wall's other face (m); one this far inside the
+// seen floor's edge still bounds it (m).
+constexpr double kBlockMargin = 0.05;
+constexpr double kNearSide = 0.3;
+
 std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
                                       const std::vector<walls::Direction>& directions,
                                       const std::vector<Face>& faces, const RoomOptions& options) {
@@ -257,6 +262,25 @@ std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
             } else if (depth <= 0 && -depth < options.open_side_reach &&
                        ov >= std::min(1.0, 0.25 * (hi - lo))) {
                 if (std::isnan(extend) || sign * (at - extend) > 0) extend = at;
+            }
+        }
+        // Never out through a wall: a long face (either way round) between the side, or just
+        // inside it, and the far face means the floor stops at that wall, whose face was too
+        // short to clip to (a doorway in it, or one face seen only in part).
+        if (std::isnan(clip) && !std::isnan(extend)) {
+            for (const Face& f : faces) {
+                if (std::abs(f.normal.dot(side.inward)) < 0.99) continue;
+                const Vec2d axis = on_u ? t : n;
+                const double a = axis.dot(f.start()), b = axis.dot(f.end());
+                const double ov =
+                    std::max(0.0, std::min(hi, std::max(a, b)) - std::max(lo, std::min(a, b)));
+                const double at = f.offset * (f.normal.dot(side.inward) > 0 ? sign : -sign);
+                const bool between = sign * (at - extend) > kBlockMargin &&
+                                     sign * (at - *side.at) < kNearSide;
+                if (between && ov >= std::min(1.0, 0.25 * (hi - lo))) {
+                    extend = std::numeric_limits<double>::quiet_NaN();
+                    break;
+                }
             }
         }
         if (!std::isnan(clip)) {

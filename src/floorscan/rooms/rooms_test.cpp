@@ -68,6 +68,22 @@ TEST(Rooms, OpenSideReachesASparselySeenFarWall) {
 
 // Floor seen through the gap past a wall's end (and through its openings) does not widen the
 // room: the side moves in onto the wall that runs along most of it.
+// The same room, but a wall stands where the floor ends: its near face was seen only beside a
+// doorway, its far face (from the next room) in full. The side must not jump over that wall to
+// the face beyond.
+TEST(Rooms, OpenSideNeverExtendsThroughAWall) {
+    auto faces = box_faces(4, 6);
+    faces.push_back(face({7.05, 1.5}, {7.05, 2.3}, {-1, 0}));
+    faces.push_back(face({7.17, 0}, {7.17, 4}, {1, 0}));
+    faces.push_back(face({9, 1.2}, {9, 2.8}, {-1, 0}));
+    Raster free = empty_free();
+    fill(free, 0.1, 0.1, 7.0, 3.9);
+    RoomSegmentation seg = segment_rooms(faces, kAxes, free, RoomOptions{});
+    ASSERT_EQ(seg.rooms.size(), 1u);
+    EXPECT_NEAR(seg.rooms[0].length_m, 7.05, 0.1);
+    EXPECT_NEAR(seg.rooms[0].width_m, 4.0, 0.05);
+}
+
 TEST(Rooms, OpenSideStopsAtTheWallTheFloorLeaksPast) {
     auto faces = box_faces(4, 4.5);
     faces.push_back(face({6, 0}, {6, 4}, {-1, 0}));
