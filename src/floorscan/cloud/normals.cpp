@@ -1,6 +1,9 @@
 #include "floorscan/cloud/normals.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <array>
+#include <cmath>
 
 #include "floorscan/cloud/grid_index.h"
 #include "floorscan/cloud/knn.h"
@@ -14,6 +17,9 @@ void NormalOptions::validate() const {
         throw UsageError("normals", "", "", "radius must be in (0, 1) m");
     }
     if (min_neighbors < 3) throw UsageError("normals", "", "", "min_neighbors must be >= 3");
+    if (!(share_cube >= 0 && share_cube <= radius)) {
+        throw UsageError("normals", "", "", "share_cube must be in [0, radius] m");
+    }
     if (!(sparse_radius >= radius) || sparse_k < min_neighbors) {
         throw UsageError("normals", "", "", "need sparse_radius >= radius and sparse_k >= min_neighbors");
     }
@@ -79,6 +85,66 @@ struct Candidates {
     }
 };
 
+// The points of one grid cell grouped by the share cube they fall in (each point alone when the
+// cube size is 0), in the order of the cell's points.
+class ShareGroups {
+public:
+    struct Members {
+        const std::uint32_t* first;
+        const std::uint32_t* last;
+        const std::uint32_t* begin() const { return first; }
+        const std::uint32_t* end() const { return last; }
+        std::size_t size() const { return static_cast<std::size_t>(last - first); }
+    };
+
+    void form(const GridIndex& index, std::uint32_t cell, const std::vector<Vec3f>& positions,
+              float cube) {
+        const std::uint32_t* first = index.cell_begin(cell);
+        const std::uint32_t* last = index.cell_end(cell);
+        order_.assign(first, last);
+        starts_.clear();
+        if (cube > 0) {
+            keys_.clear();
+            for (std::uint32_t i : order_) {
+                const Vec3f& p = positions[i];
+                keys_.push_back({key(p.x(), cube), key(p.y(), cube), key(p.z(), cube)});
+            }
+            idx_.resize(order_.size());
+            for (std::size_t k = 0; k < idx_.size(); ++k) idx_[k] = k;
+            std::stable_sort(idx_.begin(), idx_.end(),
+                             [&](std::size_t a, std::size_t b) { return keys_[a] < keys_[b]; });
+            sorted_.clear();
+            for (std::size_t k = 0; k < idx_.size(); ++k) {
+                if (k == 0 || keys_[idx_[k]] != keys_[idx_[k - 1]]) starts_.push_back(k);
+                sorted_.push_back(order_[idx_[k]]);
+            }
+            order_.swap(sorted_);
+        } else {
+            for (std::size_t k = 0; k < order_.size(); ++k) starts_.push_back(k);
+        }
+        starts_.push_back(order_.size());
+    }
+    std::size_t count() const { return starts_.size() - 1; }
+    Members members(std::size_t g) const {
+        return {order_.data() + starts_[g], order_.data() + starts_[g + 1]};
+    }
+    // The mean of the group (the point itself for a group of one).
+    Vec3f centre(std::size_t g, const std::vector<Vec3f>& positions) const {
+        if (starts_[g + 1] - starts_[g] == 1) return positions[order_[starts_[g]]];
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        for (std::size_t k = starts_[g]; k < starts_[g + 1]; ++k) {
+            sum += positions[order_[k]].cast<double>();
+        }
+        return (sum / static_cast<double>(starts_[g + 1] - starts_[g])).cast<float>();
+    }
+
+private:
+    static int key(float v, float cube) { return static_cast<int>(std::floor(v / cube)); }
+    std::vector<std::uint32_t> order_, sorted_;
+    std::vector<std::array<int, 3>> keys_;
+    std::vector<std::size_t> idx_, starts_;
+};
+
 }  // namespace
 
 void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
@@ -92,6 +158,7 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
     const long n = static_cast<long>(positions.size());
     const long cells = static_cast<long>(index.cells());
     long sparse_count = 0;
+    const float share = static_cast<float>(options.share_cube);
     // Cell by cell: the queries of a cell share their candidates. Neighbours are summed in the
     // order for_each_within visits them, so the result does not depend on this batching.
 #pragma omp parallel reduction(+ : sparse_count)
@@ -99,6 +166,7 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
         Candidates cand;
         std::vector<float> dx, dy, dz, d2;
         std::vector<std::uint32_t> hits;
+        ShareGroups groups;
 #pragma omp for schedule(dynamic, 16)
         for (long c = 0; c < cells; ++c) {
             const auto cell = static_cast<std::uint32_t>(c);
@@ -109,10 +177,9 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
             dz.resize(m);
             d2.resize(m);
             hits.resize(m);
-            for (const std::uint32_t* it = index.cell_begin(cell); it != index.cell_end(cell);
-                 ++it) {
-                const std::uint32_t i = *it;
-                const Vec3f& p = positions[i];
+            groups.form(index, cell, positions, share);
+            for (std::size_t g = 0; g < groups.count(); ++g) {
+                const Vec3f p = groups.centre(g, positions);
                 const float px = p.x(), py = p.y(), pz = p.z();
                 // Summed as Eigen's squaredNorm sums three terms, so the test is bit-for-bit the
                 // one of GridIndex::for_each_within.
@@ -137,12 +204,14 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
                     mom.add(static_cast<double>(dx[k]), static_cast<double>(dy[k]),
                             static_cast<double>(dz[k]));
                 }
+                const auto members = groups.members(g);
                 if (mom.count < options.min_neighbors) {
-                    sparse[i] = 1;
-                    ++sparse_count;
+                    for (std::uint32_t i : members) sparse[i] = 1;
+                    sparse_count += static_cast<long>(members.size());
                     continue;
                 }
-                cloud.normals[i] = mom.normal();
+                const Vec3f normal = mom.normal();
+                for (std::uint32_t i : members) cloud.normals[i] = normal;
             }
         }
     }

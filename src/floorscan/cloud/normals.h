@@ -9,13 +9,19 @@ struct NormalOptions {
     int min_neighbors = 5;     // fewer within radius: the sparse_k nearest are used instead
     int sparse_k = 12;
     double sparse_radius = 0.3;  // m, farther neighbours are not used; none: a zero normal
+    // m, points within one cube of this size share one fit, centred on their mean (0: one fit
+    // per point). It moves a neighbourhood's centre by at most the cube's diagonal (4.3 cm at
+    // 0.025, mostly far less) and saves about half the fits of a dense scan. 0.03 saved more but
+    // cost accuracy on doubled (drifted) walls: bench/accuracy, apartment-4-kv1-drift.
+    double share_cube = 0.025;
     void validate() const;
 };
 
 // Sets cloud.normals by principal component analysis of each point's neighbourhood (the
 // eigenvector of the smallest covariance eigenvalue, Hoppe et al. 1992). The sign is unknown
 // (not oriented); points with too few neighbours get a zero normal. Parallel (OpenMP).
-// The radius search runs on a hash grid; only points of sparse regions use a KD-tree.
+// The radius search runs on a hash grid; only points of sparse regions use a KD-tree. Points of
+// one `share_cube` get the same normal.
 void estimate_normals(PointCloud& cloud, const NormalOptions& options = {});
 
 }  // namespace floorscan::cloud

@@ -88,6 +88,7 @@ std::vector<Vec3f> reference_normals(const PointCloud& cloud, const NormalOption
 TEST(Normals, CellBatchesAndGridNeighboursGiveTheSameBitsAsPointQueries) {
     PointCloud cloud = test_cloud(3);
     NormalOptions options;
+    options.share_cube = 0;  // one fit per point, like the reference
     std::vector<bool> sparse;
     std::vector<Vec3f> expected = reference_normals(cloud, options, sparse);
     estimate_normals(cloud, options);
