@@ -31,7 +31,8 @@ Detected detect(const cloud::SyntheticScene& scene) {
     Raster free = free_space(fin, options.side_cell, 1);
     FaceInput input{&points,        &d.directions,       &free, nullptr, nullptr,
                     storey.floor_z, storey.ceiling_low_z};
-    d.faces = detect_faces(input, options);
+    // As the pipeline does: the directions come back refined by the faces' least squares.
+    d.faces = detect_faces(input, options, &d.directions);
     d.walls = build_walls(d.faces, storey.ceiling_z - storey.floor_z, options);
     return d;
 }
@@ -43,7 +44,7 @@ TEST(Faces, RotatedRoomGivesFourFacesWithinACentimetre) {
     scene.noise = 0.008;
     Detected d = detect(scene);
     ASSERT_GE(d.directions.size(), 2u);
-    // The two dominant directions are the rotated axes (mod 180 degrees).
+    // The two refined directions are the rotated axes (mod 180 degrees).
     for (int k = 0; k < 2; ++k) {
         double deg = d.directions[k].angle * 180 / M_PI;
         double to_axis = std::fmod(deg - 23 + 360, 90.0);
