@@ -5,14 +5,15 @@
 namespace floorscan::cloud {
 
 struct NormalOptions {
-    double radius = 0.06;      // m, neighbourhood for the PCA plane fit
-    int min_neighbors = 5;     // fewer within radius: the sparse_k nearest are used instead
+    double radius = 0.06;   // m, neighbourhood for the PCA plane fit
+    int min_neighbors = 5;  // fewer within radius: the sparse_k nearest are used instead
     int sparse_k = 12;
     double sparse_radius = 0.3;  // m, farther neighbours are not used; none: a zero normal
     // m, points within one cube of this size share one fit, centred on their mean (0: one fit
     // per point). It moves a neighbourhood's centre by at most the cube's diagonal (4.3 cm at
-    // 0.025, mostly far less) and saves about half the fits of a dense scan. 0.03 saved more but
-    // cost accuracy on doubled (drifted) walls: bench/accuracy, apartment-4-kv1-drift.
+    // 0.025, mostly far less); on the 10 M-point demo the step fell from 4.1 to 2.4 s CPU. 0.03
+    // saved more but cost accuracy on doubled (drifted) walls: bench/accuracy,
+    // apartment-4-kv1-drift.
     double share_cube = 0.025;
     void validate() const;
 };

@@ -89,14 +89,19 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     };
     // A thin peak stands out from the bins 20-50 cm to either side; the emptier side is the
     // reference, so a floor with nothing below it is not penalised for furniture above it.
+    // How far bin i's window stands out over the mean density of the bins near..far to its sides:
+    // over the emptier side, or with `both_sides` over the fuller one.
+    auto stands_out = [&](std::ptrdiff_t i, bool both_sides) {
+        const double window = sum(i - half, i + half);
+        const double width = static_cast<double>(2 * half + 1);
+        const double below = sum(i - far, i - near) / static_cast<double>(far - near + 1);
+        const double above = sum(i + near, i + far) / static_cast<double>(far - near + 1);
+        const double reference = both_sides ? std::max(below, above) : std::min(below, above);
+        return std::max(0.0, window - width * reference);
+    };
     std::vector<double> strength(nbins, 0.0);
     for (std::ptrdiff_t i = 0; i < size; ++i) {
-        double window = sum(i - half, i + half);
-        double width = static_cast<double>(2 * half + 1);
-        double below = sum(i - far, i - near) / static_cast<double>(far - near + 1);
-        double above = sum(i + near, i + far) / static_cast<double>(far - near + 1);
-        strength[static_cast<std::size_t>(i)] =
-            std::max(0.0, window - width * std::min(below, above));
+        strength[static_cast<std::size_t>(i)] = stands_out(i, false);
     }
     auto first = static_cast<std::size_t>(std::max_element(strength.begin(), strength.end()) -
                                           strength.begin());
@@ -146,11 +151,7 @@ AxisScore score_axis(const PointCloud& cloud, int axis) {
     // or a door's lintel, stands out from one side only).
     std::vector<double> thin(nbins, 0.0);
     for (std::ptrdiff_t i = 0; i < size; ++i) {
-        double window = sum(i - half, i + half);
-        double width = static_cast<double>(2 * half + 1);
-        double below = sum(i - far, i - near) / static_cast<double>(far - near + 1);
-        double above = sum(i + near, i + far) / static_cast<double>(far - near + 1);
-        thin[static_cast<std::size_t>(i)] = std::max(0.0, window - width * std::max(below, above));
+        thin[static_cast<std::size_t>(i)] = stands_out(i, true);
     }
     for (std::ptrdiff_t i = 0; i < size; ++i) {
         double at = start + (static_cast<double>(i) + 0.5) * bin;

@@ -96,16 +96,20 @@ cloud::SyntheticOpening door_at(double x, double width) {
     return o;
 }
 
+cloud::SyntheticOpening window_at(Vec2d center, double width, double bottom, double top) {
+    cloud::SyntheticOpening window;
+    window.center = center;
+    window.width = width;
+    window.bottom = bottom;
+    window.top = top;
+    window.depth = 0.1;
+    return window;
+}
+
 TEST(Openings, OpenDoorAndWindowWithTheirSizes) {
     auto scene = room(0.003);
     scene.openings.push_back(door_at(1.5, 0.9));
-    cloud::SyntheticOpening window;
-    window.center = Vec2d(2.2, 3);
-    window.width = 1.2;
-    window.bottom = 0.9;
-    window.top = 2.1;
-    window.depth = 0.1;
-    scene.openings.push_back(window);
+    scene.openings.push_back(window_at(Vec2d(2.2, 3), 1.2, 0.9, 2.1));
     auto found = openings_of(cloud::make_synthetic_scan(scene));
     auto doors = of_type(found, model::OpeningType::kDoor);
     auto windows = of_type(found, model::OpeningType::kWindow);
@@ -179,13 +183,7 @@ TEST(Openings, SameOpeningsAtAnyDensity) {
     for (double spacing : {0.02, 0.012, 0.006}) {
         auto scene = room(0.004, spacing);
         scene.openings.push_back(door_at(1.2, 0.85));
-        cloud::SyntheticOpening window;
-        window.center = Vec2d(4, 1.5);
-        window.width = 1.0;
-        window.bottom = 0.8;
-        window.top = 2.0;
-        window.depth = 0.1;
-        scene.openings.push_back(window);
+        scene.openings.push_back(window_at(Vec2d(4, 1.5), 1.0, 0.8, 2.0));
         PointCloud scan = cloud::make_synthetic_scan(scene);
         // Stray points in the doorway, in a share of the scan (like mixed pixels at depth edges).
         std::mt19937 rng(5);
