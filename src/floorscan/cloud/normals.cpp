@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 
 #include "floorscan/cloud/grid_index.h"
 #include "floorscan/cloud/knn.h"
@@ -57,8 +60,72 @@ struct Moments {
     }
 };
 
-// The points of the 27 cells around one cell, in the order GridIndex::for_each_within visits
-// them, as separate coordinate arrays so that the distance test runs over contiguous memory.
+// Four float lanes (GCC and clang vector extensions: SSE on x86-64 with no -march flag, NEON on
+// ARM). The radius search of the dense points runs over every candidate of 27 cells, about three
+// times as many as are hits, so summing the hits under a mask beats picking them out one by one.
+using F4 = float __attribute__((vector_size(16)));
+using I4 = std::int32_t __attribute__((vector_size(16)));
+
+F4 load4(const float* p) {
+    F4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+F4 masked(F4 v, I4 mask) {
+    I4 bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    bits &= mask;
+    std::memcpy(&v, &bits, sizeof v);
+    return v;
+}
+double lanes(F4 v) {
+    return (static_cast<double>(v[0]) + static_cast<double>(v[1])) +
+           (static_cast<double>(v[2]) + static_cast<double>(v[3]));
+}
+
+// The moments of the candidates within sqrt(radius2) of p. Offsets from p are at most the
+// radius (centimetres), so float sums of their products keep the plane's smallest eigenvalue
+// (sub-millimetre noise) far above their rounding.
+Moments masked_moments(const float* x, const float* y, const float* z, std::size_t padded,
+                       const Vec3f& p, float radius2) {
+    const F4 px = F4{} + p.x(), py = F4{} + p.y(), pz = F4{} + p.z(), r2 = F4{} + radius2;
+    F4 sx{}, sy{}, sz{}, xx{}, xy{}, xz{}, yy{}, yz{}, zz{};
+    I4 count{};
+    for (std::size_t k = 0; k < padded; k += 4) {
+        F4 dx = load4(x + k) - px, dy = load4(y + k) - py, dz = load4(z + k) - pz;
+        // Summed as Eigen's squaredNorm sums three terms: the same hits as
+        // GridIndex::for_each_within.
+        const I4 in = dx * dx + (dy * dy + dz * dz) <= r2;
+        dx = masked(dx, in);
+        dy = masked(dy, in);
+        dz = masked(dz, in);
+        count -= in;
+        sx += dx;
+        sy += dy;
+        sz += dz;
+        xx += dx * dx;
+        xy += dx * dy;
+        xz += dx * dz;
+        yy += dy * dy;
+        yz += dy * dz;
+        zz += dz * dz;
+    }
+    Moments m;
+    m.sx = lanes(sx);
+    m.sy = lanes(sy);
+    m.sz = lanes(sz);
+    m.xx = lanes(xx);
+    m.xy = lanes(xy);
+    m.xz = lanes(xz);
+    m.yy = lanes(yy);
+    m.yz = lanes(yz);
+    m.zz = lanes(zz);
+    m.count = count[0] + count[1] + count[2] + count[3];
+    return m;
+}
+
+// The points of the 27 cells around one cell as separate coordinate arrays, so that the distance
+// test runs over contiguous memory, padded to a multiple of four.
 struct Candidates {
     std::vector<float> x, y, z;
     void gather(const GridIndex& index, std::uint32_t cell, const std::vector<Vec3f>& positions) {
@@ -81,6 +148,13 @@ struct Candidates {
                     }
                 }
             }
+        }
+        // To whole lanes of four with NaN, which is within no radius.
+        const float nan = std::numeric_limits<float>::quiet_NaN();
+        while (x.size() % 4 != 0) {
+            x.push_back(nan);
+            y.push_back(nan);
+            z.push_back(nan);
         }
     }
 };
@@ -159,51 +233,22 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
     const long cells = static_cast<long>(index.cells());
     long sparse_count = 0;
     const float share = static_cast<float>(options.share_cube);
-    // Cell by cell: the queries of a cell share their candidates. Neighbours are summed in the
-    // order for_each_within visits them, so the result does not depend on this batching.
+    // Cell by cell: the queries of a cell share their candidates.
 #pragma omp parallel reduction(+ : sparse_count)
     {
         Candidates cand;
-        std::vector<float> dx, dy, dz, d2;
-        std::vector<std::uint32_t> hits;
         ShareGroups groups;
 #pragma omp for schedule(dynamic, 16)
         for (long c = 0; c < cells; ++c) {
             const auto cell = static_cast<std::uint32_t>(c);
             cand.gather(index, cell, positions);
-            const std::size_t m = cand.x.size();
-            dx.resize(m);
-            dy.resize(m);
-            dz.resize(m);
-            d2.resize(m);
-            hits.resize(m);
             groups.form(index, cell, positions, share);
             for (std::size_t g = 0; g < groups.count(); ++g) {
-                const Vec3f p = groups.centre(g, positions);
-                const float px = p.x(), py = p.y(), pz = p.z();
-                // Summed as Eigen's squaredNorm sums three terms, so the test is bit-for-bit the
-                // one of GridIndex::for_each_within.
-                for (std::size_t k = 0; k < m; ++k) {
-                    dx[k] = cand.x[k] - px;
-                    dy[k] = cand.y[k] - py;
-                    dz[k] = cand.z[k] - pz;
-                    d2[k] = dx[k] * dx[k] + (dy[k] * dy[k] + dz[k] * dz[k]);
-                }
-                // The hits without a branch per candidate: which ones pass follows no predictable
-                // pattern.
-                std::size_t found = 0;
-                for (std::size_t k = 0; k < m; ++k) {
-                    hits[found] = static_cast<std::uint32_t>(k);
-                    found += d2[k] <= radius2 ? 1 : 0;
-                }
                 // All neighbours: a capped subset would come from the first cells visited, one
                 // side of the query, and tilt the fit where two surfaces are close (doubled walls).
-                Moments mom;
-                for (std::size_t h = 0; h < found; ++h) {
-                    const std::uint32_t k = hits[h];
-                    mom.add(static_cast<double>(dx[k]), static_cast<double>(dy[k]),
-                            static_cast<double>(dz[k]));
-                }
+                const Moments mom =
+                    masked_moments(cand.x.data(), cand.y.data(), cand.z.data(), cand.x.size(),
+                                   groups.centre(g, positions), radius2);
                 const auto members = groups.members(g);
                 if (mom.count < options.min_neighbors) {
                     for (std::uint32_t i : members) sparse[i] = 1;
