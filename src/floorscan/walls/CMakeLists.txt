@@ -1,1 +1,1 @@
-floorscan_stage(walls DEPS core cloud model LIBS opencv::imgproc)
+floorscan_stage(walls DEPS core cloud model LIBS OpenMP::OpenMP_CXX opencv::imgproc)

@@ -155,14 +155,19 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
     const double band_lo = band.first, band_hi = band.second;
     const double tolerance = options.direction_tolerance_deg * M_PI / 180;
     const double d = options.inlier_distance;
-    std::vector<Face> faces;
+    // Directions are independent: each on its own thread, their faces joined in order.
+    std::vector<std::vector<Face>> faces_of(input.directions->size());
 
     auto is_free = [&](const Vec2d& p) {
         cv::Point px = free.pixel_of(p);
         return free.contains(px.y, px.x) && free.image.at<std::uint8_t>(px.y, px.x) != 0;
     };
 
-    for (std::size_t di = 0; di < input.directions->size(); ++di) {
+    const long direction_count = static_cast<long>(input.directions->size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long dl = 0; dl < direction_count; ++dl) {
+        const auto di = static_cast<std::size_t>(dl);
+        std::vector<Face>& faces = faces_of[di];
         const Direction& dir = (*input.directions)[di];
         const Vec2d n = dir.normal();
         const Vec2d t(-n.y(), n.x());
@@ -422,6 +427,8 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
             if (start >= 0) emit(start, last);
         }
     }
+    std::vector<Face> faces;
+    for (auto& some : faces_of) faces.insert(faces.end(), some.begin(), some.end());
     return faces;
 }
 
