@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "floorscan/cloud/spacing.h"
 #include "floorscan/cloud/units.h"
@@ -41,21 +42,25 @@ void append(PointCloud& to, const PointCloud& chunk) {
     to.intensities.insert(to.intensities.end(), chunk.intensities.begin(), chunk.intensities.end());
 }
 
-// Adds chunks to a voxel grid on a second thread while the reader parses the next ones: the grid
-// gets the same chunks in the same order, so the result is the one of adding them in line.
+// Adds chunks to a voxel grid on worker threads, one per shard of the grid, while the reader
+// parses the next ones: every shard gets the same chunks in the same order, so the result is the
+// one of adding them in line.
 class GridFeeder {
 public:
-    explicit GridFeeder(VoxelGrid& grid) : grid_(grid), thread_([this] { run(); }) {}
+    explicit GridFeeder(VoxelGrid& grid) : grid_(grid), queues_(grid.shards()) {
+        for (unsigned s = 0; s < grid.shards(); ++s) workers_.emplace_back([this, s] { run(s); });
+    }
     ~GridFeeder() { stop(false); }
     GridFeeder(const GridFeeder&) = delete;
     GridFeeder& operator=(const GridFeeder&) = delete;
 
     void push(PointCloud chunk) {
+        auto shared = std::make_shared<const PointCloud>(std::move(chunk));
         std::unique_lock<std::mutex> lock(mutex_);
-        space_.wait(lock, [&] { return queue_.size() < kQueued || error_; });
+        space_.wait(lock, [&] { return room() || error_; });
         if (error_) std::rethrow_exception(error_);
-        queue_.push_back(std::move(chunk));
-        ready_.notify_one();
+        for (auto& queue : queues_) queue.push_back(shared);
+        ready_.notify_all();
     }
     // Returns once every chunk pushed is in the grid; rethrows what adding one threw.
     void finish() {
@@ -66,33 +71,45 @@ public:
 private:
     static constexpr std::size_t kQueued = 4;  // chunks waiting, bounding the memory held
 
+    bool room() const {
+        for (const auto& queue : queues_) {
+            if (queue.size() >= kQueued) return false;
+        }
+        return true;
+    }
     void stop(bool drain) {
         {
             std::lock_guard<std::mutex> lock(mutex_);
-            if (!drain) queue_.clear();
+            if (!drain) {
+                for (auto& queue : queues_) queue.clear();
+            }
             done_ = true;
         }
-        ready_.notify_one();
-        if (thread_.joinable()) thread_.join();
+        ready_.notify_all();
+        for (auto& worker : workers_) {
+            if (worker.joinable()) worker.join();
+        }
     }
-    void run() {
+    void run(unsigned shard) {
+        auto& queue = queues_[shard];
         while (true) {
-            PointCloud chunk;
+            std::shared_ptr<const PointCloud> chunk;
             {
                 std::unique_lock<std::mutex> lock(mutex_);
-                ready_.wait(lock, [&] { return !queue_.empty() || done_; });
-                if (queue_.empty()) return;
-                chunk = std::move(queue_.front());
-                queue_.pop_front();
+                ready_.wait(lock, [&] { return !queue.empty() || done_ || error_; });
+                if (queue.empty() || error_) return;
+                chunk = std::move(queue.front());
+                queue.pop_front();
             }
             space_.notify_one();
             try {
-                grid_.add(chunk);
+                grid_.add_to_shard(shard, *chunk);
             } catch (...) {
                 std::lock_guard<std::mutex> lock(mutex_);
-                error_ = std::current_exception();
-                queue_.clear();
+                if (!error_) error_ = std::current_exception();
+                for (auto& q : queues_) q.clear();
                 space_.notify_all();
+                ready_.notify_all();
                 return;
             }
         }
@@ -101,10 +118,10 @@ private:
     VoxelGrid& grid_;
     std::mutex mutex_;
     std::condition_variable ready_, space_;
-    std::deque<PointCloud> queue_;
+    std::vector<std::deque<std::shared_ptr<const PointCloud>>> queues_;
     bool done_ = false;
     std::exception_ptr error_;
-    std::thread thread_;  // last: starts once the members above exist
+    std::vector<std::thread> workers_;  // last: start once the members above exist
 };
 
 class LoadSink : public io::PointSink {
@@ -154,8 +171,10 @@ public:
 
 private:
     void start_grid(double voxel) {
-        grid_.emplace(voxel);
-        if (thread_count() > 1) feeder_ = std::make_unique<GridFeeder>(*grid_);
+        // One shard per core: the reader's parsing is light beside the hashing.
+        const int threads = thread_count();
+        grid_.emplace(voxel, static_cast<unsigned>(threads));
+        if (threads > 1) feeder_ = std::make_unique<GridFeeder>(*grid_);
     }
     void add(const PointCloud& chunk) {
         if (feeder_) {

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "floorscan/core/error.h"
 #include "floorscan/core/memory.h"
+#include "floorscan/core/threads.h"
 
 namespace floorscan::cloud {
 
@@ -27,15 +29,25 @@ std::uint64_t entry(std::size_t hash, std::uint32_t slot) {
 }
 }  // namespace
 
-VoxelGrid::VoxelGrid(double voxel) : voxel_(voxel), inv_(1.0 / voxel) {
+VoxelGrid::VoxelGrid(double voxel, unsigned shards) : voxel_(voxel), inv_(1.0 / voxel) {
     if (!(voxel > 0) || !std::isfinite(voxel)) {
         throw UsageError("cloud", "", "", "voxel size must be positive and finite");
     }
+    shards_.resize(std::max(1u, shards));
+}
+
+std::size_t VoxelGrid::voxels() const {
+    std::size_t n = 0;
+    for (const Shard& shard : shards_) n += shard.voxels();
+    return n;
+}
+
+VoxelGrid::Shard::Shard() {
     table_.assign(1024, kEmptyEntry);
     mask_ = table_.size() - 1;
 }
 
-void VoxelGrid::grow() {
+void VoxelGrid::Shard::grow() {
     // Huge pages before the first touch: faulting tens of MB in 4 KiB pages costs more than
     // filling them.
     std::vector<std::uint64_t> table;
@@ -53,7 +65,7 @@ void VoxelGrid::grow() {
     mask_ = mask;
 }
 
-std::uint32_t VoxelGrid::slot_for(const Key& key, std::size_t hash) {
+std::uint32_t VoxelGrid::Shard::slot_for(const Key& key, std::size_t hash, std::uint64_t ordinal) {
     std::size_t h = hash & mask_;
     const std::uint64_t tag = entry(hash, 0);
     while (true) {
@@ -79,27 +91,49 @@ std::uint32_t VoxelGrid::slot_for(const Key& key, std::size_t hash) {
         blocks_.emplace_back(new Accum[kBlock]);
         advise_huge_pages(blocks_.back().get(), kBlock * sizeof(Accum));
     }
-    acc(s) = Accum{key, 0, Vec3d::Zero()};
+    acc(s) = Accum{key, 0, Vec3d::Zero(), ordinal, {0, 0, 0}};
     ++voxels_;
-    if (normals_) normal_sum_.emplace_back(Vec3f::Zero());
-    if (colors_) color_sum_.push_back({0, 0, 0});
-    if (intensities_) intensity_sum_.push_back(0.0);
+    if (normals) normal_sum.emplace_back(Vec3f::Zero());
+    if (intensities) intensity_sum.push_back(0.0);
     if (voxels_ * 2 > table_.size()) grow();
     return s;
 }
 
 void VoxelGrid::add(const PointCloud& cloud) {
+    const auto n = static_cast<int>(shards_.size());
+    if (n == 1) {
+        add_to_shard(0, cloud);
+        return;
+    }
+    std::exception_ptr error;
+#pragma omp parallel for num_threads(n) schedule(static, 1)
+    for (int s = 0; s < n; ++s) {
+        try {
+            add_to_shard(static_cast<unsigned>(s), cloud);
+        } catch (...) {
+#pragma omp critical(voxel_error)
+            error = std::current_exception();
+        }
+    }
+    if (error) std::rethrow_exception(error);
+}
+
+void VoxelGrid::add_to_shard(unsigned shard, const PointCloud& cloud) {
+    shards_.at(shard).add(cloud, inv_, shard, static_cast<unsigned>(shards_.size()));
+}
+
+void VoxelGrid::Shard::add(const PointCloud& cloud, double inv, unsigned shard, unsigned shards) {
     if (cloud.empty()) return;
-    if (!started_) {
-        started_ = true;
-        origin_ = cloud.origin;
-        normals_ = cloud.has_normals();
-        colors_ = cloud.has_colors();
-        intensities_ = cloud.has_intensities();
+    if (!started) {
+        started = true;
+        origin = cloud.origin;
+        normals = cloud.has_normals();
+        colors = cloud.has_colors();
+        intensities = cloud.has_intensities();
     }
     // Chunks announced with one layout; a chunk that lacks an attribute contributes zeros.
-    const Vec3d shift = cloud.origin - origin_;
-    constexpr double kMaxIndex = 4e18;
+    const Vec3d shift = cloud.origin - origin;
+    constexpr double kMaxIndex = 2147483647.0;
     // In batches: the keys of a batch first, prefetching their table entries, then the updates.
     // The table is far larger than the caches, and its misses were most of the time spent here.
     constexpr std::size_t kBatch = 256;
@@ -118,13 +152,17 @@ void VoxelGrid::add(const PointCloud& cloud) {
             const Vec3f& p = cloud.positions[i];
             if (!p.allFinite()) continue;
             Vec3d local = p.cast<double>() + shift;
-            Vec3d abs = local + origin_;
-            Vec3d f = (abs * inv_).array().floor();
+            Vec3d abs = local + origin;
+            Vec3d f = (abs * inv).array().floor();
             if (!(f.cwiseAbs().maxCoeff() < kMaxIndex)) continue;
+            const Key key{static_cast<std::int32_t>(f.x()), static_cast<std::int32_t>(f.y()),
+                          static_cast<std::int32_t>(f.z())};
+            const std::size_t hash = hash_key(key.x, key.y, key.z);
+            // The tag bits choose the shard: the table index (low bits) stays uniform.
+            if ((hash >> 32) % shards != shard) continue;
             Pending& q = batch[pending++];
-            q.key = Key{static_cast<std::int64_t>(f.x()), static_cast<std::int64_t>(f.y()),
-                        static_cast<std::int64_t>(f.z())};
-            q.hash = hash_key(q.key.x, q.key.y, q.key.z);
+            q.key = key;
+            q.hash = hash;
             q.index = static_cast<std::uint32_t>(i - first);
             __builtin_prefetch(&table_[q.hash & mask_]);
         }
@@ -138,51 +176,79 @@ void VoxelGrid::add(const PointCloud& cloud) {
             const Pending& q = batch[b];
             const std::size_t i = first + q.index;
             // Scans visit a surface in order, so a point often lands in the previous one's voxel.
-            std::uint32_t s = last != kEmpty && q.key == last_key ? last : slot_for(q.key, q.hash);
+            std::uint32_t s =
+                last != kEmpty && q.key == last_key ? last : slot_for(q.key, q.hash, added + i);
             last = s;
             last_key = q.key;
             Vec3d local = cloud.positions[i].cast<double>() + shift;
             Accum& a = acc(s);
             ++a.count;
             a.sum += local;
-            if (normals_ && cloud.has_normals()) normal_sum_[s] += cloud.normals[i];
-            if (colors_ && cloud.has_colors()) {
-                for (int k = 0; k < 3; ++k) color_sum_[s][k] += cloud.colors[i][k];
+            if (normals && cloud.has_normals()) normal_sum[s] += cloud.normals[i];
+            if (colors && cloud.has_colors()) {
+                for (int k = 0; k < 3; ++k) a.color[k] += cloud.colors[i][k];
             }
-            if (intensities_ && cloud.has_intensities()) intensity_sum_[s] += cloud.intensities[i];
+            if (intensities && cloud.has_intensities()) intensity_sum[s] += cloud.intensities[i];
         }
     }
-    added_ += cloud.size();
+    added += cloud.size();
 }
 
 PointCloud VoxelGrid::take() {
     PointCloud out;
-    out.origin = origin_;
-    const auto n = static_cast<std::uint32_t>(voxels_);
+    const Shard& lead = shards_.front();
+    out.origin = lead.origin;
+    const std::size_t n = voxels();
     out.positions.resize(n);
-    if (normals_) out.normals.resize(n);
-    if (colors_) out.colors.resize(n);
-    if (intensities_) out.intensities.resize(n);
-    for (std::uint32_t s = 0; s < n; ++s) {
-        double c = acc(s).count;
-        out.positions[s] = (acc(s).sum / c).cast<float>();
-        if (normals_) {
-            float len = normal_sum_[s].norm();
-            out.normals[s] = len > 1e-6f ? Vec3f(normal_sum_[s] / len) : Vec3f::Zero();
-        }
-        if (colors_) {
-            for (int k = 0; k < 3; ++k) {
-                out.colors[s][k] = static_cast<std::uint8_t>(std::lround(color_sum_[s][k] / c));
+    if (lead.normals) out.normals.resize(n);
+    if (lead.colors) out.colors.resize(n);
+    if (lead.intensities) out.intensities.resize(n);
+    // The shards' voxels each in order of first occupation: merged by it, then written out in
+    // parallel.
+    struct Source {
+        std::uint32_t shard, slot;
+    };
+    std::vector<Source> order(n);
+    std::vector<std::uint32_t> next(shards_.size(), 0);
+    for (std::size_t o = 0; o < n; ++o) {
+        std::size_t from = shards_.size();
+        std::uint64_t earliest = 0;
+        for (std::size_t k = 0; k < shards_.size(); ++k) {
+            if (next[k] == shards_[k].voxels()) continue;
+            const std::uint64_t first = shards_[k].at(next[k]).first;
+            if (from == shards_.size() || first < earliest) {
+                from = k;
+                earliest = first;
             }
         }
-        if (intensities_) out.intensities[s] = static_cast<float>(intensity_sum_[s] / c);
+        order[o] = {static_cast<std::uint32_t>(from), next[from]++};
     }
-    *this = VoxelGrid(voxel_);
+    const long count = static_cast<long>(n);
+#pragma omp parallel for schedule(static)
+    for (long ol = 0; ol < count; ++ol) {
+        const auto o = static_cast<std::size_t>(ol);
+        const Shard& shard = shards_[order[o].shard];
+        const std::uint32_t s = order[o].slot;
+        const Accum& a = shard.at(s);
+        const double c = a.count;
+        out.positions[o] = (a.sum / c).cast<float>();
+        if (lead.normals) {
+            float len = shard.normal_sum[s].norm();
+            out.normals[o] = len > 1e-6f ? Vec3f(shard.normal_sum[s] / len) : Vec3f::Zero();
+        }
+        if (lead.colors) {
+            for (int k = 0; k < 3; ++k) {
+                out.colors[o][k] = static_cast<std::uint8_t>(std::lround(a.color[k] / c));
+            }
+        }
+        if (lead.intensities) out.intensities[o] = static_cast<float>(shard.intensity_sum[s] / c);
+    }
+    *this = VoxelGrid(voxel_, shards());
     return out;
 }
 
 PointCloud voxel_downsample(const PointCloud& cloud, double voxel) {
-    VoxelGrid grid(voxel);
+    VoxelGrid grid(voxel, static_cast<unsigned>(thread_count()));
     grid.add(cloud);
     return grid.take();
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <thread>
 #include <tuple>
 
 #include "floorscan/core/error.h"
@@ -91,6 +92,42 @@ TEST(Voxel, MatchesAPlainMapOnRandomScanLikeInput) {
     PointCloud streamed = grid.take();
     ASSERT_EQ(streamed.size(), got.size());
     for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(streamed.positions[i], got.positions[i]);
+}
+
+TEST(Voxel, ShardsAddedFromSeveralThreadsGiveTheBitsOfOne) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+    std::vector<PointCloud> chunks(9);
+    for (auto& chunk : chunks) {
+        chunk.origin = Vec3d(0.5, 0.25, -2.0);
+        for (int i = 0; i < 20000; ++i) {
+            chunk.positions.emplace_back(u(rng), u(rng), u(rng) / 4);
+            chunk.colors.push_back(Rgb8{static_cast<std::uint8_t>(i % 256), 7, 9});
+        }
+    }
+    VoxelGrid one(0.05);
+    for (const auto& chunk : chunks) one.add(chunk);
+    const PointCloud expected = one.take();
+    for (unsigned shards : {2u, 3u, 5u}) {
+        VoxelGrid grid(0.05, shards);
+        std::vector<std::thread> threads;
+        for (unsigned s = 0; s < shards; ++s) {
+            threads.emplace_back([&grid, &chunks, s] {
+                for (const auto& chunk : chunks) grid.add_to_shard(s, chunk);
+            });
+        }
+        for (auto& t : threads) t.join();
+        EXPECT_EQ(grid.points_added(), 9u * 20000u);
+        EXPECT_EQ(grid.voxels(), expected.size());
+        const PointCloud got = grid.take();
+        ASSERT_EQ(got.size(), expected.size()) << shards << " shards";
+        EXPECT_GT(got.size(), 50000u);
+        for (std::size_t i = 0; i < got.size(); ++i) {
+            ASSERT_EQ(got.positions[i], expected.positions[i]) << shards << " shards, " << i;
+            ASSERT_EQ(got.colors[i], expected.colors[i]) << shards << " shards, " << i;
+        }
+        EXPECT_EQ(got.origin, expected.origin);
+    }
 }
 
 TEST(Voxel, CentroidPerVoxel) {
