@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "floorscan/core/point_cloud.h"
@@ -57,6 +58,9 @@ private:
         int x, y, z;
     };
     Cell3 cell_of(const Vec3f& p) const;
+    // (cell, index) pairs of all points sorted by cell in key() order, then by index.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> sorted_by_cell(
+        const std::vector<Vec3f>& positions) const;
     static std::uint64_t key(int x, int y, int z);
 
     const std::vector<Vec3f>& positions_;

@@ -44,7 +44,10 @@ public:
     // Neighbour keys are formed part by part modulo 2^21, as key() forms them from coordinates.
     void decide(int min_neighbors) {
         inlier_.assign(keys_.size(), 0);
-        for (std::size_t e = 0; e < keys_.size(); ++e) {
+        const long entries = static_cast<long>(keys_.size());
+#pragma omp parallel for schedule(static)
+        for (long el = 0; el < entries; ++el) {
+            const auto e = static_cast<std::size_t>(el);
             const std::uint64_t k = keys_[e];
             if (k == kEmpty) continue;
             const std::uint64_t px = (k >> 42) & kPart, py = (k >> 21) & kPart, pz = k & kPart;

@@ -246,9 +246,10 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
         sample = voxel_downsample(cloud, kVoxel);
     }
     AxisScore scores[3];
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int a = 0; a < 3; ++a) scores[a] = score_axis(sample, a);
     int best = 2;
     for (int a = 0; a < 3; ++a) {
-        scores[a] = score_axis(sample, a);
         if (scores[a].score > scores[best].score) best = a;
     }
     const AxisScore& s = scores[best];
