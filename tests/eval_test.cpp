@@ -30,12 +30,13 @@ std::string plan_json(double dx, bool second_room) {
                         {"center", point(4.05, 1.5)},
                         {"width_m", 0.9}});
     nlohmann::json j = {{"schema", "floorscan.plan/1"},
-                        {"levels", {{{"name", "ground"},
-                                     {"floor_z", 0.0},
-                                     {"ceiling_z", 2.5},
-                                     {"rooms", rooms},
-                                     {"walls", walls},
-                                     {"openings", openings}}}}};
+                        {"levels",
+                         {{{"name", "ground"},
+                           {"floor_z", 0.0},
+                           {"ceiling_z", 2.5},
+                           {"rooms", rooms},
+                           {"walls", walls},
+                           {"openings", openings}}}}};
     return j.dump(1);
 }
 
@@ -74,8 +75,10 @@ TEST(EvalCli, JsonOnStdoutAndFitAlignment) {
 
 TEST(EvalCli, SimulatedGroundTruthAgainstItselfIsPerfect) {
     const std::string dir = temp_dir("eval_sim");
-    auto sim = run_floorscan("-q simulate --preset apartment-2 --sensor ideal --points 20000 "
-                             "--rotate 25 -o '" + dir + "'");
+    auto sim = run_floorscan(
+        "-q simulate --preset apartment-2 --sensor ideal --points 20000 "
+        "--rotate 25 -o '" +
+        dir + "'");
     ASSERT_EQ(sim.exit_code, 0) << sim.output;
     const std::string gt = "'" + dir + "/gt.json'";
     for (const char* align : {"auto", "fit"}) {
@@ -100,8 +103,8 @@ TEST(EvalCli, BadFilesExitOneWithOneLine) {
     write_text(dir + "/gt.json", plan_json(0.0, true));
     write_text(dir + "/broken.json", "{\"levels\": [");
     write_text(dir + "/norooms.json", "{\"schema\": \"floorscan.plan/1\"}");
-    for (const std::string& bad : {dir + "/missing.json", dir + "/broken.json",
-                                   dir + "/norooms.json"}) {
+    for (const std::string& bad :
+         {dir + "/missing.json", dir + "/broken.json", dir + "/norooms.json"}) {
         auto r = run_floorscan("eval '" + bad + "' '" + dir + "/gt.json'");
         EXPECT_EQ(r.exit_code, 1) << bad << ": " << r.output;
         EXPECT_NE(r.output.find(bad), std::string::npos) << r.output;

@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
-
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -22,11 +21,13 @@ nlohmann::json eval_json(const std::string& dir) {
 
 TEST(PlanCli, RotatedSimulatedRoomScoresPerfectly) {
     std::string dir = testing::temp_dir("rotated");
-    auto sim = run_floorscan("-q simulate --preset room-rotated --points 300000 --rotate 37 -o '" + dir + "'");
+    auto sim = run_floorscan("-q simulate --preset room-rotated --points 300000 --rotate 37 -o '" +
+                             dir + "'");
     ASSERT_EQ(sim.exit_code, 0) << sim.output;
     auto plan = run_floorscan("-q plan '" + dir + "/scan.ply' -o '" + dir + "/out'");
     ASSERT_EQ(plan.exit_code, 0) << plan.output;
-    for (const char* name : {"plan.json", "plan.svg", "plan.png", "plan.pdf", "plan.dxf", "options.json"}) {
+    for (const char* name :
+         {"plan.json", "plan.svg", "plan.png", "plan.pdf", "plan.dxf", "options.json"}) {
         EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + name)) << name;
     }
     nlohmann::json scores = eval_json(dir);
@@ -57,9 +58,11 @@ TEST(PlanCli, ApartmentWithDoorsIsSegmented) {
 
 TEST(PlanCli, NoWallsGivesAClearErrorAndNoOutputs) {
     std::string dir = testing::temp_dir("flat");
-    std::string ply = "ply\nformat ascii 1.0\nelement vertex 2500\nproperty float x\nproperty float y\n"
-                      "property float z\nend_header\n";
-    for (int i = 0; i < 2500; ++i) ply += std::to_string((i % 50) * 0.05) + " " + std::to_string((i / 50) * 0.05) + " 0\n";
+    std::string ply =
+        "ply\nformat ascii 1.0\nelement vertex 2500\nproperty float x\nproperty float y\n"
+        "property float z\nend_header\n";
+    for (int i = 0; i < 2500; ++i)
+        ply += std::to_string((i % 50) * 0.05) + " " + std::to_string((i / 50) * 0.05) + " 0\n";
     testing::write_text(dir + "/flat.ply", ply);
     auto plan = run_floorscan("plan '" + dir + "/flat.ply' -o '" + dir + "/out'");
     EXPECT_EQ(plan.exit_code, 1) << plan.output;

@@ -20,8 +20,10 @@ bool is_png(const std::string& path) { return read_text(path).rfind("\x89PNG\r\n
 
 TEST(SensorCli, SimulateAnalyzeWritesEveryOutputWithTheSchemaKeys) {
     std::string dir = temp_dir("sim");
-    auto sim = run_floorscan("sensor simulate --model realsense_d435 --distances 500:2000:500 "
-                             "--frames 12 --width 80 --height 60 -o '" + dir + "/rec'");
+    auto sim = run_floorscan(
+        "sensor simulate --model realsense_d435 --distances 500:2000:500 "
+        "--frames 12 --width 80 --height 60 -o '" +
+        dir + "/rec'");
     ASSERT_EQ(sim.exit_code, 0) << sim.output;
     auto an = run_floorscan("sensor analyze '" + dir + "/rec' -o '" + dir + "/out'");
     ASSERT_EQ(an.exit_code, 0) << an.output;
@@ -30,11 +32,11 @@ TEST(SensorCli, SimulateAnalyzeWritesEveryOutputWithTheSchemaKeys) {
     EXPECT_EQ(m["schema"], "floorscan.sensor/1");
     EXPECT_EQ(m["sensor"], "realsensed435");
     ASSERT_EQ(m["distances"].size(), 4u);
-    for (const char* key : {"distance_mm", "frames", "width", "height", "zero_pixels_pct",
-                            "noisy_pixels_pct", "mean_depth_mm", "mean_depth_clean_mm", "offset_pct",
-                            "offset_clean_pct", "avg_range_mm", "avg_range_clean_mm", "range_bins_pct",
-                            "temporal_std_mm", "fill_rate_pct", "plane_fit_rms_mm", "z_accuracy_pct",
-                            "tilt_deg"}) {
+    for (const char* key :
+         {"distance_mm", "frames", "width", "height", "zero_pixels_pct", "noisy_pixels_pct",
+          "mean_depth_mm", "mean_depth_clean_mm", "offset_pct", "offset_clean_pct", "avg_range_mm",
+          "avg_range_clean_mm", "range_bins_pct", "temporal_std_mm", "fill_rate_pct",
+          "plane_fit_rms_mm", "z_accuracy_pct", "tilt_deg"}) {
         EXPECT_TRUE(m["distances"][0].contains(key)) << key;
     }
     for (const auto& d : m["distances"]) {
@@ -70,9 +72,10 @@ TEST(SensorCli, SimulateAnalyzeWritesEveryOutputWithTheSchemaKeys) {
 TEST(SensorCli, CompareRanksAndSaysWhy) {
     std::string dir = temp_dir("cmp");
     for (const char* model : {"tls", "kinect_v1"}) {
-        auto sim = run_floorscan(std::string("sensor simulate --no-scene --model ") + model +
-                                 " --distances 1000:4000:1000 --frames 8 --width 48 --height 36 -o '" +
-                                 dir + "/" + model + "'");
+        auto sim =
+            run_floorscan(std::string("sensor simulate --no-scene --model ") + model +
+                          " --distances 1000:4000:1000 --frames 8 --width 48 --height 36 -o '" +
+                          dir + "/" + model + "'");
         ASSERT_EQ(sim.exit_code, 0) << sim.output;
         auto an = run_floorscan("-q sensor analyze '" + dir + "/" + model + "' -o '" + dir + "/m_" +
                                 model + "'");
@@ -122,7 +125,8 @@ TEST(SensorCli, RealsenseBagIsReadAndReported) {
     const std::string rel = "sensor-realsense-d435-bag/single_depth_color_640x480.bag";
     FLOORSCAN_REQUIRE_SHARED(rel);
     std::string dir = temp_dir("bag");
-    auto r = run_floorscan("sensor analyze '" + shared_data(rel) + "' --distance 1500 -o '" + dir + "'");
+    auto r =
+        run_floorscan("sensor analyze '" + shared_data(rel) + "' --distance 1500 -o '" + dir + "'");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     nlohmann::json m = read_json(dir + "/metrics.json");
     EXPECT_EQ(m["sensor"], "Intel RealSense D435");
@@ -165,8 +169,10 @@ TEST(SensorCli, TumAndRedwoodFramesAreReported) {
 
 TEST(SensorCli, ResolutionSceneFromSimulation) {
     std::string dir = temp_dir("res");
-    auto sim = run_floorscan("sensor simulate --model kinect_v2 --distances 1200 --frames 8 "
-                             "--width 96 --height 72 -o '" + dir + "/rec'");
+    auto sim = run_floorscan(
+        "sensor simulate --model kinect_v2 --distances 1200 --frames 8 "
+        "--width 96 --height 72 -o '" +
+        dir + "/rec'");
     ASSERT_EQ(sim.exit_code, 0) << sim.output;
     auto r = run_floorscan("sensor resolution '" + dir + "/rec/scene' --regions '" + dir +
                            "/rec/scene/regions.json' -o '" + dir + "/res'");
@@ -192,8 +198,10 @@ TEST(SensorCli, RoomCheckReportsDimensionErrors) {
     level.rooms.push_back(room);
     plan.levels.push_back(level);
     model::save_plan(plan, dir + "/plan.json");
-    auto r = run_floorscan("sensor room --plan '" + dir + "/plan.json' --width 3.00 --length 4.00 "
-                           "--height 2.50 -o '" + dir + "/room.json'");
+    auto r = run_floorscan("sensor room --plan '" + dir +
+                           "/plan.json' --width 3.00 --length 4.00 "
+                           "--height 2.50 -o '" +
+                           dir + "/room.json'");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     nlohmann::json j = read_json(dir + "/room.json");
     EXPECT_NEAR(j["width"]["error_m"].get<double>(), 0.02, 1e-9);
@@ -208,11 +216,13 @@ TEST(SensorCli, RoomCheckReportsDimensionErrors) {
 // largest room with the tape (here the simulator's exact 4.2 x 3.6 x 2.6 m room).
 TEST(SensorCli, RoomCheckPlansACloud) {
     std::string dir = temp_dir("room_cloud");
-    auto sim = run_floorscan("-q simulate --preset room-medium --points 150000 --sensor kinect_v1 -o '" +
-                             dir + "/scan'");
+    auto sim =
+        run_floorscan("-q simulate --preset room-medium --points 150000 --sensor kinect_v1 -o '" +
+                      dir + "/scan'");
     ASSERT_EQ(sim.exit_code, 0) << sim.output;
-    auto r = run_floorscan("sensor room --cloud '" + dir + "/scan/scan.ply' --plan-dir '" + dir +
-                           "/plan' --width 3.6 --length 4.2 --height 2.6 -o '" + dir + "/room.json'");
+    auto r =
+        run_floorscan("sensor room --cloud '" + dir + "/scan/scan.ply' --plan-dir '" + dir +
+                      "/plan' --width 3.6 --length 4.2 --height 2.6 -o '" + dir + "/room.json'");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_TRUE(std::filesystem::exists(dir + "/plan/plan.json"));
     nlohmann::json j = read_json(dir + "/room.json");

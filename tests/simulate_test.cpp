@@ -41,8 +41,10 @@ TEST(SimulateCli, WritesCloudGroundTruthAndLayout) {
 
 TEST(SimulateCli, TransformOptionsReachTheFrame) {
     std::string dir = temp_dir("frame");
-    auto r = run_floorscan("simulate --preset room-rotated --points 20000 --units cm --up +y --offset 5,0,1 --format pcd -o '" +
-                           dir + "'");
+    auto r = run_floorscan(
+        "simulate --preset room-rotated --points 20000 --units cm --up +y --offset 5,0,1 --format "
+        "pcd -o '" +
+        dir + "'");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     model::FloorPlan gt = model::load_plan(dir + "/gt.json");
     EXPECT_DOUBLE_EQ(gt.frame.scale_to_m, 0.01);
@@ -55,9 +57,10 @@ TEST(SimulateCli, TransformOptionsReachTheFrame) {
 TEST(SimulateCli, ListsPresetsAndRejectsBadInput) {
     auto r = run_floorscan("simulate --list-presets");
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    for (const char* name : {"room-small", "room-medium", "room-large", "room-rotated", "l-shape", "oblique-45",
-                             "cluttered-room", "apartment-2", "apartment-3", "apartment-4", "apartment-6", "corridor",
-                             "sloped-ceiling", "two-storey", "demo-apartment"}) {
+    for (const char* name :
+         {"room-small", "room-medium", "room-large", "room-rotated", "l-shape", "oblique-45",
+          "cluttered-room", "apartment-2", "apartment-3", "apartment-4", "apartment-6", "corridor",
+          "sloped-ceiling", "two-storey", "demo-apartment"}) {
         EXPECT_NE(r.output.find(name), std::string::npos) << name;
     }
     std::string dir = temp_dir("bad");
@@ -75,8 +78,10 @@ TEST(SimulateCli, ListsPresetsAndRejectsBadInput) {
 
 TEST(SimulateCli, RandomApartment) {
     std::string dir = temp_dir("random");
-    auto r = run_floorscan("-q simulate --random-apartment --rooms 3 --seed 11 --points 30000 --sensor realsense_d435 -o '" +
-                           dir + "'");
+    auto r = run_floorscan(
+        "-q simulate --random-apartment --rooms 3 --seed 11 --points 30000 --sensor realsense_d435 "
+        "-o '" +
+        dir + "'");
     ASSERT_EQ(r.exit_code, 0) << r.output;
     model::FloorPlan gt = model::load_plan(dir + "/gt.json");
     EXPECT_EQ(gt.levels.at(0).rooms.size(), 4u);  // three rooms and the corridor

@@ -48,9 +48,9 @@ void print_table(const eval::EvalResult& r, const eval::EvalOptions& options) {
     print_prf(rooms.c_str(), s.rooms);
     if (r.levels.size() > 1) {
         for (const auto& level : r.levels) {
-            const std::string label = "  level " + (level.gt_level.empty()
-                                                        ? "(plan) " + level.plan_level
-                                                        : level.gt_level);
+            const std::string label =
+                "  level " +
+                (level.gt_level.empty() ? "(plan) " + level.plan_level : level.gt_level);
             print_prf(label.c_str(), level.scores.rooms);
         }
     }

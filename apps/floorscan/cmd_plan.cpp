@@ -22,8 +22,9 @@ void print_summary(const model::FloorPlan& plan, const std::string& out_dir) {
             doors += o.type == model::OpeningType::kDoor;
             windows += o.type == model::OpeningType::kWindow;
         }
-        std::printf("%s: floor %.2f m, %zu rooms, %zu walls, %d doors, %d windows\n", level.name.c_str(),
-                    level.floor_z, level.rooms.size(), level.walls.size(), doors, windows);
+        std::printf("%s: floor %.2f m, %zu rooms, %zu walls, %d doors, %d windows\n",
+                    level.name.c_str(), level.floor_z, level.rooms.size(), level.walls.size(),
+                    doors, windows);
         for (const auto& room : level.rooms) {
             std::printf("  %-10s %6.2f m2  %5.2f x %5.2f m  ceiling %.2f m\n", room.name.c_str(),
                         room.area_m2, room.width_m, room.length_m, room.ceiling_height_m);
@@ -56,7 +57,8 @@ void define_plan(CLI::App& sub, Action& run) {
     sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf and plan.dxf");
     sub.add_option("--voxel", o.voxel, "Downsampling voxel (m)")->capture_default_str();
     sub.add_option("--wall-band", o.walls.band_height,
-                   "Height of the wall band below the ceiling (m)")->capture_default_str();
+                   "Height of the wall band below the ceiling (m)")
+        ->capture_default_str();
     sub.add_option("--cell", o.rooms.cell, "Raster cell of the room segmentation (m)")
         ->capture_default_str();
     sub.add_option("--min-room-area", o.rooms.min_area, "Smaller spaces are dropped (m2)")

@@ -35,14 +35,17 @@ Eigen::Vector3d parse_offset(const std::string& text) {
 
 int run_simulate(SimulateArgs& a, CLI::App& sub) {
     if (a.list_presets) {
-        for (const auto& p : sim::preset_list()) std::printf("%-16s %s\n", p.name.c_str(), p.description.c_str());
+        for (const auto& p : sim::preset_list())
+            std::printf("%-16s %s\n", p.name.c_str(), p.description.c_str());
         return 0;
     }
     int sources = !a.preset.empty() + !a.layout_path.empty() + a.random_apartment;
     if (sources != 1) {
-        throw UsageError("simulate", "", "", "give exactly one of --preset NAME, --layout FILE, --random-apartment");
+        throw UsageError("simulate", "", "",
+                         "give exactly one of --preset NAME, --layout FILE, --random-apartment");
     }
-    if (a.out_dir.empty()) throw UsageError("simulate", "", "-o", "an output folder is required (-o DIR)");
+    if (a.out_dir.empty())
+        throw UsageError("simulate", "", "-o", "an output folder is required (-o DIR)");
     nlohmann::json input = nlohmann::json::object();
     sim::Layout layout;
     if (!a.preset.empty()) {
@@ -69,9 +72,9 @@ int run_simulate(SimulateArgs& a, CLI::App& sub) {
     if (!a.offset_text.empty()) a.options.output.offset = parse_offset(a.offset_text);
     a.options.validate();
     sim::SimulateResult r = sim::simulate_to_folder(layout, a.options, a.out_dir, input);
-    std::printf("simulate: %zu %s, %zu rooms, %zu levels, %zu sensor stops, %.2f s -> %s\n", r.points,
-                a.options.output.format == "obj-mesh" ? "vertices" : "points", r.rooms, r.levels, r.stops, r.seconds,
-                r.cloud_path.c_str());
+    std::printf("simulate: %zu %s, %zu rooms, %zu levels, %zu sensor stops, %.2f s -> %s\n",
+                r.points, a.options.output.format == "obj-mesh" ? "vertices" : "points", r.rooms,
+                r.levels, r.stops, r.seconds, r.cloud_path.c_str());
     return 0;
 }
 
@@ -81,16 +84,22 @@ void define_simulate(CLI::App& sub, Action& run) {
     auto a = std::make_shared<SimulateArgs>();
     sub.add_option("--preset", a->preset, "Built-in scene (see --list-presets)");
     sub.add_option("--layout", a->layout_path, "Layout JSON file (docs/layout-schema.md)");
-    sub.add_flag("--random-apartment", a->random_apartment, "Generate a random apartment (with --rooms, --seed)");
-    sub.add_option("--rooms", a->rooms, "Rooms of a random apartment besides the corridor")->check(CLI::Range(1, 12));
-    sub.add_flag("--no-oblique", a->no_oblique, "Random apartments: never cut a corner with a 45 degree wall");
+    sub.add_flag("--random-apartment", a->random_apartment,
+                 "Generate a random apartment (with --rooms, --seed)");
+    sub.add_option("--rooms", a->rooms, "Rooms of a random apartment besides the corridor")
+        ->check(CLI::Range(1, 12));
+    sub.add_flag("--no-oblique", a->no_oblique,
+                 "Random apartments: never cut a corner with a 45 degree wall");
     sub.add_flag("--list-presets", a->list_presets, "List the built-in scenes and exit");
     sub.add_option("-o,--output", a->out_dir, "Output folder (scan.<ext>, gt.json, layout.json)");
     std::string sensors;
     for (const auto& n : sim::noise_model_names()) sensors += (sensors.empty() ? "" : ", ") + n;
-    sub.add_option("--sensor", a->options.capture.sensor, "Sensor noise model: " + sensors)->capture_default_str();
-    sub.add_option("--points", a->options.capture.points, "Target point count")->capture_default_str();
-    sub.add_option("--seed", a->options.capture.seed, "Random seed (same seed, same output)")->capture_default_str();
+    sub.add_option("--sensor", a->options.capture.sensor, "Sensor noise model: " + sensors)
+        ->capture_default_str();
+    sub.add_option("--points", a->options.capture.points, "Target point count")
+        ->capture_default_str();
+    sub.add_option("--seed", a->options.capture.seed, "Random seed (same seed, same output)")
+        ->capture_default_str();
     sub.add_option("--drift", a->options.capture.drift,
                    "SLAM drift scale (1 = ~0.5 deg and 1-3 cm per walk segment)")
         ->capture_default_str();
@@ -102,13 +111,16 @@ void define_simulate(CLI::App& sub, Action& run) {
     sub.add_option("--density-variation", a->options.capture.density_variation,
                    "Frame-to-frame density variation (0 to 1)")
         ->capture_default_str();
-    sub.add_option("--rotate", a->options.output.rotate_deg, "Rotate the output about the vertical, degrees");
+    sub.add_option("--rotate", a->options.output.rotate_deg,
+                   "Rotate the output about the vertical, degrees");
     sub.add_option("--offset", a->offset_text, "Add X,Y,Z metres to the output (after --rotate)");
-    sub.add_option("--units", a->options.output.units, "Output units: m, cm, mm")->capture_default_str();
+    sub.add_option("--units", a->options.output.units, "Output units: m, cm, mm")
+        ->capture_default_str();
     sub.add_option("--up", a->options.output.up, "Output up axis: +z or +y")->capture_default_str();
     std::string formats;
     for (const auto& f : sim::output_formats()) formats += (formats.empty() ? "" : ", ") + f;
-    sub.add_option("--format", a->options.output.format, "Output format: " + formats)->capture_default_str();
+    sub.add_option("--format", a->options.output.format, "Output format: " + formats)
+        ->capture_default_str();
     CLI::App* self = &sub;
     run = [a, self] { return run_simulate(*a, *self); };
 }

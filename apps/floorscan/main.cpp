@@ -38,7 +38,8 @@ int main_impl(int argc, char** argv) {
     int threads = 0;
     app.add_flag("-q,--quiet", quiet, "Print only results and errors");
     app.add_flag("-v,--verbose", verbose, "Print each step and its time");
-    app.add_option("--threads", threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+    app.add_option("--threads", threads, "Worker threads (0 = all cores)")
+        ->check(CLI::NonNegativeNumber);
     std::map<std::string, Action> actions;
     for (const auto& spec : kCommands) {
         CLI::App* sub = app.add_subcommand(spec.name, spec.summary);

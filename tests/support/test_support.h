@@ -68,9 +68,10 @@ inline CommandResult run_floorscan(const std::string& args) {
 }  // namespace floorscan::testing
 
 // Skips the test with a clear message when ../shared/data is not beside the project.
-#define FLOORSCAN_REQUIRE_SHARED(relative)                                                     \
-    do {                                                                                       \
-        if (!::floorscan::testing::have_shared_data(relative)) {                               \
-            GTEST_SKIP() << "../shared/data/" << (relative) << " is absent: skipping real-data test"; \
-        }                                                                                      \
+#define FLOORSCAN_REQUIRE_SHARED(relative)                         \
+    do {                                                           \
+        if (!::floorscan::testing::have_shared_data(relative)) {   \
+            GTEST_SKIP() << "../shared/data/" << (relative)        \
+                         << " is absent: skipping real-data test"; \
+        }                                                          \
     } while (0)

@@ -16,7 +16,8 @@ void LevelOptions::validate() const {
         bad("horizontal_tolerance_deg must be in (0, 45)");
     }
     if (!(bin > 0 && bin <= 0.2)) bad("bin must be in (0, 0.2] m");
-    if (!(significant_fraction > 0 && significant_fraction < 1)) bad("significant_fraction must be in (0, 1)");
+    if (!(significant_fraction > 0 && significant_fraction < 1))
+        bad("significant_fraction must be in (0, 1)");
     if (!(max_tilt_deg >= 0 && max_tilt_deg < 30)) bad("max_tilt_deg must be in [0, 30)");
     if (!(min_storey_height > 0.5 && max_storey_height > min_storey_height)) {
         bad("need 0.5 < min_storey_height < max_storey_height");
@@ -146,7 +147,8 @@ LevelResult level_cloud(PointCloud& cloud, const LevelOptions& options) {
         std::size_t count = 0;
         for (std::size_t i = 0; i < cloud.size(); ++i) {
             const Vec3f& p = cloud.positions[i];
-            if (std::abs(cloud.normals[i].z()) < min_nz || std::abs(p.z() - floor_z) > band) continue;
+            if (std::abs(cloud.normals[i].z()) < min_nz || std::abs(p.z() - floor_z) > band)
+                continue;
             Eigen::Vector3d q = p.cast<double>();
             sum += q;
             outer += q * q.transpose();
@@ -179,7 +181,8 @@ LevelResult level_cloud(PointCloud& cloud, const LevelOptions& options) {
         std::vector<std::size_t> ceilings;
         for (std::size_t j = i + 1; j < peaks.size(); ++j) {
             double h = peaks[j].z - storey.floor_z;
-            if (h >= options.min_storey_height && h <= options.max_storey_height) ceilings.push_back(j);
+            if (h >= options.min_storey_height && h <= options.max_storey_height)
+                ceilings.push_back(j);
         }
         std::size_t next = peaks.size();
         for (std::size_t c = 0; c + 1 < ceilings.size(); ++c) {
@@ -195,8 +198,8 @@ LevelResult level_cloud(PointCloud& cloud, const LevelOptions& options) {
                 break;
             }
         }
-        double top = next < peaks.size() ? peaks[next].z - 0.02
-                                         : storey.floor_z + options.max_storey_height;
+        double top =
+            next < peaks.size() ? peaks[next].z - 0.02 : storey.floor_z + options.max_storey_height;
         if (!ceilings.empty()) {
             double best_mass = 0;
             storey.ceiling_low_z = peaks[ceilings.front()].z;
@@ -223,8 +226,8 @@ LevelResult level_cloud(PointCloud& cloud, const LevelOptions& options) {
         } else {
             // No flat ceiling (sloped, or not scanned): use the spread of the highest horizontal
             // points, else the top of the scan.
-            auto zs = horizontal_heights(cloud, std::cos(30 * M_PI / 180), storey.floor_z +
-                                         options.min_storey_height, top);
+            auto zs = horizontal_heights(cloud, std::cos(30 * M_PI / 180),
+                                         storey.floor_z + options.min_storey_height, top);
             if (zs.size() >= 50) {
                 storey.ceiling_low_z = quantile(zs, 0.05);
                 storey.ceiling_z = quantile(zs, 0.5);
@@ -237,11 +240,12 @@ LevelResult level_cloud(PointCloud& cloud, const LevelOptions& options) {
                 std::sort(all.begin(), all.end());
                 if (all.size() < 50 || quantile(all, 0.99) - storey.floor_z < 1.2) {
                     if (!result.storeys.empty()) break;
-                    throw ProcessingError("level", "", "", log::str(
-                        "no ceiling or walls above the floor at z = ", storey.floor_z,
-                        " m: not an indoor scan?"));
+                    throw ProcessingError("level", "", "",
+                                          log::str("no ceiling or walls above the floor at z = ",
+                                                   storey.floor_z, " m: not an indoor scan?"));
                 }
-                storey.ceiling_low_z = storey.ceiling_z = storey.ceiling_high_z = quantile(all, 0.99);
+                storey.ceiling_low_z = storey.ceiling_z = storey.ceiling_high_z =
+                    quantile(all, 0.99);
             }
         }
         result.storeys.push_back(storey);

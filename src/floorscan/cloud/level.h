@@ -8,15 +8,16 @@
 namespace floorscan::cloud {
 
 struct LevelOptions {
-    double horizontal_tolerance_deg = 15;  // normals within this of vertical are horizontal surfaces
-    double bin = 0.02;                     // m, z histogram bin
-    double significant_fraction = 0.12;    // a floor/ceiling peak holds this share of the largest
-    double max_tilt_deg = 6;               // larger tilts are left alone (the up axis is wrong)
-    double min_storey_height = 1.8;        // m, floor to ceiling
-    double max_storey_height = 6.0;        // m
-    double max_slab_thickness = 0.8;       // m, ceiling of one storey to the floor of the next
-    double flat_ceiling_share = 0.5;       // ceiling peaks holding less of the high horizontal
-                                           // points than this: a sloped ceiling (quantiles used)
+    double horizontal_tolerance_deg =
+        15;                              // normals within this of vertical are horizontal surfaces
+    double bin = 0.02;                   // m, z histogram bin
+    double significant_fraction = 0.12;  // a floor/ceiling peak holds this share of the largest
+    double max_tilt_deg = 6;             // larger tilts are left alone (the up axis is wrong)
+    double min_storey_height = 1.8;      // m, floor to ceiling
+    double max_storey_height = 6.0;      // m
+    double max_slab_thickness = 0.8;     // m, ceiling of one storey to the floor of the next
+    double flat_ceiling_share = 0.5;     // ceiling peaks holding less of the high horizontal
+                                         // points than this: a sloped ceiling (quantiles used)
     void validate() const;
 };
 
@@ -30,8 +31,8 @@ struct Storey {
 
 struct LevelResult {
     Eigen::Matrix3d levelled_from_input = Eigen::Matrix3d::Identity();  // a pure rotation
-    double tilt_deg = 0;                                                 // correction applied
-    std::vector<Storey> storeys;                                         // bottom first
+    double tilt_deg = 0;                                                // correction applied
+    std::vector<Storey> storeys;                                        // bottom first
 };
 
 // Levels a cloud whose z is roughly up and whose normals are set: fits the floor plane to the

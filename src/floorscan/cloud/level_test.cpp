@@ -26,7 +26,8 @@ TEST(Level, CorrectsASmallTiltAndFindsFloorAndCeiling) {
     double lo = 1e9, hi = -1e9;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
         double z = cloud.positions[i].z();
-        if (std::abs(z - result.storeys[0].floor_z) < 0.1 && std::abs(cloud.normals[i].z()) > 0.95) {
+        if (std::abs(z - result.storeys[0].floor_z) < 0.1 &&
+            std::abs(cloud.normals[i].z()) > 0.95) {
             lo = std::min(lo, z);
             hi = std::max(hi, z);
         }
@@ -94,7 +95,8 @@ TEST(Level, SlopedCeilingSpansItsLowAndHighEnds) {
 
 TEST(Level, NoHorizontalSurfaceIsAnError) {
     PointCloud cloud;
-    for (int i = 0; i < 5000; ++i) cloud.positions.emplace_back((i % 100) * 0.02f, 0.0f, (i / 100) * 0.02f);
+    for (int i = 0; i < 5000; ++i)
+        cloud.positions.emplace_back((i % 100) * 0.02f, 0.0f, (i / 100) * 0.02f);
     estimate_normals(cloud);
     EXPECT_THROW(level_cloud(cloud), Error);
 }

@@ -24,7 +24,8 @@ void NormalOptions::validate() const {
         throw UsageError("normals", "", "", "share_cube must be in [0, radius] m");
     }
     if (!(sparse_radius >= radius) || sparse_k < min_neighbors) {
-        throw UsageError("normals", "", "", "need sparse_radius >= radius and sparse_k >= min_neighbors");
+        throw UsageError("normals", "", "",
+                         "need sparse_radius >= radius and sparse_k >= min_neighbors");
     }
 }
 
@@ -277,7 +278,8 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
             tree.knn(positions[i], static_cast<std::size_t>(options.sparse_k), found);
             Moments m;
             for (const auto& nb : found) {
-                if (nb.distance_sq <= max_d2) m.add((positions[nb.index] - positions[i]).cast<double>());
+                if (nb.distance_sq <= max_d2)
+                    m.add((positions[nb.index] - positions[i]).cast<double>());
             }
             if (m.count >= options.min_neighbors) cloud.normals[i] = m.normal();
         }

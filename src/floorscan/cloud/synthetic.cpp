@@ -93,7 +93,8 @@ PointCloud make_synthetic_scan(const SyntheticScene& scene) {
     for (const auto& o : scene.openings) {
         if (o.bottom > 0) continue;
         for (std::size_t k = 0, n = count_for(o.width * o.depth * 4); k < n; ++k) {
-            Vec2d p = o.center + Vec2d((unit(rng) - 0.5) * 2 * o.depth, (unit(rng) - 0.5) * 2 * o.depth);
+            Vec2d p =
+                o.center + Vec2d((unit(rng) - 0.5) * 2 * o.depth, (unit(rng) - 0.5) * 2 * o.depth);
             bool near = false;
             for (const auto& room : scene.rooms) near = near || inside_polygon(room, p);
             if (!near) points.emplace_back(p.x(), p.y(), scene.floor_z);
@@ -103,10 +104,11 @@ PointCloud make_synthetic_scan(const SyntheticScene& scene) {
     for (const auto& box : scene.boxes) {
         Vec2d size = box.max - box.min;
         for (std::size_t k = 0, n = count_for(size.prod()); k < n; ++k) {
-            points.emplace_back(box.min.x() + unit(rng) * size.x(), box.min.y() + unit(rng) * size.y(),
-                                scene.floor_z + box.height);
+            points.emplace_back(box.min.x() + unit(rng) * size.x(),
+                                box.min.y() + unit(rng) * size.y(), scene.floor_z + box.height);
         }
-        const Vec2d corners[4] = {box.min, {box.max.x(), box.min.y()}, box.max, {box.min.x(), box.max.y()}};
+        const Vec2d corners[4] = {
+            box.min, {box.max.x(), box.min.y()}, box.max, {box.min.x(), box.max.y()}};
         for (int e = 0; e < 4; ++e) {
             Vec2d a = corners[e], b = corners[(e + 1) % 4];
             double length = (b - a).norm();

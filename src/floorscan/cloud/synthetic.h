@@ -15,7 +15,7 @@ namespace floorscan::cloud {
 struct SyntheticOpening {
     Vec2d center = Vec2d::Zero();  // on a room boundary, in the scene frame
     double width = 0.9;
-    double bottom = 0;   // above the floor (0 for doors)
+    double bottom = 0;  // above the floor (0 for doors)
     double top = 2.05;
     double depth = 0.2;  // wall thickness, to sample the floor of a doorway between two rooms
 };
@@ -32,11 +32,11 @@ struct SyntheticScene {
     std::vector<SyntheticBox> boxes;
     double floor_z = 0;
     double ceiling_z = 2.6;
-    double spacing = 0.02;         // m, mean distance between samples
-    double noise = 0.003;          // m, Gaussian sigma of every coordinate
-    double drift = 0;              // m, half the points shifted by this (doubled faces)
-    double rotation_deg = 0;       // about z, applied last (with `offset`)
-    double tilt_deg = 0;           // about x, applied last
+    double spacing = 0.02;    // m, mean distance between samples
+    double noise = 0.003;     // m, Gaussian sigma of every coordinate
+    double drift = 0;         // m, half the points shifted by this (doubled faces)
+    double rotation_deg = 0;  // about z, applied last (with `offset`)
+    double tilt_deg = 0;      // about x, applied last
     Vec3d offset = Vec3d::Zero();
     std::uint32_t seed = 1;
 };

@@ -33,12 +33,12 @@ constexpr std::size_t kMaxInput = 4000000;
 
 struct AxisScore {
     double score = 0;
-    double low_peak = 0, high_peak = 0;   // fraction of points in the end peaks above background
-    double beyond = 0;                    // fraction of points outside the two peaks
-    double normal_fraction = 0;           // fraction of normals within ~18 degrees of the axis
-    double floor_at = 0, ceiling_at = 0;  // peak positions (m)
-    double below_mid = 0, above_mid = 0;  // points between the peaks, lower and upper half
-    double normal_sign = 0;               // mean sign of horizontal normals between the peaks
+    double low_peak = 0, high_peak = 0;     // fraction of points in the end peaks above background
+    double beyond = 0;                      // fraction of points outside the two peaks
+    double normal_fraction = 0;             // fraction of normals within ~18 degrees of the axis
+    double floor_at = 0, ceiling_at = 0;    // peak positions (m)
+    double below_mid = 0, above_mid = 0;    // points between the peaks, lower and upper half
+    double normal_sign = 0;                 // mean sign of horizontal normals between the peaks
     double thin_below = 0, thin_above = 0;  // thin-peak strength between the peaks, per half
 };
 

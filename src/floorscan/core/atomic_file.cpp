@@ -29,7 +29,8 @@ AtomicFile::AtomicFile(std::string path, bool binary)
     : path_(std::move(path)), temp_path_(make_temp_name(path_)) {
     out_.open(temp_path_, binary ? std::ios::binary | std::ios::out : std::ios::out);
     if (!out_) {
-        throw OutputError("output", path_, "", std::string("cannot create: ") + std::strerror(errno));
+        throw OutputError("output", path_, "",
+                          std::string("cannot create: ") + std::strerror(errno));
     }
 }
 
@@ -59,7 +60,8 @@ void write_file_atomic(const std::string& path, const std::string& content) {
     file.commit();
 }
 
-AtomicPath::AtomicPath(std::string path) : path_(std::move(path)), temp_path_(make_temp_name(path_)) {}
+AtomicPath::AtomicPath(std::string path)
+    : path_(std::move(path)), temp_path_(make_temp_name(path_)) {}
 
 AtomicPath::~AtomicPath() {
     if (!committed_) std::remove(temp_path_.c_str());

@@ -3,8 +3,8 @@
 namespace floorscan {
 
 namespace {
-std::string compose(const std::string& stage, const std::string& file,
-                    const std::string& position, const std::string& what) {
+std::string compose(const std::string& stage, const std::string& file, const std::string& position,
+                    const std::string& what) {
     std::string out;
     if (!stage.empty()) out += stage + ": ";
     if (!file.empty()) out += file + ": ";

@@ -2,8 +2,8 @@
 
 #include <Eigen/Core>
 #include <array>
-#include <limits>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace floorscan {

@@ -38,13 +38,14 @@ public:
     std::size_t left() const { return data_.size() - pos_; }
 
     [[noreturn]] void fail(const std::string& what) const {
-        std::string position = where_.empty() ? at_byte(base_ + pos_)
-                                              : where_ + ", offset " + std::to_string(pos_);
+        std::string position =
+            where_.empty() ? at_byte(base_ + pos_) : where_ + ", offset " + std::to_string(pos_);
         throw FormatError("depth", path_, position, what);
     }
     std::string_view bytes(std::size_t n) {
-        if (n > left()) fail("truncated: needs " + std::to_string(n) + " bytes, " +
-                             std::to_string(left()) + " left");
+        if (n > left())
+            fail("truncated: needs " + std::to_string(n) + " bytes, " + std::to_string(left()) +
+                 " left");
         std::string_view out = data_.substr(pos_, n);
         pos_ += n;
         return out;
@@ -165,9 +166,9 @@ struct Message {
 };
 
 void skip_header(Cursor& c) {
-    c.u32();  // seq
-    c.u32();  // stamp sec
-    c.u32();  // stamp nsec
+    c.u32();     // seq
+    c.u32();     // stamp sec
+    c.u32();     // stamp nsec
     c.string();  // frame_id
 }
 
@@ -207,8 +208,8 @@ void scan_records(Cursor& c, std::size_t chunk_offset, bool top, BagState& state
             state.connections[id] = conn;
         } else if (op == kOpMessage) {
             std::uint32_t conn = field_u32(r.fields, "conn", c);
-            state.messages.push_back({conn, record_time(r.fields), r.data,
-                                      top ? kMagicLen + r.offset : chunk_offset});
+            state.messages.push_back(
+                {conn, record_time(r.fields), r.data, top ? kMagicLen + r.offset : chunk_offset});
         } else if (op == kOpChunk && top) {
             auto comp = r.fields.find("compression");
             std::string compression = comp == r.fields.end() ? "" : std::string(comp->second);
@@ -246,8 +247,10 @@ bool is_depth_encoding(std::string_view e) {
 
 DepthFrame decode_image(const Message& m, const BagRecording& rec, const std::string& path,
                         std::size_t index) {
-    Cursor c(m.data, path, "depth message " + std::to_string(index) + " (chunk at byte " +
-                               std::to_string(m.chunk_offset) + ")", 0);
+    Cursor c(m.data, path,
+             "depth message " + std::to_string(index) + " (chunk at byte " +
+                 std::to_string(m.chunk_offset) + ")",
+             0);
     skip_header(c);
     std::uint32_t height = c.u32();
     std::uint32_t width = c.u32();
@@ -278,8 +281,8 @@ DepthFrame decode_image(const Message& m, const BagRecording& rec, const std::st
         float* out = frame.mm.data() + static_cast<std::size_t>(y) * width;
         for (std::uint32_t x = 0; x < width; ++x) {
             if (item == 2) {
-                unsigned v = big ? (row[2 * x] << 8) | row[2 * x + 1]
-                                 : row[2 * x] | (row[2 * x + 1] << 8);
+                unsigned v =
+                    big ? (row[2 * x] << 8) | row[2 * x + 1] : row[2 * x] | (row[2 * x + 1] << 8);
                 out[x] = static_cast<float>(v * unit_mm);
             } else {
                 unsigned char b[4];
@@ -295,11 +298,11 @@ DepthFrame decode_image(const Message& m, const BagRecording& rec, const std::st
 }
 
 void decode_camera_info(const Message& m, Intrinsics* intr, const std::string& path) {
-    Cursor c(m.data, path, "camera_info message (chunk at byte " +
-                               std::to_string(m.chunk_offset) + ")", 0);
+    Cursor c(m.data, path,
+             "camera_info message (chunk at byte " + std::to_string(m.chunk_offset) + ")", 0);
     skip_header(c);
-    c.u32();  // height
-    c.u32();  // width
+    c.u32();     // height
+    c.u32();     // width
     c.string();  // distortion model
     std::uint32_t nd = c.u32();
     if (nd > 64) c.fail("too many distortion coefficients");
@@ -367,8 +370,8 @@ BagRecording read_bag(const std::string& path, std::size_t max_frames) {
                        std::isfinite(v)) {
                 rec.intrinsics.baseline_mm = v;
             }
-        } else if (conn.type == "diagnostic_msgs/KeyValue" && topic_ends_with(conn.topic, "/info") &&
-                   rec.device.empty()) {
+        } else if (conn.type == "diagnostic_msgs/KeyValue" &&
+                   topic_ends_with(conn.topic, "/info") && rec.device.empty()) {
             Cursor c(m.data, path, "info message", 0);
             std::string_view key = c.string();
             std::string_view value = c.string();
@@ -387,8 +390,8 @@ BagRecording read_bag(const std::string& path, std::size_t max_frames) {
             c.u32();
             rec.encoding = std::string(c.string());
         }
-        if (!rec.frames.empty() && (frame.width != rec.frames[0].width ||
-                                    frame.height != rec.frames[0].height)) {
+        if (!rec.frames.empty() &&
+            (frame.width != rec.frames[0].width || frame.height != rec.frames[0].height)) {
             throw InputError("depth", frame.source, "",
                              "depth frame size changes inside the recording");
         }
@@ -396,7 +399,8 @@ BagRecording read_bag(const std::string& path, std::size_t max_frames) {
         if (max_frames && rec.frames.size() >= max_frames) break;
     }
     if (rec.frames.empty()) {
-        throw InputError("depth", path, "", "the depth topic " + rec.depth_topic + " has no frames");
+        throw InputError("depth", path, "",
+                         "the depth topic " + rec.depth_topic + " has no frames");
     }
     if (!rec.depth_units_from_file) {
         log::warn(path + ": no Depth Units option in the bag, assuming 1 mm per unit");

@@ -91,12 +91,13 @@ std::vector<std::string> capture_kinect(const CaptureOptions& options) {
     freenect_device* dev = nullptr;
     if (freenect_open_device(ctx, &dev, options.device_index) < 0 || !dev) {
         freenect_shutdown(ctx);
-        throw InputError("capture", "", "", "no Kinect v1 at index " +
-                                                 std::to_string(options.device_index));
+        throw InputError("capture", "", "",
+                         "no Kinect v1 at index " + std::to_string(options.device_index));
     }
     CaptureState state;
     state.options = &options;
-    freenect_frame_mode mode = freenect_find_depth_mode(FREENECT_RESOLUTION_MEDIUM, FREENECT_DEPTH_11BIT);
+    freenect_frame_mode mode =
+        freenect_find_depth_mode(FREENECT_RESOLUTION_MEDIUM, FREENECT_DEPTH_11BIT);
     state.width = mode.width;
     state.height = mode.height;
     freenect_set_user(dev, &state);
@@ -107,7 +108,8 @@ std::vector<std::string> capture_kinect(const CaptureOptions& options) {
         freenect_shutdown(ctx);
         throw InputError("capture", "", "", "cannot start the depth stream");
     }
-    double timeout = options.timeout_s > 0 ? options.timeout_s : options.frames / options.rate_hz + 10;
+    double timeout =
+        options.timeout_s > 0 ? options.timeout_s : options.frames / options.rate_hz + 10;
     auto start = std::chrono::steady_clock::now();
     log::info(log::str("capture: recording ", options.frames, " frames at ", options.rate_hz,
                        " per second at ", options.distance_mm, " mm"));
@@ -118,7 +120,8 @@ std::vector<std::string> capture_kinect(const CaptureOptions& options) {
             stalled = true;
             break;
         }
-        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > timeout) {
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+            timeout) {
             stalled = true;
             break;
         }
@@ -128,9 +131,9 @@ std::vector<std::string> capture_kinect(const CaptureOptions& options) {
     freenect_shutdown(ctx);
     if (!state.error.empty()) throw OutputError("capture", "", "", state.error);
     if (stalled && static_cast<int>(state.files.size()) < options.frames) {
-        throw InputError("capture", "", "", "the depth stream stopped after " +
-                                                std::to_string(state.files.size()) + " of " +
-                                                std::to_string(options.frames) + " frames");
+        throw InputError("capture", "", "",
+                         "the depth stream stopped after " + std::to_string(state.files.size()) +
+                             " of " + std::to_string(options.frames) + " frames");
     }
     return state.files;
 }
@@ -141,7 +144,8 @@ bool capture_available() { return false; }
 
 std::vector<std::string> capture_kinect(const CaptureOptions& options) {
     options.validate();
-    throw UsageError("capture", "", "", "floorscan was built without libfreenect (libfreenect-dev)");
+    throw UsageError("capture", "", "",
+                     "floorscan was built without libfreenect (libfreenect-dev)");
 }
 
 #endif

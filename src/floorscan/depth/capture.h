@@ -6,13 +6,13 @@
 namespace floorscan::depth {
 
 struct CaptureOptions {
-    int frames = 60;         // the dissertation's 60 frames per distance
-    double rate_hz = 4.0;    // frames kept per second (4 per second for 15 s)
-    double distance_mm = 0;  // tape-measured distance, written into the file names
+    int frames = 60;                // the dissertation's 60 frames per distance
+    double rate_hz = 4.0;           // frames kept per second (4 per second for 15 s)
+    double distance_mm = 0;         // tape-measured distance, written into the file names
     std::string sensor = "kinect";  // first token of the file names (no '_')
     std::string out_dir;
     int device_index = 0;
-    double timeout_s = 0;    // 0 = frames / rate + 10 s
+    double timeout_s = 0;  // 0 = frames / rate + 10 s
     void validate() const;
 };
 

@@ -15,8 +15,7 @@ void require_valid_pixels(const DepthFrame& frame, const std::string& stage) {
         throw InputError(stage, frame.source, "", "empty depth frame");
     }
     if (frame.valid_pixels() == 0) {
-        throw InputError(stage, frame.source, "",
-                         "no valid pixels (every depth is 0 or invalid)");
+        throw InputError(stage, frame.source, "", "no valid pixels (every depth is 0 or invalid)");
     }
 }
 

@@ -1,10 +1,10 @@
 #include <png.h>
 
+#include <algorithm>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -50,8 +50,8 @@ constexpr png_uint_32 kMaxSide = 1 << 13;
 // 3 for an implausible size. `pixels` must be sized by the caller after `query` returns.
 int decode_png(PngSource* src, std::vector<unsigned short>* pixels, png_uint_32* width,
                png_uint_32* height) {
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, src, png_on_error,
-                                             png_on_warning);
+    png_structp png =
+        png_create_read_struct(PNG_LIBPNG_VER_STRING, src, png_on_error, png_on_warning);
     if (!png) return 1;
     png_infop info = png_create_info_struct(png);
     src->rows = nullptr;
@@ -86,7 +86,8 @@ int decode_png(PngSource* src, std::vector<unsigned short>* pixels, png_uint_32*
         src->rows = static_cast<png_bytep*>(std::malloc(sizeof(png_bytep) * *height));
         if (!src->rows) png_error(png, "out of memory");
         for (png_uint_32 y = 0; y < *height; ++y) {
-            src->rows[y] = reinterpret_cast<png_bytep>(pixels->data() + static_cast<std::size_t>(y) * *width);
+            src->rows[y] =
+                reinterpret_cast<png_bytep>(pixels->data() + static_cast<std::size_t>(y) * *width);
         }
         png_read_image(png, src->rows);
         png_read_end(png, nullptr);
@@ -103,7 +104,8 @@ DepthFrame read_png_frame(const std::string& path, PngScale scale) {
     if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8)) {
         throw FormatError("depth", path, at_byte(0), "not a PNG file");
     }
-    PngSource src{reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), 0, {0}, nullptr};
+    PngSource src{
+        reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), 0, {0}, nullptr};
     std::vector<unsigned short> pixels;
     png_uint_32 width = 0, height = 0;
     int status = decode_png(&src, &pixels, &width, &height);
@@ -120,8 +122,12 @@ DepthFrame read_png_frame(const std::string& path, PngScale scale) {
     for (std::size_t i = 0; i < pixels.size(); ++i) {
         unsigned v = pixels[i];
         switch (scale) {
-            case PngScale::kMillimetres: frame.mm[i] = static_cast<float>(v); break;
-            case PngScale::kTum: frame.mm[i] = static_cast<float>(v / 5.0); break;
+            case PngScale::kMillimetres:
+                frame.mm[i] = static_cast<float>(v);
+                break;
+            case PngScale::kTum:
+                frame.mm[i] = static_cast<float>(v / 5.0);
+                break;
             case PngScale::kSun:
                 frame.mm[i] = static_cast<float>(((v >> 3) | (v << 13)) & 0xFFFFu);
                 break;
@@ -150,7 +156,8 @@ int encode_png(const std::vector<unsigned char>& be16, int width, int height, st
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
     for (int y = 0; y < height; ++y) {
-        png_write_row(png, const_cast<png_bytep>(be16.data() + static_cast<std::size_t>(y) * width * 2));
+        png_write_row(png,
+                      const_cast<png_bytep>(be16.data() + static_cast<std::size_t>(y) * width * 2));
     }
     png_write_end(png, nullptr);
     png_destroy_write_struct(&png, &info);

@@ -21,9 +21,9 @@ constexpr int kMaxSide = 1 << 15;  // no depth sensor makes images wider or tall
 
 void check_size(const std::string& path, long long width, long long height) {
     if (width <= 0 || height <= 0 || width > kMaxSide || height > kMaxSide) {
-        throw FormatError("depth", path, "",
-                          "implausible image size " + std::to_string(width) + "x" +
-                              std::to_string(height));
+        throw FormatError(
+            "depth", path, "",
+            "implausible image size " + std::to_string(width) + "x" + std::to_string(height));
     }
 }
 
@@ -31,8 +31,8 @@ void check_size(const std::string& path, long long width, long long height) {
 // fraction, at most 15 digits (exact in a double). Returns nullptr for anything else (signs,
 // exponents, nan), which std::from_chars then handles.
 const char* parse_plain_decimal(const char* p, const char* end, double* out) {
-    static const double kPow10[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8,
-                                    1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+    static const double kPow10[] = {1,   1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                    1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
     std::uint64_t mantissa = 0;
     int digits = 0, fraction = 0;
     while (p < end && *p >= '0' && *p <= '9') {
@@ -73,7 +73,8 @@ std::string read_file_bytes(const std::string& path, const std::string& stage) {
     if (size < 0) throw InputError(stage, path, "", "cannot read file");
     std::string out(static_cast<std::size_t>(size), '\0');
     in.seekg(0);
-    if (size > 0 && !in.read(out.data(), size)) throw InputError(stage, path, "", "cannot read file");
+    if (size > 0 && !in.read(out.data(), size))
+        throw InputError(stage, path, "", "cannot read file");
     return out;
 }
 
@@ -151,8 +152,8 @@ DepthFrame read_csv_frame(const std::string& path, double value_scale) {
                 ec = res.ec;
             }
             if (ec != std::errc()) {
-                if (eol - start >= 3 && (std::strncmp(start, "nan", 3) == 0 ||
-                                         std::strncmp(start, "NaN", 3) == 0)) {
+                if (eol - start >= 3 &&
+                    (std::strncmp(start, "nan", 3) == 0 || std::strncmp(start, "NaN", 3) == 0)) {
                     v = std::nan("");
                     next = start + 3;
                 } else {
@@ -196,7 +197,8 @@ DepthFrame read_csv_frame(const std::string& path, double value_scale) {
 
 namespace {
 // The NPY header is a Python dict literal; these pick out its three fields.
-std::string dict_string(const std::string& header, const std::string& key, const std::string& path) {
+std::string dict_string(const std::string& header, const std::string& key,
+                        const std::string& path) {
     auto k = header.find("'" + key + "'");
     if (k == std::string::npos) throw FormatError("depth", path, "", "NPY header lacks " + key);
     auto q1 = header.find('\'', header.find(':', k) + 1);
@@ -223,8 +225,8 @@ DepthFrame read_npy_frame(const std::string& path, double value_scale) {
         header_len = u[8] | (u[9] << 8) | (u[10] << 16) | (static_cast<std::size_t>(u[11]) << 24);
         header_start = 12;
     } else {
-        throw FormatError("depth", path, at_byte(6), "unsupported NPY version " +
-                                                         std::to_string(major));
+        throw FormatError("depth", path, at_byte(6),
+                          "unsupported NPY version " + std::to_string(major));
     }
     if (header_len > bytes.size() - header_start) {
         throw FormatError("depth", path, at_byte(8), "truncated NPY header");
@@ -232,7 +234,8 @@ DepthFrame read_npy_frame(const std::string& path, double value_scale) {
     std::string header = bytes.substr(header_start, header_len);
     std::string descr = dict_string(header, "descr", path);
     auto fo = header.find("'fortran_order'");
-    if (fo == std::string::npos) throw FormatError("depth", path, "", "NPY header lacks fortran_order");
+    if (fo == std::string::npos)
+        throw FormatError("depth", path, "", "NPY header lacks fortran_order");
     if (header.compare(header.find(':', fo) + 1, 5, " True") == 0 ||
         header.compare(header.find(':', fo) + 1, 4, "True") == 0) {
         throw FormatError("depth", path, "", "Fortran-order NPY arrays are not supported");
@@ -261,8 +264,9 @@ DepthFrame read_npy_frame(const std::string& path, double value_scale) {
     if (shape.size() == 3 && shape[0] == 1) shape.erase(shape.begin());
     if (shape.size() == 3 && shape[2] == 1) shape.pop_back();
     if (shape.size() != 2) {
-        throw FormatError("depth", path, "", "NPY array must be 2-D (height, width), has " +
-                                                 std::to_string(shape.size()) + " axes");
+        throw FormatError(
+            "depth", path, "",
+            "NPY array must be 2-D (height, width), has " + std::to_string(shape.size()) + " axes");
     }
     check_size(path, shape[1], shape[0]);
     if (descr.size() < 3) throw FormatError("depth", path, "", "bad NPY dtype " + descr);
@@ -323,7 +327,8 @@ DepthFrame read_pgm_frame(const std::string& path, PgmMode mode) {
                 break;
             }
         }
-        auto [next, ec] = std::from_chars(bytes.data() + pos, bytes.data() + bytes.size(), fields[f]);
+        auto [next, ec] =
+            std::from_chars(bytes.data() + pos, bytes.data() + bytes.size(), fields[f]);
         if (ec != std::errc()) throw FormatError("depth", path, at_byte(pos), "bad PGM header");
         pos = next - bytes.data();
     }
@@ -334,8 +339,8 @@ DepthFrame read_pgm_frame(const std::string& path, PgmMode mode) {
     check_size(path, fields[0], fields[1]);
     long long maxval = fields[2];
     if (maxval < 256 || maxval > 65535) {
-        throw FormatError("depth", path, "", "PGM maxval " + std::to_string(maxval) +
-                                                 ": depth needs 16-bit samples");
+        throw FormatError("depth", path, "",
+                          "PGM maxval " + std::to_string(maxval) + ": depth needs 16-bit samples");
     }
     DepthFrame frame;
     frame.source = path;
@@ -384,9 +389,9 @@ void write_csv_frame(const std::string& path, const DepthFrame& frame, int decim
         for (int x = 0; x < frame.width; ++x) {
             if (x) out += ',';
             float v = frame.at(x, y);
-            auto res = v > 0 ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed,
-                                             decimals)
-                             : std::to_chars(buf, buf + sizeof buf, 0);
+            auto res =
+                v > 0 ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals)
+                      : std::to_chars(buf, buf + sizeof buf, 0);
             out.append(buf, res.ptr);
         }
         out += '\n';

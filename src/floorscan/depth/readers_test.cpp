@@ -100,7 +100,8 @@ TEST(CsvReader, WriterRoundTrips) {
 TEST(NpyReader, ReadsU2F4F8AndRejectsBadHeaders) {
     std::string dir = temp_dir("npy");
     std::vector<std::uint16_t> u = {0, 1000, 1500, 2000, 2500, 3000};
-    write_text(dir + "/u.npy", npy("<u2", 2, 3, std::string(reinterpret_cast<char*>(u.data()), 12)));
+    write_text(dir + "/u.npy",
+               npy("<u2", 2, 3, std::string(reinterpret_cast<char*>(u.data()), 12)));
     DepthFrame a = read_npy_frame(dir + "/u.npy");
     EXPECT_EQ(a.width, 3);
     EXPECT_EQ(a.height, 2);
@@ -110,7 +111,8 @@ TEST(NpyReader, ReadsU2F4F8AndRejectsBadHeaders) {
     DepthFrame b = read_npy_frame(dir + "/f.npy", 1000.0);
     EXPECT_FLOAT_EQ(b.at(1, 0), 1250.0f);
     std::vector<double> d = {2.5, std::nan("")};
-    write_text(dir + "/d.npy", npy("<f8", 2, 1, std::string(reinterpret_cast<char*>(d.data()), 16)));
+    write_text(dir + "/d.npy",
+               npy("<f8", 2, 1, std::string(reinterpret_cast<char*>(d.data()), 16)));
     DepthFrame c = read_npy_frame(dir + "/d.npy");
     EXPECT_FLOAT_EQ(c.at(0, 0), 2.5f);
     EXPECT_FLOAT_EQ(c.at(0, 1), 0.0f);  // NaN = invalid
@@ -164,8 +166,8 @@ TEST(PngReader, RoundTripsAndRejectsNonDepthPng) {
 
 TEST(RealFiles, TumPngMatchesSourceFacts) {
     FLOORSCAN_REQUIRE_SHARED("sensor-open3d-rgbd-formats/TUM_depth.png");
-    DepthFrame f = read_png_frame(shared_data("sensor-open3d-rgbd-formats/TUM_depth.png"),
-                                  PngScale::kTum);
+    DepthFrame f =
+        read_png_frame(shared_data("sensor-open3d-rgbd-formats/TUM_depth.png"), PngScale::kTum);
     EXPECT_EQ(f.width, 640);
     EXPECT_EQ(f.height, 480);
     EXPECT_EQ(f.pixels() - f.valid_pixels(), 58950u);
@@ -177,8 +179,8 @@ TEST(RealFiles, TumPngMatchesSourceFacts) {
 
 TEST(RealFiles, SunPngMatchesSourceFacts) {
     FLOORSCAN_REQUIRE_SHARED("sensor-open3d-rgbd-formats/SUN_depth.png");
-    DepthFrame f = read_png_frame(shared_data("sensor-open3d-rgbd-formats/SUN_depth.png"),
-                                  PngScale::kSun);
+    DepthFrame f =
+        read_png_frame(shared_data("sensor-open3d-rgbd-formats/SUN_depth.png"), PngScale::kSun);
     EXPECT_EQ(f.pixels() - f.valid_pixels(), 56012u);
     auto [lo, hi] = valid_range(f);
     EXPECT_EQ(lo, 1057.0f);
@@ -201,9 +203,8 @@ TEST(RealFiles, NyuPgmIsLittleEndianKinectDisparity) {
 TEST(RealFiles, RedwoodFramesAreMillimetres) {
     FLOORSCAN_REQUIRE_SHARED("sensor-open3d-rgbd-formats/redwood-5frames/depth/00000.png");
     for (int i = 0; i < 5; ++i) {
-        DepthFrame f = read_png_frame(
-            shared_data("sensor-open3d-rgbd-formats/redwood-5frames/depth/0000" +
-                        std::to_string(i) + ".png"));
+        DepthFrame f = read_png_frame(shared_data(
+            "sensor-open3d-rgbd-formats/redwood-5frames/depth/0000" + std::to_string(i) + ".png"));
         std::size_t invalid = f.pixels() - f.valid_pixels();
         EXPECT_GE(invalid, 37000u);
         EXPECT_LE(invalid, 41000u);
@@ -279,7 +280,8 @@ TEST(RealFiles, RealsenseBagMatchesSourceFacts) {
 TEST(FuzzSeeds, AreValidInputs) {
     namespace fs = std::filesystem;
     bool commit = std::getenv("FLOORSCAN_WRITE_FUZZ_SEEDS") != nullptr;
-    std::string root = commit ? floorscan::testing::source_dir() + "/fuzz/corpus" : temp_dir("seeds");
+    std::string root =
+        commit ? floorscan::testing::source_dir() + "/fuzz/corpus" : temp_dir("seeds");
     auto dir = [&](const std::string& target) {
         fs::create_directories(root + "/" + target);
         return root + "/" + target + "/";

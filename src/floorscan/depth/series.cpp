@@ -63,14 +63,16 @@ std::vector<ManifestRow> read_manifest(const std::string& path) {
         }
         const nlohmann::json& list = j.is_object() && j.contains("frames") ? j["frames"] : j;
         if (!list.is_array()) {
-            throw FormatError("depth", path, "", "manifest must be an array of frames or {\"frames\":[...]}");
+            throw FormatError("depth", path, "",
+                              "manifest must be an array of frames or {\"frames\":[...]}");
         }
         std::size_t i = 0;
         for (const auto& e : list) {
             std::string where = "entry " + std::to_string(i++);
             if (!e.is_object() || !e.contains("file") || !e["file"].is_string() ||
                 !e.contains("distance_mm") || !e["distance_mm"].is_number()) {
-                throw FormatError("depth", path, where, "needs \"file\" and a numeric \"distance_mm\"");
+                throw FormatError("depth", path, where,
+                                  "needs \"file\" and a numeric \"distance_mm\"");
             }
             ManifestRow r;
             r.file = resolve(e["file"].get<std::string>());
@@ -218,7 +220,8 @@ std::vector<SeriesSpec> discover_series(const std::string& input, const InputOpt
         }
         std::sort(files.begin(), files.end());
         if (files.empty()) {
-            throw InputError("depth", input, "", "no depth frames (csv, tsv, txt, png, npy, pgm, bag)");
+            throw InputError("depth", input, "",
+                             "no depth frames (csv, tsv, txt, png, npy, pgm, bag)");
         }
         for (const auto& f : files) {
             auto d = distance_from_name(f);
@@ -275,7 +278,8 @@ void for_each_frame(SeriesSpec& spec, const InputOptions& options,
             check(frame);
         }
     }
-    if (count == 0) throw InputError("depth", spec.files.empty() ? "" : spec.files[0], "", "no frames");
+    if (count == 0)
+        throw InputError("depth", spec.files.empty() ? "" : spec.files[0], "", "no frames");
 }
 
 }  // namespace floorscan::depth

@@ -14,7 +14,7 @@ namespace floorscan::depth {
 struct SeriesSpec {
     double distance_mm = 0;
     std::string sensor;
-    std::vector<std::string> files;    // frame files, or one .bag holding all frames
+    std::vector<std::string> files;  // frame files, or one .bag holding all frames
     // Per file: millimetres per stored unit from the manifest's depth_scale (1 = as read).
     std::vector<double> file_scales;
     std::optional<Intrinsics> intrinsics;  // from the manifest or the bag
@@ -26,8 +26,8 @@ struct InputOptions {
     // baseline_mm, depth_scale. Empty: look for manifest.json / manifest.csv in the folder, else
     // group by file name.
     std::string manifest;
-    double distance_mm = 0;  // for a single file or bag without a distance in its name
-    std::string sensor;      // overrides the sensor name taken from file names or the manifest
+    double distance_mm = 0;      // for a single file or bag without a distance in its name
+    std::string sensor;          // overrides the sensor name taken from file names or the manifest
     std::size_t max_frames = 0;  // per series, 0 = all
     void validate() const;
 };

@@ -41,9 +41,10 @@ TEST(Series, ReadsJsonAndCsvManifestsWithIntrinsics) {
     std::string dir = temp_dir("manifest");
     write_text(dir + "/a.csv", "1,2\n3,4\n");
     write_text(dir + "/b.csv", "1,2\n3,4\n");
-    write_text(dir + "/manifest.json",
-               R"({"frames":[{"file":"a.csv","distance_mm":800,"sensor":"d435","fx":400,"fy":401,)"
-               R"("cx":1,"cy":1,"baseline_mm":50},{"file":"b.csv","distance_mm":1600,"sensor":"d435"}]})");
+    write_text(
+        dir + "/manifest.json",
+        R"({"frames":[{"file":"a.csv","distance_mm":800,"sensor":"d435","fx":400,"fy":401,)"
+        R"("cx":1,"cy":1,"baseline_mm":50},{"file":"b.csv","distance_mm":1600,"sensor":"d435"}]})");
     auto series = discover_series(dir, {});
     ASSERT_EQ(series.size(), 2u);
     EXPECT_EQ(series[0].sensor, "d435");

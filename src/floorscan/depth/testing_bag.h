@@ -13,7 +13,9 @@
 
 namespace floorscan::depth::testing {
 
-inline void put_u32(std::string& out, std::uint32_t v) { out.append(reinterpret_cast<char*>(&v), 4); }
+inline void put_u32(std::string& out, std::uint32_t v) {
+    out.append(reinterpret_cast<char*>(&v), 4);
+}
 
 inline std::string field(const std::string& name, const std::string& value) {
     std::string f = name + "=" + value;
@@ -22,7 +24,9 @@ inline std::string field(const std::string& name, const std::string& value) {
     return out + f;
 }
 
-inline std::string u32_bytes(std::uint32_t v) { return std::string(reinterpret_cast<char*>(&v), 4); }
+inline std::string u32_bytes(std::uint32_t v) {
+    return std::string(reinterpret_cast<char*>(&v), 4);
+}
 
 inline std::string record(const std::string& header, const std::string& data) {
     std::string out;
@@ -47,16 +51,16 @@ inline std::string ros_header() {
 }
 
 inline std::string connection(std::uint32_t id, const std::string& topic, const std::string& type) {
-    return record(field("op", std::string(1, '\x07')) + field("conn", u32_bytes(id)) +
-                      field("topic", topic),
-                  field("topic", topic) + field("type", type) + field("md5sum", "0"));
+    return record(
+        field("op", std::string(1, '\x07')) + field("conn", u32_bytes(id)) + field("topic", topic),
+        field("topic", topic) + field("type", type) + field("md5sum", "0"));
 }
 
 inline std::string message(std::uint32_t id, std::uint32_t sec, const std::string& data) {
     std::string time = u32_bytes(sec) + u32_bytes(0);
-    return record(field("op", std::string(1, '\x02')) + field("conn", u32_bytes(id)) +
-                      field("time", time),
-                  data);
+    return record(
+        field("op", std::string(1, '\x02')) + field("conn", u32_bytes(id)) + field("time", time),
+        data);
 }
 
 inline std::string image_message(int width, int height, const std::vector<std::uint16_t>& px,
@@ -107,8 +111,8 @@ inline std::string make_bag(int width, int height, int frames, std::uint16_t bas
     std::string data = chunk;
     if (lz4) {
         std::string packed(LZ4F_compressFrameBound(chunk.size(), nullptr), '\0');
-        std::size_t n = LZ4F_compressFrame(packed.data(), packed.size(), chunk.data(), chunk.size(),
-                                           nullptr);
+        std::size_t n =
+            LZ4F_compressFrame(packed.data(), packed.size(), chunk.data(), chunk.size(), nullptr);
         packed.resize(n);
         data = packed;
     }
@@ -116,8 +120,7 @@ inline std::string make_bag(int width, int height, int frames, std::uint16_t bas
     out += record(field("op", std::string(1, '\x03')) + field("conn_count", u32_bytes(4)) +
                       field("chunk_count", u32_bytes(1)),
                   std::string(16, ' '));
-    out += record(field("op", std::string(1, '\x05')) +
-                      field("compression", lz4 ? "lz4" : "none") +
+    out += record(field("op", std::string(1, '\x05')) + field("compression", lz4 ? "lz4" : "none") +
                       field("size", u32_bytes(static_cast<std::uint32_t>(chunk.size()))),
                   data);
     return out;

@@ -29,9 +29,7 @@ Eigen::Matrix2d rotation(double angle) {
     return r;
 }
 
-double wrap_angle(double angle) {
-    return std::remainder(angle, 2 * kPi);
-}
+double wrap_angle(double angle) { return std::remainder(angle, 2 * kPi); }
 
 double wrap_quarter(double angle) {
     double a = std::fmod(angle, kQuarter);
@@ -254,10 +252,14 @@ Vec2 Rigid2::apply(const Vec2& point) const { return rotation(angle_rad) * point
 
 const char* align_mode_name(AlignMode mode) {
     switch (mode) {
-        case AlignMode::kAuto: return "auto";
-        case AlignMode::kFrames: return "frames";
-        case AlignMode::kFit: return "fit";
-        case AlignMode::kNone: return "none";
+        case AlignMode::kAuto:
+            return "auto";
+        case AlignMode::kFrames:
+            return "frames";
+        case AlignMode::kFit:
+            return "fit";
+        case AlignMode::kNone:
+            return "none";
     }
     return "auto";
 }
@@ -277,7 +279,7 @@ bool frames_refer_to_same_input(const model::FloorPlan& plan, const model::Floor
     if (!a.is_object() || !b.is_object() || a.empty() || b.empty()) return false;
     auto text = [](const nlohmann::json& j, const char* key) {
         return j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>()
-                                                         : std::string();
+                                                        : std::string();
     };
     // plan.json records the path it read, gt.json the file name simulate wrote.
     auto name = [&](const nlohmann::json& j) {
@@ -373,8 +375,8 @@ Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
             for (std::size_t i = 0; i < plan.size(); ++i) {
                 const Vec2 c = t.apply(plan[i].centroid);
                 for (std::size_t j = 0; j < gt.size(); ++j) {
-                    distance(i, j) = plan[i].level == gt[j].level ? (c - gt[j].centroid).norm()
-                                                                   : 1e9;
+                    distance(i, j) =
+                        plan[i].level == gt[j].level ? (c - gt[j].centroid).norm() : 1e9;
                 }
             }
             const auto pairs = match_within(distance, gate);

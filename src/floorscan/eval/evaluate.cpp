@@ -33,8 +33,7 @@ Eigen::MatrixXd distance_matrix(const std::vector<Vec2>& a, const std::vector<Ve
     return d;
 }
 
-std::vector<ToleranceScore> score_points(const std::vector<Vec2>& plan,
-                                         const std::vector<Vec2>& gt,
+std::vector<ToleranceScore> score_points(const std::vector<Vec2>& plan, const std::vector<Vec2>& gt,
                                          const std::vector<double>& tolerances) {
     const Eigen::MatrixXd d = distance_matrix(plan, gt);
     std::vector<ToleranceScore> out;
@@ -128,8 +127,8 @@ json scores_json(const Scores& s) {
                            {"width_error", m.width_error},
                            {"length_error", m.length_error},
                            {"area_error", m.area_error},
-                           {"ceiling_error_m", m.ceiling_error_m >= 0 ? json(m.ceiling_error_m)
-                                                                     : json(nullptr)}});
+                           {"ceiling_error_m",
+                            m.ceiling_error_m >= 0 ? json(m.ceiling_error_m) : json(nullptr)}});
     }
     json rooms = prf_json(s.rooms);
     rooms["mean_iou"] = s.rooms.tp ? s.iou_sum / s.rooms.tp : 0.0;
@@ -144,9 +143,10 @@ json scores_json(const Scores& s) {
             {"doors", opening_json(s.doors)},
             {"windows", opening_json(s.windows)},
             {"other_openings", opening_json(s.other_openings)},
-            {"walls", {{"predicted", s.plan_walls},
-                       {"ground_truth", s.gt_walls},
-                       {"spurious_short", s.spurious_short_walls}}}};
+            {"walls",
+             {{"predicted", s.plan_walls},
+              {"ground_truth", s.gt_walls},
+              {"spurious_short", s.spurious_short_walls}}}};
 }
 
 void add_tolerance_scores(std::vector<ToleranceScore>& into,
@@ -201,13 +201,9 @@ void EvalOptions::validate() const {
     if (!(collinear_tolerance_m >= 0)) fail("the collinear tolerance must not be negative");
 }
 
-double Prf::precision() const {
-    return predicted ? static_cast<double>(tp) / predicted : 1.0;
-}
+double Prf::precision() const { return predicted ? static_cast<double>(tp) / predicted : 1.0; }
 
-double Prf::recall() const {
-    return ground_truth ? static_cast<double>(tp) / ground_truth : 1.0;
-}
+double Prf::recall() const { return ground_truth ? static_cast<double>(tp) / ground_truth : 1.0; }
 
 double Prf::f1() const {
     const double p = precision();
@@ -420,12 +416,12 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
 json to_json(const EvalResult& r) {
     json warnings = json::array();
     for (const auto& w : r.warnings) warnings.push_back(w);
-    json alignment = {{"method", align_mode_name(r.alignment)},
-                      {"rotation_deg", r.gt_from_plan.angle_rad * 180.0 / kPi},
-                      {"translation_m", {r.gt_from_plan.translation.x(),
-                                         r.gt_from_plan.translation.y()}},
-                      {"z_offset_m", r.gt_from_plan.z_offset},
-                      {"warnings", warnings}};
+    json alignment = {
+        {"method", align_mode_name(r.alignment)},
+        {"rotation_deg", r.gt_from_plan.angle_rad * 180.0 / kPi},
+        {"translation_m", {r.gt_from_plan.translation.x(), r.gt_from_plan.translation.y()}},
+        {"z_offset_m", r.gt_from_plan.z_offset},
+        {"warnings", warnings}};
     if (r.alignment == AlignMode::kFit) alignment["fit_summed_iou"] = r.fit_score;
     json levels = json::array();
     for (const auto& level : r.levels) {
@@ -434,13 +430,13 @@ json to_json(const EvalResult& r) {
         j["gt_level"] = level.gt_level.empty() ? json(nullptr) : json(level.gt_level);
         levels.push_back(j);
     }
-    return {{"schema", "floorscan.eval/1"},
-            {"alignment", alignment},
-            {"level_count", {{"plan", r.plan_levels},
-                             {"ground_truth", r.gt_levels},
-                             {"matched", r.matched_levels}}},
-            {"overall", scores_json(r.overall)},
-            {"levels", levels}};
+    return {
+        {"schema", "floorscan.eval/1"},
+        {"alignment", alignment},
+        {"level_count",
+         {{"plan", r.plan_levels}, {"ground_truth", r.gt_levels}, {"matched", r.matched_levels}}},
+        {"overall", scores_json(r.overall)},
+        {"levels", levels}};
 }
 
 }  // namespace floorscan::eval

@@ -10,13 +10,13 @@
 namespace floorscan::eval {
 
 struct EvalOptions {
-    double room_iou_threshold = 0.5;                        // a room pair counts from this IoU
+    double room_iou_threshold = 0.5;  // a room pair counts from this IoU
     std::vector<double> corner_tolerances_m = {0.05, 0.10, 0.20};
     std::vector<double> wall_endpoint_tolerances_m = {0.05, 0.10, 0.20};
-    double opening_center_tolerance_m = 0.3;                // door/window centre distance
-    double short_wall_m = 0.3;                              // plan walls shorter are checked
-    double collinear_tolerance_m = 0.005;  // room vertices this close to their neighbours' line
-                                           // are not corners
+    double opening_center_tolerance_m = 0.3;  // door/window centre distance
+    double short_wall_m = 0.3;                // plan walls shorter are checked
+    double collinear_tolerance_m = 0.005;     // room vertices this close to their neighbours' line
+                                              // are not corners
     AlignMode align = AlignMode::kAuto;
     void validate() const;  // throws UsageError
 };
@@ -53,7 +53,7 @@ struct RoomMatch {
     std::string plan_id;
     std::string gt_id;
     double iou = 0;
-    double width_error = 0;   // |plan - gt| / gt
+    double width_error = 0;  // |plan - gt| / gt
     double length_error = 0;
     double area_error = 0;
     double ceiling_error_m = -1;  // |plan - gt|, -1 when either height is unknown

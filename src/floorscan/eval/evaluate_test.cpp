@@ -243,10 +243,10 @@ TEST(Evaluate, FitRecoversRotationAndOffset) {
     EXPECT_EQ(r.alignment, AlignMode::kFit);
     EXPECT_NEAR(std::remainder(r.gt_from_plan.angle_rad + angle, 2 * kPi), 0.0, 1e-9);
     // gt_from_plan undoes plan = R gt + t: translation = -R^-1 t.
-    const Vec2 expected = -(Eigen::Matrix2d() << std::cos(angle), std::sin(angle),
-                            -std::sin(angle), std::cos(angle))
-                               .finished() *
-                          Vec2(5.0, -3.0);
+    const Vec2 expected =
+        -(Eigen::Matrix2d() << std::cos(angle), std::sin(angle), -std::sin(angle), std::cos(angle))
+             .finished() *
+        Vec2(5.0, -3.0);
     EXPECT_NEAR((r.gt_from_plan.translation - expected).norm(), 0.0, 1e-9);
     EXPECT_DOUBLE_EQ(r.overall.rooms.f1(), 1.0);
     EXPECT_DOUBLE_EQ(at(r.overall.corners, 0.05).f1(), 1.0);
@@ -256,8 +256,7 @@ TEST(Evaluate, FitRecoversRotationAndOffset) {
 TEST(Evaluate, FitHandlesAnLShapedSingleRoomAndAMissingRoom) {
     model::FloorPlan gt;
     gt.levels.emplace_back();
-    gt.levels[0].rooms.push_back(
-        make_room("l", {{0, 0}, {5, 0}, {5, 2}, {2, 2}, {2, 4}, {0, 4}}));
+    gt.levels[0].rooms.push_back(make_room("l", {{0, 0}, {5, 0}, {5, 2}, {2, 2}, {2, 4}, {0, 4}}));
     gt.levels[0].rooms.push_back(make_room("s", rect(5.1, 0, 7, 2)));
     auto plan = gt;
     plan.levels[0].rooms.pop_back();
@@ -288,8 +287,8 @@ TEST(Evaluate, FitIsRobustToNoiseAndAnExtraRoom) {
     const auto r = evaluate(plan, gt, EvalOptions{});
     EXPECT_EQ(r.alignment, AlignMode::kFit);
     EXPECT_NEAR(std::remainder(r.gt_from_plan.angle_rad + angle, 2 * kPi), 0.0, 0.2 * kPi / 180);
-    const Vec2 back = r.gt_from_plan.apply(Eigen::Rotation2Dd(angle) * Vec2(3, 2) +
-                                           Vec2(-4.0, 7.5));
+    const Vec2 back =
+        r.gt_from_plan.apply(Eigen::Rotation2Dd(angle) * Vec2(3, 2) + Vec2(-4.0, 7.5));
     EXPECT_LT((back - Vec2(3, 2)).norm(), 0.02);
     EXPECT_EQ(r.overall.rooms.tp, 3);
     EXPECT_NEAR(r.overall.rooms.precision(), 0.75, 1e-12);

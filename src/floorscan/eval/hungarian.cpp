@@ -78,8 +78,8 @@ std::vector<std::pair<int, int>> match_within(const Eigen::MatrixXd& distance, d
     // the minimum-cost assignment first maximises the number of admissible pairs.
     const double k = static_cast<double>(std::min(distance.rows(), distance.cols()));
     const double penalty = (k + 1.0) * std::max(tolerance, 0.0) + 1.0;
-    Eigen::MatrixXd cost = distance.unaryExpr(
-        [&](double d) { return d <= tolerance ? d : penalty; });
+    Eigen::MatrixXd cost =
+        distance.unaryExpr([&](double d) { return d <= tolerance ? d : penalty; });
     const auto assignment = assign_min_cost(cost);
     for (int r = 0; r < static_cast<int>(assignment.size()); ++r) {
         const int c = assignment[r];

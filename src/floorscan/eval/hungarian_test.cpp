@@ -19,9 +19,7 @@ double total_cost(const Eigen::MatrixXd& cost, const std::vector<int>& assignmen
 TEST(Hungarian, KnownSquareMatrix) {
     // The optimum is 0->1, 1->0, 2->2 with cost 1 + 2 + 2 = 5 (checked by enumeration below).
     Eigen::MatrixXd cost(3, 3);
-    cost << 4, 1, 3,
-            2, 0, 5,
-            3, 2, 2;
+    cost << 4, 1, 3, 2, 0, 5, 3, 2, 2;
     const auto assignment = assign_min_cost(cost);
     ASSERT_EQ(assignment.size(), 3u);
     EXPECT_EQ(assignment[0], 1);
@@ -50,8 +48,7 @@ TEST(Hungarian, MatchesBruteForceOnRandomMatrices) {
 
 TEST(Hungarian, RectangularAssignsTheSmallerSide) {
     Eigen::MatrixXd wide(2, 4);
-    wide << 9, 9, 1, 9,
-            9, 2, 9, 9;
+    wide << 9, 9, 1, 9, 9, 2, 9, 9;
     auto a = assign_min_cost(wide);
     EXPECT_EQ(a[0], 2);
     EXPECT_EQ(a[1], 1);
@@ -69,8 +66,7 @@ TEST(Hungarian, MatchWithinMaximisesAdmissiblePairs) {
     // Greedy nearest matching would take (0,0) at 0.04 and leave row 1 without a partner; the
     // optimum within 0.1 pairs both rows.
     Eigen::MatrixXd d(2, 2);
-    d << 0.04, 0.08,
-         0.09, 0.50;
+    d << 0.04, 0.08, 0.09, 0.50;
     auto pairs = match_within(d, 0.1);
     ASSERT_EQ(pairs.size(), 2u);
     EXPECT_EQ(pairs[0], std::make_pair(0, 1));

@@ -14,9 +14,7 @@ std::vector<Vec2> rect(double x0, double y0, double x1, double y1) {
 }
 
 // An L: the 4 x 3 rectangle without its top-right 2 x 1.5 corner; area 12 - 3 = 9.
-std::vector<Vec2> l_shape() {
-    return {{0, 0}, {4, 0}, {4, 1.5}, {2, 1.5}, {2, 3}, {0, 3}};
-}
+std::vector<Vec2> l_shape() { return {{0, 0}, {4, 0}, {4, 1.5}, {2, 1.5}, {2, 3}, {0, 3}}; }
 
 TEST(PolygonOverlap, Rectangles) {
     EXPECT_NEAR(polygon_intersection_area(rect(0, 0, 2, 2), rect(1, 1, 3, 3)), 1.0, 1e-12);

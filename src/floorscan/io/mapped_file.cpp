@@ -14,7 +14,8 @@ namespace floorscan::io {
 
 MappedFile::MappedFile(const std::string& path) : path_(path) {
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) throw InputError("io", path, "", std::string("cannot open file: ") + std::strerror(errno));
+    if (fd < 0)
+        throw InputError("io", path, "", std::string("cannot open file: ") + std::strerror(errno));
     struct stat st {};
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
         ::close(fd);

@@ -14,9 +14,12 @@ using nlohmann::json;
 
 const char* opening_type_name(OpeningType type) {
     switch (type) {
-        case OpeningType::kDoor: return "door";
-        case OpeningType::kWindow: return "window";
-        case OpeningType::kOpening: return "opening";
+        case OpeningType::kDoor:
+            return "door";
+        case OpeningType::kWindow:
+            return "window";
+        case OpeningType::kOpening:
+            return "opening";
     }
     return "opening";
 }
@@ -39,7 +42,8 @@ double polygon_area(const std::vector<Vec2>& polygon) {
 
 double polygon_perimeter(const std::vector<Vec2>& polygon) {
     double sum = 0;
-    for (std::size_t i = 0, n = polygon.size(); i < n; ++i) sum += (polygon[(i + 1) % n] - polygon[i]).norm();
+    for (std::size_t i = 0, n = polygon.size(); i < n; ++i)
+        sum += (polygon[(i + 1) % n] - polygon[i]).norm();
     return sum;
 }
 
@@ -132,12 +136,15 @@ json matrix(const Mat3& m) {
     return rows;
 }
 
-[[noreturn]] void missing(const std::string& source, const std::string& where, const std::string& what) {
+[[noreturn]] void missing(const std::string& source, const std::string& where,
+                          const std::string& what) {
     throw FormatError("model", source, where, what);
 }
 
-const json& field(const json& j, const char* key, const std::string& source, const std::string& where) {
-    if (!j.is_object() || !j.contains(key)) missing(source, where, std::string("missing field \"") + key + "\"");
+const json& field(const json& j, const char* key, const std::string& source,
+                  const std::string& where) {
+    if (!j.is_object() || !j.contains(key))
+        missing(source, where, std::string("missing field \"") + key + "\"");
     return j.at(key);
 }
 
@@ -166,39 +173,58 @@ json to_json(const FloorPlan& plan) {
         for (const auto& r : level.rooms) {
             json poly = json::array();
             for (const auto& p : r.polygon) poly.push_back(point(p));
-            rooms.push_back({{"id", r.id}, {"name", r.name}, {"polygon", poly}, {"area_m2", r.area_m2},
-                             {"perimeter_m", r.perimeter_m}, {"width_m", r.width_m},
-                             {"length_m", r.length_m}, {"ceiling_height_m", r.ceiling_height_m},
-                             {"ceiling_min_m", r.ceiling_min_m}, {"ceiling_max_m", r.ceiling_max_m}});
+            rooms.push_back({{"id", r.id},
+                             {"name", r.name},
+                             {"polygon", poly},
+                             {"area_m2", r.area_m2},
+                             {"perimeter_m", r.perimeter_m},
+                             {"width_m", r.width_m},
+                             {"length_m", r.length_m},
+                             {"ceiling_height_m", r.ceiling_height_m},
+                             {"ceiling_min_m", r.ceiling_min_m},
+                             {"ceiling_max_m", r.ceiling_max_m}});
         }
         json walls = json::array();
         for (const auto& w : level.walls) {
-            walls.push_back({{"id", w.id}, {"start", point(w.start)}, {"end", point(w.end)},
+            walls.push_back({{"id", w.id},
+                             {"start", point(w.start)},
+                             {"end", point(w.end)},
                              {"length_m", w.length_m()},
                              {"thickness_m", w.thickness_m ? json(*w.thickness_m) : json(nullptr)},
-                             {"height_m", w.height_m}, {"observed_fraction", w.observed_fraction}});
+                             {"height_m", w.height_m},
+                             {"observed_fraction", w.observed_fraction}});
         }
         json openings = json::array();
         for (const auto& o : level.openings) {
-            openings.push_back({{"id", o.id}, {"type", opening_type_name(o.type)}, {"wall", o.wall},
-                                {"center", point(o.center)}, {"width_m", o.width_m},
-                                {"bottom_m", o.bottom_m}, {"top_m", o.top_m}});
+            openings.push_back({{"id", o.id},
+                                {"type", opening_type_name(o.type)},
+                                {"wall", o.wall},
+                                {"center", point(o.center)},
+                                {"width_m", o.width_m},
+                                {"bottom_m", o.bottom_m},
+                                {"top_m", o.top_m}});
         }
-        levels.push_back({{"name", level.name}, {"floor_z", level.floor_z}, {"ceiling_z", level.ceiling_z},
-                          {"rooms", rooms}, {"walls", walls}, {"openings", openings}});
+        levels.push_back({{"name", level.name},
+                          {"floor_z", level.floor_z},
+                          {"ceiling_z", level.ceiling_z},
+                          {"rooms", rooms},
+                          {"walls", walls},
+                          {"openings", openings}});
     }
     json seconds = json::object();
     for (const auto& [name, s] : plan.seconds) seconds[name] = s;
     const auto& t = plan.frame.translation;
-    json out = {{"schema", plan.schema},
-                {"units", "m"},
-                {"input", plan.input},
-                {"frame", {{"rotation", matrix(plan.frame.rotation)},
-                           {"scale_to_m", plan.frame.scale_to_m},
-                           {"translation", {t.x(), t.y(), t.z()}}}},
-                {"levels", levels},
-                {"stats", {{"points_in", plan.points_in}, {"points_used", plan.points_used},
-                           {"seconds", seconds}}}};
+    json out = {
+        {"schema", plan.schema},
+        {"units", "m"},
+        {"input", plan.input},
+        {"frame",
+         {{"rotation", matrix(plan.frame.rotation)},
+          {"scale_to_m", plan.frame.scale_to_m},
+          {"translation", {t.x(), t.y(), t.z()}}}},
+        {"levels", levels},
+        {"stats",
+         {{"points_in", plan.points_in}, {"points_used", plan.points_used}, {"seconds", seconds}}}};
     for (const auto& [key, value] : plan.extra.items()) out[key] = value;
     return out;
 }
@@ -212,15 +238,21 @@ FloorPlan plan_from_json(const json& j, const std::string& source) {
         const json& f = j.at("frame");
         if (f.contains("rotation")) {
             const json& r = f.at("rotation");
-            if (!r.is_array() || r.size() != 3) missing(source, "frame.rotation", "expected a 3x3 matrix");
+            if (!r.is_array() || r.size() != 3)
+                missing(source, "frame.rotation", "expected a 3x3 matrix");
             for (int row = 0; row < 3; ++row) {
-                if (!r[row].is_array() || r[row].size() != 3) missing(source, "frame.rotation", "expected a 3x3 matrix");
-                for (int col = 0; col < 3; ++col) plan.frame.rotation(row, col) = r[row][col].get<double>();
+                if (!r[row].is_array() || r[row].size() != 3)
+                    missing(source, "frame.rotation", "expected a 3x3 matrix");
+                for (int col = 0; col < 3; ++col)
+                    plan.frame.rotation(row, col) = r[row][col].get<double>();
             }
         }
-        if (f.contains("scale_to_m")) plan.frame.scale_to_m = number(f, "scale_to_m", source, "frame");
-        if (f.contains("translation") && f.at("translation").is_array() && f.at("translation").size() == 3) {
-            for (int i = 0; i < 3; ++i) plan.frame.translation[i] = f.at("translation")[i].get<double>();
+        if (f.contains("scale_to_m"))
+            plan.frame.scale_to_m = number(f, "scale_to_m", source, "frame");
+        if (f.contains("translation") && f.at("translation").is_array() &&
+            f.at("translation").size() == 3) {
+            for (int i = 0; i < 3; ++i)
+                plan.frame.translation[i] = f.at("translation")[i].get<double>();
         }
     }
     const json& levels = field(j, "levels", source, "");
@@ -242,9 +274,11 @@ FloorPlan plan_from_json(const json& j, const std::string& source) {
                 room.name = text(rj, "name", room.id);
                 const json& poly = field(rj, "polygon", source, rw);
                 for (std::size_t k = 0; k < poly.size(); ++k) {
-                    room.polygon.push_back(read_point(poly[k], source, rw + ".polygon[" + std::to_string(k) + "]"));
+                    room.polygon.push_back(
+                        read_point(poly[k], source, rw + ".polygon[" + std::to_string(k) + "]"));
                 }
-                if (room.polygon.size() < 3) missing(source, rw, "a room polygon needs at least 3 points");
+                if (room.polygon.size() < 3)
+                    missing(source, rw, "a room polygon needs at least 3 points");
                 finish_room_geometry(room);
                 room.ceiling_height_m = rj.value("ceiling_height_m", 0.0);
                 room.ceiling_min_m = rj.value("ceiling_min_m", room.ceiling_height_m);
@@ -299,7 +333,8 @@ FloorPlan plan_from_json(const json& j, const std::string& source) {
     }
     static const char* kKnown[] = {"schema", "units", "input", "frame", "levels", "stats"};
     for (const auto& [key, value] : j.items()) {
-        if (std::find(std::begin(kKnown), std::end(kKnown), key) == std::end(kKnown)) plan.extra[key] = value;
+        if (std::find(std::begin(kKnown), std::end(kKnown), key) == std::end(kKnown))
+            plan.extra[key] = value;
     }
     return plan;
 }

@@ -22,8 +22,8 @@ struct Room {
     std::vector<Vec2> polygon;  // interior boundary, counter-clockwise, not closed (last != first)
     double area_m2 = 0;
     double perimeter_m = 0;
-    double width_m = 0;   // shorter side of the minimum-area enclosing rectangle
-    double length_m = 0;  // longer side
+    double width_m = 0;           // shorter side of the minimum-area enclosing rectangle
+    double length_m = 0;          // longer side
     double ceiling_height_m = 0;  // median floor-to-ceiling height
     double ceiling_min_m = 0;
     double ceiling_max_m = 0;

@@ -26,15 +26,17 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RoomOptions, cell, free_close_cells, wall_ext
                                    snap_angle_deg, corridor_max_width, corridor_min_aspect,
                                    open_side_reach, open_side_clip, min_lobe_face, lobe_fill)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OpeningOptions, cell, face_distance, min_door_width,
-                                   max_door_width, min_door_height, max_door_height, min_window_width,
-                                   min_sill, occluder_depth, recess, max_recess, min_fill)
+                                   max_door_width, min_door_height, max_door_height,
+                                   min_window_width, min_sill, occluder_depth, recess, max_recess,
+                                   min_fill)
 }  // namespace floorscan::rooms
 
 namespace floorscan::plan {
 
 void PlanOptions::validate() const {
     load.validate();
-    if (!(voxel > 0 && voxel <= 0.1)) throw UsageError("plan", "", "", "voxel must be in (0, 0.1] m");
+    if (!(voxel > 0 && voxel <= 0.1))
+        throw UsageError("plan", "", "", "voxel must be in (0, 0.1] m");
     outliers.validate();
     normals.validate();
     level.validate();
@@ -47,11 +49,16 @@ void PlanOptions::validate() const {
 }
 
 nlohmann::json to_json(const PlanOptions& options) {
-    return {{"load", options.load},         {"voxel_m", options.voxel},
-            {"outliers", options.outliers}, {"normals", options.normals},
-            {"level", options.level},       {"walls", options.walls},
-            {"rooms", options.rooms},       {"openings", options.openings},
-            {"display_units", options.display_units}, {"render", options.render},
+    return {{"load", options.load},
+            {"voxel_m", options.voxel},
+            {"outliers", options.outliers},
+            {"normals", options.normals},
+            {"level", options.level},
+            {"walls", options.walls},
+            {"rooms", options.rooms},
+            {"openings", options.openings},
+            {"display_units", options.display_units},
+            {"render", options.render},
             {"debug", options.debug}};
 }
 

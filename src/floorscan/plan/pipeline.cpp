@@ -55,10 +55,12 @@ cv::Mat to_rgb_labels(const cv::Mat& labels, const cv::Mat& walls) {
                 double x = 1 - std::abs(std::fmod(h, 2.0) - 1);
                 double rgb[3] = {0, 0, 0};
                 int sector = static_cast<int>(h);
-                const int map[6][3] = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1}, {2, 1, 0}, {1, 2, 0}, {0, 2, 1}};
+                const int map[6][3] = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1},
+                                       {2, 1, 0}, {1, 2, 0}, {0, 2, 1}};
                 rgb[map[sector][0]] = 1;
                 rgb[map[sector][1]] = x;
-                for (int ch = 0; ch < 3; ++ch) px[ch] = static_cast<std::uint8_t>(100 + 130 * rgb[ch]);
+                for (int ch = 0; ch < 3; ++ch)
+                    px[ch] = static_cast<std::uint8_t>(100 + 130 * rgb[ch]);
             }
         }
     }
@@ -72,7 +74,8 @@ void debug_faces_image(const Debug& debug, const std::string& name, const walls:
     for (const auto& f : faces) {
         cv::line(img, free.pixel_of(f.start()), free.pixel_of(f.end()), cv::Scalar(200, 0, 0), 2);
         Vec2d mid = 0.5 * (f.start() + f.end());
-        cv::line(img, free.pixel_of(mid), free.pixel_of(mid + 0.15 * f.normal), cv::Scalar(0, 0, 200), 1);
+        cv::line(img, free.pixel_of(mid), free.pixel_of(mid + 0.15 * f.normal),
+                 cv::Scalar(0, 0, 200), 1);
     }
     write_png(debug.path(name), img);
 }
@@ -83,8 +86,9 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     plan.points_used = cloud.size();
     log::verbose(log::str(cloud.size(), " points after downsampling and outlier removal"));
     if (cloud.size() < 100) {
-        throw ProcessingError("plan", "", "", log::str("only ", cloud.size(),
-                                                       " points after filtering: nothing to plan"));
+        throw ProcessingError(
+            "plan", "", "",
+            log::str("only ", cloud.size(), " points after filtering: nothing to plan"));
     }
     steps.run("normals", [&] { cloud::estimate_normals(cloud, options.normals); });
     auto levelled = steps.run("level", [&] { return cloud::level_cloud(cloud, options.level); });
@@ -93,8 +97,8 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     log::verbose(log::str("levelled by ", levelled.tilt_deg, " deg; ", levelled.storeys.size(),
                           " storey(s)"));
     for (const auto& s : levelled.storeys) {
-        log::verbose(log::str("  floor ", s.floor_z, " m, ceiling ", s.ceiling_z, " m (", s.ceiling_low_z,
-                              " to ", s.ceiling_high_z, ")"));
+        log::verbose(log::str("  floor ", s.floor_z, " m, ceiling ", s.ceiling_z, " m (",
+                              s.ceiling_low_z, " to ", s.ceiling_high_z, ")"));
     }
 
     struct StoreyWork {
@@ -117,11 +121,12 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
         for (std::size_t k = 0; k < work.size(); ++k) {
             StoreyWork& w = work[k];
             w.storey = levelled.storeys[k];
-            auto points = walls::vertical_points(cloud, w.storey.floor_z + 0.05, w.storey.ceiling_high_z,
-                                                 options.walls.vertical_max_nz);
+            auto points =
+                walls::vertical_points(cloud, w.storey.floor_z + 0.05, w.storey.ceiling_high_z,
+                                       options.walls.vertical_max_nz);
             w.directions = walls::dominant_directions(points, options.walls);
-            walls::FreeSpaceInput fin{&cloud, w.storey.floor_z, w.storey.ceiling_low_z,
-                                      w.storey.ceiling_high_z, lo, hi};
+            walls::FreeSpaceInput fin{
+                &cloud, w.storey.floor_z, w.storey.ceiling_low_z, w.storey.ceiling_high_z, lo, hi};
             walls::Raster side_free = walls::free_space(fin, options.walls.side_cell, 1);
             walls::Raster horizontal = walls::horizontal_counts(fin, 0.05);
             w.rays = walls::ray_free_space(fin, viewpoint, options.rooms.cell);
@@ -140,8 +145,11 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
                                    w.storey.floor_z,
                                    w.storey.ceiling_low_z};
             w.faces = walls::detect_faces(input, options.walls, &w.directions);
-            w.walls = walls::build_walls(w.faces, w.storey.ceiling_z - w.storey.floor_z, options.walls);
-            if (debug.on()) debug_faces_image(debug, log::str("level", k + 1, "_faces.png"), side_free, w.faces);
+            w.walls =
+                walls::build_walls(w.faces, w.storey.ceiling_z - w.storey.floor_z, options.walls);
+            if (debug.on())
+                debug_faces_image(debug, log::str("level", k + 1, "_faces.png"), side_free,
+                                  w.faces);
             std::string angles;
             for (const auto& d : w.directions) angles += log::str(" ", d.angle * 180 / M_PI);
             log::verbose(log::str("storey ", k + 1, ": directions (deg)", angles, "; ",
@@ -151,9 +159,10 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     steps.run("rooms", [&] {
         for (std::size_t k = 0; k < work.size(); ++k) {
             StoreyWork& w = work[k];
-            walls::FreeSpaceInput fin{&cloud, w.storey.floor_z, w.storey.ceiling_low_z,
-                                      w.storey.ceiling_high_z, lo, hi};
-            walls::Raster free = walls::free_space(fin, options.rooms.cell, options.rooms.free_close_cells);
+            walls::FreeSpaceInput fin{
+                &cloud, w.storey.floor_z, w.storey.ceiling_low_z, w.storey.ceiling_high_z, lo, hi};
+            walls::Raster free =
+                walls::free_space(fin, options.rooms.cell, options.rooms.free_close_cells);
             if (w.rays.single_viewpoint) free.image |= w.rays.free.image;
             const Vec2d viewpoint_in_plan = viewpoint.head<2>();
             w.rooms = rooms::segment_rooms(w.faces, w.directions, free, options.rooms,
@@ -193,12 +202,16 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
         rooms += level.rooms.size();
     }
     if (walls == 0) {
-        throw ProcessingError("plan", "", "", "no walls found: not an indoor scan, or walls too sparse");
+        throw ProcessingError("plan", "", "",
+                              "no walls found: not an indoor scan, or walls too sparse");
     }
     if (rooms == 0) {
-        throw ProcessingError("plan", "", "", log::str(
-            walls, " wall(s) but no closed room: the walls do not enclose a space (a single wall, "
-            "or an open or partial scan)"));
+        throw ProcessingError(
+            "plan", "", "",
+            log::str(
+                walls,
+                " wall(s) but no closed room: the walls do not enclose a space (a single wall, "
+                "or an open or partial scan)"));
     }
     return plan;
 }
@@ -213,10 +226,12 @@ void remove_quietly(const std::string& dir) {
 model::FloorPlan plan_from_cloud(PointCloud cloud, const PlanOptions& options) {
     options.validate();
     StepRunner steps(kSteps);
-    PointCloud sampled = steps.run("downsample", [&] { return cloud::voxel_downsample(cloud, options.voxel); });
+    PointCloud sampled =
+        steps.run("downsample", [&] { return cloud::voxel_downsample(cloud, options.voxel); });
     std::uint64_t points_in = cloud.size();
     cloud = PointCloud();
-    auto keep = steps.run("outliers", [&] { return cloud::inlier_indices(sampled, options.outliers); });
+    auto keep =
+        steps.run("outliers", [&] { return cloud::inlier_indices(sampled, options.outliers); });
     sampled = sampled.select(keep);
     model::FloorPlan plan = plan_levelled(sampled, options, steps, Debug{});
     plan.points_in = points_in;
@@ -224,7 +239,8 @@ model::FloorPlan plan_from_cloud(PointCloud cloud, const PlanOptions& options) {
     return plan;
 }
 
-model::FloorPlan run_plan(const std::string& input, const std::string& out_dir, const PlanOptions& options) {
+model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
+                          const PlanOptions& options) {
     options.validate();
     Stopwatch total;
     std::error_code ec;
@@ -232,7 +248,8 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir, 
     if (ec || !fs::is_directory(out_dir)) {
         throw OutputError("plan", out_dir, "", "cannot create the output folder");
     }
-    const std::string staging = (fs::path(out_dir) / (".plan-staging-" + std::to_string(getpid()))).string();
+    const std::string staging =
+        (fs::path(out_dir) / (".plan-staging-" + std::to_string(getpid()))).string();
     remove_quietly(staging);
     fs::create_directories(staging);
     struct Cleanup {
@@ -251,10 +268,12 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir, 
     cloud::LoadOptions load = options.load;
     load.voxel_m = options.voxel;
     load.estimate_spacing = false;  // the plan steps do not use it
-    cloud::LoadedScan scan = steps.run("read and downsample", [&] { return cloud::load_scan(input, load); });
+    cloud::LoadedScan scan =
+        steps.run("read and downsample", [&] { return cloud::load_scan(input, load); });
     PointCloud& cloud = scan.cloud;
     if (debug.on()) io::write_ply(debug.path("cloud_downsampled.ply"), cloud);
-    auto keep = steps.run("outliers", [&] { return cloud::inlier_indices(cloud, options.outliers); });
+    auto keep =
+        steps.run("outliers", [&] { return cloud::inlier_indices(cloud, options.outliers); });
     cloud = cloud.select(keep);
 
     model::FloorPlan plan;
@@ -297,15 +316,19 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir, 
 
     // Everything exists: move it into place (plan.json last, so its presence means complete).
     std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(staging)) names.push_back(entry.path().filename().string());
+    for (const auto& entry : fs::directory_iterator(staging))
+        names.push_back(entry.path().filename().string());
     std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) {
-        return (a == "plan.json") < (b == "plan.json") || ((a == "plan.json") == (b == "plan.json") && a < b);
+        return (a == "plan.json") < (b == "plan.json") ||
+               ((a == "plan.json") == (b == "plan.json") && a < b);
     });
     for (const auto& name : names) {
         fs::path target = fs::path(out_dir) / name;
         if (fs::is_directory(target)) fs::remove_all(target);
         fs::rename(fs::path(staging) / name, target, ec);
-        if (ec) throw OutputError("plan", target.string(), "", "cannot move the output into place: " + ec.message());
+        if (ec)
+            throw OutputError("plan", target.string(), "",
+                              "cannot move the output into place: " + ec.message());
     }
     return plan;
 }

@@ -15,9 +15,7 @@ namespace {
 
 using cloud::SyntheticScene;
 
-Vec2d rotated(const Vec2d& p, double deg) {
-    return Eigen::Rotation2Dd(deg * M_PI / 180) * p;
-}
+Vec2d rotated(const Vec2d& p, double deg) { return Eigen::Rotation2Dd(deg * M_PI / 180) * p; }
 
 // Largest distance from each expected corner to the nearest polygon vertex.
 double corner_error(const std::vector<Vec2d>& polygon, const std::vector<Vec2d>& expected) {
@@ -174,7 +172,8 @@ TEST(Pipeline, SingleWallIsAClearError) {
 
 TEST(Pipeline, FlatCloudWithoutWallsIsAClearError) {
     PointCloud cloud;
-    for (int i = 0; i < 40000; ++i) cloud.positions.emplace_back((i % 200) * 0.03f, (i / 200) * 0.03f, 0.0f);
+    for (int i = 0; i < 40000; ++i)
+        cloud.positions.emplace_back((i % 200) * 0.03f, (i / 200) * 0.03f, 0.0f);
     try {
         plan_from_cloud(cloud, quiet_options());
         FAIL() << "expected a ProcessingError";
@@ -193,7 +192,8 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     options.debug = true;
     model::FloorPlan plan = run_plan(dir + "/scan.ply", dir + "/plan", options);
     ASSERT_EQ(plan.levels.size(), 1u);
-    for (const char* name : {"plan.json", "options.json", "plan.svg", "plan.png", "plan.pdf", "plan.dxf"}) {
+    for (const char* name :
+         {"plan.json", "options.json", "plan.svg", "plan.png", "plan.pdf", "plan.dxf"}) {
         EXPECT_TRUE(std::filesystem::exists(dir + "/plan/" + name)) << name;
     }
     EXPECT_TRUE(std::filesystem::exists(dir + "/plan/debug/level1_rooms.png"));
@@ -202,7 +202,8 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     EXPECT_NEAR(loaded.levels[0].rooms[0].area_m2, 10.5, 0.2);
 
     PointCloud flat;
-    for (int i = 0; i < 40000; ++i) flat.positions.emplace_back((i % 200) * 0.03f, (i / 200) * 0.03f, 0.0f);
+    for (int i = 0; i < 40000; ++i)
+        flat.positions.emplace_back((i % 200) * 0.03f, (i / 200) * 0.03f, 0.0f);
     io::write_ply(dir + "/flat.ply", flat);
     EXPECT_THROW(run_plan(dir + "/flat.ply", dir + "/bad", options), ProcessingError);
     // Only the debug folder, which shows why, is left; no plan output at all.
@@ -213,9 +214,9 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
 
 // The only room of the first level of a real scan's plan.
 model::Room only_room_of(const std::string& relative) {
-    model::FloorPlan plan = run_plan(testing::shared_data(relative),
-                                     testing::temp_dir(relative.substr(relative.rfind('/') + 1)),
-                                     quiet_options());
+    model::FloorPlan plan =
+        run_plan(testing::shared_data(relative),
+                 testing::temp_dir(relative.substr(relative.rfind('/') + 1)), quiet_options());
     EXPECT_EQ(plan.levels.size(), 1u);
     if (!plan.levels.empty()) {
         EXPECT_EQ(plan.levels[0].rooms.size(), 1u) << relative;

@@ -59,8 +59,8 @@ void summarize(SensorReport& report, const AnalysisOptions& options) {
         bias.push_back(d.systematic_error_mm);
         if (d.tilt_deg > options.tilt_warn_deg) {
             report.warnings.push_back("wall tilted " + log::str(std::round(d.tilt_deg * 10) / 10) +
-                                      " deg at " + log::str(d.distance_mm) +
-                                      " mm (more than " + log::str(options.tilt_warn_deg) +
+                                      " deg at " + log::str(d.distance_mm) + " mm (more than " +
+                                      log::str(options.tilt_warn_deg) +
                                       "): align the sensor with the wall");
         }
     }
@@ -130,7 +130,8 @@ std::vector<SensorReport> analyze_input(const std::string& input,
             r.intrinsics = intr;
             r.intrinsics_source = source;
             if (!intr.known) {
-                log::warn("sensor: " + spec.sensor + ": no intrinsics in the input, using " + source);
+                log::warn("sensor: " + spec.sensor + ": no intrinsics in the input, using " +
+                          source);
                 r.warnings.push_back("no intrinsics in the input: deprojection uses " + source);
             }
         }

@@ -30,7 +30,8 @@ depth::Intrinsics default_intrinsics(const std::string& sensor, int width, int h
                                      std::string* source);
 
 // Analyses every series of INPUT (see depth::discover_series), one report per sensor.
-std::vector<SensorReport> analyze_input(const std::string& input, const depth::InputOptions& input_options,
+std::vector<SensorReport> analyze_input(const std::string& input,
+                                        const depth::InputOptions& input_options,
                                         const AnalysisOptions& options, bool keep_images = true);
 
 // Fits the models and the usable range over the distances of `report` (called by analyze_input).

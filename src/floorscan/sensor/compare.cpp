@@ -43,7 +43,8 @@ CompareRow summarize_metrics(const nlohmann::json& m, const std::string& source,
                              const CompareThresholds& t) {
     if (!m.is_object() || m.value("schema", "") != "floorscan.sensor/1" ||
         !m.contains("distances") || !m["distances"].is_array() || m["distances"].empty()) {
-        throw FormatError("sensor", source, "", "not a floorscan.sensor/1 metrics.json with distances");
+        throw FormatError("sensor", source, "",
+                          "not a floorscan.sensor/1 metrics.json with distances");
     }
     CompareRow r;
     r.source = source;
@@ -90,12 +91,15 @@ CompareRow summarize_metrics(const nlohmann::json& m, const std::string& source,
     auto say = [&](bool ok, const std::string& good, const std::string& bad) {
         r.reasons.push_back(ok ? good : bad);
     };
-    say(acc_ok, "accuracy within " + fmt(t.max_accuracy_pct) + " % (worst " + fmt(r.worst_offset_pct, 2) + " %)",
-        "accuracy: offset " + fmt(r.worst_offset_pct, 2) + " % at " + fmt(r.worst_offset_distance_mm, 0) +
-            " mm exceeds " + fmt(t.max_accuracy_pct) + " %");
+    say(acc_ok,
+        "accuracy within " + fmt(t.max_accuracy_pct) + " % (worst " + fmt(r.worst_offset_pct, 2) +
+            " %)",
+        "accuracy: offset " + fmt(r.worst_offset_pct, 2) + " % at " +
+            fmt(r.worst_offset_distance_mm, 0) + " mm exceeds " + fmt(t.max_accuracy_pct) + " %");
     say(noisy_ok, "noisy pixels " + fmt(r.mean_noisy_pct) + " % <= " + fmt(t.max_noisy_pct) + " %",
-        "noise: " + fmt(r.mean_noisy_pct) + " % of pixels vary by more than the noisy threshold (limit " +
-            fmt(t.max_noisy_pct) + " %)");
+        "noise: " + fmt(r.mean_noisy_pct) +
+            " % of pixels vary by more than the noisy threshold (limit " + fmt(t.max_noisy_pct) +
+            " %)");
     say(range_ok, "usable to " + fmt(r.usable_range_mm / 1000, 2) + " m",
         "range: usable only to " + fmt(r.usable_range_mm / 1000, 2) + " m, needs " +
             fmt(t.min_usable_range_mm / 1000, 2) + " m");
@@ -122,7 +126,8 @@ std::vector<CompareRow> compare_sensors(const std::vector<std::string>& files,
     auto failures = [](const CompareRow& r) {
         int n = 0;
         for (const auto& s : r.reasons) {
-            n += s.rfind("accuracy:", 0) == 0 || s.rfind("noise:", 0) == 0 || s.rfind("range:", 0) == 0;
+            n += s.rfind("accuracy:", 0) == 0 || s.rfind("noise:", 0) == 0 ||
+                 s.rfind("range:", 0) == 0;
         }
         return n;
     };
@@ -140,7 +145,8 @@ std::vector<CompareRow> compare_sensors(const std::vector<std::string>& files,
 
 std::string compare_markdown(const std::vector<CompareRow>& rows, const CompareThresholds& t) {
     std::ostringstream out;
-    out << "| rank | sensor | distances (mm) | zero px (%) | noisy px (%) | avg range (mm) | clean range (mm) "
+    out << "| rank | sensor | distances (mm) | zero px (%) | noisy px (%) | avg range (mm) | clean "
+           "range (mm) "
            "| mean abs offset (%) | worst offset (%) | fill (%) | plane RMS (%) | sigma 1 m (mm) "
            "| sigma 3 m (mm) | usable to (m) | verdict |\n"
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -154,9 +160,9 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, const CompareT
             << fmt(r.sigma_at_3m_mm, 2) << " | " << fmt(r.usable_range_mm / 1000, 2) << " | "
             << (r.pass ? "PASS" : "FAIL") << " |\n";
     }
-    out << "\nThresholds: accuracy within " << fmt(t.max_accuracy_pct) << " %, noisy pixels <= "
-        << fmt(t.max_noisy_pct) << " %, usable range >= " << fmt(t.min_usable_range_mm / 1000, 2)
-        << " m.\n\n";
+    out << "\nThresholds: accuracy within " << fmt(t.max_accuracy_pct)
+        << " %, noisy pixels <= " << fmt(t.max_noisy_pct)
+        << " %, usable range >= " << fmt(t.min_usable_range_mm / 1000, 2) << " m.\n\n";
     for (const auto& r : rows) {
         out << "- " << r.sensor << ": " << (r.pass ? "PASS" : "FAIL") << " - ";
         for (std::size_t i = 0; i < r.reasons.size(); ++i) out << (i ? "; " : "") << r.reasons[i];
@@ -168,13 +174,17 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, const CompareT
 nlohmann::json compare_json(const std::vector<CompareRow>& rows, const CompareThresholds& t) {
     nlohmann::json j;
     j["schema"] = "floorscan.sensor-compare/1";
-    j["thresholds"] = {{"max_accuracy_pct", t.max_accuracy_pct}, {"max_noisy_pct", t.max_noisy_pct},
+    j["thresholds"] = {{"max_accuracy_pct", t.max_accuracy_pct},
+                       {"max_noisy_pct", t.max_noisy_pct},
                        {"min_usable_range_mm", t.min_usable_range_mm}};
     j["sensors"] = nlohmann::json::array();
     auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
     for (const auto& r : rows) {
-        j["sensors"].push_back({{"rank", r.rank}, {"sensor", r.sensor}, {"source", r.source},
-                                {"pass", r.pass}, {"reasons", r.reasons},
+        j["sensors"].push_back({{"rank", r.rank},
+                                {"sensor", r.sensor},
+                                {"source", r.source},
+                                {"pass", r.pass},
+                                {"reasons", r.reasons},
                                 {"mean_noisy_pct", num(r.mean_noisy_pct)},
                                 {"worst_offset_pct", num(r.worst_offset_pct)},
                                 {"mean_abs_offset_clean_pct", num(r.mean_abs_offset_clean_pct)},

@@ -29,7 +29,8 @@ void AnalysisOptions::validate() const {
     if (!(noisy_range_mm > 0)) bad("the noisy-pixel range threshold must be positive");
     if (!(roi_fraction > 0 && roi_fraction <= 1)) bad("the ROI fraction must be in (0, 1]");
     if (!(trim_fraction >= 0 && trim_fraction < 0.5)) bad("the plane-fit trim must be in [0, 0.5)");
-    if (!(usable_fill_pct >= 0 && usable_fill_pct <= 100)) bad("the usable fill rate must be 0-100 %");
+    if (!(usable_fill_pct >= 0 && usable_fill_pct <= 100))
+        bad("the usable fill rate must be 0-100 %");
     if (!(usable_accuracy_pct > 0)) bad("the usable accuracy must be positive");
     if (quantization_patch < 2) bad("the quantisation patch must be at least 2 pixels");
 }
@@ -91,7 +92,8 @@ SeriesAccumulator::SeriesAccumulator(double distance_mm, const depth::Intrinsics
                                      const AnalysisOptions& options)
     : distance_mm_(distance_mm), intr_(intrinsics), opt_(options) {
     opt_.validate();
-    if (!(distance_mm > 0)) throw UsageError("sensor", "", "", "the true distance must be positive");
+    if (!(distance_mm > 0))
+        throw UsageError("sensor", "", "", "the true distance must be positive");
 }
 
 void SeriesAccumulator::init(int width, int height) {

@@ -36,14 +36,14 @@ struct DistanceMetrics {
     int frames = 0, width = 0, height = 0;
 
     // The dissertation's set, over the whole image, per-pixel over valid (non-zero) samples.
-    double zero_pixels_pct = 0;       // zero samples / (pixels x frames)
-    double never_valid_pct = 0;       // pixels without any valid sample
-    double noisy_pixels_pct = 0;      // pixels with range > noisy_range_mm, of pixels with >= 2 samples
-    double mean_depth_mm = 0;         // mean over pixels of the per-pixel temporal mean
-    double mean_depth_clean_mm = 0;   // same without noisy pixels
-    double offset_pct = 0;            // (mean_depth - GT) / GT x 100
+    double zero_pixels_pct = 0;   // zero samples / (pixels x frames)
+    double never_valid_pct = 0;   // pixels without any valid sample
+    double noisy_pixels_pct = 0;  // pixels with range > noisy_range_mm, of pixels with >= 2 samples
+    double mean_depth_mm = 0;     // mean over pixels of the per-pixel temporal mean
+    double mean_depth_clean_mm = 0;  // same without noisy pixels
+    double offset_pct = 0;           // (mean_depth - GT) / GT x 100
     double offset_clean_pct = 0;
-    double avg_range_mm = 0;          // mean per-pixel range (max - min)
+    double avg_range_mm = 0;  // mean per-pixel range (max - min)
     double avg_range_clean_mm = 0;
     std::array<double, kRangeBins> range_bins_pct{};
 
@@ -51,15 +51,15 @@ struct DistanceMetrics {
     double fill_rate_pct = 0;
     double plane_fit_rms_mm = 0;
     double plane_fit_rms_pct = 0;
-    double z_accuracy_pct = 0;        // median signed error along the plane normal / GT x 100
+    double z_accuracy_pct = 0;  // median signed error along the plane normal / GT x 100
     double z_accuracy_mm = 0;
-    double subpixel_rms_px = -1;      // -1 when baseline or focal length is unknown
-    double temporal_noise_pct = 0;    // median over ROI pixels of std / mean x 100
-    double tilt_deg = 0;              // angle between the fitted plane normal and the optical axis
+    double subpixel_rms_px = -1;    // -1 when baseline or focal length is unknown
+    double temporal_noise_pct = 0;  // median over ROI pixels of std / mean x 100
+    double tilt_deg = 0;            // angle between the fitted plane normal and the optical axis
 
     // Systematic and random error in the ROI.
-    double systematic_error_mm = 0;   // mean of per-pixel temporal means - GT
-    double temporal_std_mm = 0;       // RMS of per-pixel temporal std (sample std, n - 1)
+    double systematic_error_mm = 0;  // mean of per-pixel temporal means - GT
+    double temporal_std_mm = 0;      // RMS of per-pixel temporal std (sample std, n - 1)
     double temporal_std_median_mm = 0;
     double random_error_mm = 0;       // = temporal_std_mm, quantisation included (as published)
     double quantization_step_mm = 0;  // median gap between distinct depth levels (0 = continuous)
@@ -90,7 +90,7 @@ private:
     std::uint64_t zero_samples_ = 0;
     std::vector<std::uint16_t> count_;
     std::vector<float> ref_, min_, max_;
-    std::vector<double> sum_, sum2_;  // of (v - ref), per pixel
+    std::vector<double> sum_, sum2_;   // of (v - ref), per pixel
     std::vector<float> patch_values_;  // for the quantisation step
     // Per-frame DQT sums.
     double fill_sum_ = 0, rms_sum_ = 0, zacc_sum_ = 0, subpx_sum_ = 0, tilt_sum_ = 0;
@@ -106,7 +106,8 @@ struct Polynomial {
     double rms = 0;
     double operator()(double x) const { return c[0] + c[1] * x + c[2] * x * x; }
 };
-Polynomial fit_polynomial(const std::vector<double>& x, const std::vector<double>& y, int degree = 2);
+Polynomial fit_polynomial(const std::vector<double>& x, const std::vector<double>& y,
+                          int degree = 2);
 
 // Median gap between consecutive distinct values (0 when values are continuous: more than half of
 // them distinct, or fewer than two levels).

@@ -68,7 +68,7 @@ TEST(SeriesAccumulator, DissertationMetricsOnKnownFrames) {
     EXPECT_NEAR(m.never_valid_pct, 1.0, 1e-9);
     // 98 pixels have >= 2 samples: two are noisy (range 40 and 3200).
     EXPECT_NEAR(m.noisy_pixels_pct, 100.0 * 2 / 98, 1e-9);
-    EXPECT_NEAR(m.range_bins_pct[0], 100.0 / 98, 1e-9);        // the 3500 pixel
+    EXPECT_NEAR(m.range_bins_pct[0], 100.0 / 98, 1e-9);  // the 3500 pixel
     EXPECT_NEAR(m.range_bins_pct[1], 100.0 * 95 / 98, 1e-9);
     EXPECT_NEAR(m.range_bins_pct[9], 100.0 * 2 / 98, 1e-9);
     double bin_sum = std::accumulate(m.range_bins_pct.begin(), m.range_bins_pct.end(), 0.0);
@@ -95,7 +95,8 @@ TEST(SeriesAccumulator, TemporalNoiseIgnoresEmptyPixels) {
         auto f = constant_frame(w, h, 0);
         for (int y = 0; y < h; ++y) {
             for (int x = 0; x < w; ++x) {
-                // Every other ROI column is empty: counting it as zero noise would halve the median.
+                // Every other ROI column is empty: counting it as zero noise would halve the
+                // median.
                 if (x % 2 == 0) f.mm[y * w + x] = static_cast<float>(2000.0 + noise(rng));
             }
         }
@@ -160,8 +161,8 @@ TEST(Metrics, QuantizationStepAndPolynomialFit) {
     std::vector<float> cont;
     for (int i = 0; i < 200; ++i) cont.push_back(1000.0f + 0.37f * i);
     EXPECT_EQ(quantization_step(cont), 0.0);
-    Polynomial p = fit_polynomial({0.5, 1, 2, 3}, {1.2 + 1.9 * 0.01, 1.2 + 1.9 * 0.36,
-                                                   1.2 + 1.9 * 2.56, 1.2 + 1.9 * 6.76});
+    Polynomial p = fit_polynomial(
+        {0.5, 1, 2, 3}, {1.2 + 1.9 * 0.01, 1.2 + 1.9 * 0.36, 1.2 + 1.9 * 2.56, 1.2 + 1.9 * 6.76});
     EXPECT_NEAR(p(1.5), 1.2 + 1.9 * 1.21, 1e-9);
     EXPECT_EQ(p.degree, 2);
     EXPECT_EQ(fit_polynomial({1, 2}, {3, 5}).degree, 1);

@@ -3,8 +3,8 @@
 #include <cairo.h>
 
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -31,8 +31,8 @@ public:
     virtual void text(double x, double y, const std::string& s, double size, Anchor a,
                       bool vertical = false, bool bold = false) = 0;
     // RGB image, iw x ih pixels, scaled into the rectangle.
-    virtual void image(double x, double y, double w, double h, const std::vector<unsigned char>& rgb,
-                       int iw, int ih) = 0;
+    virtual void image(double x, double y, double w, double h,
+                       const std::vector<unsigned char>& rgb, int iw, int ih) = 0;
 };
 
 cairo_surface_t* rgb_surface(const std::vector<unsigned char>& rgb, int iw, int ih) {
@@ -54,7 +54,8 @@ cairo_surface_t* rgb_surface(const std::vector<unsigned char>& rgb, int iw, int 
 class CairoCanvas : public Canvas {
 public:
     explicit CairoCanvas(cairo_t* cr) : cr_(cr) {
-        cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+        cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                               CAIRO_FONT_WEIGHT_NORMAL);
     }
     void line(double x1, double y1, double x2, double y2, Color c, double w, bool dashed) override {
         polyline({{x1, y1}, {x2, y2}}, c, w, dashed);
@@ -67,7 +68,8 @@ public:
         double dash[] = {6.0, 4.0};
         cairo_set_dash(cr_, dash, dashed ? 2 : 0, 0);
         cairo_move_to(cr_, pts[0].first, pts[0].second);
-        for (std::size_t i = 1; i < pts.size(); ++i) cairo_line_to(cr_, pts[i].first, pts[i].second);
+        for (std::size_t i = 1; i < pts.size(); ++i)
+            cairo_line_to(cr_, pts[i].first, pts[i].second);
         cairo_stroke(cr_);
         cairo_set_dash(cr_, dash, 0, 0);
     }
@@ -96,7 +98,9 @@ public:
         cairo_set_font_size(cr_, size);
         cairo_text_extents_t ext;
         cairo_text_extents(cr_, s.c_str(), &ext);
-        double dx = a == Anchor::kStart ? 0 : a == Anchor::kMiddle ? -ext.x_advance / 2 : -ext.x_advance;
+        double dx = a == Anchor::kStart    ? 0
+                    : a == Anchor::kMiddle ? -ext.x_advance / 2
+                                           : -ext.x_advance;
         cairo_save(cr_);
         cairo_translate(cr_, x, y);
         if (vertical) cairo_rotate(cr_, -M_PI / 2);
@@ -105,8 +109,8 @@ public:
         cairo_show_text(cr_, s.c_str());
         cairo_restore(cr_);
     }
-    void image(double x, double y, double w, double h, const std::vector<unsigned char>& rgb, int iw,
-               int ih) override {
+    void image(double x, double y, double w, double h, const std::vector<unsigned char>& rgb,
+               int iw, int ih) override {
         cairo_surface_t* s = rgb_surface(rgb, iw, ih);
         cairo_save(cr_);
         cairo_translate(cr_, x, y);
@@ -133,11 +137,16 @@ std::string hex(Color c) {
 std::string escape(const std::string& s) {
     std::string out;
     for (char c : s) {
-        if (c == '<') out += "&lt;";
-        else if (c == '>') out += "&gt;";
-        else if (c == '&') out += "&amp;";
-        else if (c == '"') out += "&quot;";
-        else out += c;
+        if (c == '<')
+            out += "&lt;";
+        else if (c == '>')
+            out += "&gt;";
+        else if (c == '&')
+            out += "&amp;";
+        else if (c == '"')
+            out += "&quot;";
+        else
+            out += c;
     }
     return out;
 }
@@ -153,7 +162,8 @@ std::string base64(const std::string& in) {
     std::size_t i = 0;
     for (; i + 2 < in.size(); i += 3) {
         unsigned v = (static_cast<unsigned char>(in[i]) << 16) |
-                     (static_cast<unsigned char>(in[i + 1]) << 8) | static_cast<unsigned char>(in[i + 2]);
+                     (static_cast<unsigned char>(in[i + 1]) << 8) |
+                     static_cast<unsigned char>(in[i + 2]);
         out += t[v >> 18];
         out += t[(v >> 12) & 63];
         out += t[(v >> 6) & 63];
@@ -193,7 +203,8 @@ public:
     }
     void rect(double x, double y, double w, double h, Color fill, bool stroke) override {
         out_ << "<rect x=\"" << x << "\" y=\"" << y << "\" width=\"" << w << "\" height=\"" << h
-             << "\" fill=\"" << hex(fill) << "\"" << (stroke ? " stroke=\"#4d4d4d\"" : "") << "/>\n";
+             << "\" fill=\"" << hex(fill) << "\"" << (stroke ? " stroke=\"#4d4d4d\"" : "")
+             << "/>\n";
     }
     void circle(double x, double y, double r, Color c) override {
         out_ << "<circle cx=\"" << x << "\" cy=\"" << y << "\" r=\"" << r << "\" fill=\"" << hex(c)
@@ -201,20 +212,24 @@ public:
     }
     void text(double x, double y, const std::string& s, double size, Anchor a, bool vertical,
               bool bold) override {
-        const char* anchor = a == Anchor::kStart ? "start" : a == Anchor::kMiddle ? "middle" : "end";
+        const char* anchor = a == Anchor::kStart    ? "start"
+                             : a == Anchor::kMiddle ? "middle"
+                                                    : "end";
         out_ << "<text x=\"" << x << "\" y=\"" << y << "\" font-size=\"" << size
-             << "\" text-anchor=\"" << anchor << "\" fill=\"#1a1a1a\"" << (bold ? " font-weight=\"bold\"" : "");
+             << "\" text-anchor=\"" << anchor << "\" fill=\"#1a1a1a\""
+             << (bold ? " font-weight=\"bold\"" : "");
         if (vertical) out_ << " transform=\"rotate(-90 " << x << " " << y << ")\"";
         out_ << ">" << escape(s) << "</text>\n";
     }
-    void image(double x, double y, double w, double h, const std::vector<unsigned char>& rgb, int iw,
-               int ih) override {
+    void image(double x, double y, double w, double h, const std::vector<unsigned char>& rgb,
+               int iw, int ih) override {
         cairo_surface_t* s = rgb_surface(rgb, iw, ih);
         std::string png;
         cairo_surface_write_to_png_stream(s, append_png, &png);
         cairo_surface_destroy(s);
         out_ << "<image x=\"" << x << "\" y=\"" << y << "\" width=\"" << w << "\" height=\"" << h
-             << "\" preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\" href=\"data:image/png;base64,"
+             << "\" preserveAspectRatio=\"none\" style=\"image-rendering:pixelated\" "
+                "href=\"data:image/png;base64,"
              << base64(png) << "\"/>\n";
     }
 
@@ -229,7 +244,8 @@ const Color kWhite{1, 1, 1};
 std::string tick_label(double v, double step) {
     char buf[32];
     int decimals = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
-    std::snprintf(buf, sizeof buf, "%.*f", std::min(decimals, 6), std::abs(v) < step * 1e-6 ? 0.0 : v);
+    std::snprintf(buf, sizeof buf, "%.*f", std::min(decimals, 6),
+                  std::abs(v) < step * 1e-6 ? 0.0 : v);
     return buf;
 }
 
@@ -344,7 +360,8 @@ void draw(Canvas& c, const LineChart& chart) {
         Color col = palette(s.color >= 0 ? s.color : k);
         std::vector<std::pair<double, double>> pts;
         for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-            if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) pts.emplace_back(f.px(s.x[i]), f.py(s.y[i]));
+            if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
+                pts.emplace_back(f.px(s.x[i]), f.py(s.y[i]));
         }
         if (s.line) c.polyline(pts, col, 2, s.dashed);
         if (s.markers) {
@@ -354,8 +371,9 @@ void draw(Canvas& c, const LineChart& chart) {
             occupied.push_back(pts[i]);
             if (i + 1 < pts.size() && s.line) {
                 for (int t = 1; t < 20; ++t) {
-                    occupied.emplace_back(pts[i].first + (pts[i + 1].first - pts[i].first) * t / 20.0,
-                                          pts[i].second + (pts[i + 1].second - pts[i].second) * t / 20.0);
+                    occupied.emplace_back(
+                        pts[i].first + (pts[i + 1].first - pts[i].first) * t / 20.0,
+                        pts[i].second + (pts[i + 1].second - pts[i].second) * t / 20.0);
                 }
             }
         }
@@ -389,7 +407,8 @@ void draw(Canvas& c, const BarChart& chart) {
             if (!std::isfinite(v) || v <= 0) continue;
             Color col = palette(chart.series[s].color >= 0 ? chart.series[s].color : s);
             c.rect(gx + bar * s, f.py(v), bar * 0.92, f.bottom - f.py(v), col);
-            for (double yy = f.py(v); yy <= f.bottom; yy += 8) occupied.emplace_back(gx + bar * s, yy);
+            for (double yy = f.py(v); yy <= f.bottom; yy += 8)
+                occupied.emplace_back(gx + bar * s, yy);
         }
     }
     draw_legend(c, f, chart.series, true, occupied);
@@ -398,8 +417,10 @@ void draw(Canvas& c, const BarChart& chart) {
 // A perceptually ordered map from dark blue through green to yellow (viridis-like, by its
 // published anchor colours at 0, 0.25, 0.5, 0.75, 1).
 Color colormap(double t) {
-    static const Color anchors[] = {{0.267, 0.005, 0.329}, {0.229, 0.322, 0.546},
-                                    {0.128, 0.567, 0.551}, {0.369, 0.789, 0.383},
+    static const Color anchors[] = {{0.267, 0.005, 0.329},
+                                    {0.229, 0.322, 0.546},
+                                    {0.128, 0.567, 0.551},
+                                    {0.369, 0.789, 0.383},
                                     {0.993, 0.906, 0.144}};
     t = std::clamp(t, 0.0, 1.0) * 4;
     int i = std::min(3, static_cast<int>(t));
@@ -443,8 +464,8 @@ void draw(Canvas& c, const HeatMap& map) {
     double w = iw * scale, h = ih * scale;
     double x = 40 + (area_w - w) / 2, y = 50 + (area_h - h) / 2;
     c.image(x, y, w, h, rgb, iw, ih);
-    std::string note = map.note.empty() ? std::to_string(iw) + " x " + std::to_string(ih) + " px"
-                                        : map.note;
+    std::string note =
+        map.note.empty() ? std::to_string(iw) + " x " + std::to_string(ih) + " px" : map.note;
     c.text(x + w / 2, y + h + 18, note + " (grey: no data)", 12, Anchor::kMiddle);
     // Colour bar.
     double bx = kWidth - 130, by = 60, bh = kHeight - 130;
@@ -480,8 +501,8 @@ void render_png(const Chart& chart, const std::string& path) {
     cairo_status_t status = cairo_surface_write_to_png(surface, out.temp_path().c_str());
     cairo_surface_destroy(surface);
     if (status != CAIRO_STATUS_SUCCESS) {
-        throw OutputError("sensor", path, "", std::string("cannot write PNG: ") +
-                                                   cairo_status_to_string(status));
+        throw OutputError("sensor", path, "",
+                          std::string("cannot write PNG: ") + cairo_status_to_string(status));
     }
     out.commit();
 }
@@ -496,9 +517,9 @@ std::string render_svg(const Chart& chart) {
 }  // namespace
 
 Color palette(std::size_t i) {
-    static const Color colors[] = {{0.0, 0.447, 0.698}, {0.835, 0.369, 0.0}, {0.0, 0.620, 0.451},
-                                   {0.800, 0.475, 0.655}, {0.902, 0.624, 0.0}, {0.337, 0.706, 0.914},
-                                   {0.941, 0.894, 0.259}, {0.0, 0.0, 0.0}};
+    static const Color colors[] = {
+        {0.0, 0.447, 0.698}, {0.835, 0.369, 0.0},   {0.0, 0.620, 0.451},   {0.800, 0.475, 0.655},
+        {0.902, 0.624, 0.0}, {0.337, 0.706, 0.914}, {0.941, 0.894, 0.259}, {0.0, 0.0, 0.0}};
     return colors[i % (sizeof colors / sizeof colors[0])];
 }
 

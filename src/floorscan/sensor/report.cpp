@@ -22,8 +22,8 @@ std::string fmt(double v, int decimals = 2) {
 }
 
 nlohmann::json poly_json(const Polynomial& p, const char* units) {
-    return {{"a", num(p.c[0])}, {"b", num(p.c[1])}, {"c", num(p.c[2])}, {"degree", p.degree},
-            {"rms_mm", num(p.rms)}, {"units", units}};
+    return {{"a", num(p.c[0])},   {"b", num(p.c[1])},     {"c", num(p.c[2])},
+            {"degree", p.degree}, {"rms_mm", num(p.rms)}, {"units", units}};
 }
 
 // Block-averages an image to at most `max_width` columns for heat maps (NaN-aware).
@@ -39,7 +39,8 @@ plot::HeatMap heat(const std::vector<float>& img, int w, int h, const std::strin
     m.height = h / f;
     m.values.assign(static_cast<std::size_t>(m.width) * m.height, NAN);
     m.note = std::to_string(w) + " x " + std::to_string(h) + " px" +
-             (f > 1 ? ", shown as " + std::to_string(f) + " x " + std::to_string(f) + " block means" : "");
+             (f > 1 ? ", shown as " + std::to_string(f) + " x " + std::to_string(f) + " block means"
+                    : "");
     for (int y = 0; y < m.height; ++y) {
         for (int x = 0; x < m.width; ++x) {
             double s = 0;
@@ -62,13 +63,17 @@ nlohmann::json report_json(const SensorReport& r, const AnalysisOptions& o) {
     j["schema"] = "floorscan.sensor/1";
     j["floorscan_version"] = kVersion;
     j["sensor"] = r.sensor;
-    j["intrinsics"] = {{"fx", r.intrinsics.fx}, {"fy", r.intrinsics.fy}, {"cx", r.intrinsics.cx},
-                       {"cy", r.intrinsics.cy}, {"baseline_mm", num(r.intrinsics.baseline_mm > 0 ? r.intrinsics.baseline_mm : NAN)},
-                       {"source", r.intrinsics_source}};
-    j["options"] = {{"noisy_range_mm", o.noisy_range_mm}, {"roi_fraction", o.roi_fraction},
-                    {"trim_fraction", o.trim_fraction}, {"tilt_warn_deg", o.tilt_warn_deg},
-                    {"usable_fill_pct", o.usable_fill_pct},
-                    {"usable_accuracy_pct", o.usable_accuracy_pct}};
+    j["intrinsics"] = {
+        {"fx", r.intrinsics.fx},
+        {"fy", r.intrinsics.fy},
+        {"cx", r.intrinsics.cx},
+        {"cy", r.intrinsics.cy},
+        {"baseline_mm", num(r.intrinsics.baseline_mm > 0 ? r.intrinsics.baseline_mm : NAN)},
+        {"source", r.intrinsics_source}};
+    j["options"] = {
+        {"noisy_range_mm", o.noisy_range_mm},   {"roi_fraction", o.roi_fraction},
+        {"trim_fraction", o.trim_fraction},     {"tilt_warn_deg", o.tilt_warn_deg},
+        {"usable_fill_pct", o.usable_fill_pct}, {"usable_accuracy_pct", o.usable_accuracy_pct}};
     j["distances"] = nlohmann::json::array();
     const auto& labels = range_bin_labels();
     for (const auto& d : r.distances) {
@@ -122,24 +127,28 @@ void write_report(const SensorReport& r, const AnalysisOptions& o, const std::st
     // CSV tables.
     std::ostringstream acc, noise, bins;
     acc << "distance_mm,mean_depth_mm,mean_depth_clean_mm,offset_pct,offset_clean_pct,"
-           "systematic_error_mm,z_accuracy_mm,z_accuracy_pct,fill_rate_pct,zero_pixels_pct,tilt_deg\n";
-    noise << "distance_mm,avg_range_mm,avg_range_clean_mm,noisy_pixels_pct,temporal_std_mm,"
-             "random_error_mm,temporal_noise_pct,plane_fit_rms_mm,plane_fit_rms_pct,subpixel_rms_px,"
-             "quantization_step_mm,fitted_sigma_mm\n";
+           "systematic_error_mm,z_accuracy_mm,z_accuracy_pct,fill_rate_pct,zero_pixels_pct,tilt_"
+           "deg\n";
+    noise
+        << "distance_mm,avg_range_mm,avg_range_clean_mm,noisy_pixels_pct,temporal_std_mm,"
+           "random_error_mm,temporal_noise_pct,plane_fit_rms_mm,plane_fit_rms_pct,subpixel_rms_px,"
+           "quantization_step_mm,fitted_sigma_mm\n";
     bins << "distance_mm";
     for (const char* l : labels) bins << "," << l;
     bins << "\n";
     for (const auto& d : r.distances) {
         double z = d.distance_mm / 1000;
-        acc << d.distance_mm << "," << fmt(d.mean_depth_mm, 3) << "," << fmt(d.mean_depth_clean_mm, 3)
-            << "," << fmt(d.offset_pct, 4) << "," << fmt(d.offset_clean_pct, 4) << ","
-            << fmt(d.systematic_error_mm, 3) << "," << fmt(d.z_accuracy_mm, 3) << ","
-            << fmt(d.z_accuracy_pct, 4) << "," << fmt(d.fill_rate_pct, 3) << ","
-            << fmt(d.zero_pixels_pct, 3) << "," << fmt(d.tilt_deg, 3) << "\n";
-        noise << d.distance_mm << "," << fmt(d.avg_range_mm, 3) << "," << fmt(d.avg_range_clean_mm, 3)
-              << "," << fmt(d.noisy_pixels_pct, 3) << "," << fmt(d.temporal_std_mm, 3) << ","
-              << fmt(d.random_error_mm, 3) << "," << fmt(d.temporal_noise_pct, 4) << ","
-              << fmt(d.plane_fit_rms_mm, 3) << "," << fmt(d.plane_fit_rms_pct, 4) << ","
+        acc << d.distance_mm << "," << fmt(d.mean_depth_mm, 3) << ","
+            << fmt(d.mean_depth_clean_mm, 3) << "," << fmt(d.offset_pct, 4) << ","
+            << fmt(d.offset_clean_pct, 4) << "," << fmt(d.systematic_error_mm, 3) << ","
+            << fmt(d.z_accuracy_mm, 3) << "," << fmt(d.z_accuracy_pct, 4) << ","
+            << fmt(d.fill_rate_pct, 3) << "," << fmt(d.zero_pixels_pct, 3) << ","
+            << fmt(d.tilt_deg, 3) << "\n";
+        noise << d.distance_mm << "," << fmt(d.avg_range_mm, 3) << ","
+              << fmt(d.avg_range_clean_mm, 3) << "," << fmt(d.noisy_pixels_pct, 3) << ","
+              << fmt(d.temporal_std_mm, 3) << "," << fmt(d.random_error_mm, 3) << ","
+              << fmt(d.temporal_noise_pct, 4) << "," << fmt(d.plane_fit_rms_mm, 3) << ","
+              << fmt(d.plane_fit_rms_pct, 4) << ","
               << (d.subpixel_rms_px >= 0 ? fmt(d.subpixel_rms_px, 4) : "-") << ","
               << fmt(d.quantization_step_mm, 3) << "," << fmt(r.noise_model(z), 3) << "\n";
         bins << d.distance_mm;
@@ -168,20 +177,30 @@ void write_report(const SensorReport& r, const AnalysisOptions& o, const std::st
         figures.emplace_back(caption, svg);
     };
     const std::string p = out_dir + "/plots/";
-    plot::LineChart rc{r.sensor + ": per-pixel temporal range", "true distance (mm)",
-                       "average range max - min (mm)", {}, true};
+    plot::LineChart rc{r.sensor + ": per-pixel temporal range",
+                       "true distance (mm)",
+                       "average range max - min (mm)",
+                       {},
+                       true};
     rc.series.push_back({"all pixels", x, range});
-    rc.series.push_back({"without noisy pixels (> " + fmt(o.noisy_range_mm, 0) + " mm)", x, range_clean});
+    rc.series.push_back(
+        {"without noisy pixels (> " + fmt(o.noisy_range_mm, 0) + " mm)", x, range_clean});
     add("Average per-pixel range against distance", plot::save(rc, p + "range_vs_distance"));
-    plot::LineChart ac{r.sensor + ": accuracy offset", "true distance (mm)",
-                       "offset from true distance (%)", {}, false};
+    plot::LineChart ac{r.sensor + ": accuracy offset",
+                       "true distance (mm)",
+                       "offset from true distance (%)",
+                       {},
+                       false};
     ac.series.push_back({"mean depth, all pixels", x, off});
     ac.series.push_back({"mean depth, without noisy pixels", x, off_clean});
     ac.series.push_back({"Z accuracy (median, plane)", x, zacc, true, true, true});
     add("Accuracy against distance with and without noisy pixels",
         plot::save(ac, p + "accuracy_vs_distance"));
-    plot::BarChart bc{r.sensor + ": per-pixel range histogram", "per-pixel range bin (mm)",
-                      "pixels (%)", {labels.begin(), labels.end()}, {}};
+    plot::BarChart bc{r.sensor + ": per-pixel range histogram",
+                      "per-pixel range bin (mm)",
+                      "pixels (%)",
+                      {labels.begin(), labels.end()},
+                      {}};
     for (const auto& d : r.distances) {
         plot::Series s;
         s.name = fmt(d.distance_mm, 0) + " mm";
@@ -189,8 +208,8 @@ void write_report(const SensorReport& r, const AnalysisOptions& o, const std::st
         bc.series.push_back(s);
     }
     add("Range bins per distance", plot::save(bc, p + "range_bins"));
-    plot::LineChart nc{r.sensor + ": random and systematic error", "true distance (mm)",
-                       "error (mm)", {}, false};
+    plot::LineChart nc{
+        r.sensor + ": random and systematic error", "true distance (mm)", "error (mm)", {}, false};
     std::vector<double> fx, fsig, fb;
     if (!x.empty()) {
         for (int i = 0; i <= 50; ++i) {
@@ -207,8 +226,8 @@ void write_report(const SensorReport& r, const AnalysisOptions& o, const std::st
     nc.series.push_back({"systematic error (mean - true)", x, bias, false, true, false, 1});
     nc.series.push_back({"fit of systematic error", fx, fb, true, false, true, 1});
     add("Fitted noise and bias curves", plot::save(nc, p + "noise_model"));
-    plot::LineChart fc{r.sensor + ": fill rate in the ROI", "true distance (mm)", "fill rate (%)",
-                       {}, true};
+    plot::LineChart fc{
+        r.sensor + ": fill rate in the ROI", "true distance (mm)", "fill rate (%)", {}, true};
     fc.series.push_back({"fill rate", x, fill});
     add("Fill rate against distance", plot::save(fc, p + "fill_rate"));
     std::size_t n = r.distances.size();
@@ -239,10 +258,11 @@ void write_report(const SensorReport& r, const AnalysisOptions& o, const std::st
     md << "# Depth sensor report: " << r.sensor << "\n\n";
     md << "Intrinsics: fx " << fmt(r.intrinsics.fx, 1) << ", fy " << fmt(r.intrinsics.fy, 1)
        << ", cx " << fmt(r.intrinsics.cx, 1) << ", cy " << fmt(r.intrinsics.cy, 1) << " px";
-    if (r.intrinsics.baseline_mm > 0) md << ", baseline " << fmt(r.intrinsics.baseline_mm, 2) << " mm";
+    if (r.intrinsics.baseline_mm > 0)
+        md << ", baseline " << fmt(r.intrinsics.baseline_mm, 2) << " mm";
     md << " (" << r.intrinsics_source << ").\n\n";
-    md << "Usable range (fill rate >= " << fmt(o.usable_fill_pct, 0) << " %, |Z accuracy| <= "
-       << fmt(o.usable_accuracy_pct, 1) << " %): ";
+    md << "Usable range (fill rate >= " << fmt(o.usable_fill_pct, 0)
+       << " %, |Z accuracy| <= " << fmt(o.usable_accuracy_pct, 1) << " %): ";
     if (r.usable_range_mm > 0) {
         md << fmt(r.usable_min_mm, 0) << " to " << fmt(r.usable_range_mm, 0) << " mm.\n\n";
     } else {
@@ -250,23 +270,26 @@ void write_report(const SensorReport& r, const AnalysisOptions& o, const std::st
     }
     md << "Noise model: random error = " << fmt(r.noise_model.c[0], 4) << " + "
        << fmt(r.noise_model.c[1], 4) << " z + " << fmt(r.noise_model.c[2], 4)
-       << " z^2 mm (z in m, residual RMS " << fmt(r.noise_model.rms, 3) << " mm). Bias model: "
-       << fmt(r.bias_model.c[0], 4) << " + " << fmt(r.bias_model.c[1], 4) << " z + "
-       << fmt(r.bias_model.c[2], 4) << " z^2 mm.\n\n";
+       << " z^2 mm (z in m, residual RMS " << fmt(r.noise_model.rms, 3)
+       << " mm). Bias model: " << fmt(r.bias_model.c[0], 4) << " + " << fmt(r.bias_model.c[1], 4)
+       << " z + " << fmt(r.bias_model.c[2], 4) << " z^2 mm.\n\n";
     for (const auto& w : r.warnings) md << "- Warning: " << w << "\n";
     if (!r.warnings.empty()) md << "\n";
-    table << "| distance (mm) | frames | zero px (%) | noisy px (%) | mean depth (mm) | clean mean (mm) "
-             "| offset (%) | clean offset (%) | avg range (mm) | clean range (mm) | temporal std (mm) "
-             "| fill (%) | plane RMS (mm) | Z accuracy (%) | subpixel RMS (px) | step (mm) | tilt (deg) |\n"
+    table << "| distance (mm) | frames | zero px (%) | noisy px (%) | mean depth (mm) | clean mean "
+             "(mm) "
+             "| offset (%) | clean offset (%) | avg range (mm) | clean range (mm) | temporal std "
+             "(mm) "
+             "| fill (%) | plane RMS (mm) | Z accuracy (%) | subpixel RMS (px) | step (mm) | tilt "
+             "(deg) |\n"
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& d : r.distances) {
-        table << "| " << fmt(d.distance_mm, 0) << " | " << d.frames << " | " << fmt(d.zero_pixels_pct)
-              << " | " << fmt(d.noisy_pixels_pct) << " | " << fmt(d.mean_depth_mm, 1) << " | "
-              << fmt(d.mean_depth_clean_mm, 1) << " | " << fmt(d.offset_pct, 3) << " | "
-              << fmt(d.offset_clean_pct, 3) << " | " << fmt(d.avg_range_mm) << " | "
-              << fmt(d.avg_range_clean_mm) << " | " << fmt(d.temporal_std_mm) << " | "
-              << fmt(d.fill_rate_pct, 1) << " | " << fmt(d.plane_fit_rms_mm) << " | "
-              << fmt(d.z_accuracy_pct, 3) << " | "
+        table << "| " << fmt(d.distance_mm, 0) << " | " << d.frames << " | "
+              << fmt(d.zero_pixels_pct) << " | " << fmt(d.noisy_pixels_pct) << " | "
+              << fmt(d.mean_depth_mm, 1) << " | " << fmt(d.mean_depth_clean_mm, 1) << " | "
+              << fmt(d.offset_pct, 3) << " | " << fmt(d.offset_clean_pct, 3) << " | "
+              << fmt(d.avg_range_mm) << " | " << fmt(d.avg_range_clean_mm) << " | "
+              << fmt(d.temporal_std_mm) << " | " << fmt(d.fill_rate_pct, 1) << " | "
+              << fmt(d.plane_fit_rms_mm) << " | " << fmt(d.z_accuracy_pct, 3) << " | "
               << (d.subpixel_rms_px >= 0 ? fmt(d.subpixel_rms_px, 3) : "-") << " | "
               << fmt(d.quantization_step_mm) << " | " << fmt(d.tilt_deg) << " |\n";
     }
@@ -281,10 +304,11 @@ void write_report(const SensorReport& r, const AnalysisOptions& o, const std::st
         for (double b : d.range_bins_pct) bins_table << " " << fmt(b) << " |";
         bins_table << "\n";
     }
-    md << "## Metrics per distance\n\n" << table.str() << "\n## Per-pixel range bins (% of pixels)\n\n"
+    md << "## Metrics per distance\n\n"
+       << table.str() << "\n## Per-pixel range bins (% of pixels)\n\n"
        << bins_table.str() << "\n## Plots\n\n";
-    for (const char* f : {"range_vs_distance", "accuracy_vs_distance", "range_bins", "noise_model",
-                          "fill_rate"}) {
+    for (const char* f :
+         {"range_vs_distance", "accuracy_vs_distance", "range_bins", "noise_model", "fill_rate"}) {
         md << "![" << f << "](plots/" << f << ".png)\n\n";
     }
     md << "Heat maps: plots/heatmap_{mean,range,valid}_<distance>.png. Metric definitions: "
@@ -330,9 +354,9 @@ void write_report(const SensorReport& r, const AnalysisOptions& o, const std::st
         ++k;
     }
     for (const auto& w : r.warnings) html << "<p class=\"warn\">Warning: " << w << "</p>\n";
-    html << "<h2>Metrics per distance</h2>\n" << md_table_to_html(table.str())
-         << "<h2>Per-pixel range bins (% of pixels)</h2>\n" << md_table_to_html(bins_table.str())
-         << "<h2>Plots</h2>\n";
+    html << "<h2>Metrics per distance</h2>\n"
+         << md_table_to_html(table.str()) << "<h2>Per-pixel range bins (% of pixels)</h2>\n"
+         << md_table_to_html(bins_table.str()) << "<h2>Plots</h2>\n";
     for (const auto& [caption, svg] : figures) {
         html << "<figure>" << svg << "<figcaption>" << caption << "</figcaption></figure>\n";
     }

@@ -75,7 +75,8 @@ ResolutionSpec read_resolution_spec(const std::string& path) {
         throw FormatError("sensor", path, "", std::string("bad JSON: ") + e.what());
     }
     ResolutionSpec spec;
-    if (!j.is_object() || !j.contains("regions") || !j["regions"].is_array() || j["regions"].empty()) {
+    if (!j.is_object() || !j.contains("regions") || !j["regions"].is_array() ||
+        j["regions"].empty()) {
         throw FormatError("sensor", path, "", "needs a non-empty \"regions\" array");
     }
     if (j.contains("wall_distance_mm") && j["wall_distance_mm"].is_number()) {
@@ -110,8 +111,9 @@ ResolutionResult measure_resolution(const std::vector<float>& img, int w, int h,
     int n = 0;
     for (const auto& r : spec.regions) {
         if (r.x0 >= w || r.y0 >= h) {
-            throw InputError("sensor", "", r.label, "region lies outside the " + std::to_string(w) +
-                                                       "x" + std::to_string(h) + " image");
+            throw InputError("sensor", "", r.label,
+                             "region lies outside the " + std::to_string(w) + "x" +
+                                 std::to_string(h) + " image");
         }
         auto v = values_in(img, w, h, r);
         RegionResult rr;

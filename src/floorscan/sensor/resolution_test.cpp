@@ -15,8 +15,8 @@ TEST(Resolution, MeasuresKnownOffsetsOnASyntheticImage) {
     const int w = 20, h = 10;
     std::vector<float> img(w * h, 2000.0f);
     for (int y = 4; y < 8; ++y) {
-        for (int x = 2; x < 6; ++x) img[y * w + x] = 1950.0f;   // 50 mm box
-        for (int x = 10; x < 14; ++x) img[y * w + x] = 1905.0f; // 100 mm box, measured 95
+        for (int x = 2; x < 6; ++x) img[y * w + x] = 1950.0f;    // 50 mm box
+        for (int x = 10; x < 14; ++x) img[y * w + x] = 1905.0f;  // 100 mm box, measured 95
     }
     img[5 * w + 3] = NAN;  // a hole inside the first box
     ResolutionSpec spec;
@@ -58,7 +58,9 @@ TEST(Resolution, SimulatedSceneRecoversTheBoxOffsets) {
 
 TEST(Resolution, RejectsBadRegionFiles) {
     std::string dir = floorscan::testing::temp_dir("badregions");
-    floorscan::testing::write_text(dir + "/a.json", R"({"regions":[{"x0":1,"y0":1,"x1":0,"y1":2,"offset_mm":5}],"wall_distance_mm":1000})");
+    floorscan::testing::write_text(
+        dir + "/a.json",
+        R"({"regions":[{"x0":1,"y0":1,"x1":0,"y1":2,"offset_mm":5}],"wall_distance_mm":1000})");
     EXPECT_THROW(read_resolution_spec(dir + "/a.json"), FormatError);
     floorscan::testing::write_text(dir + "/b.json", R"({"regions":[{"x":1,"y":1,"offset_mm":5}]})");
     EXPECT_THROW(read_resolution_spec(dir + "/b.json"), FormatError);

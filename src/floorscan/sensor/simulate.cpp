@@ -23,7 +23,8 @@ constexpr double kSceneOffsets[] = {10, 20, 50, 100, 200};
 
 int decimals_for(const sim::NoiseModel& m) {
     // RealSense and Kinect v2 deliver whole millimetres; the others keep 0.01 mm.
-    return m.kind == sim::SensorKind::kRealsenseD435 || m.kind == sim::SensorKind::kKinectV2 ? 0 : 2;
+    return m.kind == sim::SensorKind::kRealsenseD435 || m.kind == sim::SensorKind::kKinectV2 ? 0
+                                                                                             : 2;
 }
 
 std::string distance_token(double d) {
@@ -66,7 +67,8 @@ std::vector<double> parse_distances(const std::string& spec) {
         std::string t;
         while (std::getline(in, t, ':')) parts.push_back(t);
         if (parts.size() != 3) {
-            throw UsageError("sensor", "", "", "distances as START:STOP:STEP, got \"" + spec + "\"");
+            throw UsageError("sensor", "", "",
+                             "distances as START:STOP:STEP, got \"" + spec + "\"");
         }
         double a = num(parts[0]), b = num(parts[1]), step = num(parts[2]);
         if (b < a) throw UsageError("sensor", "", "", "STOP is below START in \"" + spec + "\"");
@@ -150,15 +152,17 @@ std::vector<std::string> simulate_recording(const std::string& out_dir,
         double z = d / 1000.0;
         bool in_range = z >= model.min_range_m && z <= model.max_range_m;
         if (!in_range) {
-            log::warn(log::str("sensor simulate: ", d, " mm is outside the ", model.name, " range (",
-                               model.min_range_m, " to ", model.max_range_m, " m): skipped"));
+            log::warn(log::str("sensor simulate: ", d, " mm is outside the ", model.name,
+                               " range (", model.min_range_m, " to ", model.max_range_m,
+                               " m): skipped"));
             continue;
         }
-        truth["distances"].push_back({{"distance_mm", d},
-                                      {"sigma_mm", model.sigma_m(z) * 1000.0},
-                                      {"bias_mm", 0.0},
-                                      {"quantization_step_mm", model.quantization_step_m(z) * 1000.0},
-                                      {"dropout", model.dropout}});
+        truth["distances"].push_back(
+            {{"distance_mm", d},
+             {"sigma_mm", model.sigma_m(z) * 1000.0},
+             {"bias_mm", 0.0},
+             {"quantization_step_mm", model.quantization_step_m(z) * 1000.0},
+             {"dropout", model.dropout}});
         for (int i = 0; i < options.frames; ++i) {
             auto f = render_wall(model, width, height, focal, d, options.tilt_deg,
                                  options.seed * 1000003ULL + di * 10007ULL + i);
@@ -186,9 +190,13 @@ std::vector<std::string> simulate_recording(const std::string& out_dir,
         for (int k = 0; k < n; ++k) {
             int x0 = box_w / (n + 1) * (k + 1) + box_w * k;
             boxes.push_back({x0, y0, x0 + box_w, y0 + box_h});
-            regions["regions"].push_back({{"label", "box_" + distance_token(kSceneOffsets[k]) + "mm"},
-                                          {"x0", x0}, {"y0", y0}, {"x1", x0 + box_w},
-                                          {"y1", y0 + box_h}, {"offset_mm", kSceneOffsets[k]}});
+            regions["regions"].push_back(
+                {{"label", "box_" + distance_token(kSceneOffsets[k]) + "mm"},
+                 {"x0", x0},
+                 {"y0", y0},
+                 {"x1", x0 + box_w},
+                 {"y1", y0 + box_h},
+                 {"offset_mm", kSceneOffsets[k]}});
         }
         int frames = std::min(options.frames, 10);
         for (int i = 0; i < frames; ++i) {

@@ -12,8 +12,8 @@ struct SimulateOptions {
     std::string model = "kinect_v1";   // a sim::noise_model name
     std::vector<double> distances_mm;  // true wall distances
     int frames = 60;
-    int width = 0, height = 0;  // 0 = the model's resolution
-    double tilt_deg = 0;        // wall rotation about the vertical axis
+    int width = 0, height = 0;   // 0 = the model's resolution
+    double tilt_deg = 0;         // wall rotation about the vertical axis
     std::string format = "csv";  // csv or png
     unsigned long long seed = 1;
     bool resolution_scene = true;  // also render the distance-resolution scene
@@ -37,6 +37,7 @@ depth::DepthFrame render_wall(const sim::NoiseModel& model, int width, int heigh
 // true sigma and bias per distance, and (when asked) the resolution scene: scene/ frames of the
 // wall at the first distance with boxes standing out from it by known offsets, and
 // scene/regions.json labelling them. Returns the files written.
-std::vector<std::string> simulate_recording(const std::string& out_dir, const SimulateOptions& options);
+std::vector<std::string> simulate_recording(const std::string& out_dir,
+                                            const SimulateOptions& options);
 
 }  // namespace floorscan::sensor

@@ -67,8 +67,8 @@ TEST_P(Recovery, AnalyzeRecoversSigmaAndBias) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryModel, Recovery,
-                         ::testing::Values("ideal", "kinect_v1", "kinect_v2", "realsense_d435", "tls",
-                                           "phone_lidar"));
+                         ::testing::Values("ideal", "kinect_v1", "kinect_v2", "realsense_d435",
+                                           "tls", "phone_lidar"));
 
 TEST(Simulate, TiltedWallIsReportedAndWarned) {
     std::string dir = floorscan::testing::temp_dir("tilt");

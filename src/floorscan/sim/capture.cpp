@@ -1,7 +1,7 @@
 #include "floorscan/sim/capture.h"
 
-#include <algorithm>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -29,7 +29,9 @@ std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t salt, std::uint64_t 
     return splitmix(splitmix(seed ^ splitmix(salt)) + index);
 }
 
-double uniform(std::mt19937_64& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+double uniform(std::mt19937_64& rng, double a, double b) {
+    return std::uniform_real_distribution<double>(a, b)(rng);
+}
 
 double distance_to_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
     double best = 1e300;
@@ -53,7 +55,9 @@ std::vector<Vec2> room_stops(const Scene& scene, const SceneRoom& room, std::siz
         for (double x = box.min().x() + 0.1; x < box.max().x(); x += 0.2) {
             for (double y = box.min().y() + 0.1; y < box.max().y(); y += 0.2) {
                 Vec2 p(x, y);
-                if (!point_in_polygon(room.polygon, p) || distance_to_polygon(room.polygon, p) < clearance) continue;
+                if (!point_in_polygon(room.polygon, p) ||
+                    distance_to_polygon(room.polygon, p) < clearance)
+                    continue;
                 bool blocked = std::any_of(obstacles.begin(), obstacles.end(), [&](const auto& o) {
                     return point_in_polygon(o, p) || distance_to_polygon(o, p) < 0.6 * clearance;
                 });
@@ -74,7 +78,8 @@ std::vector<Vec2> room_stops(const Scene& scene, const SceneRoom& room, std::siz
     }
     while (stops.size() < count) {
         stops.push_back(candidates[pick]);
-        for (std::size_t i = 0; i < candidates.size(); ++i) dist[i] = std::min(dist[i], (candidates[i] - candidates[pick]).norm());
+        for (std::size_t i = 0; i < candidates.size(); ++i)
+            dist[i] = std::min(dist[i], (candidates[i] - candidates[pick]).norm());
         pick = static_cast<std::size_t>(std::max_element(dist.begin(), dist.end()) - dist.begin());
         if (dist[pick] < 0.8) break;
     }
@@ -83,7 +88,8 @@ std::vector<Vec2> room_stops(const Scene& scene, const SceneRoom& room, std::siz
 
 struct Frame {
     std::size_t stop = 0;
-    Eigen::Matrix3d world_from_camera = Eigen::Matrix3d::Identity();  // columns: right, down, forward
+    Eigen::Matrix3d world_from_camera =
+        Eigen::Matrix3d::Identity();    // columns: right, down, forward
     double azimuth0 = 0, azimuth1 = 0;  // TLS sectors, radians
     double density = 1;
 };
@@ -98,13 +104,18 @@ constexpr std::uint32_t kNoTriangle = 0xffffffffu;
 
 Rgb8 surface_color(const Triangle& t) {
     switch (t.kind) {
-        case SurfaceKind::kWall: return {208, 204, 196};
-        case SurfaceKind::kFloor: return {150, 118, 86};
-        case SurfaceKind::kCeiling: return {238, 238, 232};
-        case SurfaceKind::kDoorLeaf: return {160, 110, 64};
-        case SurfaceKind::kSlab: return {140, 140, 140};
+        case SurfaceKind::kWall:
+            return {208, 204, 196};
+        case SurfaceKind::kFloor:
+            return {150, 118, 86};
+        case SurfaceKind::kCeiling:
+            return {238, 238, 232};
+        case SurfaceKind::kDoorLeaf:
+            return {160, 110, 64};
+        case SurfaceKind::kSlab:
+            return {140, 140, 140};
         case SurfaceKind::kFurniture: {
-            static const Rgb8 kPalette[] = {{90, 110, 160}, {170, 80, 70}, {200, 170, 90},
+            static const Rgb8 kPalette[] = {{90, 110, 160},  {170, 80, 70},  {200, 170, 90},
                                             {100, 150, 110}, {130, 90, 140}, {90, 90, 90}};
             return kPalette[t.object % 6];
         }
@@ -124,7 +135,8 @@ public:
     Capturer(const Scene& scene, const CaptureOptions& options)
         : scene_(scene), options_(options), model_(noise_model(options.sensor)) {
         stops_ = plan_walk(scene, options.sensor, options.seed);
-        if (stops_.empty()) throw ProcessingError("sim", "", "", "no room has space for a sensor position");
+        if (stops_.empty())
+            throw ProcessingError("sim", "", "", "no room has space for a sensor position");
         make_frames();
         make_drift();
     }
@@ -175,7 +187,8 @@ private:
                     double yaw = yaw0 + 2 * kPi * k / yaws + uniform(rng, -0.05, 0.05);
                     double pitch = (pitch_deg + uniform(rng, -4, 4)) * kDeg;
                     double roll = uniform(rng, -2, 2) * kDeg;
-                    Vec3 fwd(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), std::sin(pitch));
+                    Vec3 fwd(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw),
+                             std::sin(pitch));
                     Vec3 right(std::sin(yaw), -std::cos(yaw), 0);
                     Vec3 down = fwd.cross(right);
                     Eigen::Matrix3d r;
@@ -208,7 +221,8 @@ private:
             Drift& d = drift_[k];
             double a = yaw * options_.drift;
             d.rotation = Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix();
-            d.shift = options_.drift * Vec3(shift * std::cos(heading), shift * std::sin(heading), dz);
+            d.shift =
+                options_.drift * Vec3(shift * std::cos(heading), shift * std::sin(heading), dz);
             for (const auto& s : stops_) {
                 if (s.segment == k) {
                     d.pivot = s.position;
@@ -230,7 +244,8 @@ private:
             gh = std::max(1, static_cast<int>(std::lround(rays / gw)));
         } else {
             double aspect = static_cast<double>(model_.width_px) / model_.height_px;
-            gw = std::clamp(static_cast<int>(std::lround(std::sqrt(rays * aspect))), 1, model_.width_px);
+            gw = std::clamp(static_cast<int>(std::lround(std::sqrt(rays * aspect))), 1,
+                            model_.width_px);
             gh = std::clamp(static_cast<int>(std::lround(rays / gw)), 1, model_.height_px);
         }
         std::size_t n = static_cast<std::size_t>(gw) * gh;
@@ -242,12 +257,14 @@ private:
         for (int j = 0; j < gh; ++j) {
             for (int i = 0; i < gw; ++i) {
                 std::size_t k = static_cast<std::size_t>(j) * gw + i;
-                double su = (i + uniform(rng, 0.05, 0.95)) / gw, sv = (j + uniform(rng, 0.05, 0.95)) / gh;
+                double su = (i + uniform(rng, 0.05, 0.95)) / gw,
+                       sv = (j + uniform(rng, 0.05, 0.95)) / gh;
                 Vec3 d;
                 if (tls) {
                     double az = frame.azimuth0 + su * (frame.azimuth1 - frame.azimuth0);
                     double el = el1 - sv * (el1 - el0);
-                    d = Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+                    d = Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                             std::sin(el));
                 } else {
                     double x = (su * model_.width_px - 0.5 * model_.width_px) / model_.focal_px;
                     double y = (sv * model_.height_px - 0.5 * model_.height_px) / model_.focal_px;
@@ -258,8 +275,10 @@ private:
                 if (scene_.bvh.intersect(origin, d, 1e-4, model_.max_range_m + 1.0, hit)) {
                     truth[k] = hit.t;
                     tri[k] = hit.triangle;
-                } else if (options_.window_returns > 0 && !scene_.bvh.intersect(origin, d, 1e-4, exit_limit, hit)) {
-                    // Left the building (through a window or an outside door): maybe something out there.
+                } else if (options_.window_returns > 0 &&
+                           !scene_.bvh.intersect(origin, d, 1e-4, exit_limit, hit)) {
+                    // Left the building (through a window or an outside door): maybe something out
+                    // there.
                     if (uniform(rng, 0, 1) < options_.window_returns) {
                         truth[k] = exit_distance(origin, d) + uniform(rng, 0.5, 6.0) / d.norm();
                         stray[k] = 1;
@@ -270,7 +289,8 @@ private:
         for (std::size_t k = 0; k < n; ++k) {
             if (std::isnan(truth[k])) continue;
             double z = model_.sample(truth[k], rng);
-            if (!std::isnan(z) && options_.outliers > 0 && uniform(rng, 0, 1) < 0.5 * options_.outliers) {
+            if (!std::isnan(z) && options_.outliers > 0 &&
+                uniform(rng, 0, 1) < 0.5 * options_.outliers) {
                 z = uniform(rng, std::max(0.2, model_.min_range_m), z);
             }
             depth[k] = z;
@@ -336,7 +356,8 @@ private:
         double leave = 1e300;
         for (int a = 0; a < 3; ++a) {
             if (std::abs(d[a]) < 1e-12) continue;
-            double t = ((d[a] > 0 ? scene_.bounds.max()[a] : scene_.bounds.min()[a]) - origin[a]) / d[a];
+            double t =
+                ((d[a] > 0 ? scene_.bounds.max()[a] : scene_.bounds.min()[a]) - origin[a]) / d[a];
             leave = std::min(leave, t);
         }
         return std::max(0.0, leave);
@@ -354,16 +375,20 @@ private:
 
 void CaptureOptions::validate() const {
     noise_model(sensor);
-    if (points < 100 || points > 200000000) throw UsageError("sim", "", "--points", "expected 100 to 200000000 points");
+    if (points < 100 || points > 200000000)
+        throw UsageError("sim", "", "--points", "expected 100 to 200000000 points");
     if (!(drift >= 0 && drift <= 20)) throw UsageError("sim", "", "--drift", "expected 0 to 20");
-    if (!(outliers >= 0 && outliers <= 0.5)) throw UsageError("sim", "", "--outliers", "expected a share from 0 to 0.5");
-    if (!(window_returns >= 0 && window_returns <= 1)) throw UsageError("sim", "", "--window-returns", "expected 0 to 1");
+    if (!(outliers >= 0 && outliers <= 0.5))
+        throw UsageError("sim", "", "--outliers", "expected a share from 0 to 0.5");
+    if (!(window_returns >= 0 && window_returns <= 1))
+        throw UsageError("sim", "", "--window-returns", "expected 0 to 1");
     if (!(density_variation >= 0 && density_variation <= 1)) {
         throw UsageError("sim", "", "--density-variation", "expected 0 to 1");
     }
 }
 
-std::vector<SensorStop> plan_walk(const Scene& scene, const std::string& sensor, std::uint64_t seed) {
+std::vector<SensorStop> plan_walk(const Scene& scene, const std::string& sensor,
+                                  std::uint64_t seed) {
     const NoiseModel& model = noise_model(sensor);
     std::mt19937_64 rng(stream_seed(seed, 10, 0));
     std::vector<SensorStop> stops;
@@ -382,14 +407,16 @@ std::vector<SensorStop> plan_walk(const Scene& scene, const std::string& sensor,
         const SceneRoom& room = scene.rooms[r];
         double area = 0;
         for (std::size_t i = 0, n = room.polygon.size(); i < n; ++i) {
-            area += room.polygon[i].x() * room.polygon[(i + 1) % n].y() - room.polygon[(i + 1) % n].x() * room.polygon[i].y();
+            area += room.polygon[i].x() * room.polygon[(i + 1) % n].y() -
+                    room.polygon[(i + 1) % n].x() * room.polygon[i].y();
         }
         area = std::abs(area) / 2;
-        std::size_t count = is_tls(model) ? (area > 30 ? 2 : 1)
-                                          : std::clamp<std::size_t>(1 + static_cast<std::size_t>(area / 6), 2, 6);
+        std::size_t count =
+            is_tls(model) ? (area > 30 ? 2 : 1)
+                          : std::clamp<std::size_t>(1 + static_cast<std::size_t>(area / 6), 2, 6);
         for (const auto& p : room_stops(scene, room, count)) add(p, room.level);
         for (const auto& door : scene.doors) {
-            int other = door.room_left == static_cast<int>(r) ? door.room_right
+            int other = door.room_left == static_cast<int>(r)    ? door.room_right
                         : door.room_right == static_cast<int>(r) ? door.room_left
                                                                  : -1;
             if (other < 0 || visited[other]) continue;
@@ -441,7 +468,8 @@ CaptureResult capture_scene(const Scene& scene, const CaptureOptions& options) {
     auto frames = capturer.run(rays, 2, &result.seen);
     std::size_t total = 0;
     for (const auto& f : frames) total += f.points.size();
-    // The pilot's coarse grid can misjudge the yield (flying pixels depend on pixel spacing): top up.
+    // The pilot's coarse grid can misjudge the yield (flying pixels depend on pixel spacing): top
+    // up.
     for (std::uint64_t pass = 0; total < wanted && total > 0 && pass < 3; ++pass) {
         double actual = static_cast<double>(total) / rays;
         double more = 1.1 * static_cast<double>(wanted - total) / actual;
@@ -452,7 +480,8 @@ CaptureResult capture_scene(const Scene& scene, const CaptureOptions& options) {
         rays += more;
     }
     if (total < wanted) {
-        log::verbose(log::str("simulate: ", total, " points returned, fewer than the ", wanted, " asked for"));
+        log::verbose(log::str("simulate: ", total, " points returned, fewer than the ", wanted,
+                              " asked for"));
     }
     // Keep exactly `wanted` in walk order (selection sampling, Knuth TAOCP 3.4.2 algorithm S).
     std::mt19937_64 rng(stream_seed(options.seed, 3, 0));
@@ -462,7 +491,8 @@ CaptureResult capture_scene(const Scene& scene, const CaptureOptions& options) {
     cloud.colors.reserve(keep + box_outliers);
     for (const auto& f : frames) {
         for (std::size_t i = 0; i < f.points.size(); ++i, ++seen_count) {
-            if (static_cast<double>(total - seen_count) * uniform(rng, 0, 1) < static_cast<double>(keep - kept)) {
+            if (static_cast<double>(total - seen_count) * uniform(rng, 0, 1) <
+                static_cast<double>(keep - kept)) {
                 cloud.positions.push_back(f.points[i]);
                 cloud.colors.push_back(f.colors[i]);
                 ++kept;
@@ -471,7 +501,8 @@ CaptureResult capture_scene(const Scene& scene, const CaptureOptions& options) {
     }
     Eigen::AlignedBox3d box = scene.bounds;
     for (std::size_t i = 0; i < box_outliers; ++i) {
-        Vec3 p(uniform(rng, box.min().x() - 0.5, box.max().x() + 0.5), uniform(rng, box.min().y() - 0.5, box.max().y() + 0.5),
+        Vec3 p(uniform(rng, box.min().x() - 0.5, box.max().x() + 0.5),
+               uniform(rng, box.min().y() - 0.5, box.max().y() + 0.5),
                uniform(rng, box.min().z(), box.max().z()));
         cloud.positions.push_back(p.cast<float>());
         cloud.colors.push_back(Rgb8{128, 128, 128});

@@ -10,12 +10,12 @@
 namespace floorscan::sim {
 
 struct CaptureOptions {
-    std::string sensor = "kinect_v1";   // a name of noise_model_names()
-    std::size_t points = 1000000;       // target point count of the cloud
+    std::string sensor = "kinect_v1";  // a name of noise_model_names()
+    std::size_t points = 1000000;      // target point count of the cloud
     std::uint64_t seed = 1;
-    double drift = 0;              // SLAM drift scale: 1 = ~0.5 deg and 1-3 cm per walk segment
-    double outliers = 0;           // share of points that are outliers (0 to 0.5)
-    double window_returns = 0.3;   // chance that a ray leaving through a window returns from outside
+    double drift = 0;             // SLAM drift scale: 1 = ~0.5 deg and 1-3 cm per walk segment
+    double outliers = 0;          // share of points that are outliers (0 to 0.5)
+    double window_returns = 0.3;  // chance that a ray leaving through a window returns from outside
     double density_variation = 0.3;  // 0: every frame equally dense; 1: frames from 0 to 2x
     void validate() const;
 };
@@ -27,15 +27,16 @@ struct SensorStop {
 };
 
 struct CaptureResult {
-    PointCloud cloud;                      // world frame, metres, with colours
-    std::vector<std::uint8_t> seen;        // per scene triangle: hit by at least one ray
+    PointCloud cloud;                // world frame, metres, with colours
+    std::vector<std::uint8_t> seen;  // per scene triangle: hit by at least one ray
     std::vector<SensorStop> stops;
     std::size_t rays = 0;
     std::size_t segments = 0;
 };
 
 // Sensor stops along a walk through every room and its doorways, 1.0 to 1.6 m above the floor.
-std::vector<SensorStop> plan_walk(const Scene& scene, const std::string& sensor, std::uint64_t seed);
+std::vector<SensorStop> plan_walk(const Scene& scene, const std::string& sensor,
+                                  std::uint64_t seed);
 
 // Casts the sensor's rays from every stop against the scene: only visible surfaces return points,
 // with the sensor's noise, drift between walk segments, outliers and stray returns through windows.

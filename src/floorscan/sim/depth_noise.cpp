@@ -64,29 +64,38 @@ NoiseModel make(SensorKind kind) {
     return m;
 }
 
-const NoiseModel kModels[] = {make(SensorKind::kIdeal),          make(SensorKind::kKinectV1),
-                              make(SensorKind::kKinectV2),       make(SensorKind::kRealsenseD435),
-                              make(SensorKind::kTls),            make(SensorKind::kPhoneLidar)};
+const NoiseModel kModels[] = {make(SensorKind::kIdeal),    make(SensorKind::kKinectV1),
+                              make(SensorKind::kKinectV2), make(SensorKind::kRealsenseD435),
+                              make(SensorKind::kTls),      make(SensorKind::kPhoneLidar)};
 }  // namespace
 
 double NoiseModel::sigma_m(double z) const {
     switch (kind) {
-        case SensorKind::kIdeal: return 0.0;
-        case SensorKind::kKinectV1: return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
-        case SensorKind::kKinectV2: return std::max(0.0005, (1.5 - 0.5 * z + 0.3 * z * z) * 1e-3);
-        case SensorKind::kRealsenseD435: return z * z * kD435SubpixelPx / (kD435FocalPx * kD435BaselineM);
-        case SensorKind::kTls: return 0.002;
-        case SensorKind::kPhoneLidar: return 0.010;
+        case SensorKind::kIdeal:
+            return 0.0;
+        case SensorKind::kKinectV1:
+            return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4);
+        case SensorKind::kKinectV2:
+            return std::max(0.0005, (1.5 - 0.5 * z + 0.3 * z * z) * 1e-3);
+        case SensorKind::kRealsenseD435:
+            return z * z * kD435SubpixelPx / (kD435FocalPx * kD435BaselineM);
+        case SensorKind::kTls:
+            return 0.002;
+        case SensorKind::kPhoneLidar:
+            return 0.010;
     }
     return 0.0;
 }
 
 double NoiseModel::quantization_step_m(double z) const {
     switch (kind) {
-        case SensorKind::kKinectV1: return kKinectV1InverseStep * z * z;
+        case SensorKind::kKinectV1:
+            return kKinectV1InverseStep * z * z;
         case SensorKind::kKinectV2:
-        case SensorKind::kRealsenseD435: return 0.001;  // 1 mm depth units
-        default: return 0.0;
+        case SensorKind::kRealsenseD435:
+            return 0.001;  // 1 mm depth units
+        default:
+            return 0.0;
     }
 }
 
@@ -98,15 +107,18 @@ double NoiseModel::quantize(double z) const {
             return steps > 0 ? 1.0 / (steps * kKinectV1InverseStep) : z;
         }
         case SensorKind::kKinectV2:
-        case SensorKind::kRealsenseD435: return std::round(z * 1000.0) / 1000.0;
-        default: return z;
+        case SensorKind::kRealsenseD435:
+            return std::round(z * 1000.0) / 1000.0;
+        default:
+            return z;
     }
 }
 
 double NoiseModel::sample(double z, std::mt19937_64& rng) const {
     constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
     if (z < min_range_m || z > max_range_m) return kNone;
-    if (dropout > 0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng) < dropout) return kNone;
+    if (dropout > 0 && std::uniform_real_distribution<double>(0.0, 1.0)(rng) < dropout)
+        return kNone;
     // The published sigmas were measured on quantised depths, so the continuous part is reduced by
     // the quantisation variance (step^2 / 12, Sheppard's correction) to keep the output's sigma.
     double s = sigma_m(z);

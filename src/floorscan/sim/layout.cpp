@@ -15,21 +15,30 @@ using nlohmann::json;
 
 const char* opening_kind_name(OpeningKind kind) {
     switch (kind) {
-        case OpeningKind::kDoor: return "door";
-        case OpeningKind::kWindow: return "window";
-        case OpeningKind::kOpening: return "opening";
+        case OpeningKind::kDoor:
+            return "door";
+        case OpeningKind::kWindow:
+            return "window";
+        case OpeningKind::kOpening:
+            return "opening";
     }
     return "opening";
 }
 
 const char* furniture_kind_name(FurnitureKind kind) {
     switch (kind) {
-        case FurnitureKind::kBox: return "box";
-        case FurnitureKind::kTable: return "table";
-        case FurnitureKind::kShelf: return "shelf";
-        case FurnitureKind::kCupboard: return "cupboard";
-        case FurnitureKind::kSofa: return "sofa";
-        case FurnitureKind::kBed: return "bed";
+        case FurnitureKind::kBox:
+            return "box";
+        case FurnitureKind::kTable:
+            return "table";
+        case FurnitureKind::kShelf:
+            return "shelf";
+        case FurnitureKind::kCupboard:
+            return "cupboard";
+        case FurnitureKind::kSofa:
+            return "sofa";
+        case FurnitureKind::kBed:
+            return "bed";
     }
     return "box";
 }
@@ -49,7 +58,9 @@ public:
     [[noreturn]] void fail(const std::string& what, const std::string& key = "") const {
         throw FormatError("sim", source_, key.empty() ? path_ : sub(key), what);
     }
-    std::string sub(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+    std::string sub(const std::string& key) const {
+        return path_.empty() ? key : path_ + "." + key;
+    }
     bool has(const char* key) const { return j_.contains(key) && !j_.at(key).is_null(); }
     const json& at(const char* key) const {
         if (!has(key)) fail(std::string("missing field \"") + key + "\"");
@@ -63,7 +74,9 @@ public:
         if (!std::isfinite(d)) fail("expected a finite number", key);
         return d;
     }
-    double number(const char* key, double fallback) const { return has(key) ? number(key) : fallback; }
+    double number(const char* key, double fallback) const {
+        return has(key) ? number(key) : fallback;
+    }
     double positive(const char* key, double fallback) const {
         double d = number(key, fallback);
         if (!(d > 0)) fail("must be greater than 0", key);
@@ -146,9 +159,9 @@ LayoutCeiling read_ceiling(const Reader& r) {
 FurnitureKind furniture_kind(const Reader& r) {
     std::string t = r.text("type", "box");
     static const std::pair<const char*, FurnitureKind> kKinds[] = {
-        {"box", FurnitureKind::kBox},           {"table", FurnitureKind::kTable},
-        {"shelf", FurnitureKind::kShelf},       {"cupboard", FurnitureKind::kCupboard},
-        {"sofa", FurnitureKind::kSofa},         {"bed", FurnitureKind::kBed}};
+        {"box", FurnitureKind::kBox},     {"table", FurnitureKind::kTable},
+        {"shelf", FurnitureKind::kShelf}, {"cupboard", FurnitureKind::kCupboard},
+        {"sofa", FurnitureKind::kSofa},   {"bed", FurnitureKind::kBed}};
     for (const auto& [name, kind] : kKinds) {
         if (t == name) return kind;
     }
@@ -158,12 +171,18 @@ FurnitureKind furniture_kind(const Reader& r) {
 
 Eigen::Vector3d default_size(FurnitureKind kind) {
     switch (kind) {
-        case FurnitureKind::kBox: return {0.6, 0.6, 0.6};
-        case FurnitureKind::kTable: return {1.4, 0.8, 0.75};
-        case FurnitureKind::kShelf: return {1.0, 0.35, 1.9};
-        case FurnitureKind::kCupboard: return {1.2, 0.6, 2.0};
-        case FurnitureKind::kSofa: return {2.0, 0.9, 0.85};
-        case FurnitureKind::kBed: return {1.6, 2.0, 0.55};
+        case FurnitureKind::kBox:
+            return {0.6, 0.6, 0.6};
+        case FurnitureKind::kTable:
+            return {1.4, 0.8, 0.75};
+        case FurnitureKind::kShelf:
+            return {1.0, 0.35, 1.9};
+        case FurnitureKind::kCupboard:
+            return {1.2, 0.6, 2.0};
+        case FurnitureKind::kSofa:
+            return {2.0, 0.9, 0.85};
+        case FurnitureKind::kBed:
+            return {1.6, 2.0, 0.55};
     }
     return {1, 1, 1};
 }
@@ -185,7 +204,8 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
     level.floor_z = r.number("floor_z", default_floor);
     level.ceiling_z = r.number("ceiling_z", level.floor_z + 2.5);
     level.slab_thickness = r.positive("slab_thickness", 0.25);
-    if (level.ceiling_z <= level.floor_z + 0.5) r.fail("ceiling_z must be at least 0.5 m above floor_z", "ceiling_z");
+    if (level.ceiling_z <= level.floor_z + 0.5)
+        r.fail("ceiling_z must be at least 0.5 m above floor_z", "ceiling_z");
     const json& walls = r.array("walls");
     for (std::size_t i = 0; i < walls.size(); ++i) {
         Reader w(walls[i], source, index_path(where, "walls", i));
@@ -205,10 +225,12 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
         LayoutRoom room;
         room.id = rr.text("id", "r" + std::to_string(i));
         room.name = rr.text("name", "Room " + std::to_string(i + 1));
-        if (rr.has("outline") == rr.has("polygon")) rr.fail("give exactly one of \"outline\" and \"polygon\"");
+        if (rr.has("outline") == rr.has("polygon"))
+            rr.fail("give exactly one of \"outline\" and \"polygon\"");
         if (rr.has("outline")) room.outline = rr.points("outline");
         if (rr.has("polygon")) room.polygon = rr.points("polygon");
-        if (rr.has("ceiling")) room.ceiling = read_ceiling(Reader(rr.at("ceiling"), source, rr.sub("ceiling")));
+        if (rr.has("ceiling"))
+            room.ceiling = read_ceiling(Reader(rr.at("ceiling"), source, rr.sub("ceiling")));
         level.rooms.push_back(room);
     }
     const json& openings = r.array("openings");
@@ -250,7 +272,8 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
             const json& s = f.at("size");
             if (!s.is_array() || s.size() != 3) f.fail("expected [width, depth, height]", "size");
             for (int k = 0; k < 3; ++k) {
-                if (!s[k].is_number() || !(s[k].get<double>() > 0)) f.fail("sizes must be positive numbers", "size");
+                if (!s[k].is_number() || !(s[k].get<double>() > 0))
+                    f.fail("sizes must be positive numbers", "size");
                 item.size[k] = s[k].get<double>();
             }
         }
@@ -286,15 +309,18 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
            ((d3 > 1e-12 && d4 < -1e-12) || (d3 < -1e-12 && d4 > 1e-12));
 }
 
-void check_simple_polygon(const std::vector<Vec2>& poly, const std::string& source, const std::string& where) {
+void check_simple_polygon(const std::vector<Vec2>& poly, const std::string& source,
+                          const std::string& where) {
     std::size_t n = poly.size();
     if (n < 3) throw FormatError("sim", source, where, "a room needs at least 3 corners");
     double area = 0;
     for (std::size_t i = 0; i < n; ++i) area += cross2(poly[i], poly[(i + 1) % n]);
-    if (std::abs(area) * 0.5 < 0.05) throw FormatError("sim", source, where, "the room has (almost) no area");
+    if (std::abs(area) * 0.5 < 0.05)
+        throw FormatError("sim", source, where, "the room has (almost) no area");
     for (std::size_t i = 0; i < n; ++i) {
         if ((poly[(i + 1) % n] - poly[i]).norm() < 1e-6) {
-            throw FormatError("sim", source, where + "[" + std::to_string(i) + "]", "repeated corner");
+            throw FormatError("sim", source, where + "[" + std::to_string(i) + "]",
+                              "repeated corner");
         }
         for (std::size_t k = i + 2; k < n; ++k) {
             if (i == 0 && k == n - 1) continue;
@@ -308,31 +334,41 @@ void check_simple_polygon(const std::vector<Vec2>& poly, const std::string& sour
 }  // namespace
 
 void validate_layout(const Layout& layout, const std::string& source) {
-    if (layout.levels.empty()) throw FormatError("sim", source, "levels", "a layout needs at least one level");
+    if (layout.levels.empty())
+        throw FormatError("sim", source, "levels", "a layout needs at least one level");
     for (std::size_t li = 0; li < layout.levels.size(); ++li) {
         const LayoutLevel& level = layout.levels[li];
         std::string where = "levels[" + std::to_string(li) + "]";
-        if (li > 0 && level.floor_z < layout.levels[li - 1].ceiling_z + level.slab_thickness - 1e-9) {
-            throw FormatError("sim", source, where + ".floor_z",
-                              "must be at least slab_thickness above the previous level's ceiling_z");
+        if (li > 0 &&
+            level.floor_z < layout.levels[li - 1].ceiling_z + level.slab_thickness - 1e-9) {
+            throw FormatError(
+                "sim", source, where + ".floor_z",
+                "must be at least slab_thickness above the previous level's ceiling_z");
         }
-        if (level.walls.empty()) throw FormatError("sim", source, where + ".walls", "a level needs walls");
-        if (level.rooms.empty()) throw FormatError("sim", source, where + ".rooms", "a level needs rooms");
+        if (level.walls.empty())
+            throw FormatError("sim", source, where + ".walls", "a level needs walls");
+        if (level.rooms.empty())
+            throw FormatError("sim", source, where + ".rooms", "a level needs rooms");
         std::map<std::string, std::size_t> wall_index;
         for (std::size_t i = 0; i < level.walls.size(); ++i) {
             const LayoutWall& w = level.walls[i];
             std::string ww = index_path(where, "walls", i);
-            if (!wall_index.emplace(w.id, i).second) throw FormatError("sim", source, ww + ".id", "duplicate wall id \"" + w.id + "\"");
+            if (!wall_index.emplace(w.id, i).second)
+                throw FormatError("sim", source, ww + ".id", "duplicate wall id \"" + w.id + "\"");
             if ((w.end - w.start).norm() < 2 * w.thickness) {
-                throw FormatError("sim", source, ww, "a wall must be at least twice as long as it is thick");
+                throw FormatError("sim", source, ww,
+                                  "a wall must be at least twice as long as it is thick");
             }
-            if (w.thickness > 1.0) throw FormatError("sim", source, ww + ".thickness", "thicker than 1 m");
+            if (w.thickness > 1.0)
+                throw FormatError("sim", source, ww + ".thickness", "thicker than 1 m");
         }
         std::set<std::string> ids;
         for (std::size_t i = 0; i < level.rooms.size(); ++i) {
             const LayoutRoom& room = level.rooms[i];
             std::string rw = index_path(where, "rooms", i);
-            if (!ids.insert(room.id).second) throw FormatError("sim", source, rw + ".id", "duplicate room id \"" + room.id + "\"");
+            if (!ids.insert(room.id).second)
+                throw FormatError("sim", source, rw + ".id",
+                                  "duplicate room id \"" + room.id + "\"");
             const auto& poly = room.outline.empty() ? room.polygon : room.outline;
             std::string key = room.outline.empty() ? ".polygon" : ".outline";
             check_simple_polygon(poly, source, rw + key);
@@ -340,17 +376,21 @@ void validate_layout(const Layout& layout, const std::string& source) {
                 for (std::size_t k = 0; k < poly.size(); ++k) {
                     const Vec2& a = poly[k];
                     const Vec2& b = poly[(k + 1) % poly.size()];
-                    bool on_wall = std::any_of(level.walls.begin(), level.walls.end(), [&](const LayoutWall& w) {
-                        return point_on_segment(a, w.start, w.end, 1e-6) && point_on_segment(b, w.start, w.end, 1e-6);
-                    });
+                    bool on_wall = std::any_of(
+                        level.walls.begin(), level.walls.end(), [&](const LayoutWall& w) {
+                            return point_on_segment(a, w.start, w.end, 1e-6) &&
+                                   point_on_segment(b, w.start, w.end, 1e-6);
+                        });
                     if (!on_wall) {
                         throw FormatError("sim", source, rw + ".outline[" + std::to_string(k) + "]",
-                                          "the outline edge from this corner does not lie on a wall's centre line");
+                                          "the outline edge from this corner does not lie on a "
+                                          "wall's centre line");
                     }
                 }
             }
             if (room.ceiling && level.floor_z + room.ceiling->high > level.ceiling_z + 3.0) {
-                throw FormatError("sim", source, rw + ".ceiling", "more than 3 m above the level's ceiling_z");
+                throw FormatError("sim", source, rw + ".ceiling",
+                                  "more than 3 m above the level's ceiling_z");
             }
         }
         std::map<std::string, std::vector<std::pair<double, double>>> spans;
@@ -358,20 +398,27 @@ void validate_layout(const Layout& layout, const std::string& source) {
             const LayoutOpening& o = level.openings[i];
             std::string ow = index_path(where, "openings", i);
             auto it = wall_index.find(o.wall);
-            if (it == wall_index.end()) throw FormatError("sim", source, ow + ".wall", "no wall \"" + o.wall + "\" on this level");
+            if (it == wall_index.end())
+                throw FormatError("sim", source, ow + ".wall",
+                                  "no wall \"" + o.wall + "\" on this level");
             const LayoutWall& w = level.walls[it->second];
             double len = (w.end - w.start).norm();
             double margin = w.thickness;
             if (o.at - o.width / 2 < margin || o.at + o.width / 2 > len - margin) {
                 throw FormatError("sim", source, ow + ".at",
-                                  "the opening must stay at least one wall thickness from the wall's ends (wall length " +
+                                  "the opening must stay at least one wall thickness from the "
+                                  "wall's ends (wall length " +
                                       metres(len) + ")");
             }
-            if (w.height && o.top >= *w.height) throw FormatError("sim", source, ow + ".top", "at or above the wall's height");
-            if (o.top >= level.ceiling_z - level.floor_z) throw FormatError("sim", source, ow + ".top", "at or above the ceiling");
+            if (w.height && o.top >= *w.height)
+                throw FormatError("sim", source, ow + ".top", "at or above the wall's height");
+            if (o.top >= level.ceiling_z - level.floor_z)
+                throw FormatError("sim", source, ow + ".top", "at or above the ceiling");
             for (const auto& [a, b] : spans[o.wall]) {
                 if (o.at - o.width / 2 < b + 0.05 && o.at + o.width / 2 > a - 0.05) {
-                    throw FormatError("sim", source, ow, "overlaps another opening in wall \"" + o.wall + "\" (keep 5 cm between)");
+                    throw FormatError(
+                        "sim", source, ow,
+                        "overlaps another opening in wall \"" + o.wall + "\" (keep 5 cm between)");
                 }
             }
             spans[o.wall].emplace_back(o.at - o.width / 2, o.at + o.width / 2);
@@ -390,14 +437,16 @@ Layout parse_layout(const json& j, const std::string& source) {
     Reader r(j, source, "");
     r.only({"schema", "name", "levels", "capture"});
     std::string schema = r.text("schema", "floorscan.layout/1");
-    if (schema != "floorscan.layout/1") r.fail("unsupported schema \"" + schema + "\" (expected floorscan.layout/1)", "schema");
+    if (schema != "floorscan.layout/1")
+        r.fail("unsupported schema \"" + schema + "\" (expected floorscan.layout/1)", "schema");
     Layout layout;
     layout.name = r.text("name", "layout");
     if (r.has("capture")) {
         Reader c(r.at("capture"), source, "capture");
         c.only({"sensor", "points", "drift", "rotate_deg", "outliers"});
         if (c.has("sensor")) layout.capture.sensor = c.text("sensor", "");
-        if (c.has("points")) layout.capture.points = static_cast<std::size_t>(c.positive("points", 1));
+        if (c.has("points"))
+            layout.capture.points = static_cast<std::size_t>(c.positive("points", 1));
         if (c.has("drift")) layout.capture.drift = c.number("drift");
         if (c.has("rotate_deg")) layout.capture.rotate_deg = c.number("rotate_deg");
         if (c.has("outliers")) layout.capture.outliers = c.number("outliers");
@@ -406,7 +455,8 @@ Layout parse_layout(const json& j, const std::string& source) {
     if (!levels.is_array()) r.fail("expected an array", "levels");
     double next_floor = 0;
     for (std::size_t i = 0; i < levels.size(); ++i) {
-        layout.levels.push_back(read_level(levels[i], source, index_path("", "levels", i), i, next_floor));
+        layout.levels.push_back(
+            read_level(levels[i], source, index_path("", "levels", i), i, next_floor));
         next_floor = layout.levels.back().ceiling_z + 0.3;
     }
     validate_layout(layout, source);
@@ -437,9 +487,13 @@ json pts(const std::vector<Vec2>& v) {
 json to_json(const Layout& layout) {
     json levels = json::array();
     for (const auto& level : layout.levels) {
-        json walls = json::array(), rooms = json::array(), openings = json::array(), furniture = json::array();
+        json walls = json::array(), rooms = json::array(), openings = json::array(),
+             furniture = json::array();
         for (const auto& w : level.walls) {
-            json jw = {{"id", w.id}, {"start", pt(w.start)}, {"end", pt(w.end)}, {"thickness", w.thickness}};
+            json jw = {{"id", w.id},
+                       {"start", pt(w.start)},
+                       {"end", pt(w.end)},
+                       {"thickness", w.thickness}};
             if (w.height) jw["height"] = *w.height;
             walls.push_back(jw);
         }
@@ -449,7 +503,8 @@ json to_json(const Layout& layout) {
             if (!r.polygon.empty()) jr["polygon"] = pts(r.polygon);
             if (r.ceiling) {
                 if (r.ceiling->sloped()) {
-                    jr["ceiling"] = {{"low", r.ceiling->low}, {"high", r.ceiling->high},
+                    jr["ceiling"] = {{"low", r.ceiling->low},
+                                     {"high", r.ceiling->high},
                                      {"rise_direction_deg", r.ceiling->rise_direction_deg}};
                 } else {
                     jr["ceiling"] = {{"height", r.ceiling->low}};
@@ -458,8 +513,10 @@ json to_json(const Layout& layout) {
             rooms.push_back(jr);
         }
         for (const auto& o : level.openings) {
-            json jo = {{"id", o.id}, {"type", opening_kind_name(o.kind)}, {"wall", o.wall}, {"at", o.at},
-                       {"width", o.width}, {"bottom", o.bottom}, {"top", o.top}};
+            json jo = {{"id", o.id},       {"type", opening_kind_name(o.kind)},
+                       {"wall", o.wall},   {"at", o.at},
+                       {"width", o.width}, {"bottom", o.bottom},
+                       {"top", o.top}};
             if (o.kind == OpeningKind::kDoor) {
                 jo["open"] = o.open;
                 jo["leaf_side"] = o.leaf_side > 0 ? "left" : "right";
@@ -467,7 +524,8 @@ json to_json(const Layout& layout) {
             openings.push_back(jo);
         }
         for (const auto& f : level.furniture) {
-            json jf = {{"type", furniture_kind_name(f.kind)}, {"size", {f.size.x(), f.size.y(), f.size.z()}}};
+            json jf = {{"type", furniture_kind_name(f.kind)},
+                       {"size", {f.size.x(), f.size.y(), f.size.z()}}};
             if (f.wall.empty()) {
                 jf["center"] = pt(f.center);
                 jf["rotation_deg"] = f.rotation_deg;
@@ -479,9 +537,14 @@ json to_json(const Layout& layout) {
             if (f.kind == FurnitureKind::kShelf) jf["shelves"] = f.shelves;
             furniture.push_back(jf);
         }
-        levels.push_back({{"name", level.name}, {"floor_z", level.floor_z}, {"ceiling_z", level.ceiling_z},
-                          {"slab_thickness", level.slab_thickness}, {"walls", walls}, {"rooms", rooms},
-                          {"openings", openings}, {"furniture", furniture}});
+        levels.push_back({{"name", level.name},
+                          {"floor_z", level.floor_z},
+                          {"ceiling_z", level.ceiling_z},
+                          {"slab_thickness", level.slab_thickness},
+                          {"walls", walls},
+                          {"rooms", rooms},
+                          {"openings", openings},
+                          {"furniture", furniture}});
     }
     json out = {{"schema", "floorscan.layout/1"}, {"name", layout.name}, {"levels", levels}};
     json capture = json::object();

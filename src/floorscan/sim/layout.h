@@ -17,8 +17,8 @@ struct LayoutWall {
     std::string id;
     Vec2 start = Vec2::Zero();  // centre line
     Vec2 end = Vec2::Zero();
-    double thickness = 0.12;               // m
-    std::optional<double> height;          // m above the level floor; default: the highest ceiling
+    double thickness = 0.12;       // m
+    std::optional<double> height;  // m above the level floor; default: the highest ceiling
 };
 
 enum class OpeningKind { kDoor, kWindow, kOpening };
@@ -26,19 +26,19 @@ enum class OpeningKind { kDoor, kWindow, kOpening };
 struct LayoutOpening {
     std::string id;
     OpeningKind kind = OpeningKind::kDoor;
-    std::string wall;   // id of the wall it is cut into
-    double at = 0;      // distance of the opening's centre from the wall's start, m
-    double width = 0.9;                    // m
-    double bottom = 0;                     // sill above the level floor, m (0 for doors)
-    double top = 2.05;                     // head above the level floor, m
-    bool open = true;                      // doors: an open leaf swings into a room
-    double leaf_side = 1;                  // +1: leaf on the wall's left side (CCW normal), -1 right
+    std::string wall;      // id of the wall it is cut into
+    double at = 0;         // distance of the opening's centre from the wall's start, m
+    double width = 0.9;    // m
+    double bottom = 0;     // sill above the level floor, m (0 for doors)
+    double top = 2.05;     // head above the level floor, m
+    bool open = true;      // doors: an open leaf swings into a room
+    double leaf_side = 1;  // +1: leaf on the wall's left side (CCW normal), -1 right
 };
 
 // A ceiling over one room: flat at `low` when low == high, else a plane rising from `low` to
 // `high` across the room along `rise_direction_deg`.
 struct LayoutCeiling {
-    double low = 2.5;   // m above the level floor
+    double low = 2.5;  // m above the level floor
     double high = 2.5;
     double rise_direction_deg = 0;
     bool sloped() const { return high != low; }
@@ -47,8 +47,8 @@ struct LayoutCeiling {
 struct LayoutRoom {
     std::string id;
     std::string name;
-    // Exactly one of the two: `outline` follows wall centre lines and the interior polygon is derived
-    // from the walls' thicknesses; `polygon` is the interior polygon itself.
+    // Exactly one of the two: `outline` follows wall centre lines and the interior polygon is
+    // derived from the walls' thicknesses; `polygon` is the interior polygon itself.
     std::vector<Vec2> outline;
     std::vector<Vec2> polygon;
     std::optional<LayoutCeiling> ceiling;  // default: flat at the level's ceiling
@@ -61,19 +61,19 @@ enum class FurnitureKind { kBox, kTable, kShelf, kCupboard, kSofa, kBed };
 // against a wall (`wall`, `at` along it, `side` of it), its back on the wall face.
 struct LayoutFurniture {
     FurnitureKind kind = FurnitureKind::kBox;
-    Eigen::Vector3d size{1.0, 0.5, 0.8};   // m
+    Eigen::Vector3d size{1.0, 0.5, 0.8};  // m
     Vec2 center = Vec2::Zero();
-    double rotation_deg = 0;               // of the local x axis from world x, CCW
-    std::string wall;                      // set: placed against this wall
-    double at = 0;                         // m from the wall start to the furniture's centre
-    double side = 1;                       // +1: on the wall's left (CCW normal) side
-    int shelves = 4;                       // boards inside shelves
+    double rotation_deg = 0;  // of the local x axis from world x, CCW
+    std::string wall;         // set: placed against this wall
+    double at = 0;            // m from the wall start to the furniture's centre
+    double side = 1;          // +1: on the wall's left (CCW normal) side
+    int shelves = 4;          // boards inside shelves
 };
 
 struct LayoutLevel {
     std::string name;
-    double floor_z = 0;        // m
-    double ceiling_z = 2.5;    // m, the default flat ceiling of its rooms
+    double floor_z = 0;            // m
+    double ceiling_z = 2.5;        // m, the default flat ceiling of its rooms
     double slab_thickness = 0.25;  // m, the floor slab under a level above the first
     std::vector<LayoutWall> walls;
     std::vector<LayoutRoom> rooms;

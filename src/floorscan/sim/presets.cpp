@@ -24,8 +24,10 @@ bool overlap(const Quad& a, const Quad& b) {
             Vec2 e = (*p)[(i + 1) % p->size()] - (*p)[i];
             Vec2 axis(-e.y(), e.x());
             double amin = 1e300, amax = -1e300, bmin = 1e300, bmax = -1e300;
-            for (const auto& v : a) amin = std::min(amin, v.dot(axis)), amax = std::max(amax, v.dot(axis));
-            for (const auto& v : b) bmin = std::min(bmin, v.dot(axis)), bmax = std::max(bmax, v.dot(axis));
+            for (const auto& v : a)
+                amin = std::min(amin, v.dot(axis)), amax = std::max(amax, v.dot(axis));
+            for (const auto& v : b)
+                bmin = std::min(bmin, v.dot(axis)), bmax = std::max(bmax, v.dot(axis));
             if (amax <= bmin || bmax <= amin) return false;
         }
     }
@@ -34,7 +36,8 @@ bool overlap(const Quad& a, const Quad& b) {
 
 Quad rect(const Vec2& c, const Vec2& ax, double hx, double hy) {
     Vec2 ay(-ax.y(), ax.x());
-    return {c - hx * ax - hy * ay, c + hx * ax - hy * ay, c + hx * ax + hy * ay, c - hx * ax + hy * ay};
+    return {c - hx * ax - hy * ay, c + hx * ax - hy * ay, c + hx * ax + hy * ay,
+            c - hx * ax + hy * ay};
 }
 
 // Adds walls, rooms, openings and furniture to one level, keeping furniture clear of doors and of
@@ -62,7 +65,8 @@ public:
     }
 
     // A door centred at `at_point` (on the wall's centre line); its leaf opens toward `toward`.
-    void door(const std::string& wall_id, const Vec2& at_point, double width, bool open, const Vec2& toward) {
+    void door(const std::string& wall_id, const Vec2& at_point, double width, bool open,
+              const Vec2& toward) {
         const LayoutWall& w = find(wall_id);
         LayoutOpening o;
         o.id = "d" + std::to_string(level_.openings.size());
@@ -96,8 +100,8 @@ public:
     }
 
     // Furniture with its back against a wall, centred at `at_point`, standing on `toward`'s side.
-    bool against(FurnitureKind kind, const Eigen::Vector3d& size, const std::string& wall_id, const Vec2& at_point,
-                 const Vec2& toward) {
+    bool against(FurnitureKind kind, const Eigen::Vector3d& size, const std::string& wall_id,
+                 const Vec2& at_point, const Vec2& toward) {
         const LayoutWall& w = find(wall_id);
         LayoutFurniture f;
         f.kind = kind;
@@ -108,12 +112,14 @@ public:
         Vec2 d = (w.end - w.start).normalized();
         Vec2 n = f.side * Vec2(-d.y(), d.x());
         double len = (w.end - w.start).norm();
-        if (f.at - size.x() / 2 < w.thickness || f.at + size.x() / 2 > len - w.thickness) return false;
+        if (f.at - size.x() / 2 < w.thickness || f.at + size.x() / 2 > len - w.thickness)
+            return false;
         Vec2 c = w.start + f.at * d + n * (0.5 * w.thickness + size.y() / 2 + 0.005);
         return claim(rect(c, d, size.x() / 2, size.y() / 2), f);
     }
 
-    bool free_standing(FurnitureKind kind, const Eigen::Vector3d& size, const Vec2& center, double rotation_deg) {
+    bool free_standing(FurnitureKind kind, const Eigen::Vector3d& size, const Vec2& center,
+                       double rotation_deg) {
         LayoutFurniture f;
         f.kind = kind;
         f.size = size;
@@ -132,8 +138,12 @@ private:
         }
         throw ProcessingError("sim", "", "", "preset refers to a missing wall " + id);
     }
-    static double along(const LayoutWall& w, const Vec2& p) { return (p - w.start).dot((w.end - w.start).normalized()); }
-    static double side(const LayoutWall& w, const Vec2& p) { return cross2(w.end - w.start, p - w.start) >= 0 ? 1 : -1; }
+    static double along(const LayoutWall& w, const Vec2& p) {
+        return (p - w.start).dot((w.end - w.start).normalized());
+    }
+    static double side(const LayoutWall& w, const Vec2& p) {
+        return cross2(w.end - w.start, p - w.start) >= 0 ? 1 : -1;
+    }
 
     bool claim(const Quad& footprint, const LayoutFurniture& f) {
         Quad padded = footprint;
@@ -159,10 +169,12 @@ LayoutLevel make_level(const std::string& name, double floor_z, double ceiling_z
 
 // A room with the given interior size, its inner corner at the origin; returns the wall ids
 // (bottom, right, top, left, counter-clockwise).
-std::vector<std::string> box_room(LevelBuilder& b, const std::string& name, double w, double d, double t) {
+std::vector<std::string> box_room(LevelBuilder& b, const std::string& name, double w, double d,
+                                  double t) {
     double h = t / 2;
     Vec2 c0(-h, -h), c1(w + h, -h), c2(w + h, d + h), c3(-h, d + h);
-    std::vector<std::string> ids{b.wall(c0, c1, t), b.wall(c1, c2, t), b.wall(c2, c3, t), b.wall(c3, c0, t)};
+    std::vector<std::string> ids{b.wall(c0, c1, t), b.wall(c1, c2, t), b.wall(c2, c3, t),
+                                 b.wall(c3, c0, t)};
     b.room(name, {c0, c1, c2, c3});
     return ids;
 }
@@ -180,15 +192,18 @@ Layout single_room_preset(const std::string& name, double w, double d, bool furn
     if (w > 4) b.window(ids[1], Vec2(w + t / 2, d / 2), std::min(1.2, d - 1.0));
     if (furnish) {
         b.free_standing(FurnitureKind::kTable, {1.2, 0.8, 0.75}, Vec2(w / 2, d / 2), 0);
-        b.against(FurnitureKind::kCupboard, {1.0, 0.55, 1.9}, ids[3], Vec2(-t / 2, d * 0.7), inside);
-        if (w > 5) b.against(FurnitureKind::kSofa, {2.0, 0.9, 0.85}, ids[2], Vec2(w * 0.25, d + t / 2), inside);
+        b.against(FurnitureKind::kCupboard, {1.0, 0.55, 1.9}, ids[3], Vec2(-t / 2, d * 0.7),
+                  inside);
+        if (w > 5)
+            b.against(FurnitureKind::kSofa, {2.0, 0.9, 0.85}, ids[2], Vec2(w * 0.25, d + t / 2),
+                      inside);
     }
     layout.levels.push_back(level);
     return layout;
 }
 
-// One room on a centre-line outline, with a closed door in its first wall and a window in the middle
-// of wall `window_wall`.
+// One room on a centre-line outline, with a closed door in its first wall and a window in the
+// middle of wall `window_wall`.
 Layout polygon_room_preset(const std::string& name, const std::vector<Vec2>& outline, double t,
                            std::size_t window_wall, const Vec2& inside) {
     Layout layout;
@@ -196,7 +211,8 @@ Layout polygon_room_preset(const std::string& name, const std::vector<Vec2>& out
     LayoutLevel level = make_level("Ground floor", 0, 2.6);
     LevelBuilder b(level);
     std::vector<std::string> ids;
-    for (std::size_t i = 0; i < outline.size(); ++i) ids.push_back(b.wall(outline[i], outline[(i + 1) % outline.size()], t));
+    for (std::size_t i = 0; i < outline.size(); ++i)
+        ids.push_back(b.wall(outline[i], outline[(i + 1) % outline.size()], t));
     b.room("Room", outline);
     Vec2 d = (outline[1] - outline[0]).normalized();
     b.door(ids[0], outline[0] + 1.2 * d, 0.85, false, inside);
@@ -209,8 +225,8 @@ Layout polygon_room_preset(const std::string& name, const std::vector<Vec2>& out
 
 struct RoomSpec {
     std::string name;
-    std::string kind;  // living, bedroom, kitchen, bathroom, study
-    double width;      // centre-line width along the corridor, m
+    std::string kind;    // living, bedroom, kitchen, bathroom, study
+    double width;        // centre-line width along the corridor, m
     double ceiling = 0;  // > 0: a lowered flat ceiling, m above the floor
 };
 
@@ -226,22 +242,28 @@ struct ApartmentSpec {
     std::uint64_t seed = 1;
 };
 
-void furnish_room(LevelBuilder& b, const std::string& kind, const std::string& outer, const Vec2& outer_mid,
-                  const std::string& side_wall, const Vec2& side_point, const Vec2& inside, double span,
-                  std::mt19937_64& rng) {
+void furnish_room(LevelBuilder& b, const std::string& kind, const std::string& outer,
+                  const Vec2& outer_mid, const std::string& side_wall, const Vec2& side_point,
+                  const Vec2& inside, double span, std::mt19937_64& rng) {
     auto jitter = [&](double a) { return std::uniform_real_distribution<double>(-a, a)(rng); };
     if (kind == "living") {
-        b.against(FurnitureKind::kSofa, {std::min(2.2, span - 0.8), 0.9, 0.85}, outer, outer_mid, inside);
-        b.free_standing(FurnitureKind::kTable, {1.1, 0.6, 0.45}, inside + Vec2(jitter(0.2), jitter(0.2)), jitter(10));
+        b.against(FurnitureKind::kSofa, {std::min(2.2, span - 0.8), 0.9, 0.85}, outer, outer_mid,
+                  inside);
+        b.free_standing(FurnitureKind::kTable, {1.1, 0.6, 0.45},
+                        inside + Vec2(jitter(0.2), jitter(0.2)), jitter(10));
         b.against(FurnitureKind::kShelf, {0.9, 0.35, 1.9}, side_wall, side_point, inside);
     } else if (kind == "bedroom") {
-        b.against(FurnitureKind::kBed, {std::min(1.6, span - 0.9), 2.0, 0.5}, outer, outer_mid, inside);
+        b.against(FurnitureKind::kBed, {std::min(1.6, span - 0.9), 2.0, 0.5}, outer, outer_mid,
+                  inside);
         b.against(FurnitureKind::kCupboard, {1.0, 0.6, 2.0}, side_wall, side_point, inside);
     } else if (kind == "kitchen") {
-        b.against(FurnitureKind::kCupboard, {std::min(2.4, span - 0.6), 0.6, 0.9}, outer, outer_mid, inside);
-        b.free_standing(FurnitureKind::kTable, {1.0, 0.8, 0.75}, inside + Vec2(jitter(0.2), jitter(0.2)), jitter(15));
+        b.against(FurnitureKind::kCupboard, {std::min(2.4, span - 0.6), 0.6, 0.9}, outer, outer_mid,
+                  inside);
+        b.free_standing(FurnitureKind::kTable, {1.0, 0.8, 0.75},
+                        inside + Vec2(jitter(0.2), jitter(0.2)), jitter(15));
     } else if (kind == "bathroom") {
-        b.against(FurnitureKind::kBox, {std::min(1.6, span - 0.4), 0.7, 0.55}, outer, outer_mid, inside);
+        b.against(FurnitureKind::kBox, {std::min(1.6, span - 0.4), 0.7, 0.55}, outer, outer_mid,
+                  inside);
         b.against(FurnitureKind::kCupboard, {0.6, 0.45, 0.85}, side_wall, side_point, inside);
     } else {
         b.against(FurnitureKind::kTable, {1.2, 0.6, 0.75}, outer, outer_mid, inside);
@@ -252,7 +274,9 @@ void furnish_room(LevelBuilder& b, const std::string& kind, const std::string& o
 // Rooms in two rows along a corridor (all coordinates on wall centre lines; x along the corridor).
 Layout corridor_apartment(const ApartmentSpec& s) {
     std::mt19937_64 rng(s.seed);
-    auto pick = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+    auto pick = [&](double a, double b) {
+        return std::uniform_real_distribution<double>(a, b)(rng);
+    };
     Layout layout;
     layout.name = s.name;
     LayoutLevel level = make_level("Ground floor", 0, s.height);
@@ -314,7 +338,8 @@ Layout corridor_apartment(const ApartmentSpec& s) {
             double xb = x + w;
             std::string left_wall = i == 0 ? w_left : "";
             if (i > 0) {
-                left_wall = row == 0 ? b.wall({x, y2}, {x, y3}, s.t_int) : b.wall({x, 0}, {x, y1}, s.t_int);
+                left_wall =
+                    row == 0 ? b.wall({x, y2}, {x, y3}, s.t_int) : b.wall({x, 0}, {x, y1}, s.t_int);
             }
             placed.push_back({rooms[i], x, xb, row == 0, left_wall});
             x = xb;
@@ -336,7 +361,8 @@ Layout corridor_apartment(const ApartmentSpec& s) {
             outline = {{p.xa, 0}, {p.xb, 0}, {p.xb, y1}, {p.xa, y1}};
         }
         b.room(p.spec.name, outline);
-        if (p.spec.ceiling > 0) b.level().rooms.back().ceiling = LayoutCeiling{p.spec.ceiling, p.spec.ceiling, 0};
+        if (p.spec.ceiling > 0)
+            b.level().rooms.back().ceiling = LayoutCeiling{p.spec.ceiling, p.spec.ceiling, 0};
         double yc = p.top ? (y2 + y3) / 2 : y1 / 2;
         double xr = p.xa + 0.5 * (p.xb - p.xa);
         Vec2 inside(xr, yc);
@@ -353,12 +379,15 @@ Layout corridor_apartment(const ApartmentSpec& s) {
             double sill = p.spec.kind == "kitchen" ? 1.05 : 0.9;
             b.window(outer, outer_mid, std::min(1.4, span - 1.0), sill, 2.1);
         }
-        if (corner) b.window(w_oblique, {length - c / 2, y3 - c / 2}, std::min(0.9, c * 1.414 - 0.7), 0.9, 2.1);
+        if (corner)
+            b.window(w_oblique, {length - c / 2, y3 - c / 2}, std::min(0.9, c * 1.414 - 0.7), 0.9,
+                     2.1);
         if (s.furnish) {
             double depth = p.top ? s.top_depth : s.bottom_depth;
             Vec2 side_point(p.xa, p.top ? y3 - 0.35 * depth : 0.35 * depth);
             std::mt19937_64 room_rng(rng());
-            furnish_room(b, p.spec.kind, outer, outer_mid, p.side_wall, side_point, inside, std::min(span, room_w), room_rng);
+            furnish_room(b, p.spec.kind, outer, outer_mid, p.side_wall, side_point, inside,
+                         std::min(span, room_w), room_rng);
         }
     }
     layout.levels.push_back(level);
@@ -387,8 +416,12 @@ ApartmentSpec apartment_spec(int rooms) {
             break;
         default:
             s.name = "apartment-6";
-            s.top = {{"Living room", "living", 5.0}, {"Bedroom", "bedroom", 3.6}, {"Bedroom 2", "bedroom", 3.2}};
-            s.bottom = {{"Kitchen", "kitchen", 4.4}, {"Bathroom", "bathroom", 2.4, 2.35}, {"Study", "study", 3.4}};
+            s.top = {{"Living room", "living", 5.0},
+                     {"Bedroom", "bedroom", 3.6},
+                     {"Bedroom 2", "bedroom", 3.2}};
+            s.bottom = {{"Kitchen", "kitchen", 4.4},
+                        {"Bathroom", "bathroom", 2.4, 2.35},
+                        {"Study", "study", 3.4}};
             s.bottom_depth = 3.2;
             break;
     }
@@ -401,7 +434,8 @@ Layout two_storey() {
     double w = 7.0, d = 5.0, t = 0.25, ti = 0.12;
     for (int k = 0; k < 2; ++k) {
         double floor_z = k == 0 ? 0.0 : 2.9;
-        LayoutLevel level = make_level(k == 0 ? "Ground floor" : "First floor", floor_z, floor_z + 2.6);
+        LayoutLevel level =
+            make_level(k == 0 ? "Ground floor" : "First floor", floor_z, floor_z + 2.6);
         level.slab_thickness = 0.3;
         LevelBuilder b(level);
         std::string bottom = b.wall({0, 0}, {w, 0}, t), right = b.wall({w, 0}, {w, d}, t);
@@ -506,23 +540,31 @@ const std::vector<Entry>& entries() {
          }},
         {"l-shape", "one L-shaped room (6 x 5 m less a 2.5 x 2 m corner), a door, a window",
          [] {
-             return polygon_room_preset("l-shape", {{0, 0}, {6, 0}, {6, 3}, {3.5, 3}, {3.5, 5}, {0, 5}}, 0.2, 4,
-                                        {2, 2});
+             return polygon_room_preset(
+                 "l-shape", {{0, 0}, {6, 0}, {6, 3}, {3.5, 3}, {3.5, 5}, {0, 5}}, 0.2, 4, {2, 2});
          }},
-        {"oblique-45", "a 5 x 4 m room with one corner cut by a 45 degree wall (with a window), a door",
+        {"oblique-45",
+         "a 5 x 4 m room with one corner cut by a 45 degree wall (with a window), a door",
          [] {
-             return polygon_room_preset("oblique-45", {{0, 0}, {5, 0}, {5, 2.5}, {3.5, 4}, {0, 4}}, 0.2, 2, {2, 2});
+             return polygon_room_preset("oblique-45", {{0, 0}, {5, 0}, {5, 2.5}, {3.5, 4}, {0, 4}},
+                                        0.2, 2, {2, 2});
          }},
-        {"cluttered-room", "a 5 x 4 m room with shelves, cupboards, sofa and bed along every wall", cluttered_room},
-        {"apartment-2", "living room and bathroom off a corridor", [] { return corridor_apartment(apartment_spec(2)); }},
-        {"apartment-3", "living room, bedroom, bathroom, corridor", [] { return corridor_apartment(apartment_spec(3)); }},
+        {"cluttered-room", "a 5 x 4 m room with shelves, cupboards, sofa and bed along every wall",
+         cluttered_room},
+        {"apartment-2", "living room and bathroom off a corridor",
+         [] { return corridor_apartment(apartment_spec(2)); }},
+        {"apartment-3", "living room, bedroom, bathroom, corridor",
+         [] { return corridor_apartment(apartment_spec(3)); }},
         {"apartment-4", "living room, bedroom, kitchen, bathroom, corridor",
          [] { return corridor_apartment(apartment_spec(4)); }},
-        {"apartment-6", "six rooms on both sides of a corridor, the bathroom's ceiling lowered to 2.35 m", [] { return corridor_apartment(apartment_spec(6)); }},
+        {"apartment-6",
+         "six rooms on both sides of a corridor, the bathroom's ceiling lowered to 2.35 m",
+         [] { return corridor_apartment(apartment_spec(6)); }},
         {"corridor", "a 10 x 1.6 m corridor with six closed doors", corridor_preset},
         {"sloped-ceiling", "a 5 x 4 m room whose ceiling rises from 2.2 to 3.2 m", sloped_ceiling},
         {"two-storey", "two levels of two rooms, split by a 0.3 m floor slab", two_storey},
-        {"demo-apartment", "the bundled sample: 4 rooms, corridor, furniture, Kinect v1, drift, 1.5 M points",
+        {"demo-apartment",
+         "the bundled sample: 4 rooms, corridor, furniture, Kinect v1, drift, 1.5 M points",
          demo_apartment},
     };
     return kEntries;
@@ -546,7 +588,8 @@ Layout preset_layout(const std::string& name) {
     }
     std::string known;
     for (const auto& e : entries()) known += (known.empty() ? "" : ", ") + std::string(e.name);
-    throw UsageError("sim", "", "--preset", "unknown preset \"" + name + "\" (known: " + known + ")");
+    throw UsageError("sim", "", "--preset",
+                     "unknown preset \"" + name + "\" (known: " + known + ")");
 }
 
 void RandomApartmentOptions::validate() const {
@@ -556,9 +599,12 @@ void RandomApartmentOptions::validate() const {
 Layout random_apartment(const RandomApartmentOptions& options) {
     options.validate();
     std::mt19937_64 rng(options.seed * 0x9e3779b97f4a7c15ULL + 17);
-    auto pick = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+    auto pick = [&](double a, double b) {
+        return std::uniform_real_distribution<double>(a, b)(rng);
+    };
     ApartmentSpec s;
-    s.name = "random-apartment-" + std::to_string(options.rooms) + "-seed-" + std::to_string(options.seed);
+    s.name = "random-apartment-" + std::to_string(options.rooms) + "-seed-" +
+             std::to_string(options.seed);
     s.seed = rng();
     s.furnish = options.furnish;
     s.t_ext = std::round(pick(0.18, 0.32) * 100) / 100;
@@ -572,7 +618,8 @@ Layout random_apartment(const RandomApartmentOptions& options) {
     int others = options.rooms - 1;
     if (options.rooms == 1) {
         Layout layout = single_room_preset(s.name, pick(2.8, 6.5), pick(2.5, 5.0), options.furnish);
-        if (options.rotate) transform_layout(layout, pick(0, 360), Vec2(pick(-20, 20), pick(-20, 20)));
+        if (options.rotate)
+            transform_layout(layout, pick(0, 360), Vec2(pick(-20, 20), pick(-20, 20)));
         return layout;
     }
     {

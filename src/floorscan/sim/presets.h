@@ -19,10 +19,10 @@ std::vector<PresetInfo> preset_list();
 Layout preset_layout(const std::string& name);
 
 struct RandomApartmentOptions {
-    int rooms = 4;                 // rooms besides the corridor (one of them the bathroom), 1 to 12
+    int rooms = 4;  // rooms besides the corridor (one of them the bathroom), 1 to 12
     std::uint64_t seed = 1;
-    bool allow_oblique = true;     // sometimes cut one outer corner with a 45 degree wall
-    bool rotate = true;            // turn the whole apartment by a random angle
+    bool allow_oblique = true;  // sometimes cut one outer corner with a 45 degree wall
+    bool rotate = true;         // turn the whole apartment by a random angle
     bool furnish = true;
     void validate() const;
 };

@@ -57,7 +57,8 @@ Bvh::Bvh(const std::vector<Triangle>& triangles) {
 }
 
 std::uint32_t Bvh::build(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
-                         const std::vector<Vec3>& centroids, const std::vector<Eigen::AlignedBox3d>& boxes) {
+                         const std::vector<Vec3>& centroids,
+                         const std::vector<Eigen::AlignedBox3d>& boxes) {
     Eigen::AlignedBox3d box, cbox;
     for (std::uint32_t i = begin; i < end; ++i) {
         box.extend(boxes[order[i]]);
@@ -116,7 +117,9 @@ std::uint32_t Bvh::build(std::uint32_t begin, std::uint32_t end, std::vector<std
     if (mid == begin || mid == end) {
         mid = begin + count / 2;
         std::nth_element(order.begin() + begin, order.begin() + mid, order.begin() + end,
-                         [&](std::uint32_t a, std::uint32_t b) { return centroids[a][axis] < centroids[b][axis]; });
+                         [&](std::uint32_t a, std::uint32_t b) {
+                             return centroids[a][axis] < centroids[b][axis];
+                         });
     }
     build(begin, mid, order, centroids, boxes);
     std::uint32_t right = build(mid, end, order, centroids, boxes);

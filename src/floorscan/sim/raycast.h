@@ -46,7 +46,8 @@ private:
         std::uint32_t count = 0;  // leaf: triangle count; inner: 0
     };
     std::uint32_t build(std::uint32_t begin, std::uint32_t end, std::vector<std::uint32_t>& order,
-                        const std::vector<Vec3>& centroids, const std::vector<Eigen::AlignedBox3d>& boxes);
+                        const std::vector<Vec3>& centroids,
+                        const std::vector<Eigen::AlignedBox3d>& boxes);
 
     // A copy in leaf order, so that the hierarchy does not point into its caller's storage.
     std::vector<Triangle> triangles_;

@@ -16,7 +16,8 @@ TEST(Raycast, TriangleHitMissAndRange) {
     EXPECT_NEAR(intersect_triangle(t, Vec3(0.2, 0.2, 0), Vec3(0, 0, 4), 0, 10), 0.5, 1e-12);
     // From behind (two-sided).
     EXPECT_NEAR(intersect_triangle(t, Vec3(0.2, 0.2, 5), Vec3(0, 0, -1), 0, 10), 3.0, 1e-12);
-    EXPECT_LT(intersect_triangle(t, Vec3(0.8, 0.8, 0), Vec3(0, 0, 1), 0, 10), 0);  // beyond the hypotenuse
+    EXPECT_LT(intersect_triangle(t, Vec3(0.8, 0.8, 0), Vec3(0, 0, 1), 0, 10),
+              0);  // beyond the hypotenuse
     EXPECT_LT(intersect_triangle(t, Vec3(0.2, 0.2, 0), Vec3(0, 0, -1), 0, 10), 0);  // pointing away
     EXPECT_LT(intersect_triangle(t, Vec3(0.2, 0.2, 0), Vec3(0, 0, 1), 0, 1.5), 0);  // beyond t_max
     EXPECT_LT(intersect_triangle(t, Vec3(0.2, 0.2, 0), Vec3(1, 0, 0), 0, 10), 0);   // parallel
@@ -28,7 +29,8 @@ TEST(Raycast, BvhAgreesWithBruteForce) {
     std::vector<Triangle> tris;
     for (int i = 0; i < 400; ++i) {
         Vec3 c(u(rng), u(rng), u(rng));
-        tris.push_back(Triangle{c, c + Vec3(small(rng), small(rng), small(rng)), c + Vec3(small(rng), small(rng), small(rng))});
+        tris.push_back(Triangle{c, c + Vec3(small(rng), small(rng), small(rng)),
+                                c + Vec3(small(rng), small(rng), small(rng))});
     }
     Bvh bvh(tris);
     EXPECT_GT(bvh.node_count(), 30u);

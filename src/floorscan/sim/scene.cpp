@@ -56,7 +56,8 @@ struct Arm {
 // the facing face of the angularly next wall, so that walls join without gaps at any angle.
 // Returns the signed distances along `out` (the direction from P into the wall) at which the
 // counter-clockwise and clockwise faces end.
-std::pair<double, double> end_cut(const LayoutLevel& level, std::size_t self, const Vec2& p, const Vec2& out) {
+std::pair<double, double> end_cut(const LayoutLevel& level, std::size_t self, const Vec2& p,
+                                  const Vec2& out) {
     const LayoutWall& me = level.walls[self];
     std::vector<Arm> arms{{out, me.thickness, true}};
     for (std::size_t j = 0; j < level.walls.size(); ++j) {
@@ -103,7 +104,8 @@ class Builder {
 public:
     explicit Builder(Scene& scene) : scene_(scene) {}
 
-    void add_triangle(const Vec3& a, const Vec3& b, const Vec3& c, SurfaceKind kind, std::uint32_t object) {
+    void add_triangle(const Vec3& a, const Vec3& b, const Vec3& c, SurfaceKind kind,
+                      std::uint32_t object) {
         scene_.triangles.push_back(Triangle{a, b, c, kind, object});
         scene_.bounds.extend(a);
         scene_.bounds.extend(b);
@@ -111,7 +113,8 @@ public:
     }
 
     // A vertical prism over a simple footprint polygon from z0 to z1.
-    void add_prism(const std::vector<Vec2>& footprint, double z0, double z1, SurfaceKind kind, std::uint32_t object) {
+    void add_prism(const std::vector<Vec2>& footprint, double z0, double z1, SurfaceKind kind,
+                   std::uint32_t object) {
         if (z1 - z0 < 1e-9 || footprint.size() < 3) return;
         std::vector<Vec2> fp = footprint;
         if (signed_area(fp) < 0) std::reverse(fp.begin(), fp.end());
@@ -131,8 +134,8 @@ public:
     }
 
     // An oriented box: centre (x, y), half sizes along `axis` and its perpendicular.
-    void add_box(const Vec2& center, const Vec2& axis, double half_u, double half_v, double z0, double z1,
-                 SurfaceKind kind, std::uint32_t object) {
+    void add_box(const Vec2& center, const Vec2& axis, double half_u, double half_v, double z0,
+                 double z1, SurfaceKind kind, std::uint32_t object) {
         Vec2 n = perp(axis);
         add_prism({center - half_u * axis - half_v * n, center + half_u * axis - half_v * n,
                    center + half_u * axis + half_v * n, center - half_u * axis + half_v * n},
@@ -175,7 +178,8 @@ std::vector<WallFrame> wall_frames(const LayoutLevel& level) {
     return frames;
 }
 
-void furniture_parts(Builder& b, const LayoutFurniture& f, const Vec2& c, double angle, double z0, std::uint32_t id) {
+void furniture_parts(Builder& b, const LayoutFurniture& f, const Vec2& c, double angle, double z0,
+                     std::uint32_t id) {
     Vec2 ax(std::cos(angle), std::sin(angle));
     Vec2 ay = perp(ax);
     double sx = f.size.x(), sy = f.size.y(), sz = f.size.z();
@@ -191,7 +195,8 @@ void furniture_parts(Builder& b, const LayoutFurniture& f, const Vec2& c, double
             double top = std::min(0.04, sz / 4), leg = std::min({0.05, sx / 6, sy / 6});
             part(0, 0, sx / 2, sy / 2, sz - top, sz);
             for (int i : {-1, 1}) {
-                for (int k : {-1, 1}) part(i * (sx / 2 - leg), k * (sy / 2 - leg), leg / 2, leg / 2, 0, sz - top);
+                for (int k : {-1, 1})
+                    part(i * (sx / 2 - leg), k * (sy / 2 - leg), leg / 2, leg / 2, 0, sz - top);
             }
             break;
         }
@@ -208,11 +213,14 @@ void furniture_parts(Builder& b, const LayoutFurniture& f, const Vec2& c, double
             break;
         }
         case FurnitureKind::kSofa: {
-            double seat = std::min(0.45, sz * 0.55), back = std::min(0.22, sy / 3), arm = std::min(0.2, sx / 6);
+            double seat = std::min(0.45, sz * 0.55), back = std::min(0.22, sy / 3),
+                   arm = std::min(0.2, sx / 6);
             part(0, -back / 2, sx / 2 - arm, sy / 2 - back / 2, 0, seat);
             part(0, sy / 2 - back / 2, sx / 2, back / 2, 0, sz);
-            part(-(sx / 2 - arm / 2), -back / 2, arm / 2, sy / 2 - back / 2, 0, std::min(sz, seat + 0.2));
-            part(sx / 2 - arm / 2, -back / 2, arm / 2, sy / 2 - back / 2, 0, std::min(sz, seat + 0.2));
+            part(-(sx / 2 - arm / 2), -back / 2, arm / 2, sy / 2 - back / 2, 0,
+                 std::min(sz, seat + 0.2));
+            part(sx / 2 - arm / 2, -back / 2, arm / 2, sy / 2 - back / 2, 0,
+                 std::min(sz, seat + 0.2));
             break;
         }
         case FurnitureKind::kBed: {
@@ -271,7 +279,8 @@ std::vector<std::array<std::size_t, 3>> triangulate_polygon(const std::vector<Ve
             for (std::size_t m : idx) {
                 if (m == ia || m == ib || m == ic) continue;
                 const Vec2& p = polygon[m];
-                if (cross2(b - a, p - a) >= -1e-14 && cross2(c - b, p - b) >= -1e-14 && cross2(a - c, p - c) >= -1e-14) {
+                if (cross2(b - a, p - a) >= -1e-14 && cross2(c - b, p - b) >= -1e-14 &&
+                    cross2(a - c, p - c) >= -1e-14) {
                     ear = false;
                     break;
                 }
@@ -310,8 +319,9 @@ std::vector<Vec2> interior_polygon(const LayoutLevel& level, const std::vector<V
         }
         if (!wall) {
             std::size_t original = reversed ? (2 * n - 2 - k) % n : k;
-            throw FormatError("sim", source, where + "[" + std::to_string(original) + "]",
-                              "the outline edge from this corner does not lie on a wall's centre line");
+            throw FormatError(
+                "sim", source, where + "[" + std::to_string(original) + "]",
+                "the outline edge from this corner does not lie on a wall's centre line");
         }
         Vec2 d = (b - a).normalized();
         edges.push_back({a + 0.5 * wall->thickness * perp(d), d});
@@ -363,8 +373,8 @@ Scene build_scene(const Layout& layout) {
             double u_left = f.left0, u_right = f.right0;
             for (const LayoutOpening* o : cut) {
                 double a = o->at - o->width / 2, c = o->at + o->width / 2;
-                b.add_prism({f.left(u_left), f.right(u_right), f.right(a), f.left(a)}, z0, z0 + f.height,
-                            SurfaceKind::kWall, id);
+                b.add_prism({f.left(u_left), f.right(u_right), f.right(a), f.left(a)}, z0,
+                            z0 + f.height, SurfaceKind::kWall, id);
                 std::vector<Vec2> gap{f.left(a), f.right(a), f.right(c), f.left(c)};
                 b.add_prism(gap, z0, z0 + o->bottom, SurfaceKind::kWall, id);
                 b.add_prism(gap, z0 + o->top, z0 + f.height, SurfaceKind::kWall, id);
@@ -377,14 +387,16 @@ Scene build_scene(const Layout& layout) {
                         double reach = o->width - 0.01;
                         Vec2 hinge = f.at(a, s * 0.5 * f.thickness);
                         Vec2 centre = hinge + (0.02) * f.dir + s * (reach / 2) * f.normal;
-                        b.add_box(centre, f.dir, 0.02, reach / 2, z0 + 0.01, z0 + o->top - 0.005, SurfaceKind::kDoorLeaf,
-                                  door_id);
-                        leaves.push_back({centre - 0.02 * f.dir - reach / 2 * f.normal, centre + 0.02 * f.dir - reach / 2 * f.normal,
-                                          centre + 0.02 * f.dir + reach / 2 * f.normal, centre - 0.02 * f.dir + reach / 2 * f.normal});
+                        b.add_box(centre, f.dir, 0.02, reach / 2, z0 + 0.01, z0 + o->top - 0.005,
+                                  SurfaceKind::kDoorLeaf, door_id);
+                        leaves.push_back({centre - 0.02 * f.dir - reach / 2 * f.normal,
+                                          centre + 0.02 * f.dir - reach / 2 * f.normal,
+                                          centre + 0.02 * f.dir + reach / 2 * f.normal,
+                                          centre - 0.02 * f.dir + reach / 2 * f.normal});
                     } else {
                         double v = s * (0.5 * f.thickness - 0.02 - leaf / 2);
-                        b.add_box(f.at(o->at, v), f.dir, o->width / 2 - 0.003, leaf / 2, z0 + 0.01, z0 + o->top - 0.005,
-                                  SurfaceKind::kDoorLeaf, door_id);
+                        b.add_box(f.at(o->at, v), f.dir, o->width / 2 - 0.003, leaf / 2, z0 + 0.01,
+                                  z0 + o->top - 0.005, SurfaceKind::kDoorLeaf, door_id);
                     }
                 }
                 if (o->kind != OpeningKind::kWindow) {
@@ -398,8 +410,8 @@ Scene build_scene(const Layout& layout) {
                     if (o->kind == OpeningKind::kOpening || o->open) scene.doors.push_back(door);
                 }
             }
-            b.add_prism({f.left(u_left), f.right(u_right), f.right(f.right1), f.left(f.left1)}, z0, z0 + f.height,
-                        SurfaceKind::kWall, id);
+            b.add_prism({f.left(u_left), f.right(u_right), f.right(f.right1), f.left(f.left1)}, z0,
+                        z0 + f.height, SurfaceKind::kWall, id);
             for (double u : {f.left0, f.left1}) extent.extend(f.left(u));
             for (double u : {f.right0, f.right1}) extent.extend(f.right(u));
         }
@@ -410,11 +422,13 @@ Scene build_scene(const Layout& layout) {
                                Vec2(extent.min().x(), extent.max().y())};
         if (li == 0) {
             for (const auto& t : triangulate_polygon(slab)) {
-                b.add_triangle(Vec3(slab[t[0]].x(), slab[t[0]].y(), z0), Vec3(slab[t[1]].x(), slab[t[1]].y(), z0),
+                b.add_triangle(Vec3(slab[t[0]].x(), slab[t[0]].y(), z0),
+                               Vec3(slab[t[1]].x(), slab[t[1]].y(), z0),
                                Vec3(slab[t[2]].x(), slab[t[2]].y(), z0), SurfaceKind::kFloor, 0);
             }
         } else {
-            b.add_prism(slab, z0 - level.slab_thickness, z0, SurfaceKind::kSlab, static_cast<std::uint32_t>(li));
+            b.add_prism(slab, z0 - level.slab_thickness, z0, SurfaceKind::kSlab,
+                        static_cast<std::uint32_t>(li));
         }
 
         for (std::size_t ri = 0; ri < level.rooms.size(); ++ri) {
@@ -423,11 +437,13 @@ Scene build_scene(const Layout& layout) {
             room.id = lr.id;
             room.name = lr.name;
             room.level = li;
-            room.polygon = lr.outline.empty()
-                               ? lr.polygon
-                               : interior_polygon(level, lr.outline, "layout",
-                                                  where + ".rooms[" + std::to_string(ri) + "].outline");
-            if (signed_area(room.polygon) < 0) std::reverse(room.polygon.begin(), room.polygon.end());
+            room.polygon =
+                lr.outline.empty()
+                    ? lr.polygon
+                    : interior_polygon(level, lr.outline, "layout",
+                                       where + ".rooms[" + std::to_string(ri) + "].outline");
+            if (signed_area(room.polygon) < 0)
+                std::reverse(room.polygon.begin(), room.polygon.end());
             double flat = level.ceiling_z - level.floor_z;
             room.ceiling = lr.ceiling ? *lr.ceiling : LayoutCeiling{flat, flat, 0};
             if (room.ceiling.sloped()) {
@@ -468,8 +484,8 @@ Scene build_scene(const Layout& layout) {
             Vec2 ax(std::cos(angle), std::sin(angle));
             Vec2 ay = perp(ax);
             double hx = f.size.x() / 2, hy = f.size.y() / 2;
-            obstacles.push_back({center - hx * ax - hy * ay, center + hx * ax - hy * ay, center + hx * ax + hy * ay,
-                                 center - hx * ax + hy * ay});
+            obstacles.push_back({center - hx * ax - hy * ay, center + hx * ax - hy * ay,
+                                 center + hx * ax + hy * ay, center - hx * ax + hy * ay});
         }
         scene.obstacles.push_back(std::move(obstacles));
     }
@@ -477,8 +493,10 @@ Scene build_scene(const Layout& layout) {
         double reach = 0.5 * door.thickness + 0.25;
         for (std::size_t r = 0; r < scene.rooms.size(); ++r) {
             if (scene.rooms[r].level != door.level) continue;
-            if (point_in_polygon(scene.rooms[r].polygon, door.center + reach * door.normal)) door.room_left = static_cast<int>(r);
-            if (point_in_polygon(scene.rooms[r].polygon, door.center - reach * door.normal)) door.room_right = static_cast<int>(r);
+            if (point_in_polygon(scene.rooms[r].polygon, door.center + reach * door.normal))
+                door.room_left = static_cast<int>(r);
+            if (point_in_polygon(scene.rooms[r].polygon, door.center - reach * door.normal))
+                door.room_right = static_cast<int>(r);
         }
     }
     scene.bvh = Bvh(scene.triangles);
@@ -511,11 +529,13 @@ model::FloorPlan ground_truth(const Layout& layout, const Scene& scene) {
                 std::vector<double> heights;
                 for (double x = box.min().x() + 0.01; x < box.max().x(); x += 0.02) {
                     for (double y = box.min().y() + 0.01; y < box.max().y(); y += 0.02) {
-                        if (point_in_polygon(room.polygon, {x, y})) heights.push_back(room.ceiling_height_at({x, y}));
+                        if (point_in_polygon(room.polygon, {x, y}))
+                            heights.push_back(room.ceiling_height_at({x, y}));
                     }
                 }
                 if (!heights.empty()) {
-                    std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+                    std::nth_element(heights.begin(), heights.begin() + heights.size() / 2,
+                                     heights.end());
                     r.ceiling_height_m = heights[heights.size() / 2];
                 }
             }

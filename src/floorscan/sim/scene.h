@@ -15,7 +15,7 @@ struct SceneRoom {
     std::string name;
     std::size_t level = 0;
     std::vector<Vec2> polygon;
-    LayoutCeiling ceiling;     // heights above the level floor
+    LayoutCeiling ceiling;            // heights above the level floor
     Vec2 rise_origin = Vec2::Zero();  // sloped ceilings: where the height is `low`
     double rise_span = 1;             // distance along the rise direction from low to high
     double ceiling_height_at(const Vec2& p) const;  // above the level floor
@@ -28,7 +28,7 @@ struct SceneDoor {
     Vec2 normal = Vec2::Zero();  // across the wall (the wall's left side)
     double width = 0;
     double thickness = 0;
-    int room_left = -1;   // index into Scene::rooms on the normal's side, -1 outside
+    int room_left = -1;  // index into Scene::rooms on the normal's side, -1 outside
     int room_right = -1;
 };
 

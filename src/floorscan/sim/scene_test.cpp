@@ -101,7 +101,7 @@ TEST(Scene, OpeningsAreGapsAndClosedDoorsAreRecessedLeaves) {
     validate_layout(l, "test");
     Scene s = build_scene(l);
     Vec3 centre(2, 1.5, 1.4);
-    EXPECT_LT(nearest(s, centre, Vec3(1, 0, 0)), 0);                  // out through the window
+    EXPECT_LT(nearest(s, centre, Vec3(1, 0, 0)), 0);                       // out through the window
     EXPECT_NEAR(nearest(s, Vec3(2, 1.5, 0.5), Vec3(1, 0, 0)), 1.9, 1e-9);  // below the sill: wall
     // The closed leaf sits 2 cm behind the inner face (y = 0.1) of the door's wall.
     SurfaceKind kind;
@@ -162,7 +162,8 @@ TEST(Scene, TJunctionAndObliqueJointsCloseTheRooms) {
     double centre_line = (Vec2(4.25, 3.25) - Vec2(3.0, 2.0)).dot(Vec2(1, 1).normalized());
     EXPECT_NEAR(nearest(so, o, d), centre_line - 0.1, 1e-9);
     for (std::size_t i = 0; i < p.size(); ++i) {
-        // Every corner of the derived polygon is at a wall face intersection: 0.1 from two centre lines.
+        // Every corner of the derived polygon is at a wall face intersection: 0.1 from two centre
+        // lines.
         int close = 0;
         for (std::size_t k = 0; k < c.size(); ++k) {
             Vec2 a = c[k], e = (c[(k + 1) % c.size()] - a).normalized();
@@ -214,7 +215,8 @@ TEST(Scene, PolygonHelpers) {
     auto tris = triangulate_polygon(l_shape);
     ASSERT_EQ(tris.size(), 4u);
     double area = 0;
-    for (const auto& t : tris) area += model::polygon_area({l_shape[t[0]], l_shape[t[1]], l_shape[t[2]]});
+    for (const auto& t : tris)
+        area += model::polygon_area({l_shape[t[0]], l_shape[t[1]], l_shape[t[2]]});
     EXPECT_NEAR(area, 12.0, 1e-12);
     EXPECT_TRUE(point_in_polygon(l_shape, {1, 3}));
     EXPECT_FALSE(point_in_polygon(l_shape, {3, 3}));

@@ -37,7 +37,8 @@ Eigen::Matrix3d rotation_z(double deg) {
 }  // namespace
 
 std::vector<std::string> output_formats() {
-    return {"ply", "ply-ascii", "pcd", "pcd-ascii", "pcd-compressed", "xyz", "csv", "las", "obj-mesh"};
+    return {"ply", "ply-ascii", "pcd", "pcd-ascii", "pcd-compressed",
+            "xyz", "csv",       "las", "obj-mesh"};
 }
 
 std::string format_extension(const std::string& format) {
@@ -52,11 +53,14 @@ void OutputOptions::validate() const {
     if (std::find(formats.begin(), formats.end(), format) == formats.end()) {
         std::string known;
         for (const auto& f : formats) known += (known.empty() ? "" : ", ") + f;
-        throw UsageError("sim", "", "--format", "unknown format \"" + format + "\" (known: " + known + ")");
+        throw UsageError("sim", "", "--format",
+                         "unknown format \"" + format + "\" (known: " + known + ")");
     }
-    if (units != "m" && units != "cm" && units != "mm") throw UsageError("sim", "", "--units", "expected m, cm or mm");
+    if (units != "m" && units != "cm" && units != "mm")
+        throw UsageError("sim", "", "--units", "expected m, cm or mm");
     if (up != "+z" && up != "+y") throw UsageError("sim", "", "--up", "expected +z or +y");
-    if (!std::isfinite(rotate_deg)) throw UsageError("sim", "", "--rotate", "expected a finite angle");
+    if (!std::isfinite(rotate_deg))
+        throw UsageError("sim", "", "--rotate", "expected a finite angle");
     if (!offset.allFinite() || offset.cwiseAbs().maxCoeff() > 1e7) {
         throw UsageError("sim", "", "--offset", "expected finite offsets within 1e7 m");
     }
@@ -73,23 +77,26 @@ model::Frame file_to_world(const OutputOptions& output) {
     model::Frame frame;
     frame.scale_to_m = unit_scale(output.units);
     frame.rotation = rz.transpose() * up_matrix(output.up).transpose();
-    frame.translation = -rz.transpose() * output.offset + Eigen::Vector3d::Zero();  // no -0 in gt.json
+    frame.translation =
+        -rz.transpose() * output.offset + Eigen::Vector3d::Zero();  // no -0 in gt.json
     return frame;
 }
 
-SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& options, const std::string& dir,
-                                  nlohmann::json input) {
+SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& options,
+                                  const std::string& dir, nlohmann::json input) {
     options.validate();
     Stopwatch clock;
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    if (ec || !std::filesystem::is_directory(dir)) throw OutputError("sim", dir, "", "cannot create the output folder");
+    if (ec || !std::filesystem::is_directory(dir))
+        throw OutputError("sim", dir, "", "cannot create the output folder");
 
     Scene scene = build_scene(layout);
-    log::verbose(log::str("simulate: scene of ", scene.triangles.size(), " triangles, ", scene.rooms.size(), " rooms"));
+    log::verbose(log::str("simulate: scene of ", scene.triangles.size(), " triangles, ",
+                          scene.rooms.size(), " rooms"));
     CaptureResult capture = capture_scene(scene, options.capture);
-    log::verbose(log::str("simulate: ", capture.stops.size(), " sensor stops in ", capture.segments, " segments, ",
-                          capture.rays, " rays, ", clock.seconds(), " s"));
+    log::verbose(log::str("simulate: ", capture.stops.size(), " sensor stops in ", capture.segments,
+                          " segments, ", capture.rays, " rays, ", clock.seconds(), " s"));
 
     const OutputOptions& out = options.output;
     double scale = unit_scale(out.units);
@@ -97,13 +104,15 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
     Eigen::Matrix3d u = up_matrix(out.up);
     // Large offsets go into the cloud's double-precision origin so float positions stay exact.
     Eigen::Vector3d file_origin = Eigen::Vector3d::Zero();
-    if (out.offset.cwiseAbs().maxCoeff() > 1e4) file_origin = (u * out.offset / scale).array().round().matrix();
+    if (out.offset.cwiseAbs().maxCoeff() > 1e4)
+        file_origin = (u * out.offset / scale).array().round().matrix();
     auto to_file = [&](const Eigen::Vector3d& w) -> Eigen::Vector3d {
         return u * (rz * w + out.offset) / scale - file_origin;
     };
 
     SimulateResult result;
-    result.cloud_path = (std::filesystem::path(dir) / ("scan." + format_extension(out.format))).string();
+    result.cloud_path =
+        (std::filesystem::path(dir) / ("scan." + format_extension(out.format))).string();
     if (out.format == "obj-mesh") {
         TriangleMesh mesh;
         std::map<std::tuple<double, double, double>, std::uint32_t> index;
@@ -129,11 +138,13 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
         for (auto& p : cloud.positions) p = to_file(p.cast<double>()).cast<float>();
         cloud.origin = file_origin;
         const std::string& f = out.format;
-        if (f == "ply") io::write_ply(result.cloud_path, cloud, io::PlyEncoding::kBinaryLittleEndian);
+        if (f == "ply")
+            io::write_ply(result.cloud_path, cloud, io::PlyEncoding::kBinaryLittleEndian);
         if (f == "ply-ascii") io::write_ply(result.cloud_path, cloud, io::PlyEncoding::kAscii);
         if (f == "pcd") io::write_pcd(result.cloud_path, cloud, io::PcdEncoding::kBinary);
         if (f == "pcd-ascii") io::write_pcd(result.cloud_path, cloud, io::PcdEncoding::kAscii);
-        if (f == "pcd-compressed") io::write_pcd(result.cloud_path, cloud, io::PcdEncoding::kBinaryCompressed);
+        if (f == "pcd-compressed")
+            io::write_pcd(result.cloud_path, cloud, io::PcdEncoding::kBinaryCompressed);
         if (f == "xyz") io::write_xyz(result.cloud_path, cloud, ' ', false);
         if (f == "csv") io::write_xyz(result.cloud_path, cloud, ',', true);
         if (f == "las") io::write_las(result.cloud_path, cloud);
@@ -160,13 +171,15 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
     gt.points_in = result.points;
     gt.points_used = result.points;
     nlohmann::json stops = nlohmann::json::array();
-    for (const auto& s : capture.stops) stops.push_back({s.position.x(), s.position.y(), s.position.z()});
+    for (const auto& s : capture.stops)
+        stops.push_back({s.position.x(), s.position.y(), s.position.z()});
     gt.extra["sensor_stops"] = stops;
     gt.extra["walk_segments"] = capture.segments;
     result.seconds = clock.seconds();
     gt.seconds = {{"simulate", result.seconds}};
     model::save_plan(gt, (std::filesystem::path(dir) / "gt.json").string());
-    write_file_atomic((std::filesystem::path(dir) / "layout.json").string(), to_json(layout).dump(2) + "\n");
+    write_file_atomic((std::filesystem::path(dir) / "layout.json").string(),
+                      to_json(layout).dump(2) + "\n");
 
     result.rooms = scene.rooms.size();
     result.levels = layout.levels.size();

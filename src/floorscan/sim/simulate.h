@@ -15,11 +15,11 @@ namespace floorscan::sim {
 //   point_in_file = U * (R_z(rotate_deg) * point_in_world + offset) / scale_to_m
 // where U turns z-up into the requested up axis; gt.json's frame records the inverse.
 struct OutputOptions {
-    double rotate_deg = 0;                         // about the vertical, degrees
+    double rotate_deg = 0;                             // about the vertical, degrees
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // m, added after the rotation (z up)
-    std::string units = "m";                       // m, cm or mm
-    std::string up = "+z";                         // +z or +y
-    std::string format = "ply";                    // one of output_formats()
+    std::string units = "m";                           // m, cm or mm
+    std::string up = "+z";                             // +z or +y
+    std::string format = "ply";                        // one of output_formats()
     void validate() const;
 };
 
@@ -49,7 +49,8 @@ struct SimulateResult {
 
 // Builds the scene, captures it and writes into `dir` (created if missing): scan.<ext>, gt.json
 // and layout.json. `input` is recorded in gt.json (preset name, layout file, seed...).
-SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& options, const std::string& dir,
+SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& options,
+                                  const std::string& dir,
                                   nlohmann::json input = nlohmann::json::object());
 
 }  // namespace floorscan::sim

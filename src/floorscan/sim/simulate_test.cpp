@@ -108,8 +108,9 @@ struct Transformed {
     std::vector<Eigen::Vector3d> points_in_plan;
 };
 
-Transformed simulate_and_read_back(const std::string& dir, const std::string& preset, const std::string& sensor,
-                                   const OutputOptions& out, std::size_t points = 20000) {
+Transformed simulate_and_read_back(const std::string& dir, const std::string& preset,
+                                   const std::string& sensor, const OutputOptions& out,
+                                   std::size_t points = 20000) {
     SimulateOptions o;
     o.capture = small_capture(sensor, points);
     o.capture.window_returns = 0;
@@ -121,14 +122,15 @@ Transformed simulate_and_read_back(const std::string& dir, const std::string& pr
     io::Scan scan = io::read_scan(r.cloud_path);
     EXPECT_EQ(scan.cloud.size(), points);
     for (const auto& p : scan.cloud.positions) {
-        t.points_in_plan.push_back(t.gt.frame.plan_from_input(scan.cloud.origin + p.cast<double>()));
+        t.points_in_plan.push_back(
+            t.gt.frame.plan_from_input(scan.cloud.origin + p.cast<double>()));
     }
     return t;
 }
 
 // Points near the walls lie on the room polygon edges (the GT inner faces), within the noise.
-void expect_walls_on_gt_faces(const Transformed& t, double tolerance, double median_tolerance, double z0 = 0.2,
-                              double z1 = 2.0) {
+void expect_walls_on_gt_faces(const Transformed& t, double tolerance, double median_tolerance,
+                              double z0 = 0.2, double z1 = 2.0) {
     const model::Level& level = t.gt.levels.at(0);
     std::vector<double> dists;
     for (const auto& p : t.points_in_plan) {
@@ -173,12 +175,13 @@ TEST(Simulate, KinectNoiseStaysNearTheFaces) {
 }
 
 TEST(Simulate, ApartmentWallsMeetTheRoomPolygonsAtEveryJoint) {
-    // T junctions, L corridors, lintels: with an ideal sensor the wall points of every room lie on its
-    // GT polygon. The band above the door heads and below the ceiling holds nothing but walls.
+    // T junctions, L corridors, lintels: with an ideal sensor the wall points of every room lie on
+    // its GT polygon. The band above the door heads and below the ceiling holds nothing but walls.
     OutputOptions out;
     out.rotate_deg = 12;
     out.format = "ply";
-    Transformed t = simulate_and_read_back(temp_dir("apartment"), "apartment-4", "ideal", out, 40000);
+    Transformed t =
+        simulate_and_read_back(temp_dir("apartment"), "apartment-4", "ideal", out, 40000);
     expect_walls_on_gt_faces(t, 2e-4, 1e-4, 2.15, 2.5);
 }
 
@@ -251,14 +254,16 @@ TEST(RandomApartment, PlausibleForManySeeds) {
             }
             EXPECT_EQ(bathroom, rooms > 1);
             EXPECT_EQ(corridor, rooms > 1);
-            std::size_t doors = std::count_if(level.openings.begin(), level.openings.end(),
-                                              [](const model::Opening& op) { return op.type == model::OpeningType::kDoor; });
+            std::size_t doors = std::count_if(
+                level.openings.begin(), level.openings.end(),
+                [](const model::Opening& op) { return op.type == model::OpeningType::kDoor; });
             EXPECT_GE(doors, rooms > 1 ? static_cast<std::size_t>(rooms + 1) : 1u);
             // Every room but the corridor reaches the corridor through an open door.
             for (std::size_t r = 0; rooms > 1 && r < s.rooms.size(); ++r) {
                 if (s.rooms[r].name == "Corridor") continue;
                 bool linked = std::any_of(s.doors.begin(), s.doors.end(), [&](const SceneDoor& d) {
-                    return (d.room_left == static_cast<int>(r) || d.room_right == static_cast<int>(r)) &&
+                    return (d.room_left == static_cast<int>(r) ||
+                            d.room_right == static_cast<int>(r)) &&
                            d.room_left >= 0 && d.room_right >= 0;
                 });
                 EXPECT_TRUE(linked) << s.rooms[r].name;

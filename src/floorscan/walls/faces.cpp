@@ -13,20 +13,25 @@ void WallOptions::validate() const {
     if (!(vertical_max_nz > 0 && vertical_max_nz < 1)) bad("vertical_max_nz must be in (0, 1)");
     if (!(band_height > 0.05)) bad("band_height must be > 0.05 m");
     if (!(band_top_margin >= 0)) bad("band_top_margin must be >= 0");
-    if (!(direction_bin_deg > 0 && direction_bin_deg <= 5)) bad("direction_bin_deg must be in (0, 5]");
+    if (!(direction_bin_deg > 0 && direction_bin_deg <= 5))
+        bad("direction_bin_deg must be in (0, 5]");
     if (!(direction_tolerance_deg > 0 && direction_tolerance_deg < 45)) {
         bad("direction_tolerance_deg must be in (0, 45)");
     }
     if (max_directions < 1) bad("max_directions must be >= 1");
-    if (!(offset_bin > 0 && inlier_distance > offset_bin)) bad("need 0 < offset_bin < inlier_distance");
-    if (!(along_bin > 0 && gap_bridge >= 0 && min_length > 0)) bad("along_bin, min_length must be > 0");
-    if (!(min_thickness > 0 && max_thickness > min_thickness)) bad("need 0 < min_thickness < max_thickness");
+    if (!(offset_bin > 0 && inlier_distance > offset_bin))
+        bad("need 0 < offset_bin < inlier_distance");
+    if (!(along_bin > 0 && gap_bridge >= 0 && min_length > 0))
+        bad("along_bin, min_length must be > 0");
+    if (!(min_thickness > 0 && max_thickness > min_thickness))
+        bad("need 0 < min_thickness < max_thickness");
     if (!(default_thickness > 0 && side_cell > 0 && free_probe > 0)) {
         bad("default_thickness, side_cell, free_probe must be > 0");
     }
 }
 
-std::pair<double, double> wall_band(double floor_z, double ceiling_low_z, const WallOptions& options) {
+std::pair<double, double> wall_band(double floor_z, double ceiling_low_z,
+                                    const WallOptions& options) {
     double high = ceiling_low_z - options.band_top_margin;
     double low = std::max(high - options.band_height, floor_z + options.band_min_above_floor);
     if (low > high - 0.1) low = std::max(floor_z + 0.3, high - 0.3);
@@ -60,7 +65,8 @@ double angle_difference(double a, double b) {  // modulo pi, in [0, pi/2]
 
 }  // namespace
 
-std::vector<Direction> dominant_directions(const VerticalPoints& points, const WallOptions& options) {
+std::vector<Direction> dominant_directions(const VerticalPoints& points,
+                                           const WallOptions& options) {
     const int bins = static_cast<int>(std::lround(180.0 / options.direction_bin_deg));
     const double bin_rad = M_PI / bins;
     std::vector<double> hist(bins, 0.0);
@@ -74,12 +80,13 @@ std::vector<Direction> dominant_directions(const VerticalPoints& points, const W
     std::vector<double> smooth(bins, 0.0);
     for (int i = 0; i < bins; ++i) {
         for (int k = -radius; k <= radius; ++k) {
-            smooth[i] += hist[((i + k) % bins + bins) % bins] * std::exp(-0.5 * k * k / (sigma * sigma));
+            smooth[i] +=
+                hist[((i + k) % bins + bins) % bins] * std::exp(-0.5 * k * k / (sigma * sigma));
         }
     }
     std::vector<bool> taken(bins, false);
-    const int suppress = static_cast<int>(std::lround(2 * options.direction_tolerance_deg /
-                                                      options.direction_bin_deg));
+    const int suppress = static_cast<int>(
+        std::lround(2 * options.direction_tolerance_deg / options.direction_bin_deg));
     const int mass_radius = static_cast<int>(std::lround(3.0 / options.direction_bin_deg));
     while (static_cast<int>(out.size()) < options.max_directions) {
         int best = -1;
@@ -123,7 +130,8 @@ struct Projected {
 };
 
 // Inlier range [begin, end) of points sorted by u within [lo, hi].
-std::pair<std::size_t, std::size_t> range_of(const std::vector<Projected>& pts, double lo, double hi) {
+std::pair<std::size_t, std::size_t> range_of(const std::vector<Projected>& pts, double lo,
+                                             double hi) {
     auto cmp_lo = [](const Projected& p, double v) { return p.u < v; };
     auto b = std::lower_bound(pts.begin(), pts.end(), lo, cmp_lo);
     auto e = std::lower_bound(b, pts.end(), hi, cmp_lo);
@@ -177,14 +185,16 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
             pts.push_back({n.dot(points.xy[i]), t.dot(points.xy[i]), points.z[i]});
         }
         if (pts.size() < 20) continue;
-        std::sort(pts.begin(), pts.end(), [](const Projected& a, const Projected& b) { return a.u < b.u; });
+        std::sort(pts.begin(), pts.end(),
+                  [](const Projected& a, const Projected& b) { return a.u < b.u; });
 
         // Offset histogram of the band points.
         const double u0 = pts.front().u - 5 * options.offset_bin;
         const int nbins = static_cast<int>((pts.back().u - u0) / options.offset_bin) + 6;
         std::vector<double> hist(nbins, 0.0);
         for (const auto& p : pts) {
-            if (p.z >= band_lo && p.z <= band_hi) hist[static_cast<int>((p.u - u0) / options.offset_bin)] += 1;
+            if (p.z >= band_lo && p.z <= band_hi)
+                hist[static_cast<int>((p.u - u0) / options.offset_bin)] += 1;
         }
         const int w = std::max(1, static_cast<int>(std::lround(d / options.offset_bin)));
         std::vector<double> smooth(nbins, 0.0);
@@ -393,7 +403,8 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
                 int covered = 0, observed = 0;
                 for (int sb = first_bin; sb <= last_bin; ++sb) {
                     observed += any_count[sb] > 0;
-                    for (int zb = 0; zb < zbins; ++zb) covered += band_cells[static_cast<std::size_t>(sb) * zbins + zb];
+                    for (int zb = 0; zb < zbins; ++zb)
+                        covered += band_cells[static_cast<std::size_t>(sb) * zbins + zb];
                 }
                 const int span = last_bin - first_bin + 1;
                 Face f;

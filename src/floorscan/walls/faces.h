@@ -8,27 +8,27 @@
 namespace floorscan::walls {
 
 struct WallOptions {
-    double vertical_max_nz = 0.3;        // |normal.z| below this: a vertical surface point
-    double band_height = 0.6;            // m, the wall band ends this far below the lowest ceiling
-    double band_top_margin = 0.06;       // m, gap between band and ceiling (ceiling corner noise)
-    double band_min_above_floor = 1.4;   // m, the band never reaches lower (furniture)
+    double vertical_max_nz = 0.3;       // |normal.z| below this: a vertical surface point
+    double band_height = 0.6;           // m, the wall band ends this far below the lowest ceiling
+    double band_top_margin = 0.06;      // m, gap between band and ceiling (ceiling corner noise)
+    double band_min_above_floor = 1.4;  // m, the band never reaches lower (furniture)
     double direction_bin_deg = 0.5;
     double direction_tolerance_deg = 8;  // a point belongs to a direction within this angle
     double min_direction_share = 0.03;   // of the vertical points, for a dominant direction
     int max_directions = 8;
-    double offset_bin = 0.01;            // m, histogram bin across a direction
-    double inlier_distance = 0.035;      // m, points this close to a face line fit it
-    double merge_distance = 0.07;        // m, parallel same-side faces closer than this merge
-    double along_bin = 0.05;             // m, support bins along a face
-    double gap_bridge = 0.3;             // m, band gaps shorter than this are bridged
-    double min_length = 0.3;             // m, shorter faces are dropped
-    double min_band_coverage = 0.2;      // share of the band a face must cover
-    double free_probe = 0.06;            // m, offset at which a face's free side is probed
-    double side_cell = 0.02;             // m, cell of the free-space image for side probes
-    double min_thickness = 0.04;         // m, opposite faces this far apart form a wall
-    double max_thickness = 0.45;         // m
-    double default_thickness = 0.1;      // m, single faces: centre line offset by half of this
-    double corner_join = 0.35;           // m, wall ends this close to another wall's line join it
+    double offset_bin = 0.01;        // m, histogram bin across a direction
+    double inlier_distance = 0.035;  // m, points this close to a face line fit it
+    double merge_distance = 0.07;    // m, parallel same-side faces closer than this merge
+    double along_bin = 0.05;         // m, support bins along a face
+    double gap_bridge = 0.3;         // m, band gaps shorter than this are bridged
+    double min_length = 0.3;         // m, shorter faces are dropped
+    double min_band_coverage = 0.2;  // share of the band a face must cover
+    double free_probe = 0.06;        // m, offset at which a face's free side is probed
+    double side_cell = 0.02;         // m, cell of the free-space image for side probes
+    double min_thickness = 0.04;     // m, opposite faces this far apart form a wall
+    double max_thickness = 0.45;     // m
+    double default_thickness = 0.1;  // m, single faces: centre line offset by half of this
+    double corner_join = 0.35;       // m, wall ends this close to another wall's line join it
     void validate() const;
 };
 
@@ -68,7 +68,8 @@ VerticalPoints vertical_points(const PointCloud& levelled, double z_min, double 
                                double vertical_max_nz);
 
 // Peaks of the normal-angle histogram (mod 180 degrees), strongest first.
-std::vector<Direction> dominant_directions(const VerticalPoints& points, const WallOptions& options);
+std::vector<Direction> dominant_directions(const VerticalPoints& points,
+                                           const WallOptions& options);
 
 struct FaceInput {
     const VerticalPoints* points = nullptr;
@@ -88,6 +89,7 @@ std::vector<Face> detect_faces(const FaceInput& input, const WallOptions& option
                                std::vector<Direction>* refined = nullptr);
 
 // The wall band [low, high] for a storey.
-std::pair<double, double> wall_band(double floor_z, double ceiling_low_z, const WallOptions& options);
+std::pair<double, double> wall_band(double floor_z, double ceiling_low_z,
+                                    const WallOptions& options);
 
 }  // namespace floorscan::walls

@@ -23,10 +23,11 @@ Detected detect(const cloud::SyntheticScene& scene) {
     auto storey = cloud::level_cloud(cloud).storeys.at(0);
     WallOptions options;
     Detected d;
-    auto points = vertical_points(cloud, storey.floor_z + 0.05, storey.ceiling_high_z, options.vertical_max_nz);
+    auto points = vertical_points(cloud, storey.floor_z + 0.05, storey.ceiling_high_z,
+                                  options.vertical_max_nz);
     d.directions = dominant_directions(points, options);
     Bounds3 b = bounds_of(cloud);
-    FreeSpaceInput fin{&cloud, storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
+    FreeSpaceInput fin{&cloud,          storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
                        b.min.head<2>(), b.max.head<2>()};
     Raster free = free_space(fin, options.side_cell, 1);
     FaceInput input{&points,        &d.directions,       &free, nullptr, nullptr,

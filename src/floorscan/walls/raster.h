@@ -19,7 +19,9 @@ struct Raster {
 
     int rows() const { return image.rows; }
     int cols() const { return image.cols; }
-    bool contains(int row, int col) const { return row >= 0 && col >= 0 && row < rows() && col < cols(); }
+    bool contains(int row, int col) const {
+        return row >= 0 && col >= 0 && row < rows() && col < cols();
+    }
     // Pixel of a plan point (may be outside the image).
     cv::Point pixel_of(const Vec2d& point_in_plan) const;
     Vec2d center_of(int row, int col) const;

@@ -46,7 +46,8 @@ std::vector<WallFaces> build_walls(const std::vector<Face>& faces, double height
             pairs.push_back({i, j, gap});
         }
     }
-    std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.gap < y.gap; });
+    std::sort(pairs.begin(), pairs.end(),
+              [](const Pair& x, const Pair& y) { return x.gap < y.gap; });
     std::vector<int> partner(faces.size(), -1);
     for (const auto& p : pairs) {
         if (partner[p.a] < 0 && partner[p.b] < 0) {
@@ -118,10 +119,10 @@ std::vector<WallFaces> build_walls(const std::vector<Face>& faces, double height
             }
         }
     }
-    walls.erase(std::remove_if(walls.begin(), walls.end(), [&](const WallFaces& w) {
-                    return w.wall.length_m() < options.min_length;
-                }),
-                walls.end());
+    walls.erase(
+        std::remove_if(walls.begin(), walls.end(),
+                       [&](const WallFaces& w) { return w.wall.length_m() < options.min_length; }),
+        walls.end());
     std::sort(walls.begin(), walls.end(), [](const WallFaces& x, const WallFaces& y) {
         return x.wall.length_m() > y.wall.length_m();
     });
