@@ -546,9 +546,56 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
         // something hiding it) below and wall above.
         const int sill_row = row_of(options.min_sill);
         std::vector<int> lo(cols, -1), hi(cols, -1);
-        auto blocked_w = [&](int c, int r) {
-            return obs_any(c, r) || fa.hid[at(c, r)] || (b && fb.hid[at(c, r)]);
+        // Stray points in a window's gap (mixed pixels, outliers, returns from outside) would cut
+        // the gap of their column short. Where the wall has several points a cell, the more
+        // strays the denser the scan, and a cell's own count hardly tells them from the wall (one
+        // point is a quarter of the median already at four a cell); so there a blocked cell is
+        // wall for windows only when its 3 x 3 neighbourhood holds min_fill of the
+        // neighbourhood's expected count, which grows with the density as the strays do. Where a
+        // cell holds one point typically, the median no longer measures the density (a sparsely
+        // seen wall has empty cells between its points) and strays are rare: there the cell's
+        // own count decides.
+        auto box_sums = [&](const std::vector<std::uint32_t>& count) {
+            // Summed counts over [0, c) x [0, r), then the 3 x 3 sum around each cell.
+            std::vector<std::uint32_t> sat(static_cast<std::size_t>(cols + 1) * (rows + 1), 0);
+            auto sat_at = [&](int c, int r) {
+                return static_cast<std::size_t>(c) * (rows + 1) + r;
+            };
+            for (int c = 0; c < cols; ++c) {
+                for (int r = 0; r < rows; ++r) {
+                    sat[sat_at(c + 1, r + 1)] = count[at(c, r)] + sat[sat_at(c, r + 1)] +
+                                                sat[sat_at(c + 1, r)] - sat[sat_at(c, r)];
+                }
+            }
+            std::vector<std::uint32_t> sum(cells, 0);
+            for (int c = 0; c < cols; ++c) {
+                const int ca = std::max(0, c - 1), cb = std::min(cols, c + 2);
+                for (int r = 0; r < rows; ++r) {
+                    const int ra = std::max(0, r - 1), rb = std::min(rows, r + 2);
+                    sum[at(c, r)] = sat[sat_at(cb, rb)] - sat[sat_at(ca, rb)] -
+                                    sat[sat_at(cb, ra)] + sat[sat_at(ca, ra)];
+                }
+            }
+            return sum;
         };
+        std::vector<std::uint8_t> wall_cell(cells, 0), face_cell(cells, 0);
+        for (const auto& f : face) {
+            if (!f.present) continue;
+            const std::vector<std::uint32_t> near_sum = box_sums(f.n_near);
+            const std::vector<std::uint32_t> front_sum = box_sums(f.n_front);
+            for (int c = 0; c < cols; ++c) {
+                const bool dense = f.ref[c] >= 2;
+                const double threshold = options.min_fill * 9 * f.ref[c];
+                for (int r = 0; r < rows; ++r) {
+                    const std::size_t i = at(c, r);
+                    const bool near = f.obs[i] && (!dense || near_sum[i] >= threshold);
+                    const bool front = f.hid[i] && (!dense || front_sum[i] >= threshold);
+                    face_cell[i] |= near;
+                    wall_cell[i] |= near || front;
+                }
+            }
+        }
+        auto blocked_w = [&](int c, int r) { return wall_cell[at(c, r)] != 0; };
         for (int c = 0; c < cols; ++c) {
             if (used[c]) continue;
             int best = 0;
@@ -561,7 +608,7 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 while (r1 + 1 < rows && !blocked_w(c, r1 + 1)) ++r1;
                 bool below = false, above = false;
                 for (int k = 0; k < r; ++k) below = below || blocked_w(c, k);
-                for (int k = r1 + 1; k < rows; ++k) above = above || obs_any(c, k);
+                for (int k = r1 + 1; k < rows; ++k) above = above || face_cell[at(c, k)];
                 if (below && above && (r1 - r + 1) * cell >= 0.3 && r1 - r + 1 > best) {
                     best = r1 - r + 1;
                     lo[c] = r;
@@ -575,17 +622,27 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 ++c;
                 continue;
             }
-            int c1 = c;
-            while (c1 + 1 < cols - 1 && lo[c1 + 1] >= 0 &&
-                   std::abs(lo[c1 + 1] - lo[c]) * cell <= 0.2 &&
-                   std::abs(hi[c1 + 1] - hi[c]) * cell <= 0.2) {
-                ++c1;
-            }
             const int c0 = c;
+            auto same_gap = [&](int k) {
+                return lo[k] >= 0 && std::abs(lo[k] - lo[c0]) * cell <= 0.2 &&
+                       std::abs(hi[k] - hi[c0]) * cell <= 0.2;
+            };
+            // One odd column (a clump of strays, a thin mullion) does not split a window.
+            int c1 = c;
+            while (c1 + 1 < cols - 1) {
+                if (same_gap(c1 + 1)) {
+                    ++c1;
+                } else if (c1 + 2 < cols - 1 && same_gap(c1 + 2)) {
+                    c1 += 2;
+                } else {
+                    break;
+                }
+            }
             c = c1 + 1;
             if ((c1 - c0 + 1) * cell < options.min_window_width - 0.05) continue;
             std::vector<double> bottoms, tops;
             for (int k = c0; k <= c1; ++k) {
+                if (!same_gap(k)) continue;
                 bottoms.push_back(lo[k] * cell);
                 tops.push_back((hi[k] + 1) * cell);
             }

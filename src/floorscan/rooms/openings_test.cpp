@@ -208,6 +208,29 @@ TEST(Openings, SameOpeningsAtAnyDensity) {
     }
 }
 
+TEST(Openings, StrayPointsInAWindowDoNotSplitIt) {
+    // Stray points in the window's gap (mixed pixels, outliers), as many more as the scan is
+    // denser: the window stays one at every density.
+    for (double spacing : {0.02, 0.01, 0.006}) {
+        SCOPED_TRACE(spacing);
+        auto scene = room(0.003, spacing);
+        scene.openings.push_back(window_at(Vec2d(2.0, 3), 1.4, 0.9, 2.1));
+        PointCloud scan = cloud::make_synthetic_scan(scene);
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> unit(0, 1);
+        for (std::size_t k = 0; k < scan.size() / 4000; ++k) {
+            scan.positions.emplace_back(1.35 + 1.3 * unit(rng), 3 + 0.02 * unit(rng) - 0.01,
+                                        0.95 + 1.1 * unit(rng));
+        }
+        auto windows = of_type(openings_of(scan), model::OpeningType::kWindow);
+        ASSERT_EQ(windows.size(), 1u);
+        EXPECT_NEAR(windows[0].center.x(), 2.0, 0.03);
+        EXPECT_NEAR(windows[0].width_m, 1.4, 0.03);
+        EXPECT_NEAR(windows[0].bottom_m, 0.9, 0.03);
+        EXPECT_NEAR(windows[0].top_m, 2.1, 0.03);
+    }
+}
+
 TEST(Openings, OptionsAreValidated) {
     OpeningOptions options;
     EXPECT_NO_THROW(options.validate());
