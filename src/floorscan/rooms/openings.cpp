@@ -282,6 +282,40 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 c0 = (sy - c1 * sx) / n;
             }
             for (auto& p : f.near) p.d -= static_cast<float>(c0 + c1 * (p.s - s_mid));
+            // The face is straight only piecewise: SLAM drift moves what each room saw of it by a
+            // centimetre or two, as much as a closed door's recess, so that a leaf next to a
+            // junction read flush and a whole room's part of the face read recessed. The local
+            // level comes from the band above any door's head, per column the median offset
+            // there, then the median over 0.3 m either side (which keeps the steps at the
+            // junctions sharp); columns without that band keep the fitted line.
+            const double band_lo = options.min_door_height + 0.3, band_hi = height - 0.1;
+            if (band_hi - band_lo >= 0.15) {
+                std::vector<double> level(cols, std::nan(""));
+                std::vector<double> d;
+                for (int c = 0; c < cols; ++c) {
+                    d.clear();
+                    for_near(f, s_of_col(c), s_of_col(c + 1), band_lo, band_hi,
+                             [&](const Near& p) { d.push_back(p.d); });
+                    if (d.size() >= 3) level[c] = median(d);
+                }
+                const int reach = std::max(1, static_cast<int>(std::lround(0.3 / cell)));
+                std::vector<double> local(cols, 0.0);
+                for (int c = 0; c < cols; ++c) {
+                    d.clear();
+                    for (int k = std::max(0, c - reach); k <= std::min(cols - 1, c + reach); ++k) {
+                        if (std::isfinite(level[k])) d.push_back(level[k]);
+                    }
+                    if (d.size() >= static_cast<std::size_t>(reach)) local[c] = median(d);
+                }
+                for (auto& p : f.near) {
+                    // Linear between column centres, so that no step appears at a column border.
+                    const double x = (p.s - s0) / cell - 0.5;
+                    const int k = std::clamp(static_cast<int>(std::floor(x)), 0, cols - 1);
+                    const int k1 = std::min(cols - 1, k + 1);
+                    const double w = std::clamp(x - k, 0.0, 1.0);
+                    p.d -= static_cast<float>((1 - w) * local[k] + w * local[k1]);
+                }
+            }
         }
         FaceData& fa = face[0];
         FaceData& fb = face[1];

@@ -208,6 +208,39 @@ TEST(Openings, SameOpeningsAtAnyDensity) {
     }
 }
 
+// Moves the points of the face y = 0 (and of what lies in or behind it) with x in [x0, x1) by dy
+// along its normal, as SLAM drift moves the part of a wall that one room saw.
+void shift_face(PointCloud& scan, double x0, double x1, double dy) {
+    for (auto& p : scan.positions) {
+        if (p.x() >= x0 && p.x() < x1 && p.y() > -0.1 && p.y() < 0.06) p.y() += dy;
+    }
+}
+
+TEST(Openings, DoorsAreMeasuredAgainstTheFaceAroundThem) {
+    // The part of the face around a closed door lies 12 mm in front of the rest of the wall: the
+    // leaf is still 2 cm behind its own face.
+    auto scene = room(0.003);
+    scene.openings.push_back(door_at(1.2, 0.85));
+    PointCloud scan = cloud::make_synthetic_scan(scene);
+    add_leaf(scan, {0.775, 1.625, 2.05, 0.02}, scene);
+    shift_face(scan, 0, 1.9, 0.012);
+    auto doors = of_type(openings_of(scan), model::OpeningType::kDoor);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_NEAR(doors[0].center.x(), 1.2, 0.03);
+    EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
+
+    // Beside an open door the face of the next room's part lies 15 mm behind: no recess, so the
+    // door does not run on into it.
+    scene = room(0.003);
+    scene.openings.push_back(door_at(1.2, 0.85));
+    scan = cloud::make_synthetic_scan(scene);
+    shift_face(scan, 1.75, 4.1, -0.015);
+    doors = of_type(openings_of(scan), model::OpeningType::kDoor);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_NEAR(doors[0].center.x(), 1.2, 0.03);
+    EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
+}
+
 TEST(Openings, StrayPointsInAWindowDoNotSplitIt) {
     // Stray points in the window's gap (mixed pixels, outliers), as many more as the scan is
     // denser: the window stays one at every density.
