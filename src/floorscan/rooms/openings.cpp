@@ -162,7 +162,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
     const int rows = static_cast<int>(height / cell);
     if (rows < 10) return out;
     auto row_of = [&](double z) { return std::clamp(static_cast<int>(z / cell), 0, rows - 1); };
-    int doors = 0, windows = 0, openings = 0;
+    // Per opening: whether its wall has both faces, and its wall's length.
+    std::vector<std::pair<bool, double>> support;
     for (const auto& wf : walls) {
         const walls::Face& a = faces[wf.face_a];
         const walls::Face* b = wf.face_b >= 0 ? &faces[wf.face_b] : nullptr;
@@ -344,10 +345,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             o.center = to_wall(0.5 * (left + right));
             o.bottom_m = bottom;
             o.top_m = top;
-            if (type == model::OpeningType::kDoor) o.id = "d" + std::to_string(++doors);
-            if (type == model::OpeningType::kWindow) o.id = "n" + std::to_string(++windows);
-            if (type == model::OpeningType::kOpening) o.id = "o" + std::to_string(++openings);
             out.push_back(o);
+            support.emplace_back(b != nullptr, wf.wall.length_m());
         };
 
         // The edges of a gap [left, right] (in s) over heights [z_lo, z_hi), each face on its
@@ -690,7 +689,32 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             emit(model::OpeningType::kWindow, left, right, sill, head);
         }
     }
-    return out;
+    // One side of a wall can come out as a wall of its own beside the paired one (the faces that
+    // two rooms saw of it apart by drift), and then the same opening is found in both: of two
+    // openings of one type whose centres lie closer than half the narrower width, the one in the
+    // wall with both faces (else the longer wall) stays.
+    std::vector<bool> drop(out.size(), false);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        for (std::size_t j = i + 1; j < out.size(); ++j) {
+            if (drop[i] || drop[j] || out[i].type != out[j].type || out[i].wall == out[j].wall)
+                continue;
+            if ((out[i].center - out[j].center).norm() >=
+                0.5 * std::min(out[i].width_m, out[j].width_m))
+                continue;
+            drop[support[i] >= support[j] ? j : i] = true;
+        }
+    }
+    std::vector<model::Opening> kept;
+    int doors = 0, windows = 0, openings = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        if (drop[i]) continue;
+        model::Opening& o = out[i];
+        if (o.type == model::OpeningType::kDoor) o.id = "d" + std::to_string(++doors);
+        if (o.type == model::OpeningType::kWindow) o.id = "n" + std::to_string(++windows);
+        if (o.type == model::OpeningType::kOpening) o.id = "o" + std::to_string(++openings);
+        kept.push_back(o);
+    }
+    return kept;
 }
 
 }  // namespace floorscan::rooms

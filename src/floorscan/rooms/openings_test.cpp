@@ -44,8 +44,8 @@ void add_leaf(PointCloud& cloud, const Leaf& leaf, const cloud::SyntheticScene& 
 }
 
 // The plan pipeline's steps up to the openings (voxel grid, normals, levelling, faces, walls).
-std::vector<model::Opening> openings_of(const PointCloud& scan,
-                                        const OpeningOptions& options = {}) {
+std::vector<model::Opening> openings_of(const PointCloud& scan, const OpeningOptions& options = {},
+                                        bool split_paired_walls = false) {
     PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
     cloud::estimate_normals(cloud);
     auto storey = cloud::level_cloud(cloud).storeys.at(0);
@@ -66,6 +66,17 @@ std::vector<model::Opening> openings_of(const PointCloud& scan,
     input.ceiling_low_z = storey.ceiling_low_z;
     auto faces = walls::detect_faces(input, wall_options, &directions);
     auto wall_list = walls::build_walls(faces, storey.ceiling_z - storey.floor_z, wall_options);
+    // Each wall with two faces also as a wall of its second face alone, as the walls step gives
+    // one side of a wall that drift set apart from the other.
+    const std::size_t n_walls = wall_list.size();
+    for (std::size_t i = 0; split_paired_walls && i < n_walls; ++i) {
+        if (wall_list[i].face_b < 0) continue;
+        walls::WallFaces side = wall_list[i];
+        side.wall.id += "b";
+        side.face_a = side.face_b;
+        side.face_b = -1;
+        wall_list.push_back(side);
+    }
     return find_openings(wall_list, faces, cloud, storey.floor_z, storey.ceiling_low_z, options);
 }
 
@@ -135,6 +146,21 @@ TEST(Openings, DoorBetweenTwoRoomsWithinThreeCentimetres) {
     ASSERT_EQ(doors.size(), 1u);
     EXPECT_NEAR(doors[0].center.x(), 2.6, 0.03);
     EXPECT_NEAR(doors[0].center.y(), 3.075, 0.03);
+    EXPECT_NEAR(doors[0].width_m, 0.8, 0.03);
+}
+
+TEST(Openings, ADoorInTwoWallsOfOneSideIsOneDoor) {
+    cloud::SyntheticScene scene = room(0.003);
+    scene.rooms.push_back(cloud::rectangle(0, 3.15, 4, 6));
+    cloud::SyntheticOpening door = door_at(2.6, 0.8);
+    door.center = Vec2d(2.6, 3.075);
+    door.depth = 0.15;
+    scene.openings.push_back(door);
+    auto doors = of_type(openings_of(cloud::make_synthetic_scan(scene), {}, true),
+                         model::OpeningType::kDoor);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_EQ(doors[0].id, "d1");
+    EXPECT_NEAR(doors[0].center.x(), 2.6, 0.03);
     EXPECT_NEAR(doors[0].width_m, 0.8, 0.03);
 }
 
