@@ -162,7 +162,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
     const int rows = static_cast<int>(height / cell);
     if (rows < 10) return out;
     auto row_of = [&](double z) { return std::clamp(static_cast<int>(z / cell), 0, rows - 1); };
-    int doors = 0, windows = 0, openings = 0;
+    // Per opening: whether its wall has both faces, and its wall's length.
+    std::vector<std::pair<bool, double>> support;
     for (const auto& wf : walls) {
         const walls::Face& a = faces[wf.face_a];
         const walls::Face* b = wf.face_b >= 0 ? &faces[wf.face_b] : nullptr;
@@ -282,6 +283,40 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 c0 = (sy - c1 * sx) / n;
             }
             for (auto& p : f.near) p.d -= static_cast<float>(c0 + c1 * (p.s - s_mid));
+            // The face is straight only piecewise: SLAM drift moves what each room saw of it by a
+            // centimetre or two, as much as a closed door's recess, so that a leaf next to a
+            // junction read flush and a whole room's part of the face read recessed. The local
+            // level comes from the band above any door's head, per column the median offset
+            // there, then the median over 0.3 m either side (which keeps the steps at the
+            // junctions sharp); columns without that band keep the fitted line.
+            const double band_lo = options.min_door_height + 0.3, band_hi = height - 0.1;
+            if (band_hi - band_lo >= 0.15) {
+                std::vector<double> level(cols, std::nan(""));
+                std::vector<double> d;
+                for (int c = 0; c < cols; ++c) {
+                    d.clear();
+                    for_near(f, s_of_col(c), s_of_col(c + 1), band_lo, band_hi,
+                             [&](const Near& p) { d.push_back(p.d); });
+                    if (d.size() >= 3) level[c] = median(d);
+                }
+                const int reach = std::max(1, static_cast<int>(std::lround(0.3 / cell)));
+                std::vector<double> local(cols, 0.0);
+                for (int c = 0; c < cols; ++c) {
+                    d.clear();
+                    for (int k = std::max(0, c - reach); k <= std::min(cols - 1, c + reach); ++k) {
+                        if (std::isfinite(level[k])) d.push_back(level[k]);
+                    }
+                    if (d.size() >= static_cast<std::size_t>(reach)) local[c] = median(d);
+                }
+                for (auto& p : f.near) {
+                    // Linear between column centres, so that no step appears at a column border.
+                    const double x = (p.s - s0) / cell - 0.5;
+                    const int k = std::clamp(static_cast<int>(std::floor(x)), 0, cols - 1);
+                    const int k1 = std::min(cols - 1, k + 1);
+                    const double w = std::clamp(x - k, 0.0, 1.0);
+                    p.d -= static_cast<float>((1 - w) * local[k] + w * local[k1]);
+                }
+            }
         }
         FaceData& fa = face[0];
         FaceData& fb = face[1];
@@ -310,10 +345,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             o.center = to_wall(0.5 * (left + right));
             o.bottom_m = bottom;
             o.top_m = top;
-            if (type == model::OpeningType::kDoor) o.id = "d" + std::to_string(++doors);
-            if (type == model::OpeningType::kWindow) o.id = "n" + std::to_string(++windows);
-            if (type == model::OpeningType::kOpening) o.id = "o" + std::to_string(++openings);
             out.push_back(o);
+            support.emplace_back(b != nullptr, wf.wall.length_m());
         };
 
         // The edges of a gap [left, right] (in s) over heights [z_lo, z_hi), each face on its
@@ -546,9 +579,56 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
         // something hiding it) below and wall above.
         const int sill_row = row_of(options.min_sill);
         std::vector<int> lo(cols, -1), hi(cols, -1);
-        auto blocked_w = [&](int c, int r) {
-            return obs_any(c, r) || fa.hid[at(c, r)] || (b && fb.hid[at(c, r)]);
+        // Stray points in a window's gap (mixed pixels, outliers, returns from outside) would cut
+        // the gap of their column short. Where the wall has several points a cell, the more
+        // strays the denser the scan, and a cell's own count hardly tells them from the wall (one
+        // point is a quarter of the median already at four a cell); so there a blocked cell is
+        // wall for windows only when its 3 x 3 neighbourhood holds min_fill of the
+        // neighbourhood's expected count, which grows with the density as the strays do. Where a
+        // cell holds one point typically, the median no longer measures the density (a sparsely
+        // seen wall has empty cells between its points) and strays are rare: there the cell's
+        // own count decides.
+        auto box_sums = [&](const std::vector<std::uint32_t>& count) {
+            // Summed counts over [0, c) x [0, r), then the 3 x 3 sum around each cell.
+            std::vector<std::uint32_t> sat(static_cast<std::size_t>(cols + 1) * (rows + 1), 0);
+            auto sat_at = [&](int c, int r) {
+                return static_cast<std::size_t>(c) * (rows + 1) + r;
+            };
+            for (int c = 0; c < cols; ++c) {
+                for (int r = 0; r < rows; ++r) {
+                    sat[sat_at(c + 1, r + 1)] = count[at(c, r)] + sat[sat_at(c, r + 1)] +
+                                                sat[sat_at(c + 1, r)] - sat[sat_at(c, r)];
+                }
+            }
+            std::vector<std::uint32_t> sum(cells, 0);
+            for (int c = 0; c < cols; ++c) {
+                const int ca = std::max(0, c - 1), cb = std::min(cols, c + 2);
+                for (int r = 0; r < rows; ++r) {
+                    const int ra = std::max(0, r - 1), rb = std::min(rows, r + 2);
+                    sum[at(c, r)] = sat[sat_at(cb, rb)] - sat[sat_at(ca, rb)] -
+                                    sat[sat_at(cb, ra)] + sat[sat_at(ca, ra)];
+                }
+            }
+            return sum;
         };
+        std::vector<std::uint8_t> wall_cell(cells, 0), face_cell(cells, 0);
+        for (const auto& f : face) {
+            if (!f.present) continue;
+            const std::vector<std::uint32_t> near_sum = box_sums(f.n_near);
+            const std::vector<std::uint32_t> front_sum = box_sums(f.n_front);
+            for (int c = 0; c < cols; ++c) {
+                const bool dense = f.ref[c] >= 2;
+                const double threshold = options.min_fill * 9 * f.ref[c];
+                for (int r = 0; r < rows; ++r) {
+                    const std::size_t i = at(c, r);
+                    const bool near = f.obs[i] && (!dense || near_sum[i] >= threshold);
+                    const bool front = f.hid[i] && (!dense || front_sum[i] >= threshold);
+                    face_cell[i] |= near;
+                    wall_cell[i] |= near || front;
+                }
+            }
+        }
+        auto blocked_w = [&](int c, int r) { return wall_cell[at(c, r)] != 0; };
         for (int c = 0; c < cols; ++c) {
             if (used[c]) continue;
             int best = 0;
@@ -561,7 +641,7 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 while (r1 + 1 < rows && !blocked_w(c, r1 + 1)) ++r1;
                 bool below = false, above = false;
                 for (int k = 0; k < r; ++k) below = below || blocked_w(c, k);
-                for (int k = r1 + 1; k < rows; ++k) above = above || obs_any(c, k);
+                for (int k = r1 + 1; k < rows; ++k) above = above || face_cell[at(c, k)];
                 if (below && above && (r1 - r + 1) * cell >= 0.3 && r1 - r + 1 > best) {
                     best = r1 - r + 1;
                     lo[c] = r;
@@ -575,17 +655,27 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                 ++c;
                 continue;
             }
-            int c1 = c;
-            while (c1 + 1 < cols - 1 && lo[c1 + 1] >= 0 &&
-                   std::abs(lo[c1 + 1] - lo[c]) * cell <= 0.2 &&
-                   std::abs(hi[c1 + 1] - hi[c]) * cell <= 0.2) {
-                ++c1;
-            }
             const int c0 = c;
+            auto same_gap = [&](int k) {
+                return lo[k] >= 0 && std::abs(lo[k] - lo[c0]) * cell <= 0.2 &&
+                       std::abs(hi[k] - hi[c0]) * cell <= 0.2;
+            };
+            // One odd column (a clump of strays, a thin mullion) does not split a window.
+            int c1 = c;
+            while (c1 + 1 < cols - 1) {
+                if (same_gap(c1 + 1)) {
+                    ++c1;
+                } else if (c1 + 2 < cols - 1 && same_gap(c1 + 2)) {
+                    c1 += 2;
+                } else {
+                    break;
+                }
+            }
             c = c1 + 1;
             if ((c1 - c0 + 1) * cell < options.min_window_width - 0.05) continue;
             std::vector<double> bottoms, tops;
             for (int k = c0; k <= c1; ++k) {
+                if (!same_gap(k)) continue;
                 bottoms.push_back(lo[k] * cell);
                 tops.push_back((hi[k] + 1) * cell);
             }
@@ -599,7 +689,32 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             emit(model::OpeningType::kWindow, left, right, sill, head);
         }
     }
-    return out;
+    // One side of a wall can come out as a wall of its own beside the paired one (the faces that
+    // two rooms saw of it apart by drift), and then the same opening is found in both: of two
+    // openings of one type whose centres lie closer than half the narrower width, the one in the
+    // wall with both faces (else the longer wall) stays.
+    std::vector<bool> drop(out.size(), false);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        for (std::size_t j = i + 1; j < out.size(); ++j) {
+            if (drop[i] || drop[j] || out[i].type != out[j].type || out[i].wall == out[j].wall)
+                continue;
+            if ((out[i].center - out[j].center).norm() >=
+                0.5 * std::min(out[i].width_m, out[j].width_m))
+                continue;
+            drop[support[i] >= support[j] ? j : i] = true;
+        }
+    }
+    std::vector<model::Opening> kept;
+    int doors = 0, windows = 0, openings = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        if (drop[i]) continue;
+        model::Opening& o = out[i];
+        if (o.type == model::OpeningType::kDoor) o.id = "d" + std::to_string(++doors);
+        if (o.type == model::OpeningType::kWindow) o.id = "n" + std::to_string(++windows);
+        if (o.type == model::OpeningType::kOpening) o.id = "o" + std::to_string(++openings);
+        kept.push_back(o);
+    }
+    return kept;
 }
 
 }  // namespace floorscan::rooms

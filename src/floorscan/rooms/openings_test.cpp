@@ -44,8 +44,8 @@ void add_leaf(PointCloud& cloud, const Leaf& leaf, const cloud::SyntheticScene& 
 }
 
 // The plan pipeline's steps up to the openings (voxel grid, normals, levelling, faces, walls).
-std::vector<model::Opening> openings_of(const PointCloud& scan,
-                                        const OpeningOptions& options = {}) {
+std::vector<model::Opening> openings_of(const PointCloud& scan, const OpeningOptions& options = {},
+                                        bool split_paired_walls = false) {
     PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
     cloud::estimate_normals(cloud);
     auto storey = cloud::level_cloud(cloud).storeys.at(0);
@@ -66,6 +66,17 @@ std::vector<model::Opening> openings_of(const PointCloud& scan,
     input.ceiling_low_z = storey.ceiling_low_z;
     auto faces = walls::detect_faces(input, wall_options, &directions);
     auto wall_list = walls::build_walls(faces, storey.ceiling_z - storey.floor_z, wall_options);
+    // Each wall with two faces also as a wall of its second face alone, as the walls step gives
+    // one side of a wall that drift set apart from the other.
+    const std::size_t n_walls = wall_list.size();
+    for (std::size_t i = 0; split_paired_walls && i < n_walls; ++i) {
+        if (wall_list[i].face_b < 0) continue;
+        walls::WallFaces side = wall_list[i];
+        side.wall.id += "b";
+        side.face_a = side.face_b;
+        side.face_b = -1;
+        wall_list.push_back(side);
+    }
     return find_openings(wall_list, faces, cloud, storey.floor_z, storey.ceiling_low_z, options);
 }
 
@@ -138,6 +149,21 @@ TEST(Openings, DoorBetweenTwoRoomsWithinThreeCentimetres) {
     EXPECT_NEAR(doors[0].width_m, 0.8, 0.03);
 }
 
+TEST(Openings, ADoorInTwoWallsOfOneSideIsOneDoor) {
+    cloud::SyntheticScene scene = room(0.003);
+    scene.rooms.push_back(cloud::rectangle(0, 3.15, 4, 6));
+    cloud::SyntheticOpening door = door_at(2.6, 0.8);
+    door.center = Vec2d(2.6, 3.075);
+    door.depth = 0.15;
+    scene.openings.push_back(door);
+    auto doors = of_type(openings_of(cloud::make_synthetic_scan(scene), {}, true),
+                         model::OpeningType::kDoor);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_EQ(doors[0].id, "d1");
+    EXPECT_NEAR(doors[0].center.x(), 2.6, 0.03);
+    EXPECT_NEAR(doors[0].width_m, 0.8, 0.03);
+}
+
 TEST(Openings, ClosedDoorIsARecessedLeafUnderALintel) {
     for (double noise : {0.003, 0.012}) {
         SCOPED_TRACE(noise);
@@ -205,6 +231,62 @@ TEST(Openings, SameOpeningsAtAnyDensity) {
         EXPECT_NEAR(windows[0].width_m, 1.0, 0.03);
         EXPECT_NEAR(windows[0].bottom_m, 0.8, 0.03);
         EXPECT_NEAR(windows[0].top_m, 2.0, 0.03);
+    }
+}
+
+// Moves the points of the face y = 0 (and of what lies in or behind it) with x in [x0, x1) by dy
+// along its normal, as SLAM drift moves the part of a wall that one room saw.
+void shift_face(PointCloud& scan, double x0, double x1, double dy) {
+    for (auto& p : scan.positions) {
+        if (p.x() >= x0 && p.x() < x1 && p.y() > -0.1 && p.y() < 0.06) p.y() += dy;
+    }
+}
+
+TEST(Openings, DoorsAreMeasuredAgainstTheFaceAroundThem) {
+    // The part of the face around a closed door lies 12 mm in front of the rest of the wall: the
+    // leaf is still 2 cm behind its own face.
+    auto scene = room(0.003);
+    scene.openings.push_back(door_at(1.2, 0.85));
+    PointCloud scan = cloud::make_synthetic_scan(scene);
+    add_leaf(scan, {0.775, 1.625, 2.05, 0.02}, scene);
+    shift_face(scan, 0, 1.9, 0.012);
+    auto doors = of_type(openings_of(scan), model::OpeningType::kDoor);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_NEAR(doors[0].center.x(), 1.2, 0.03);
+    EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
+
+    // Beside an open door the face of the next room's part lies 15 mm behind: no recess, so the
+    // door does not run on into it.
+    scene = room(0.003);
+    scene.openings.push_back(door_at(1.2, 0.85));
+    scan = cloud::make_synthetic_scan(scene);
+    shift_face(scan, 1.75, 4.1, -0.015);
+    doors = of_type(openings_of(scan), model::OpeningType::kDoor);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_NEAR(doors[0].center.x(), 1.2, 0.03);
+    EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
+}
+
+TEST(Openings, StrayPointsInAWindowDoNotSplitIt) {
+    // Stray points in the window's gap (mixed pixels, outliers), as many more as the scan is
+    // denser: the window stays one at every density.
+    for (double spacing : {0.02, 0.01, 0.006}) {
+        SCOPED_TRACE(spacing);
+        auto scene = room(0.003, spacing);
+        scene.openings.push_back(window_at(Vec2d(2.0, 3), 1.4, 0.9, 2.1));
+        PointCloud scan = cloud::make_synthetic_scan(scene);
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> unit(0, 1);
+        for (std::size_t k = 0; k < scan.size() / 4000; ++k) {
+            scan.positions.emplace_back(1.35 + 1.3 * unit(rng), 3 + 0.02 * unit(rng) - 0.01,
+                                        0.95 + 1.1 * unit(rng));
+        }
+        auto windows = of_type(openings_of(scan), model::OpeningType::kWindow);
+        ASSERT_EQ(windows.size(), 1u);
+        EXPECT_NEAR(windows[0].center.x(), 2.0, 0.03);
+        EXPECT_NEAR(windows[0].width_m, 1.4, 0.03);
+        EXPECT_NEAR(windows[0].bottom_m, 0.9, 0.03);
+        EXPECT_NEAR(windows[0].top_m, 2.1, 0.03);
     }
 }
 
