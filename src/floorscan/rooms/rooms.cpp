@@ -19,7 +19,8 @@ void RoomOptions::validate() const {
     if (!(wall_extension >= 0 && min_area >= 0 && snap_distance > 0)) {
         bad("wall_extension, min_area >= 0 and snap_distance > 0");
     }
-    if (!(min_wall_contact >= 0 && min_wall_contact <= 1)) bad("min_wall_contact must be in [0, 1]");
+    if (!(min_wall_contact >= 0 && min_wall_contact <= 1))
+        bad("min_wall_contact must be in [0, 1]");
     if (!(min_free_share >= 0 && min_free_share <= 1)) bad("min_free_share must be in [0, 1]");
     if (!(snap_angle_deg > 0 && snap_angle_deg < 45)) bad("snap_angle_deg must be in (0, 45)");
     if (!(open_side_reach >= 0 && open_side_clip > 0))
@@ -59,7 +60,8 @@ std::vector<Vec2d> clean_polygon(std::vector<Vec2d> poly) {
             const Vec2d& next = poly[(i + 1) % poly.size()];
             double a = (cur - prev).norm(), b = (next - cur).norm();
             bool duplicate = a < 0.01;
-            bool collinear = a > 0 && b > 0 && std::abs(cross2(cur - prev, next - cur)) < 0.01 * a * b &&
+            bool collinear = a > 0 && b > 0 &&
+                             std::abs(cross2(cur - prev, next - cur)) < 0.01 * a * b &&
                              (cur - prev).dot(next - cur) > 0;
             if (duplicate || collinear) {
                 poly.erase(poly.begin() + static_cast<long>(i));
@@ -275,8 +277,8 @@ std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
                 const double ov =
                     std::max(0.0, std::min(hi, std::max(a, b)) - std::max(lo, std::min(a, b)));
                 const double at = f.offset * (f.normal.dot(side.inward) > 0 ? sign : -sign);
-                const bool between = sign * (at - extend) > kBlockMargin &&
-                                     sign * (at - *side.at) < kNearSide;
+                const bool between =
+                    sign * (at - extend) > kBlockMargin && sign * (at - *side.at) < kNearSide;
                 if (between && ov >= std::min(1.0, 0.25 * (hi - lo))) {
                     extend = std::numeric_limits<double>::quiet_NaN();
                     break;
@@ -306,7 +308,8 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
     out.walls = free_space.like(CV_8U);
     auto is_free = [&](const Vec2d& p) {
         cv::Point px = free_space.pixel_of(p);
-        return free_space.contains(px.y, px.x) && free_space.image.at<std::uint8_t>(px.y, px.x) != 0;
+        return free_space.contains(px.y, px.x) &&
+               free_space.image.at<std::uint8_t>(px.y, px.x) != 0;
     };
     // How far a face may be drawn past its end: into walls and outside (convex corners, faces
     // stopping short of the corner), but not on into open floor (reflex corners, open ends).
@@ -320,7 +323,8 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
         return e;
     };
     for (const auto& f : faces) {
-        Vec2d a = f.at(f.s_min - extension(f, f.s_min, -1)), b = f.at(f.s_max + extension(f, f.s_max, 1));
+        Vec2d a = f.at(f.s_min - extension(f, f.s_min, -1)),
+              b = f.at(f.s_max + extension(f, f.s_max, 1));
         cv::line(out.walls.image, out.walls.pixel_of(a), out.walls.pixel_of(b), cv::Scalar(255),
                  options.wall_pixels, cv::LINE_8);
     }
@@ -354,7 +358,8 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
                 int k = enclosed.at<int>(r, c);
                 ++area[k];
                 seen[k] += free_space.image.at<std::uint8_t>(r, c) != 0;
-                if (r == 0 || c == 0 || r == enclosed.rows - 1 || c == enclosed.cols - 1) border[k] = true;
+                if (r == 0 || c == 0 || r == enclosed.rows - 1 || c == enclosed.cols - 1)
+                    border[k] = true;
             }
         }
         for (int r = 0; r < enclosed.rows; ++r) {
@@ -388,9 +393,9 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
         std::vector<std::vector<cv::Point>> contours;
         cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
         if (contours.empty()) continue;
-        auto& contour = *std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
-            return a.size() < b.size();
-        });
+        auto& contour =
+            *std::max_element(contours.begin(), contours.end(),
+                              [](const auto& a, const auto& b) { return a.size() < b.size(); });
         // Outside spaces seen through openings are not bounded by walls.
         int touching = 0;
         for (const auto& p : contour) {
@@ -449,16 +454,16 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
         model::finish_room_geometry(f.room);
         found.push_back(f);
     }
-    std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) {
-        return a.room.area_m2 > b.room.area_m2;
-    });
+    std::sort(found.begin(), found.end(),
+              [](const Found& a, const Found& b) { return a.room.area_m2 > b.room.area_m2; });
     int room_number = 0, corridor_number = 0;
     for (std::size_t i = 0; i < found.size(); ++i) {
         model::Room& room = found[i].room;
         room.id = "r" + std::to_string(i + 1);
         bool corridor = room.width_m < options.corridor_max_width &&
                         room.length_m >= options.corridor_min_aspect * room.width_m;
-        room.name = corridor ? (corridor_number++ ? "Corridor " + std::to_string(corridor_number) : "Corridor")
+        room.name = corridor ? (corridor_number++ ? "Corridor " + std::to_string(corridor_number)
+                                                  : "Corridor")
                              : "Room " + std::to_string(++room_number);
         out.labels.image.setTo(static_cast<int>(i + 1), labels == found[i].label);
         out.rooms.push_back(room);
@@ -486,7 +491,9 @@ void assign_ceilings(RoomSegmentation& segmentation, const PointCloud& levelled,
             continue;
         }
         std::sort(h.begin(), h.end());
-        auto q = [&](double f) { return h[static_cast<std::size_t>(f * (h.size() - 1))] - floor_z; };
+        auto q = [&](double f) {
+            return h[static_cast<std::size_t>(f * (h.size() - 1))] - floor_z;
+        };
         room.ceiling_height_m = q(0.5);
         room.ceiling_min_m = q(0.05);
         room.ceiling_max_m = q(0.95);

@@ -10,16 +10,16 @@
 namespace floorscan::rooms {
 
 struct RoomOptions {
-    double cell = 0.05;              // m, raster cell for the free-space segmentation
-    int free_close_cells = 2;        // closing of the floor/ceiling evidence (sparse scans)
-    double wall_extension = 0.2;     // m, faces are drawn this much longer to close corners
-    int wall_pixels = 2;             // drawn face thickness in cells
-    double min_area = 1.0;           // m2, smaller spaces are dropped
-    double min_wall_contact = 0.4;   // share of a room's outline along drawn walls
-    double min_free_share = 0.15;    // share of an enclosed space seen as floor/ceiling
-    double snap_distance = 0.25;     // m, an outline edge snaps to a face this close
-    double snap_angle_deg = 15;      // and this parallel
-    double corridor_max_width = 1.8; // m, a narrow long room is named "Corridor"
+    double cell = 0.05;               // m, raster cell for the free-space segmentation
+    int free_close_cells = 2;         // closing of the floor/ceiling evidence (sparse scans)
+    double wall_extension = 0.2;      // m, faces are drawn this much longer to close corners
+    int wall_pixels = 2;              // drawn face thickness in cells
+    double min_area = 1.0;            // m2, smaller spaces are dropped
+    double min_wall_contact = 0.4;    // share of a room's outline along drawn walls
+    double min_free_share = 0.15;     // share of an enclosed space seen as floor/ceiling
+    double snap_distance = 0.25;      // m, an outline edge snaps to a face this close
+    double snap_angle_deg = 15;       // and this parallel
+    double corridor_max_width = 1.8;  // m, a narrow long room is named "Corridor"
     double corridor_min_aspect = 2.5;
     double open_side_reach = 2.5;  // m, an open space's side moves out onto a face this far
     double open_side_clip = 1.5;   // m, or in onto a face this long (or half the side)
