@@ -160,12 +160,38 @@ void BM_Normals_pcl(benchmark::State& state) {
     state.counters["points"] = static_cast<double>(cloud.size());
 }
 
-BENCHMARK(BM_ReadAndDownsample_floorscan)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_ReadAndDownsample_pcl)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_Downsample_floorscan)->Unit(benchmark::kMillisecond)->Iterations(1)->Arg(1)->Arg(2);
-BENCHMARK(BM_Downsample_pcl)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_Normals_floorscan)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_Normals_pcl)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ReadAndDownsample_floorscan)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_ReadAndDownsample_pcl)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_Downsample_floorscan)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Arg(1)
+    ->Arg(2);
+BENCHMARK(BM_Downsample_pcl)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_Normals_floorscan)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_Normals_pcl)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
 
