@@ -70,7 +70,13 @@ def scene_row(results_dir, name):
         "corner_f1_10cm": corners["f1"],
         "wall_endpoint_f1_10cm": ends["f1"],
         "door_recall": o["doors"]["recall"],
+        "door_precision": o["doors"]["precision"],
         "doors": o["doors"]["ground_truth"],
+        "doors_predicted": o["doors"]["predicted"],
+        "window_recall": o["windows"]["recall"],
+        "window_precision": o["windows"]["precision"],
+        "windows": o["windows"]["ground_truth"],
+        "windows_predicted": o["windows"]["predicted"],
         "spurious_short_walls": o["walls"]["spurious_short"],
     })
     return row, o
@@ -81,7 +87,8 @@ def total_row(overalls, rows):
     rooms = [0, 0, 0]
     corners = [0, 0, 0]
     ends = [0, 0, 0]
-    doors = [0, 0]
+    doors = [0, 0, 0]
+    windows = [0, 0, 0]
     stats = {k: [0, 0.0, 0.0] for k in ("width_error", "length_error")}
     spurious = 0
     for o in overalls:
@@ -90,8 +97,10 @@ def total_row(overalls, rows):
             acc[0] += src["tp"]
             acc[1] += src["predicted"]
             acc[2] += src["ground_truth"]
-        doors[0] += o["doors"]["tp"]
-        doors[1] += o["doors"]["ground_truth"]
+        for acc, src in ((doors, o["doors"]), (windows, o["windows"])):
+            acc[0] += src["tp"]
+            acc[1] += src["ground_truth"]
+            acc[2] += src["predicted"]
         for k, acc in stats.items():
             acc[0] += o[k]["count"]
             acc[1] += o[k]["mean"] * o[k]["count"]
@@ -111,7 +120,13 @@ def total_row(overalls, rows):
         "corner_f1_10cm": f1(*corners),
         "wall_endpoint_f1_10cm": f1(*ends),
         "door_recall": doors[0] / doors[1] if doors[1] else 1.0,
+        "door_precision": doors[0] / doors[2] if doors[2] else 1.0,
         "doors": doors[1],
+        "doors_predicted": doors[2],
+        "window_recall": windows[0] / windows[1] if windows[1] else 1.0,
+        "window_precision": windows[0] / windows[2] if windows[2] else 1.0,
+        "windows": windows[1],
+        "windows_predicted": windows[2],
         "spurious_short_walls": spurious,
     }
 
@@ -133,19 +148,23 @@ def markdown(rows, total, command, subset, provenance):
         lines += [prose(provenance), ""]
     lines.append(prose(
         "Room F1 at IoU >= 0.5; width/length: relative error of matched rooms, mean / max in %; "
-        "corners and wall end points: F1 within 10 cm (one-to-one matching); doors: recall "
-        "(centre within 0.3 m); short: plan walls < 0.3 m matching no GT wall; s: seconds of "
+        "corners and wall end points: F1 within 10 cm (one-to-one matching); doors, windows: "
+        "precision / recall (centre within 0.3 m); short: plan walls < 0.3 m matching no GT wall; s: seconds of "
         "`floorscan plan`. The total pools the counts of all scenes. Metrics: docs/eval.md."))
     lines.append("")
     lines.append("| scene | room F1 | width err % | length err % | corner F1@10cm | "
-                 "wall end F1@10cm | door recall | short walls | s |")
-    lines.append("|---|---|---|---|---|---|---|---|---|")
+                 "wall end F1@10cm | doors P / R | windows P / R | short walls | s |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows + [total]:
         name = f"**{r['scene']}**" if r is total else r["scene"]
         if "room_f1" not in r:
-            lines.append(f"| {name} | {r['status']} | | | | | | | {r['seconds']:.1f} |")
+            lines.append(f"| {name} | {r['status']} | | | | | | | | {r['seconds']:.1f} |")
             continue
-        doors = f"{r['door_recall']:.2f}" if r["doors"] else "–"
+        def pr(kind):
+            if not r[kind] and not r[kind + "_predicted"]:
+                return "–"
+            return f"{r[kind[:-1] + '_precision']:.2f} / {r[kind[:-1] + '_recall']:.2f}"
+        doors, windows = pr("doors"), pr("windows")
         note = "" if r["status"] == "ok" else f" ({r['status']})"
         if r["matched_rooms"]:
             width = f"{pct(r['width_error_mean'])} / {pct(r['width_error_max'])}"
@@ -155,7 +174,7 @@ def markdown(rows, total, command, subset, provenance):
         lines.append(
             f"| {name}{note} | {r['room_f1']:.3f} | {width} | {length} | "
             f"{r['corner_f1_10cm']:.3f} | "
-            f"{r['wall_endpoint_f1_10cm']:.3f} | {doors} | {r['spurious_short_walls']} | "
+            f"{r['wall_endpoint_f1_10cm']:.3f} | {doors} | {windows} | {r['spurious_short_walls']} | "
             f"{r['seconds']:.1f} |")
     lines.append("")
     return "\n".join(lines)
