@@ -8,7 +8,7 @@ FUZZ_BUILD ?= build/fuzz
 FUZZ_SECONDS ?= 20
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps test-deps build demo test unit asan fuzz bench clean
+.PHONY: all deps test-deps build demo test unit asan fuzz bench format clean
 
 all: build
 
@@ -54,3 +54,7 @@ bench:
 
 clean:
 	rm -rf build out
+
+# Rewrites the C++ sources as .clang-format has them (ctest "format" checks it).
+format:
+	@clang-format-14 -i $$(git ls-files '*.cpp' '*.h')

@@ -22,6 +22,10 @@ if(Python3_FOUND)
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 
+# Sources as .clang-format has them (skipped without clang-format-14).
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77 LABELS "style")
+
 # The 3-scene subset of the accuracy benchmark (simulate -> plan -> eval) as a regression guard;
 # thresholds in bench/accuracy/thresholds.txt. "slow": left out of the sanitizer run.
 add_test(NAME accuracy_regression
