@@ -29,7 +29,10 @@ constexpr double kMinLeanAgainstZUp = 0.15;
 // lean this much to one half.
 constexpr double kMinThin = 0.02;
 constexpr double kMinThinLean = 0.25;
-constexpr std::size_t kMaxInput = 4000000;
+// Points kept (every n-th) before the 5 cm voxels: a 1.5 cm cloud has about ten points in each
+// such voxel, so a third of them still occupies nearly every one (a 2.6 M-point cloud took
+// 0.15 s whole).
+constexpr std::size_t kMaxInput = 1000000;
 
 struct AxisScore {
     double score = 0;
