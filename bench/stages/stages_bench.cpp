@@ -20,6 +20,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "floorscan/cloud/load.h"
 #include "floorscan/cloud/normals.h"
@@ -95,13 +97,17 @@ const PointCloud& raw_cloud() {
     return cloud;
 }
 
-// The voxel grid alone, on a cloud in memory, with range(0) shards (threads).
+// The voxel grid alone, on a cloud in memory, with range(0) shards, each on its own thread.
 void BM_Downsample_floorscan(benchmark::State& state) {
     const PointCloud& cloud = raw_cloud();
     const auto shards = static_cast<unsigned>(state.range(0));
     for (auto _ : state) {
         floorscan::cloud::VoxelGrid grid(kVoxel, shards);
-        grid.add(cloud);
+        std::vector<std::thread> threads;
+        for (unsigned s = 0; s < shards; ++s) {
+            threads.emplace_back([&grid, &cloud, s] { grid.add_to_shard(s, cloud); });
+        }
+        for (auto& t : threads) t.join();
         PointCloud out = grid.take();
         benchmark::DoNotOptimize(out.positions.data());
         state.counters["points_out"] = static_cast<double>(out.size());

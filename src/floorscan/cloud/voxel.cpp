@@ -2,12 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 
 #include "floorscan/core/error.h"
 #include "floorscan/core/memory.h"
-#include "floorscan/core/threads.h"
 
 namespace floorscan::cloud {
 
@@ -100,22 +98,7 @@ std::uint32_t VoxelGrid::Shard::slot_for(const Key& key, std::size_t hash, std::
 }
 
 void VoxelGrid::add(const PointCloud& cloud) {
-    const auto n = static_cast<int>(shards_.size());
-    if (n == 1) {
-        add_to_shard(0, cloud);
-        return;
-    }
-    std::exception_ptr error;
-#pragma omp parallel for num_threads(n) schedule(static, 1)
-    for (int s = 0; s < n; ++s) {
-        try {
-            add_to_shard(static_cast<unsigned>(s), cloud);
-        } catch (...) {
-#pragma omp critical(voxel_error)
-            error = std::current_exception();
-        }
-    }
-    if (error) std::rethrow_exception(error);
+    for (unsigned s = 0; s < shards(); ++s) add_to_shard(s, cloud);
 }
 
 void VoxelGrid::add_to_shard(unsigned shard, const PointCloud& cloud) {
@@ -248,7 +231,7 @@ PointCloud VoxelGrid::take() {
 }
 
 PointCloud voxel_downsample(const PointCloud& cloud, double voxel) {
-    VoxelGrid grid(voxel, static_cast<unsigned>(thread_count()));
+    VoxelGrid grid(voxel);
     grid.add(cloud);
     return grid.take();
 }

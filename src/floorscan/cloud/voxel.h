@@ -18,12 +18,14 @@ namespace floorscan::cloud {
 // Points more than 2^31 voxels from the coordinates' zero are dropped like non-finite ones.
 //
 // The voxels are split by key hash into `shards` independent tables, so that several threads
-// can add the same chunks at once, each to its own shard; the result does not depend on the
-// number of shards. Hashing is most of the cost (a table far larger than the caches).
+// can add the same chunks at once, each to its own shard (cloud/load.cpp does so while a file is
+// read); the result does not depend on the number of shards. Hashing is most of the cost (a table
+// far larger than the caches). On a cloud already in memory a second shard on a second thread
+// gained nothing (BENCHMARKS.md, "Plan steps"): voxel_downsample uses one.
 class VoxelGrid {
 public:
     explicit VoxelGrid(double voxel, unsigned shards = 1);
-    // Adds to every shard (on several threads when there are several shards).
+    // Adds to every shard, one after the other.
     void add(const PointCloud& cloud);
     // Adds the points of one shard's voxels. Every shard must get every chunk in the same order;
     // different shards may be added to from different threads at once.
@@ -84,7 +86,6 @@ private:
     std::vector<Shard> shards_;
 };
 
-// On as many shards as there are worker threads.
 PointCloud voxel_downsample(const PointCloud& cloud, double voxel);
 
 // A PointSink that downsamples while a file is read, so memory is bounded by the number of
