@@ -1,1 +1,1 @@
-floorscan_stage(rooms DEPS core cloud walls model LIBS opencv::imgproc)
+floorscan_stage(rooms DEPS core cloud walls model LIBS OpenMP::OpenMP_CXX opencv::imgproc)

@@ -162,9 +162,15 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
     const int rows = static_cast<int>(height / cell);
     if (rows < 10) return out;
     auto row_of = [&](double z) { return std::clamp(static_cast<int>(z / cell), 0, rows - 1); };
-    // Per opening: whether its wall has both faces, and its wall's length.
-    std::vector<std::pair<bool, double>> support;
-    for (const auto& wf : walls) {
+    // Walls are independent: each on its own thread, their openings joined in wall order. Per
+    // opening also whether its wall has both faces, and its wall's length.
+    std::vector<std::vector<model::Opening>> found(walls.size());
+    std::vector<std::vector<std::pair<bool, double>>> found_support(walls.size());
+    const long wall_count = static_cast<long>(walls.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (long wl = 0; wl < wall_count; ++wl) {
+        const auto wi = static_cast<std::size_t>(wl);
+        const walls::WallFaces& wf = walls[wi];
         const walls::Face& a = faces[wf.face_a];
         const walls::Face* b = wf.face_b >= 0 ? &faces[wf.face_b] : nullptr;
         double s0 = a.s_min, s1 = a.s_max;
@@ -345,8 +351,8 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             o.center = to_wall(0.5 * (left + right));
             o.bottom_m = bottom;
             o.top_m = top;
-            out.push_back(o);
-            support.emplace_back(b != nullptr, wf.wall.length_m());
+            found[wi].push_back(o);
+            found_support[wi].emplace_back(b != nullptr, wf.wall.length_m());
         };
 
         // The edges of a gap [left, right] (in s) over heights [z_lo, z_hi), each face on its
@@ -688,6 +694,11 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
                         0.5 * (bottom + top), sill, head);
             emit(model::OpeningType::kWindow, left, right, sill, head);
         }
+    }
+    std::vector<std::pair<bool, double>> support;
+    for (std::size_t wi = 0; wi < walls.size(); ++wi) {
+        out.insert(out.end(), found[wi].begin(), found[wi].end());
+        support.insert(support.end(), found_support[wi].begin(), found_support[wi].end());
     }
     // One side of a wall can come out as a wall of its own beside the paired one (the faces that
     // two rooms saw of it apart by drift), and then the same opening is found in both: of two
