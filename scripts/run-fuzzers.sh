@@ -1,28 +1,51 @@
 #!/usr/bin/env bash
-# Runs every libFuzzer target in DIR for SECONDS each, seeded from fuzz/corpus/<target>/.
-# A crash, leak or sanitizer report fails the run; the reproducer is left in build/fuzz/crashes/.
+# Runs every libFuzzer target in DIR for SECONDS each, seeded from fuzz/corpus/<target>/, as many
+# at once as there are cores (each target runs on one). A crash, leak or sanitizer report fails
+# the run; the reproducer is left in build/fuzz/crashes/.
 set -euo pipefail
 dir=$1
 seconds=${2:-30}
+jobs=${FUZZ_JOBS:-$(nproc)}
 root=$(cd "$(dirname "$0")/.." && pwd)
 crashes="$dir/../crashes"
 mkdir -p "$crashes"
-status=0
-count=0
-for target in "$dir"/*_fuzz; do
-    [ -x "$target" ] || continue
+
+# One target: its log in DIR/<target>.log, its status in DIR/<target>.status.
+run_one() {
+    local target=$1 name corpus
     name=$(basename "$target")
     corpus=$(mktemp -d)
     [ -d "$root/fuzz/corpus/$name" ] && cp -r "$root/fuzz/corpus/$name/." "$corpus/"
     echo "fuzz: $name for ${seconds}s ($(ls "$corpus" | wc -l) seeds)"
-    if ! "$target" "$corpus" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
-            -timeout=10 -artifact_prefix="$crashes/$name-" -print_final_stats=0 >"$dir/$name.log" 2>&1; then
+    if "$target" "$corpus" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
+            -timeout=10 -artifact_prefix="$crashes/$name-" -print_final_stats=0 \
+            >"$dir/$name.log" 2>&1; then
+        echo 0 >"$dir/$name.status"
+    else
+        echo 1 >"$dir/$name.status"
+    fi
+    rm -rf "$corpus"
+}
+
+targets=()
+for target in "$dir"/*_fuzz; do
+    [ -x "$target" ] && targets+=("$target")
+done
+for target in "${targets[@]}"; do
+    while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+    rm -f "$dir/$(basename "$target").status"
+    run_one "$target" &
+done
+wait
+
+status=0
+for target in "${targets[@]}"; do
+    name=$(basename "$target")
+    if [ "$(cat "$dir/$name.status" 2>/dev/null || echo 1)" != 0 ]; then
         echo "fuzz: $name FAILED, see $dir/$name.log"
         tail -40 "$dir/$name.log"
         status=1
     fi
-    rm -rf "$corpus"
-    count=$((count + 1))
 done
-echo "fuzz: $count targets run"
+echo "fuzz: ${#targets[@]} targets run, $jobs at a time"
 exit $status
