@@ -61,6 +61,15 @@ const PointCloud& plan_cloud() {
     return cloud;
 }
 
+pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const PointCloud& cloud) {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr out(new pcl::PointCloud<pcl::PointXYZ>);
+    out->points.reserve(cloud.size());
+    for (const auto& p : cloud.positions) out->points.emplace_back(p.x(), p.y(), p.z());
+    out->width = static_cast<std::uint32_t>(out->points.size());
+    out->height = 1;
+    return out;
+}
+
 void BM_ReadAndDownsample_floorscan(benchmark::State& state) {
     for (auto _ : state) {
         auto scan = floorscan::cloud::load_scan(scan_path(), load_options());
@@ -115,12 +124,7 @@ void BM_Downsample_floorscan(benchmark::State& state) {
 }
 
 void BM_Downsample_pcl(benchmark::State& state) {
-    const PointCloud& cloud = raw_cloud();
-    pcl::PointCloud<pcl::PointXYZ>::Ptr in(new pcl::PointCloud<pcl::PointXYZ>);
-    in->points.reserve(cloud.size());
-    for (const auto& p : cloud.positions) in->points.emplace_back(p.x(), p.y(), p.z());
-    in->width = static_cast<std::uint32_t>(in->points.size());
-    in->height = 1;
+    const auto in = to_pcl(raw_cloud());
     for (auto _ : state) {
         pcl::PointCloud<pcl::PointXYZ> out;
         pcl::VoxelGrid<pcl::PointXYZ> grid;
@@ -147,11 +151,7 @@ void BM_Normals_floorscan(benchmark::State& state) {
 
 void BM_Normals_pcl(benchmark::State& state) {
     const PointCloud& cloud = plan_cloud();
-    pcl::PointCloud<pcl::PointXYZ>::Ptr in(new pcl::PointCloud<pcl::PointXYZ>);
-    in->points.reserve(cloud.size());
-    for (const auto& p : cloud.positions) in->points.emplace_back(p.x(), p.y(), p.z());
-    in->width = static_cast<std::uint32_t>(in->points.size());
-    in->height = 1;
+    const auto in = to_pcl(cloud);
     for (auto _ : state) {
         pcl::PointCloud<pcl::Normal> normals;
         // The tree is part of the job: floorscan's step builds its grid too.

@@ -135,13 +135,19 @@ TEST(Openings, OpenDoorAndWindowWithTheirSizes) {
     EXPECT_NEAR(windows[0].top_m, 2.1, 0.03);
 }
 
-TEST(Openings, DoorBetweenTwoRoomsWithinThreeCentimetres) {
+// Two rooms side by side, a 0.8 m door at x 2.6 in the 15 cm wall between them.
+cloud::SyntheticScene two_rooms_with_a_door() {
     cloud::SyntheticScene scene = room(0.003);
     scene.rooms.push_back(cloud::rectangle(0, 3.15, 4, 6));
     cloud::SyntheticOpening door = door_at(2.6, 0.8);
     door.center = Vec2d(2.6, 3.075);
     door.depth = 0.15;
     scene.openings.push_back(door);
+    return scene;
+}
+
+TEST(Openings, DoorBetweenTwoRoomsWithinThreeCentimetres) {
+    const cloud::SyntheticScene scene = two_rooms_with_a_door();
     auto doors = of_type(openings_of(cloud::make_synthetic_scan(scene)), model::OpeningType::kDoor);
     ASSERT_EQ(doors.size(), 1u);
     EXPECT_NEAR(doors[0].center.x(), 2.6, 0.03);
@@ -150,12 +156,7 @@ TEST(Openings, DoorBetweenTwoRoomsWithinThreeCentimetres) {
 }
 
 TEST(Openings, ADoorInTwoWallsOfOneSideIsOneDoor) {
-    cloud::SyntheticScene scene = room(0.003);
-    scene.rooms.push_back(cloud::rectangle(0, 3.15, 4, 6));
-    cloud::SyntheticOpening door = door_at(2.6, 0.8);
-    door.center = Vec2d(2.6, 3.075);
-    door.depth = 0.15;
-    scene.openings.push_back(door);
+    const cloud::SyntheticScene scene = two_rooms_with_a_door();
     auto doors = of_type(openings_of(cloud::make_synthetic_scan(scene), {}, true),
                          model::OpeningType::kDoor);
     ASSERT_EQ(doors.size(), 1u);
