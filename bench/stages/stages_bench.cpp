@@ -166,38 +166,17 @@ void BM_Normals_pcl(benchmark::State& state) {
     state.counters["points"] = static_cast<double>(cloud.size());
 }
 
-BENCHMARK(BM_ReadAndDownsample_floorscan)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
-BENCHMARK(BM_ReadAndDownsample_pcl)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
-BENCHMARK(BM_Downsample_floorscan)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime()
-    ->Arg(1)
-    ->Arg(2);
-BENCHMARK(BM_Downsample_pcl)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
-BENCHMARK(BM_Normals_floorscan)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
-BENCHMARK(BM_Normals_pcl)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime();
+// Seconds-long steps: one iteration a repetition, wall time, and the CPU time of all threads.
+benchmark::internal::Benchmark* step(benchmark::internal::Benchmark* b) {
+    return b->Unit(benchmark::kMillisecond)->Iterations(1)->MeasureProcessCPUTime()->UseRealTime();
+}
+
+BENCHMARK(BM_ReadAndDownsample_floorscan)->Apply([](auto* b) { step(b); });
+BENCHMARK(BM_ReadAndDownsample_pcl)->Apply([](auto* b) { step(b); });
+BENCHMARK(BM_Downsample_floorscan)->Apply([](auto* b) { step(b)->Arg(1)->Arg(2); });
+BENCHMARK(BM_Downsample_pcl)->Apply([](auto* b) { step(b); });
+BENCHMARK(BM_Normals_floorscan)->Apply([](auto* b) { step(b); });
+BENCHMARK(BM_Normals_pcl)->Apply([](auto* b) { step(b); });
 
 }  // namespace
 
