@@ -17,8 +17,8 @@ struct Detected {
     std::vector<WallFaces> walls;
 };
 
-Detected detect(const cloud::SyntheticScene& scene) {
-    PointCloud cloud = cloud::voxel_downsample(cloud::make_synthetic_scan(scene), 0.015);
+Detected detect(const PointCloud& scan) {
+    PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
     cloud::estimate_normals(cloud);
     auto storey = cloud::level_cloud(cloud).storeys.at(0);
     WallOptions options;
@@ -36,6 +36,38 @@ Detected detect(const cloud::SyntheticScene& scene) {
     d.faces = detect_faces(input, options, &d.directions);
     d.walls = build_walls(d.faces, storey.ceiling_z - storey.floor_z, options);
     return d;
+}
+
+Detected detect(const cloud::SyntheticScene& scene) {
+    return detect(cloud::make_synthetic_scan(scene));
+}
+
+// A wall y = 3 .. 3 + thickness between one long room to the south and two rooms to the north,
+// the second of which SLAM drift moved `drift` m south (its points, floor and ceiling too): its
+// part of the wall's north face lies that far off the first room's.
+PointCloud drifted_rooms(double thickness, double drift) {
+    const double north = 3 + thickness;
+    cloud::SyntheticScene first;
+    first.rooms = {cloud::rectangle(0, 0, 6, 3), cloud::rectangle(0, north, 2.8, 6)};
+    cloud::SyntheticScene second;
+    second.rooms = {cloud::rectangle(3.2, north, 6, 6)};
+    second.offset = Vec3d(0, -drift, 0);
+    second.seed = 2;
+    PointCloud scan = cloud::make_synthetic_scan(first);
+    PointCloud more = cloud::make_synthetic_scan(second);
+    for (std::size_t i = 0; i < more.size(); ++i) scan.push_back_from(more, i);
+    return scan;
+}
+
+// The walls whose centre line runs along x within `reach` of y.
+std::vector<const model::Wall*> walls_along_x(const Detected& d, double y, double reach) {
+    std::vector<const model::Wall*> out;
+    for (const auto& w : d.walls) {
+        const Vec2d u = (w.wall.end - w.wall.start).normalized();
+        if (std::abs(u.x()) < 0.99) continue;
+        if (std::abs(0.5 * (w.wall.start.y() + w.wall.end.y()) - y) < reach) out.push_back(&w.wall);
+    }
+    return out;
 }
 
 TEST(Faces, RotatedRoomGivesFourFacesWithinACentimetre) {
@@ -86,6 +118,42 @@ TEST(Faces, ThickWallIsPairedWithItsThickness) {
         EXPECT_NEAR(w.wall.length_m(), 3.0, 0.3);
     }
     EXPECT_EQ(thick, 1);
+}
+
+TEST(Walls, DriftedPartOfAWallSideJoinsThePairedWall) {
+    // The north side's two parts lie 2.5 cm apart: one wall 0 .. 6 m, its centre line and
+    // thickness between the south face and the mean of the north parts.
+    Detected d = detect(drifted_rooms(0.12, 0.025));
+    auto along = walls_along_x(d, 3.06, 0.3);
+    ASSERT_EQ(along.size(), 1u);
+    const model::Wall& w = *along[0];
+    ASSERT_TRUE(w.thickness_m.has_value());
+    EXPECT_NEAR(*w.thickness_m, 0.12 - 0.025 / 2, 0.01);
+    EXPECT_NEAR(0.5 * (w.start.y() + w.end.y()), 3.06 - 0.025 / 4, 0.01);
+    EXPECT_NEAR(std::min(w.start.x(), w.end.x()), 0, 0.1);
+    EXPECT_NEAR(std::max(w.start.x(), w.end.x()), 6, 0.1);
+}
+
+TEST(Walls, ParallelFaceFartherThanDriftStaysAWallOfItsOwn) {
+    // The second room's part of the north side 12 cm off the first's (a thicker stretch of the
+    // wall, not drift): it is not joined, and keeps its own line.
+    Detected d = detect(drifted_rooms(0.12, -0.12));
+    auto along = walls_along_x(d, 3.1, 0.3);
+    ASSERT_EQ(along.size(), 2u);
+    int paired = 0;
+    for (const model::Wall* w : along) {
+        if (w->thickness_m) {
+            ++paired;
+            EXPECT_NEAR(*w->thickness_m, 0.12, 0.01);
+            EXPECT_NEAR(std::max(w->start.x(), w->end.x()), 6, 0.1);
+        } else {
+            // A single face's centre line lies half the default thickness behind it, and ends
+            // on the centre line of the partition between the north rooms (x 2.8 .. 3.2).
+            EXPECT_NEAR(w->start.y(), 3.24 - 0.05, 0.01);
+            EXPECT_NEAR(std::min(w->start.x(), w->end.x()), 3.0, 0.05);
+        }
+    }
+    EXPECT_EQ(paired, 1);
 }
 
 }  // namespace

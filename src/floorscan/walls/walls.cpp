@@ -55,24 +55,66 @@ std::vector<WallFaces> build_walls(const std::vector<Face>& faces, double height
             partner[p.b] = p.a;
         }
     }
+    // One side of a wall between several rooms is seen by each of them, and SLAM drift sets
+    // their faces a centimetre or two apart, so each is a face of its own. The face across the
+    // wall pairs with one of them only; the others lie along the same wall: a face left unpaired
+    // that is back to back with a paired face, and lies within merge_distance of that face's
+    // partner (the same side), joins that wall instead of becoming a single-sided wall beside it.
+    std::vector<int> joined_to(faces.size(), -1);  // the paired face across the wall
+    for (const auto& p : pairs) {
+        for (int k = 0; k < 2; ++k) {
+            const int f = k == 0 ? p.a : p.b;
+            const int across = k == 0 ? p.b : p.a;
+            if (partner[f] >= 0 || joined_to[f] >= 0 || partner[across] < 0) continue;
+            if (std::abs(faces[f].offset - faces[partner[across]].offset) >= options.merge_distance)
+                continue;
+            joined_to[f] = across;
+        }
+    }
 
     std::vector<WallFaces> walls;
     for (int i = 0; i < static_cast<int>(faces.size()); ++i) {
+        if (joined_to[i] >= 0) continue;
         const Face& a = faces[i];
         WallFaces w;
         w.face_a = i;
         w.wall.height_m = height_m;
         if (partner[i] >= 0) {
             if (partner[i] < i) continue;
-            const Face& b = faces[partner[i]];
             w.face_b = partner[i];
-            double thickness = a.offset + b.offset;
-            double centre = a.offset - thickness / 2;  // along a.normal
-            double s0 = std::min(a.s_min, -b.s_max), s1 = std::max(a.s_max, -b.s_min);
+            // Each side's offset (along a.normal) is the length-weighted mean of its faces, as
+            // doubled faces merge into their mean; the extent is that of all of them.
+            double side_sum[2] = {0, 0}, side_length[2] = {0, 0};
+            double s0 = a.s_min, s1 = a.s_max, observed = 0;
+            auto add = [&](int f, int side) {
+                const Face& face = faces[f];
+                const double along_a = side == 0 ? face.offset : -face.offset;
+                side_sum[side] += along_a * face.length();
+                side_length[side] += face.length();
+                const double lo = side == 0 ? face.s_min : -face.s_max;
+                const double hi = side == 0 ? face.s_max : -face.s_min;
+                s0 = std::min(s0, lo);
+                s1 = std::max(s1, hi);
+                observed += face.observed_fraction * face.length();
+            };
+            add(i, 0);
+            add(partner[i], 1);
+            for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
+                if (joined_to[f] < 0) continue;
+                if (joined_to[f] == partner[i]) {
+                    add(f, 0);
+                    w.joined.push_back(f);
+                } else if (joined_to[f] == i) {
+                    add(f, 1);
+                    w.joined.push_back(f);
+                }
+            }
+            const double offset_a = side_sum[0] / side_length[0];
+            const double thickness = offset_a - side_sum[1] / side_length[1];
+            const double centre = offset_a - thickness / 2;  // along a.normal
             w.wall.start = centre * a.normal + s0 * a.tangent();
             w.wall.end = centre * a.normal + s1 * a.tangent();
             w.wall.thickness_m = thickness;
-            double observed = a.observed_fraction * a.length() + b.observed_fraction * b.length();
             w.wall.observed_fraction = std::min(1.0, observed / std::max(1e-9, 2 * (s1 - s0)));
         } else {
             double centre = a.offset - options.default_thickness / 2;
