@@ -172,6 +172,13 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
             s0 = std::min(s0, -b->s_max);
             s1 = std::max(s1, -b->s_min);
         }
+        // Faces joined to the wall may reach past both (their points count to the nearer face).
+        for (int j : wf.joined) {
+            const walls::Face& f = faces[j];
+            const bool same_side = f.normal.dot(a.normal) > 0;
+            s0 = std::min(s0, same_side ? f.s_min : -f.s_max);
+            s1 = std::max(s1, same_side ? f.s_max : -f.s_min);
+        }
         const int cols = static_cast<int>((s1 - s0) / cell) + 1;
         if (cols < 3) continue;
         const std::size_t cells = static_cast<std::size_t>(cols) * rows;
