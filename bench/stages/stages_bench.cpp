@@ -70,6 +70,16 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const PointCloud& cloud) {
     return out;
 }
 
+pcl::PointCloud<pcl::PointXYZ> pcl_voxel_grid(const pcl::PointCloud<pcl::PointXYZ>::Ptr& in) {
+    pcl::PointCloud<pcl::PointXYZ> out;
+    pcl::VoxelGrid<pcl::PointXYZ> grid;
+    grid.setInputCloud(in);
+    const auto leaf = static_cast<float>(kVoxel);
+    grid.setLeafSize(leaf, leaf, leaf);
+    grid.filter(out);
+    return out;
+}
+
 void BM_ReadAndDownsample_floorscan(benchmark::State& state) {
     for (auto _ : state) {
         auto scan = floorscan::cloud::load_scan(scan_path(), load_options());
@@ -85,12 +95,7 @@ void BM_ReadAndDownsample_pcl(benchmark::State& state) {
             state.SkipWithError("PCL could not read the scan");
             return;
         }
-        pcl::PointCloud<pcl::PointXYZ> out;
-        pcl::VoxelGrid<pcl::PointXYZ> grid;
-        grid.setInputCloud(in);
-        grid.setLeafSize(static_cast<float>(kVoxel), static_cast<float>(kVoxel),
-                         static_cast<float>(kVoxel));
-        grid.filter(out);
+        const pcl::PointCloud<pcl::PointXYZ> out = pcl_voxel_grid(in);
         benchmark::DoNotOptimize(out.points.data());
         state.counters["points_out"] = static_cast<double>(out.size());
     }
@@ -126,12 +131,7 @@ void BM_Downsample_floorscan(benchmark::State& state) {
 void BM_Downsample_pcl(benchmark::State& state) {
     const auto in = to_pcl(raw_cloud());
     for (auto _ : state) {
-        pcl::PointCloud<pcl::PointXYZ> out;
-        pcl::VoxelGrid<pcl::PointXYZ> grid;
-        grid.setInputCloud(in);
-        grid.setLeafSize(static_cast<float>(kVoxel), static_cast<float>(kVoxel),
-                         static_cast<float>(kVoxel));
-        grid.filter(out);
+        const pcl::PointCloud<pcl::PointXYZ> out = pcl_voxel_grid(in);
         benchmark::DoNotOptimize(out.points.data());
         state.counters["points_out"] = static_cast<double>(out.size());
     }

@@ -29,9 +29,9 @@ constexpr double kMinLeanAgainstZUp = 0.15;
 // lean this much to one half.
 constexpr double kMinThin = 0.02;
 constexpr double kMinThinLean = 0.25;
-// Points kept (every n-th) before the 5 cm voxels: a 1.5 cm cloud has about ten points in each
-// such voxel, so a third of them still occupies nearly every one (a 2.6 M-point cloud took
-// 0.15 s whole).
+// Points kept (every n-th) before the 5 cm voxels. On the 10 M-point demo (2.57 M points after
+// the plan's 1.5 cm grid) every third point occupies 233 k of the 301 k voxels that all of them
+// do, with the same axis and peaks, in 0.08 s instead of 0.13 s.
 constexpr std::size_t kMaxInput = 1000000;
 
 struct AxisScore {

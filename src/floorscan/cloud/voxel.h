@@ -69,9 +69,7 @@ private:
     private:
         std::uint32_t slot_for(const Key& key, std::size_t hash, std::uint64_t ordinal);
         void grow();
-        Accum& acc(std::uint32_t slot) {
-            return blocks_[slot >> kBlockBits][slot & ((1u << kBlockBits) - 1)];
-        }
+        Accum& acc(std::uint32_t slot) { return const_cast<Accum&>(at(slot)); }
         // Open-addressing table from voxel key to accumulator slot (and a tag of the key's hash).
         std::vector<std::uint64_t> table_;
         std::size_t mask_ = 0;

@@ -66,9 +66,7 @@ TEST(Rooms, OpenSideReachesASparselySeenFarWall) {
     EXPECT_NEAR(seg.rooms[0].width_m, 4.0, 0.05);
 }
 
-// Floor seen through the gap past a wall's end (and through its openings) does not widen the
-// room: the side moves in onto the wall that runs along most of it.
-// The same room, but a wall stands where the floor ends: its near face was seen only beside a
+// The long room again, but a wall stands where the floor ends: its near face was seen only beside a
 // doorway, its far face (from the next room) in full. The side must not jump over that wall to
 // the face beyond.
 TEST(Rooms, OpenSideNeverExtendsThroughAWall) {
@@ -84,6 +82,8 @@ TEST(Rooms, OpenSideNeverExtendsThroughAWall) {
     EXPECT_NEAR(seg.rooms[0].width_m, 4.0, 0.05);
 }
 
+// Floor seen through the gap past a wall's end (and through its openings) does not widen the
+// room: the side moves in onto the wall that runs along most of it.
 TEST(Rooms, OpenSideStopsAtTheWallTheFloorLeaksPast) {
     auto faces = box_faces(4, 4.5);
     faces.push_back(face({6, 0}, {6, 4}, {-1, 0}));
