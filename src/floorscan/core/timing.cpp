@@ -33,10 +33,4 @@ StepRunner::Scope::~Scope() {
                           cpu, " s)"));
 }
 
-double StepRunner::total_seconds() const {
-    double sum = 0;
-    for (const auto& [name, s] : seconds_) sum += s;
-    return sum;
-}
-
 }  // namespace floorscan

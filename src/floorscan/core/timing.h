@@ -21,7 +21,6 @@ public:
     }
 
     const std::vector<std::pair<std::string, double>>& seconds() const { return seconds_; }
-    double total_seconds() const;
 
 private:
     struct Scope {

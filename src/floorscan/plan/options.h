@@ -16,7 +16,8 @@ namespace floorscan::plan {
 // Everything `floorscan plan` can be told, one struct per stage; written to options.json.
 struct PlanOptions {
     cloud::LoadOptions load;
-    double voxel = 0.015;  // m, downsampling while reading (all later stages work on it)
+    double voxel = 0.015;          // m, downsampling while reading (all later stages work on it)
+    std::size_t min_points = 100;  // fewer points after the outliers: nothing to plan
     cloud::OutlierOptions outliers;
     cloud::NormalOptions normals;
     cloud::LevelOptions level;
@@ -29,6 +30,11 @@ struct PlanOptions {
     void validate() const;
 };
 
+// options.json: every option of every stage, keys with their units ("cell_m"); read back by
+// options_from_json / load_options, it reruns the same plan. Keys absent from the file keep
+// their defaults; unknown keys and values of the wrong type are an InputError naming the key.
 nlohmann::json to_json(const PlanOptions& options);
+PlanOptions options_from_json(const nlohmann::json& json, const std::string& source = "");
+PlanOptions load_options(const std::string& path);
 
 }  // namespace floorscan::plan

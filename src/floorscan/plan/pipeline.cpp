@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <opencv2/imgproc.hpp>
 
 #include "floorscan/cloud/level.h"
 #include "floorscan/cloud/load.h"
@@ -18,13 +17,11 @@
 #include "floorscan/core/timing.h"
 #include "floorscan/export/dxf.h"
 #include "floorscan/io/writers.h"
-#include "floorscan/plan/png.h"
+#include "floorscan/plan/debug.h"
 #include "floorscan/render/render.h"
 #include "floorscan/rooms/openings.h"
-#include "floorscan/rooms/rooms.h"
-#include "floorscan/walls/faces.h"
-#include "floorscan/walls/raster.h"
-#include "floorscan/walls/walls.h"
+#include "floorscan/rooms/storey_rooms.h"
+#include "floorscan/walls/storey_walls.h"
 
 namespace floorscan::plan {
 
@@ -32,170 +29,79 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kSteps = 9;
+// The numbered steps of docs/plan-algorithm.md, in order; `-v` logs them as "[i/n] name".
+enum Step { kRead, kOutliers, kNormals, kLevel, kWalls, kRooms, kOpenings, kOutputs, kStepCount };
+constexpr const char* kStepNames[kStepCount] = {
+    "read and downsample", "outliers", "normals", "level", "walls", "rooms", "openings",
+    "write outputs"};
 
-// Where the intermediate clouds and images go (empty: nowhere).
-struct Debug {
-    std::string dir;
-    bool on() const { return !dir.empty(); }
-    std::string path(const std::string& name) const { return dir + "/" + name; }
+template <typename F>
+auto run_step(StepRunner& steps, Step step, F&& f) {
+    return steps.run(kStepNames[step], std::forward<F>(f));
+}
+
+// What the steps after levelling find on one storey.
+struct StoreyResult {
+    cloud::Storey storey;
+    walls::StoreyWalls walls;
+    rooms::RoomSegmentation rooms;
+    std::vector<model::Opening> openings;
 };
 
-cv::Mat to_rgb_labels(const cv::Mat& labels, const cv::Mat& walls) {
-    cv::Mat out(labels.rows, labels.cols, CV_8UC3, cv::Scalar(255, 255, 255));
-    for (int r = 0; r < labels.rows; ++r) {
-        for (int c = 0; c < labels.cols; ++c) {
-            int k = labels.at<int>(r, c);
-            auto& px = out.at<cv::Vec3b>(r, c);
-            if (walls.at<std::uint8_t>(r, c)) {
-                px = cv::Vec3b(0, 0, 0);
-            } else if (k > 0) {
-                // Distinct hues by the golden angle.
-                double h = std::fmod(k * 137.508, 360.0) / 60.0;
-                double x = 1 - std::abs(std::fmod(h, 2.0) - 1);
-                double rgb[3] = {0, 0, 0};
-                int sector = static_cast<int>(h);
-                const int map[6][3] = {{0, 1, 2}, {1, 0, 2}, {2, 0, 1},
-                                       {2, 1, 0}, {1, 2, 0}, {0, 2, 1}};
-                rgb[map[sector][0]] = 1;
-                rgb[map[sector][1]] = x;
-                for (int ch = 0; ch < 3; ++ch)
-                    px[ch] = static_cast<std::uint8_t>(100 + 130 * rgb[ch]);
-            }
-        }
-    }
-    return out;
-}
-
-void debug_faces_image(const Debug& debug, const std::string& name, const walls::Raster& free,
-                       const std::vector<walls::Face>& faces) {
-    cv::Mat img;
-    cv::cvtColor(free.image / 2 + 127, img, cv::COLOR_GRAY2RGB);
-    for (const auto& f : faces) {
-        cv::line(img, free.pixel_of(f.start()), free.pixel_of(f.end()), cv::Scalar(200, 0, 0), 2);
-        Vec2d mid = 0.5 * (f.start() + f.end());
-        cv::line(img, free.pixel_of(mid), free.pixel_of(mid + 0.15 * f.normal),
-                 cv::Scalar(0, 0, 200), 1);
-    }
-    write_png(debug.path(name), img);
-}
-
-model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, StepRunner& steps,
-                               const Debug& debug) {
-    model::FloorPlan plan;
-    plan.points_used = cloud.size();
+void require_points(const PointCloud& cloud, const PlanOptions& options) {
     log::verbose(log::str(cloud.size(), " points after downsampling and outlier removal"));
-    if (cloud.size() < 100) {
+    if (cloud.size() < options.min_points) {
         throw ProcessingError(
             "plan", "", "",
             log::str("only ", cloud.size(), " points after filtering: nothing to plan"));
     }
-    steps.run("normals", [&] { cloud::estimate_normals(cloud, options.normals); });
-    auto levelled = steps.run("level", [&] { return cloud::level_cloud(cloud, options.level); });
-    plan.frame.rotation = levelled.levelled_from_input;
-    if (debug.on()) io::write_ply(debug.path("cloud_levelled.ply"), cloud);
+}
+
+void log_levels(const cloud::LevelResult& levelled) {
     log::verbose(log::str("levelled by ", levelled.tilt_deg, " deg; ", levelled.storeys.size(),
                           " storey(s)"));
     for (const auto& s : levelled.storeys) {
         log::verbose(log::str("  floor ", s.floor_z, " m, ceiling ", s.ceiling_z, " m (",
                               s.ceiling_low_z, " to ", s.ceiling_high_z, ")"));
     }
+}
 
-    struct StoreyWork {
-        cloud::Storey storey;
-        std::vector<walls::Direction> directions;
-        std::vector<walls::Face> faces;
-        std::vector<walls::WallFaces> walls;
-        rooms::RoomSegmentation rooms;
-        std::vector<model::Opening> openings;
-        walls::RayFreeSpace rays;
-    };
-    std::vector<StoreyWork> work(levelled.storeys.size());
-    Bounds3 bounds = bounds_of(cloud);
-    const Vec2d lo = bounds.min.head<2>() - cloud.origin.head<2>();
-    const Vec2d hi = bounds.max.head<2>() - cloud.origin.head<2>();
+void log_walls(std::size_t k, const walls::StoreyWalls& w) {
+    log::verbose(log::str(
+        "storey ", k + 1, ": ", 100 * w.rays.blocked_share,
+        " % of the rays from the origin blocked: ",
+        w.rays.single_viewpoint ? "a single-position scan" : "not a single-position scan"));
+    std::string angles;
+    for (const auto& d : w.directions) angles += log::str(" ", d.angle * 180 / M_PI);
+    log::verbose(log::str("storey ", k + 1, ": directions (deg)", angles, "; ", w.faces.size(),
+                          " faces, ", w.walls.size(), " walls"));
+}
 
-    // The input's origin in the levelled frame: where a single-position scanner stood.
-    const Vec3d viewpoint = levelled.levelled_from_input * (-cloud.origin);
-    steps.run("walls", [&] {
-        for (std::size_t k = 0; k < work.size(); ++k) {
-            StoreyWork& w = work[k];
-            w.storey = levelled.storeys[k];
-            auto points =
-                walls::vertical_points(cloud, w.storey.floor_z + 0.05, w.storey.ceiling_high_z,
-                                       options.walls.vertical_max_nz);
-            w.directions = walls::dominant_directions(points, options.walls);
-            walls::FreeSpaceInput fin{
-                &cloud, w.storey.floor_z, w.storey.ceiling_low_z, w.storey.ceiling_high_z, lo, hi};
-            walls::Raster side_free = walls::free_space(fin, options.walls.side_cell, 1);
-            walls::Raster horizontal = walls::horizontal_counts(fin, 0.05);
-            w.rays = walls::ray_free_space(fin, viewpoint, options.rooms.cell);
-            log::verbose(log::str(
-                "storey ", k + 1, ": ", 100 * w.rays.blocked_share,
-                " % of the rays from the origin blocked: ",
-                w.rays.single_viewpoint ? "a single-position scan" : "not a single-position scan"));
-            if (debug.on() && w.rays.single_viewpoint) {
-                write_png(debug.path(log::str("level", k + 1, "_rays.png")), w.rays.free.image);
-            }
-            walls::FaceInput input{&points,
-                                   &w.directions,
-                                   &side_free,
-                                   &horizontal,
-                                   w.rays.single_viewpoint ? &w.rays.free : nullptr,
-                                   w.storey.floor_z,
-                                   w.storey.ceiling_low_z};
-            w.faces = walls::detect_faces(input, options.walls, &w.directions);
-            w.walls =
-                walls::build_walls(w.faces, w.storey.ceiling_z - w.storey.floor_z, options.walls);
-            if (debug.on())
-                debug_faces_image(debug, log::str("level", k + 1, "_faces.png"), side_free,
-                                  w.faces);
-            std::string angles;
-            for (const auto& d : w.directions) angles += log::str(" ", d.angle * 180 / M_PI);
-            log::verbose(log::str("storey ", k + 1, ": directions (deg)", angles, "; ",
-                                  w.faces.size(), " faces, ", w.walls.size(), " walls"));
-        }
-    });
-    steps.run("rooms", [&] {
-        for (std::size_t k = 0; k < work.size(); ++k) {
-            StoreyWork& w = work[k];
-            walls::FreeSpaceInput fin{
-                &cloud, w.storey.floor_z, w.storey.ceiling_low_z, w.storey.ceiling_high_z, lo, hi};
-            walls::Raster free =
-                walls::free_space(fin, options.rooms.cell, options.rooms.free_close_cells);
-            if (w.rays.single_viewpoint) free.image |= w.rays.free.image;
-            const Vec2d viewpoint_in_plan = viewpoint.head<2>();
-            w.rooms = rooms::segment_rooms(w.faces, w.directions, free, options.rooms,
-                                           w.rays.single_viewpoint ? &viewpoint_in_plan : nullptr);
-            auto band = walls::wall_band(w.storey.floor_z, w.storey.ceiling_low_z, options.walls);
-            rooms::assign_ceilings(w.rooms, cloud, w.storey.floor_z, band.second,
-                                   w.storey.ceiling_high_z + 0.2);
-            if (debug.on()) {
-                write_png(debug.path(log::str("level", k + 1, "_free.png")), w.rooms.free.image);
-                write_png(debug.path(log::str("level", k + 1, "_rooms.png")),
-                          to_rgb_labels(w.rooms.labels.image, w.rooms.walls.image));
-            }
-        }
-    });
-    steps.run("openings", [&] {
-        for (auto& w : work) {
-            w.openings = rooms::find_openings(w.walls, w.faces, cloud, w.storey.floor_z,
-                                              w.storey.ceiling_low_z, options.openings);
-        }
-    });
+walls::PlanExtent extent_of(const PointCloud& levelled) {
+    const Bounds3 bounds = bounds_of(levelled);
+    return {bounds.min.head<2>() - levelled.origin.head<2>(),
+            bounds.max.head<2>() - levelled.origin.head<2>()};
+}
 
+// The levels of the plan: storeys with walls or rooms, numbered from the lowest.
+model::FloorPlan assemble_plan(std::vector<StoreyResult>& storeys) {
+    model::FloorPlan plan;
     int number = 0;
-    for (auto& w : work) {
-        if (w.walls.empty() && w.rooms.rooms.empty()) continue;
+    for (auto& s : storeys) {
+        if (s.walls.walls.empty() && s.rooms.rooms.empty()) continue;
         model::Level level;
         level.name = "Level " + std::to_string(++number);
-        level.floor_z = w.storey.floor_z;
-        level.ceiling_z = w.storey.ceiling_z;
-        level.rooms = w.rooms.rooms;
-        for (auto& wf : w.walls) level.walls.push_back(wf.wall);
-        level.openings = w.openings;
+        level.floor_z = s.storey.floor_z;
+        level.ceiling_z = s.storey.ceiling_z;
+        level.rooms = s.rooms.rooms;
+        for (auto& wf : s.walls.walls) level.walls.push_back(wf.wall);
+        level.openings = s.openings;
         plan.levels.push_back(level);
     }
+    return plan;
+}
+
+void require_rooms(const model::FloorPlan& plan) {
     std::size_t walls = 0, rooms = 0;
     for (const auto& level : plan.levels) {
         walls += level.walls.size();
@@ -208,11 +114,55 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     if (rooms == 0) {
         throw ProcessingError(
             "plan", "", "",
-            log::str(
-                walls,
-                " wall(s) but no closed room: the walls do not enclose a space (a single wall, "
-                "or an open or partial scan)"));
+            log::str(walls,
+                     " wall(s) but no closed room: the walls do not enclose a space (a single "
+                     "wall, or an open or partial scan)"));
     }
+}
+
+// Steps 3 to 7 on a cloud that is downsampled and free of outliers.
+model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, StepRunner& steps,
+                               const DebugSink& debug) {
+    require_points(cloud, options);
+    run_step(steps, kNormals, [&] { cloud::estimate_normals(cloud, options.normals); });
+    const auto levelled =
+        run_step(steps, kLevel, [&] { return cloud::level_cloud(cloud, options.level); });
+    debug.cloud("cloud_levelled.ply", cloud);
+    log_levels(levelled);
+
+    const walls::PlanExtent extent = extent_of(cloud);
+    // The input's origin in the levelled frame: where a single-position scanner stood.
+    const Vec3d viewpoint = levelled.levelled_from_input * (-cloud.origin);
+    std::vector<StoreyResult> storeys(levelled.storeys.size());
+    for (std::size_t k = 0; k < storeys.size(); ++k) storeys[k].storey = levelled.storeys[k];
+
+    run_step(steps, kWalls, [&] {
+        for (std::size_t k = 0; k < storeys.size(); ++k) {
+            storeys[k].walls = walls::detect_storey_walls(
+                cloud, storeys[k].storey, extent, viewpoint, options.walls, options.rooms.cell);
+            log_walls(k, storeys[k].walls);
+            debug.storey_walls(k, storeys[k].walls);
+        }
+    });
+    run_step(steps, kRooms, [&] {
+        for (std::size_t k = 0; k < storeys.size(); ++k) {
+            storeys[k].rooms =
+                rooms::segment_storey(cloud, storeys[k].storey, extent, storeys[k].walls, viewpoint,
+                                      options.rooms, options.walls);
+            debug.storey_rooms(k, storeys[k].rooms);
+        }
+    });
+    run_step(steps, kOpenings, [&] {
+        for (auto& s : storeys) {
+            s.openings = rooms::find_openings(s.walls.walls, s.walls.faces, cloud, s.storey.floor_z,
+                                              s.storey.ceiling_low_z, options.openings);
+        }
+    });
+
+    model::FloorPlan plan = assemble_plan(storeys);
+    require_rooms(plan);
+    plan.frame.rotation = levelled.levelled_from_input;
+    plan.points_used = cloud.size();
     return plan;
 }
 
@@ -225,15 +175,15 @@ void remove_quietly(const std::string& dir) {
 
 model::FloorPlan plan_from_cloud(PointCloud cloud, const PlanOptions& options) {
     options.validate();
-    StepRunner steps(kSteps);
+    StepRunner steps(kStepCount);
     PointCloud sampled =
-        steps.run("downsample", [&] { return cloud::voxel_downsample(cloud, options.voxel); });
+        run_step(steps, kRead, [&] { return cloud::voxel_downsample(cloud, options.voxel); });
     std::uint64_t points_in = cloud.size();
     cloud = PointCloud();
-    auto keep =
-        steps.run("outliers", [&] { return cloud::inlier_indices(sampled, options.outliers); });
+    auto keep = run_step(steps, kOutliers,
+                         [&] { return cloud::inlier_indices(sampled, options.outliers); });
     sampled = sampled.select(keep);
-    model::FloorPlan plan = plan_levelled(sampled, options, steps, Debug{});
+    model::FloorPlan plan = plan_levelled(sampled, options, steps, DebugSink{});
     plan.points_in = points_in;
     plan.seconds = steps.seconds();
     return plan;
@@ -258,22 +208,21 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
             if (!dir.empty()) remove_quietly(dir);
         }
     } cleanup{staging};
-    Debug debug;
+    DebugSink debug;
     if (options.debug) {
-        debug.dir = staging + "/debug";
-        fs::create_directories(debug.dir);
+        debug = DebugSink(staging + "/debug");
+        fs::create_directories(debug.dir());
     }
 
-    StepRunner steps(kSteps);
+    StepRunner steps(kStepCount);
     cloud::LoadOptions load = options.load;
     load.voxel_m = options.voxel;
     load.estimate_spacing = false;  // the plan steps do not use it
-    cloud::LoadedScan scan =
-        steps.run("read and downsample", [&] { return cloud::load_scan(input, load); });
+    cloud::LoadedScan scan = run_step(steps, kRead, [&] { return cloud::load_scan(input, load); });
     PointCloud& cloud = scan.cloud;
-    if (debug.on()) io::write_ply(debug.path("cloud_downsampled.ply"), cloud);
+    debug.cloud("cloud_downsampled.ply", cloud);
     auto keep =
-        steps.run("outliers", [&] { return cloud::inlier_indices(cloud, options.outliers); });
+        run_step(steps, kOutliers, [&] { return cloud::inlier_indices(cloud, options.outliers); });
     cloud = cloud.select(keep);
 
     model::FloorPlan plan;
@@ -284,7 +233,7 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
         if (debug.on()) {
             fs::path target = fs::path(out_dir) / "debug";
             fs::remove_all(target, ec);
-            fs::rename(debug.dir, target, ec);
+            fs::rename(debug.dir(), target, ec);
         }
         throw ProcessingError(e.stage(), input, e.position(), e.detail());
     }
@@ -299,7 +248,7 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
                   {"up_axis", scan.up_axis},
                   {"up_evidence", scan.up_evidence}};
 
-    steps.run("write outputs", [&] {
+    run_step(steps, kOutputs, [&] {
         if (options.render) {
             render::RenderOptions render_options;
             render_options.units = options.display_units;

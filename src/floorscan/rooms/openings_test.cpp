@@ -9,8 +9,7 @@
 #include "floorscan/cloud/synthetic.h"
 #include "floorscan/cloud/voxel.h"
 #include "floorscan/core/error.h"
-#include "floorscan/walls/faces.h"
-#include "floorscan/walls/walls.h"
+#include "floorscan/walls/storey_walls.h"
 
 namespace floorscan::rooms {
 namespace {
@@ -49,23 +48,11 @@ std::vector<model::Opening> openings_of(const PointCloud& scan, const OpeningOpt
     PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
     cloud::estimate_normals(cloud);
     auto storey = cloud::level_cloud(cloud).storeys.at(0);
-    walls::WallOptions wall_options;
-    auto points = walls::vertical_points(cloud, storey.floor_z + 0.05, storey.ceiling_high_z,
-                                         wall_options.vertical_max_nz);
-    auto directions = walls::dominant_directions(points, wall_options);
     Bounds3 b = bounds_of(cloud);
-    walls::FreeSpaceInput fin{
-        &cloud,          storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
-        b.min.head<2>(), b.max.head<2>()};
-    walls::Raster free = walls::free_space(fin, wall_options.side_cell, 1);
-    walls::FaceInput input;
-    input.points = &points;
-    input.directions = &directions;
-    input.free = &free;
-    input.floor_z = storey.floor_z;
-    input.ceiling_low_z = storey.ceiling_low_z;
-    auto faces = walls::detect_faces(input, wall_options, &directions);
-    auto wall_list = walls::build_walls(faces, storey.ceiling_z - storey.floor_z, wall_options);
+    walls::StoreyWalls found = walls::detect_storey_walls(
+        cloud, storey, {b.min.head<2>(), b.max.head<2>()}, -cloud.origin, {}, 0.05);
+    auto& faces = found.faces;
+    auto& wall_list = found.walls;
     // Each wall with two faces also as a wall of its second face alone, as the walls step gives
     // one side of a wall that drift set apart from the other.
     const std::size_t n_walls = wall_list.size();

@@ -25,6 +25,7 @@ void RoomOptions::validate() const {
     if (!(snap_angle_deg > 0 && snap_angle_deg < 45)) bad("snap_angle_deg must be in (0, 45)");
     if (!(open_side_reach >= 0 && open_side_clip > 0))
         bad("open_side_reach >= 0 and open_side_clip > 0");
+    if (!(ceiling_search_above_m >= 0)) bad("ceiling_search_above_m must be >= 0");
 }
 
 namespace {

@@ -25,6 +25,7 @@ struct RoomOptions {
     double open_side_clip = 1.5;   // m, or in onto a face this long (or half the side)
     double min_lobe_face = 0.3;    // m, or onto a shorter face past which only a side lobe lies
     double lobe_fill = 0.5;        // share of the rectangle beyond that face a lobe fills
+    double ceiling_search_above_m = 0.2;  // ceiling points up to this above the highest ceiling
     void validate() const;
 };
 

@@ -28,6 +28,9 @@ void WallOptions::validate() const {
     if (!(default_thickness > 0 && side_cell > 0 && free_probe > 0)) {
         bad("default_thickness, side_cell, free_probe must be > 0");
     }
+    if (!(min_above_floor_m >= 0 && horizontal_cell_m > 0))
+        bad("min_above_floor_m >= 0 and horizontal_cell_m > 0");
+    rays.validate();
 }
 
 std::pair<double, double> wall_band(double floor_z, double ceiling_low_z,

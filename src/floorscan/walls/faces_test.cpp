@@ -6,7 +6,7 @@
 #include "floorscan/cloud/normals.h"
 #include "floorscan/cloud/synthetic.h"
 #include "floorscan/cloud/voxel.h"
-#include "floorscan/walls/walls.h"
+#include "floorscan/walls/storey_walls.h"
 
 namespace floorscan::walls {
 namespace {
@@ -17,25 +17,15 @@ struct Detected {
     std::vector<WallFaces> walls;
 };
 
+// The pipeline's walls step on a scan: voxel grid, normals, levelling, then the storey's walls.
 Detected detect(const PointCloud& scan) {
     PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
     cloud::estimate_normals(cloud);
     auto storey = cloud::level_cloud(cloud).storeys.at(0);
-    WallOptions options;
-    Detected d;
-    auto points = vertical_points(cloud, storey.floor_z + 0.05, storey.ceiling_high_z,
-                                  options.vertical_max_nz);
-    d.directions = dominant_directions(points, options);
     Bounds3 b = bounds_of(cloud);
-    FreeSpaceInput fin{&cloud,          storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
-                       b.min.head<2>(), b.max.head<2>()};
-    Raster free = free_space(fin, options.side_cell, 1);
-    FaceInput input{&points,        &d.directions,       &free, nullptr, nullptr,
-                    storey.floor_z, storey.ceiling_low_z};
-    // As the pipeline does: the directions come back refined by the faces' least squares.
-    d.faces = detect_faces(input, options, &d.directions);
-    d.walls = build_walls(d.faces, storey.ceiling_z - storey.floor_z, options);
-    return d;
+    StoreyWalls found = detect_storey_walls(cloud, storey, {b.min.head<2>(), b.max.head<2>()},
+                                            -cloud.origin, WallOptions{}, 0.05);
+    return {found.directions, found.faces, found.walls};
 }
 
 Detected detect(const cloud::SyntheticScene& scene) {

@@ -5,7 +5,18 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "floorscan/core/error.h"
+
 namespace floorscan::walls {
+
+void RayOptions::validate() const {
+    if (!(voxel > 0 && skip_near >= 0 && skip_end >= 0 && stop_short >= 0)) {
+        throw UsageError("walls", "", "", "rays: voxel > 0, skip_near, skip_end, stop_short >= 0");
+    }
+    if (!(max_blocked_share >= 0 && max_blocked_share <= 1) || test_rays < 100) {
+        throw UsageError("walls", "", "", "rays: max_blocked_share in [0, 1], test_rays >= 100");
+    }
+}
 
 Raster::Raster(const Vec2d& min, const Vec2d& max, double cell_size, int type, int margin)
     : origin(min - Vec2d::Constant(margin * cell_size)), cell(cell_size) {

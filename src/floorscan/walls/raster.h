@@ -56,6 +56,7 @@ struct RayOptions {
     double max_blocked_share = 0.2;  // more blocked rays: not a single-position scan
     double stop_short = 0.04;        // m, the carved plan segment ends this far before the point
     std::size_t test_rays = 4000;    // rays of the 3D test
+    void validate() const;
 };
 struct RayFreeSpace {
     bool single_viewpoint = false;
