@@ -206,6 +206,17 @@ void LoadOptions::validate() const {
     }
 }
 
+UpPrior up_prior_of(io::Format format) {
+    UpPrior prior;
+    if (format == io::Format::kLas || format == io::Format::kLaz || format == io::Format::kE57 ||
+        format == io::Format::kPcd) {
+        prior.z_axis_factor = 1.25;
+        prior.z_sign = 0.5;
+        prior.why = std::string(io::format_name(format)) + " files from scanners are z up";
+    }
+    return prior;
+}
+
 LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
     options.validate();
     Stopwatch watch;
@@ -296,10 +307,17 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
     cloud.origin = out.handedness * known * cloud.origin;
 
     if (options.up == "auto") {
-        UpGuess up = detect_up_axis(cloud);
+        UpGuess up = detect_up_axis(cloud, up_prior_of(out.info.format));
         out.up_axis = up.axis;
         out.up_rotation = up.rotation;
         out.up_evidence = up.evidence;
+        out.up_confidence = up.confidence;
+        if (up.ambiguous) {
+            log::warn(log::str(path, ": the up direction is a close call (", up.axis,
+                               ", confidence ", up.confidence,
+                               "): check the plan, or give it with --up (e.g. --up +z, --up "
+                               "-y, --up 0,0.7,0.7)"));
+        }
     } else {
         out.up_axis = options.up;
         out.up_rotation = up_rotation(options.up);

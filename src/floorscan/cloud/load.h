@@ -3,6 +3,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "floorscan/cloud/up_axis.h"
 #include "floorscan/core/point_cloud.h"
 #include "floorscan/io/reader.h"
 
@@ -10,7 +11,7 @@ namespace floorscan::cloud {
 
 struct LoadOptions {
     std::string units = "auto";    // m|cm|mm|in|ft|auto
-    std::string up = "auto";       // auto|+x|-x|+y|-y|+z|-z
+    std::string up = "auto";       // auto|+x|-x|+y|-y|+z|-z|a vector "x,y,z"
     double mesh_spacing_m = 0.01;  // surface sampling spacing for meshes (m)
     double voxel_m = 0;            // > 0: downsample while reading (m), bounded memory
     bool estimate_spacing = true;  // fill LoadedScan::spacing_m (a KD-tree over <= 1 M points)
@@ -31,12 +32,16 @@ struct LoadedScan {
     std::string units_evidence;  // why
     std::string up_axis;         // the input axis that points up, e.g. "+y"
     std::string up_evidence;     // why
+    double up_confidence = 1;    // 0..1 (1 when given by the caller)
     double read_seconds = 0;
     Eigen::Matrix3d handedness = Eigen::Matrix3d::Identity();
     Eigen::Matrix3d plan_from_input = Eigen::Matrix3d::Identity();
     double spacing_m = 0;    // median nearest-neighbour distance of `cloud` (m); 0: not estimated
     bool from_mesh = false;  // `cloud` was sampled from the file's faces
 };
+
+// What a file's format says about its up direction (scanner formats are z up).
+UpPrior up_prior_of(io::Format format);
 
 // Reads any supported file (io::read_points), samples meshes, detects or applies units and the
 // up axis, and returns the levelled cloud. Throws InputError when no valid point remains.

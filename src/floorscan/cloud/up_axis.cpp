@@ -1,213 +1,274 @@
 #include "floorscan/cloud/up_axis.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <vector>
 
+#include "floorscan/cloud/normals.h"
+#include "floorscan/cloud/up_doors.h"
+#include "floorscan/cloud/up_modes.h"
+#include "floorscan/cloud/up_profile.h"
 #include "floorscan/cloud/voxel.h"
 #include "floorscan/core/error.h"
+#include "floorscan/core/log.h"
 
 namespace floorscan::cloud {
 
 namespace {
 
-constexpr double kBin = 0.02;             // histogram bin (m)
-constexpr double kVoxel = 0.05;           // area weighting: one point per 5 cm voxel
-constexpr double kPeakHalfWidth = 0.06;   // a floor or ceiling is thinner than +-6 cm
-constexpr double kMinStorey = 1.5;        // floor and ceiling are at least this far apart (m)
-constexpr double kTypicalStorey = 2.8;    // m
-constexpr double kStoreyTolerance = 1.3;  // factor either way without penalty
-constexpr double kLowStoreyPenalty = 4.0;
-constexpr double kZUpPrior = 1.25;
-// How far the points between the peaks must lean to one half to decide the sign: 5 %, but 15 %
-// to turn a z axis upside down (a sloped ceiling puts a whole surface into the upper half, and
-// scanners write z up).
-constexpr double kMinLean = 0.05;
-constexpr double kMinLeanAgainstZUp = 0.15;
-// Thin surfaces between the peaks decide first when they hold this share of the surface and
-// lean this much to one half.
-constexpr double kMinThin = 0.02;
-constexpr double kMinThinLean = 0.25;
+constexpr double kVoxel = 0.05;     // m, area weighting: one point per 5 cm voxel
+constexpr double kMinStorey = 1.5;  // m, floor and ceiling are at least this far apart
+constexpr double kSnapDeg = 3;      // a direction this close to a file axis is that axis
+constexpr double kZUpPrior = 1.25;  // axis score factor for z (scanners write z up)
+constexpr double kGridDeg =
+    12;  // normals within this of across (or kAlongDeg of along): on the grid
+constexpr double kOffGridWeight = 6;  // axis score factor exp(-weight * off-grid share)
+constexpr double kAlongDeg = 20;      // normals this close: surfaces facing along (sloped too)
+constexpr std::size_t kMaxModes = 6;
 // Points kept (every n-th) before the 5 cm voxels. On the 10 M-point demo (2.57 M points after
 // the plan's 1.5 cm grid) every third point occupies 233 k of the 301 k voxels that all of them
-// do, with the same axis and peaks, in 0.08 s instead of 0.13 s.
+// do, with the same axis and peaks.
 constexpr std::size_t kMaxInput = 1000000;
-
-struct AxisScore {
-    double score = 0;
-    double low_peak = 0, high_peak = 0;     // fraction of points in the end peaks above background
-    double beyond = 0;                      // fraction of points outside the two peaks
-    double normal_fraction = 0;             // fraction of normals within ~18 degrees of the axis
-    double floor_at = 0, ceiling_at = 0;    // peak positions (m)
-    double below_mid = 0, above_mid = 0;    // points between the peaks, lower and upper half
-    double normal_sign = 0;                 // mean sign of horizontal normals between the peaks
-    double thin_below = 0, thin_above = 0;  // thin-peak strength between the peaks, per half
-};
+// Sign evidence: weights of the cues and the bands they look at.
+constexpr double kOrientedWeight = 3;
+constexpr double kThinWeight = 2;
+constexpr double kClutterWeight = 1;
+constexpr double kDoorWeight = 2;
+constexpr double kFurnitureReach = 1.2;  // m, table tops and seats stand this high at most
+constexpr double kClutterGap = 0.15, kClutterDepth = 0.9;  // m
+constexpr double kMinSpace = 1.8;                          // m, a storey between two planes
+constexpr double kAmbiguous = 0.5;                         // sign evidence below: a guess
 
 std::string fmt(double v, const char* f = "%.2f") {
-    char buf[32];
+    char buf[64];
     std::snprintf(buf, sizeof buf, f, v);
     return buf;
 }
 
-AxisScore score_axis(const PointCloud& cloud, int axis) {
-    AxisScore s;
-    std::vector<float> v;
-    v.reserve(cloud.size());
-    for (const auto& p : cloud.positions) {
-        if (std::isfinite(p[axis])) v.push_back(p[axis]);
-    }
-    if (v.size() < 10) return s;
-    std::vector<float> sorted = v;
-    auto at = [&](double f) {
-        auto k = static_cast<std::size_t>(f * static_cast<double>(sorted.size() - 1));
-        std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k),
-                         sorted.end());
-        return static_cast<double>(sorted[k]);
-    };
-    double lo = at(0.01), hi = at(0.99);
-    double extent = hi - lo;
-    if (!(extent > 0.3)) return s;
-    double bin = std::max(kBin, (extent + 1.0) / 20000.0);
-    double start = lo - 0.5;
-    auto nbins = static_cast<std::size_t>((extent + 1.0) / bin) + 1;
-    std::vector<double> hist(nbins, 0.0);
-    for (float c : v) {
-        double b = (c - start) / bin;
-        if (b >= 0 && b < static_cast<double>(nbins)) hist[static_cast<std::size_t>(b)] += 1;
-    }
-    const double n = static_cast<double>(v.size());
-    const auto half = static_cast<std::ptrdiff_t>(std::lround(kPeakHalfWidth / bin));
-    const auto near = static_cast<std::ptrdiff_t>(std::lround(0.2 / bin));
-    const auto far = static_cast<std::ptrdiff_t>(std::lround(0.5 / bin));
-    const auto size = static_cast<std::ptrdiff_t>(nbins);
-    std::vector<double> prefix(nbins + 1, 0.0);
-    for (std::size_t i = 0; i < nbins; ++i) prefix[i + 1] = prefix[i] + hist[i];
-    auto sum = [&](std::ptrdiff_t a, std::ptrdiff_t b) {  // bins [a, b]
-        a = std::clamp<std::ptrdiff_t>(a, 0, size);
-        b = std::clamp<std::ptrdiff_t>(b + 1, 0, size);
-        return b > a ? prefix[static_cast<std::size_t>(b)] - prefix[static_cast<std::size_t>(a)]
-                     : 0.0;
-    };
-    // A thin peak stands out from the bins 20-50 cm to either side; the emptier side is the
-    // reference, so a floor with nothing below it is not penalised for furniture above it.
-    // How far bin i's window stands out over the mean density of the bins near..far to its sides:
-    // over the emptier side, or with `both_sides` over the fuller one.
-    auto stands_out = [&](std::ptrdiff_t i, bool both_sides) {
-        const double window = sum(i - half, i + half);
-        const double width = static_cast<double>(2 * half + 1);
-        const double below = sum(i - far, i - near) / static_cast<double>(far - near + 1);
-        const double above = sum(i + near, i + far) / static_cast<double>(far - near + 1);
-        const double reference = both_sides ? std::max(below, above) : std::min(below, above);
-        return std::max(0.0, window - width * reference);
-    };
-    std::vector<double> strength(nbins, 0.0);
-    for (std::ptrdiff_t i = 0; i < size; ++i) {
-        strength[static_cast<std::size_t>(i)] = stands_out(i, false);
-    }
-    auto first = static_cast<std::size_t>(std::max_element(strength.begin(), strength.end()) -
-                                          strength.begin());
-    const auto gap = static_cast<std::ptrdiff_t>(std::lround(kMinStorey / bin));
-    std::size_t second = first;
-    double best = -1;
-    for (std::ptrdiff_t i = 0; i < size; ++i) {
-        if (std::abs(i - static_cast<std::ptrdiff_t>(first)) < gap) continue;
-        if (strength[static_cast<std::size_t>(i)] > best) {
-            best = strength[static_cast<std::size_t>(i)];
-            second = static_cast<std::size_t>(i);
+std::string axis_name(const Vec3d& d) {
+    for (int a = 0; a < 3; ++a) {
+        if (std::abs(std::abs(d[a]) - 1.0) < 1e-9) {
+            return std::string(d[a] > 0 ? "+" : "-") + "xyz"[a];
         }
     }
-    if (best < 0) second = first;
-    std::size_t low = std::min(first, second), high = std::max(first, second);
-    s.low_peak = strength[low] / n;
-    s.high_peak = high != low ? strength[high] / n : 0.0;
-    // The peak's position is the mean of its window (flat-topped windows make argmax coarse).
-    auto centre = [&](std::size_t i) {
-        double weight = 0, moment = 0;
-        for (std::ptrdiff_t j = static_cast<std::ptrdiff_t>(i) - half;
-             j <= static_cast<std::ptrdiff_t>(i) + half; ++j) {
-            if (j < 0 || j >= size) continue;
-            double h = hist[static_cast<std::size_t>(j)];
-            weight += h;
-            moment += h * (static_cast<double>(j) + 0.5);
-        }
-        return start + (weight > 0 ? moment / weight : static_cast<double>(i) + 0.5) * bin;
-    };
-    s.floor_at = centre(low);
-    s.ceiling_at = centre(high);
-    double mid = 0.5 * (s.floor_at + s.ceiling_at);
-    double inner_lo = s.floor_at + 0.2, inner_hi = s.ceiling_at - 0.2;
-    double below = 0, above = 0;
-    for (float c : v) {
-        if (c > inner_lo && c < mid)
-            below += 1;
-        else if (c >= mid && c < inner_hi)
-            above += 1;
-    }
-    s.below_mid = below / n;
-    s.above_mid = above / n;
-    // Thin horizontal surfaces between the peaks (local maxima of the peak strength): table tops
-    // and seats, seen from above, lie in the lower half; walls and sloped ceilings spread over
-    // the heights and make no thin peaks.
-    // A thin surface stands out from both sides (a step in the walls' density, at a window's head
-    // or a door's lintel, stands out from one side only).
-    std::vector<double> thin(nbins, 0.0);
-    for (std::ptrdiff_t i = 0; i < size; ++i) {
-        thin[static_cast<std::size_t>(i)] = stands_out(i, true);
-    }
-    for (std::ptrdiff_t i = 0; i < size; ++i) {
-        double at = start + (static_cast<double>(i) + 0.5) * bin;
-        if (at <= inner_lo || at >= inner_hi) continue;
-        double value = thin[static_cast<std::size_t>(i)];
-        bool is_max = value > 0;
-        for (std::ptrdiff_t j = i - half; j <= i + half && is_max; ++j) {
-            if (j >= 0 && j < size && j != i && thin[static_cast<std::size_t>(j)] > value)
-                is_max = false;
-        }
-        if (!is_max) continue;
-        (at < mid ? s.thin_below : s.thin_above) += value / n;
-    }
-    if (cloud.has_normals()) {
-        // Floors and ceilings both face into the room, so their normals say nothing about up;
-        // horizontal surfaces between them (table tops, seats, shelves) are seen from above
-        // and face up.
-        double along = 0, interior = 0, interior_sum = 0, total = 0;
-        for (std::size_t i = 0; i < cloud.size(); ++i) {
-            const Vec3f& nrm = cloud.normals[i];
-            float len = nrm.norm();
-            if (!(len > 0.5f)) continue;
-            total += 1;
-            double comp = nrm[axis] / len;
-            if (std::abs(comp) < 0.95) continue;
-            along += 1;
-            double c = cloud.positions[i][axis];
-            if (c > inner_lo && c < inner_hi) {
-                interior += 1;
-                interior_sum += comp > 0 ? 1.0 : -1.0;
-            }
-        }
-        if (total > 0) s.normal_fraction = along / total;
-        if (interior >= 0.01 * total) s.normal_sign = interior_sum / interior;
-    }
-    s.score = s.low_peak + s.high_peak;
-    // Storeys are 2.2-3.6 m high: a pair of peaks much further apart is more likely two walls.
-    double separation = s.ceiling_at - s.floor_at;
-    if (high != low) {
-        double off = std::abs(std::log(separation / kTypicalStorey)) - std::log(kStoreyTolerance);
-        // Below ~2.15 m no storey is that low, but a corridor's two long walls are: penalise
-        // short separations much harder than tall ones (halls and atria are tall).
-        if (separation < kTypicalStorey) off *= kLowStoreyPenalty;
-        s.score *= std::exp(-std::max(0.0, off));
-    }
-    if (cloud.has_normals()) s.score *= 0.25 + s.normal_fraction;
-    // Scanners, SLAM exports (PCL, RTAB-Map) and LAS write z up; y up (graphics, ARKit) must
-    // win clearly, so that a room whose two long walls outweigh its floor stays upright.
-    if (axis == 2) s.score *= kZUpPrior;
-    return s;
+    return fmt(d.x(), "%.4f") + "," + fmt(d.y(), "%.4f") + "," + fmt(d.z(), "%.4f");
 }
 
+// A file axis when `d` lies within kSnapDeg of one, else `d`.
+Vec3d snapped(const Vec3d& d) {
+    for (int a = 0; a < 3; ++a) {
+        if (std::abs(d[a]) > std::cos(kSnapDeg * M_PI / 180)) {
+            Vec3d axis = Vec3d::Zero();
+            axis[a] = d[a] > 0 ? 1 : -1;
+            return axis;
+        }
+    }
+    return d.normalized();
+}
+
+struct AxisReading {
+    Vec3d direction = Vec3d::UnitZ();  // sign not yet decided
+    HeightProfile profile;
+    std::vector<Plane> planes;
+    PlanePair pair;
+    double off_grid = 0;    // share of the normals neither along nor across the direction
+    double along = 0;       // share of the normals within kAlongDeg of the direction
+    double separation = 0;  // m, between the pair's planes, else the points' extent
+    double score = 0;
+};
+
+AxisReading read_axis(const PointCloud& sample, const Vec3d& direction, double z_factor) {
+    AxisReading r;
+    r.direction = direction;
+    r.profile = height_profile(sample, direction);
+    r.planes = profile_planes(r.profile);
+    r.pair = floor_ceiling_pair(r.planes, kMinStorey);
+    const double sin_grid = std::sin(kGridDeg * M_PI / 180);
+    const Vec3f d = direction.cast<float>();
+    const double cos_along = std::cos(kAlongDeg * M_PI / 180);
+    double off = 0, along = 0, total = 0;
+    for (const auto& n : sample.normals) {
+        const float len = n.norm();
+        if (!(len > 0.5f)) continue;
+        total += 1;
+        const double c = std::abs(n.dot(d)) / len;
+        // Sloped ceilings and ramps lean up to kAlongDeg: along, not off the grid.
+        if (c >= cos_along) {
+            along += 1;
+        } else if (c > sin_grid) {
+            off += 1;
+        }
+    }
+    r.off_grid = total > 0 ? off / total : 0.0;
+    r.along = total > 0 ? along / total : 0.0;
+    // Floors and ceilings, sloped ones too, face along up: the planes and the surface facing
+    // that way, if they are a storey apart.
+    const double planes = r.pair.found ? r.pair.low.strength + r.pair.high.strength
+                                       : (r.planes.empty() ? 0.0 : r.planes.front().strength);
+    r.separation = r.pair.found ? r.pair.high.t - r.pair.low.t : profile_extent(r.profile);
+    r.score = (planes + r.along) * storey_likelihood(r.separation) *
+              std::exp(-kOffGridWeight * r.off_grid);
+    if (std::abs(direction.z()) > 0.999) r.score *= z_factor;
+    return r;
+}
+
+// Candidate up directions: the common normal directions, each snapped to a file axis when close,
+// and the file axes themselves.
+std::vector<Vec3d> candidates(const std::vector<NormalMode>& modes) {
+    std::vector<Vec3d> out = {Vec3d::UnitX(), Vec3d::UnitY(), Vec3d::UnitZ()};
+    for (const auto& m : modes) {
+        const Vec3d d = snapped(m.direction);
+        bool known = false;
+        for (const auto& c : out) known = known || std::abs(c.dot(d)) > 0.9999;
+        if (!known) out.push_back(d);
+    }
+    return out;
+}
+
+// One cue for the sign: > 0 when it says the direction points up (the lower plane is a floor).
+struct Cue {
+    double value = 0;  // weighted lean
+    std::string why;
+};
+
+double lean(double low, double high) { return low + high > 0 ? (low - high) / (low + high) : 0; }
+
+// The storeys' spaces between consecutive planes of the profile at least kMinSpace apart
+// (or the floor-ceiling pair when there are none).
+std::vector<std::pair<double, double>> spaces_of(const AxisReading& r) {
+    std::vector<double> ts;
+    const double strongest = r.planes.empty() ? 0.0 : r.planes.front().strength;
+    for (const auto& p : r.planes) {
+        if (p.strength >= 0.15 * strongest) ts.push_back(p.t);
+    }
+    std::sort(ts.begin(), ts.end());
+    std::vector<std::pair<double, double>> out;
+    for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
+        if (ts[i + 1] - ts[i] >= kMinSpace) out.emplace_back(ts[i], ts[i + 1]);
+    }
+    if (out.empty() && r.pair.found) out.emplace_back(r.pair.low.t, r.pair.high.t);
+    return out;
+}
+
+// Oriented normals (a mesh's winding, a file's normals): the horizontal surfaces between the
+// planes face the same way as the floor and the opposite way to the ceiling, whichever way
+// the file winds its faces.
+Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, const Vec3d& u,
+                 const std::vector<std::pair<double, double>>& spaces) {
+    Cue cue;
+    if (oriented.empty()) return cue;
+    double agree = 0, count = 0;
+    for (const auto& [a, b] : spaces) {
+        double low = 0, high = 0, inside = 0, n_inside = 0;
+        for (std::size_t i = 0; i < sample.size(); ++i) {
+            const double len = oriented[i].norm();
+            if (!(len > 0.3)) continue;
+            const double c = oriented[i].cast<double>().dot(u) / len;
+            if (std::abs(c) < 0.9) continue;
+            const double t = sample.positions[i].cast<double>().dot(u);
+            const double s = c > 0 ? 1.0 : -1.0;
+            if (std::abs(t - a) < 0.06) low += s;
+            if (std::abs(t - b) < 0.06) high += s;
+            if (t > a + 0.25 && t < b - 0.25) inside += s, n_inside += 1;
+        }
+        // Floor and ceiling must face each other (or away from each other) for the test to hold.
+        if (low * high >= 0 || n_inside < 20) continue;
+        agree += inside * (low > 0 ? 1.0 : -1.0);
+        count += n_inside;
+    }
+    if (count == 0) return cue;
+    const double consistency = agree / count;  // +1: every surface faces as the lower plane
+    cue.value = kOrientedWeight * consistency * std::min(1.0, count / 200.0);
+    cue.why = "oriented normals: " + fmt(100 * std::abs(consistency), "%.0f") +
+              "% of the surfaces between the planes lean to face as the " +
+              (consistency > 0 ? "lower" : "upper") + " plane";
+    return cue;
+}
+
+Cue thin_cue(const AxisReading& r, const std::vector<std::pair<double, double>>& spaces) {
+    double low = 0, high = 0;
+    for (const auto& [a, b] : spaces) {
+        const ThinSurfaces thin = thin_surfaces(r.profile, a, b, kFurnitureReach);
+        low += thin.near_low;
+        high += thin.near_high;
+    }
+    Cue cue;
+    cue.value = kThinWeight * lean(low, high) * std::min(1.0, (low + high) / 0.02);
+    cue.why = "thin horizontal surfaces (tables, seats) within " + fmt(kFurnitureReach, "%.1f") +
+              " m of the lower plane " + fmt(100 * low, "%.1f") + "%, of the upper " +
+              fmt(100 * high, "%.1f") + "%";
+    return cue;
+}
+
+Cue clutter_cue(const AxisReading& r, const std::vector<std::pair<double, double>>& spaces) {
+    double low = 0, high = 0;
+    for (const auto& [a, b] : spaces) {
+        const Clutter c = clutter_near(r.profile, a, b, kClutterGap, kClutterDepth);
+        low += c.near_low;
+        high += c.near_high;
+    }
+    Cue cue;
+    cue.value = kClutterWeight * std::clamp(4 * lean(low, high), -1.0, 1.0);
+    cue.why = "surface within " + fmt(kClutterGap + kClutterDepth, "%.2f") +
+              " m of the lower plane " + fmt(100 * low, "%.1f") + "%, of the upper " +
+              fmt(100 * high, "%.1f") + "%";
+    return cue;
+}
+
+// The wall directions across `u` among the common normal directions, made exactly horizontal.
+std::vector<Vec3d> walls_across(const std::vector<NormalMode>& modes, const Vec3d& u) {
+    std::vector<Vec3d> out;
+    for (const auto& m : modes) {
+        const Vec3d w = m.direction - m.direction.dot(u) * u;
+        if (w.norm() > std::cos(10 * M_PI / 180)) out.push_back(w.normalized());
+    }
+    return out;
+}
+
+Cue door_cue(const PointCloud& sample, const Vec3d& u, const std::vector<NormalMode>& modes,
+             const std::vector<std::pair<double, double>>& spaces) {
+    DoorGaps gaps;
+    const std::vector<Vec3d> walls = walls_across(modes, u);
+    for (const auto& [a, b] : spaces) {
+        const DoorGaps g = door_gaps(sample, u, a, b, walls);
+        gaps.from_low_m += g.from_low_m;
+        gaps.from_high_m += g.from_high_m;
+    }
+    Cue cue;
+    const double seen = gaps.from_low_m + gaps.from_high_m;
+    cue.value = kDoorWeight * lean(gaps.from_low_m, gaps.from_high_m) * std::min(1.0, seen / 0.8);
+    cue.why = "doorways (gaps 0.6-1.6 m wide, 1.6-2.4 m high, jambs beside) " +
+              fmt(gaps.from_low_m, "%.1f") + " m from the lower plane, " +
+              fmt(gaps.from_high_m, "%.1f") + " m from the upper";
+    return cue;
+}
+
+PointCloud area_sample(const PointCloud& cloud) {
+    PointCloud sample;
+    if (cloud.size() > kMaxInput) {
+        const std::size_t step = cloud.size() / kMaxInput + 1;
+        sample.origin = cloud.origin;
+        for (std::size_t i = 0; i < cloud.size(); i += step) sample.push_back_from(cloud, i);
+        return voxel_downsample(sample, kVoxel);
+    }
+    return voxel_downsample(cloud, kVoxel);
+}
+
+std::string cue_text(const Cue& c) { return c.why + " (" + fmt(c.value, "%+.2f") + ")"; }
+
 }  // namespace
+
+Eigen::Matrix3d up_rotation(const Vec3d& up) {
+    if (!(up.norm() > 0) || !up.allFinite()) {
+        throw UsageError("cloud", "", "", "the up vector must be finite and non-zero");
+    }
+    const Vec3d u = up.normalized();
+    if (u.z() < -1 + 1e-12) return up_rotation(std::string("-z"));
+    return Eigen::Quaterniond::FromTwoVectors(u, Vec3d::UnitZ()).toRotationMatrix();
+}
 
 Eigen::Matrix3d up_rotation(const std::string& axis) {
     Eigen::Matrix3d r;
@@ -224,14 +285,21 @@ Eigen::Matrix3d up_rotation(const std::string& axis) {
     } else if (axis == "-x") {
         r << 0, 0, 1, 0, 1, 0, -1, 0, 0;
     } else {
-        throw UsageError(
-            "cloud", "", "",
-            "unknown up axis '" + axis + "' (expected +x, -x, +y, -y, +z, -z or auto)");
+        std::istringstream in(axis);
+        Vec3d v;
+        char c1 = 0, c2 = 0;
+        if (in >> v.x() >> c1 >> v.y() >> c2 >> v.z() && c1 == ',' && c2 == ',' &&
+            (in >> std::ws).eof()) {
+            return up_rotation(v);
+        }
+        throw UsageError("cloud", "", "",
+                         "unknown up direction '" + axis +
+                             "' (expected +x, -x, +y, -y, +z, -z, a vector x,y,z or auto)");
     }
     return r;
 }
 
-UpGuess detect_up_axis(const PointCloud& cloud) {
+UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
     UpGuess g;
     if (cloud.size() < 10) {
         g.evidence = "too few points: assuming +z";
@@ -239,62 +307,73 @@ UpGuess detect_up_axis(const PointCloud& cloud) {
     }
     // Counting voxels instead of points weighs surfaces by area, not by how close they were
     // to the sensor (a wall beside a scanner gets more points than the whole floor).
-    PointCloud sample;
-    if (cloud.size() > kMaxInput) {
-        std::size_t step = cloud.size() / kMaxInput + 1;
-        sample.origin = cloud.origin;
-        for (std::size_t i = 0; i < cloud.size(); i += step) sample.push_back_from(cloud, i);
-        sample = voxel_downsample(sample, kVoxel);
-    } else {
-        sample = voxel_downsample(cloud, kVoxel);
-    }
-    AxisScore scores[3];
+    PointCloud sample = area_sample(cloud);
+    const std::vector<Vec3f> oriented = sample.normals;  // the file's own, if any
+    NormalOptions normal_options;
+    normal_options.radius = 3 * kVoxel;
+    normal_options.min_neighbors = 6;
+    normal_options.sparse_radius = 8 * kVoxel;
+    normal_options.share_cube = 0;
+    estimate_normals(sample, normal_options);
+
+    const std::vector<NormalMode> modes = normal_modes(sample.normals, kMaxModes);
+    const std::vector<Vec3d> directions = candidates(modes);
+    std::vector<AxisReading> readings(directions.size());
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int a = 0; a < 3; ++a) scores[a] = score_axis(sample, a);
-    int best = 2;
-    for (int a = 0; a < 3; ++a) {
-        if (scores[a].score > scores[best].score) best = a;
+    for (std::size_t i = 0; i < directions.size(); ++i)
+        readings[i] = read_axis(sample, directions[i], prior.z_axis_factor);
+    std::sort(readings.begin(), readings.end(),
+              [](const AxisReading& a, const AxisReading& b) { return a.score > b.score; });
+    for (const auto& r : readings) {
+        log::verbose(log::str(
+            "  up candidate ", axis_name(r.direction), ": score ", fmt(r.score, "%.3f"),
+            ", planes ",
+            r.pair.found ? fmt(r.pair.low.strength + r.pair.high.strength, "%.3f") : "none",
+            ", along ", fmt(r.along, "%.3f"), ", separation ", fmt(r.separation), " m, off-grid ",
+            fmt(r.off_grid, "%.3f")));
     }
-    const AxisScore& s = scores[best];
-    const char* names = "xyz";
-    bool positive = true;
-    std::string sign_why;
-    if (std::abs(s.normal_sign) > 0.3) {
-        positive = s.normal_sign > 0;
-        sign_why = "horizontal surfaces between floor and ceiling face " +
-                   std::string(positive ? "+" : "-") + names[best];
-    } else if (double thin = s.thin_below + s.thin_above;
-               thin >= kMinThin && std::abs(s.thin_below - s.thin_above) >= kMinThinLean * thin) {
-        positive = s.thin_below > s.thin_above;
-        sign_why =
-            "thin horizontal surfaces between floor and ceiling (tables, seats) lie in the " +
-            std::string(positive ? "lower" : "upper") + " half";
-    } else {
-        double total = s.below_mid + s.above_mid;
-        double lean = total > 0 ? (s.below_mid - s.above_mid) / total : 0.0;
-        if (std::abs(lean) < kMinLean || (best == 2 && lean < 0 && -lean < kMinLeanAgainstZUp)) {
-            sign_why = "points between the peaks lean " + fmt(100 * std::abs(lean), "%.0f") +
-                       "% to one half, too little: assuming the positive direction";
-        } else {
-            positive = lean > 0;
-            sign_why = fmt(100 * std::max(s.below_mid, s.above_mid) / total, "%.0f") +
-                       "% of the points between the peaks lie in the " +
-                       (positive ? "lower" : "upper") + " half";
-        }
+    const AxisReading& best = readings.front();
+    const double runner_up = readings.size() > 1 ? readings[1].score : 0.0;
+    const double axis_margin = best.score > 0 ? 1 - runner_up / best.score : 0.0;
+
+    const auto spaces = spaces_of(best);
+    const Vec3d u = best.direction;
+    Cue cues[4] = {oriented_cue(sample, oriented, u, spaces), thin_cue(best, spaces),
+                   clutter_cue(best, spaces), door_cue(sample, u, modes, spaces)};
+    Cue prior_cue{0.0, prior.why};
+    if (std::abs(u.z()) > 0.9) prior_cue.value = prior.z_sign * (u.z() > 0 ? 1 : -1);
+    if (std::abs(u.y()) > 0.9) prior_cue.value = prior.y_sign * (u.y() > 0 ? 1 : -1);
+    double total = prior_cue.value;
+    for (const auto& c : cues) total += c.value;
+    const bool positive = total >= 0;
+
+    g.direction = positive ? u : Vec3d(-u);
+    g.axis = axis_name(g.direction);
+    g.rotation = up_rotation(g.direction);
+    const double origin_t = sample.origin.dot(u);
+    if (best.pair.found) {
+        const double low = best.pair.low.t + origin_t, high = best.pair.high.t + origin_t;
+        g.floor_at = positive ? low : -high;
+        g.ceiling_at = positive ? high : -low;
+        g.peak_fraction = best.pair.low.strength + best.pair.high.strength;
     }
-    g.axis = std::string(positive ? "+" : "-") + names[best];
-    g.rotation = up_rotation(g.axis);
-    double floor_at = (positive ? s.floor_at : s.ceiling_at) + sample.origin[best];
-    double ceiling_at = (positive ? s.ceiling_at : s.floor_at) + sample.origin[best];
-    g.floor_at = floor_at;
-    g.ceiling_at = ceiling_at;
-    g.peak_fraction = s.high_peak > 0 ? s.low_peak + s.high_peak : 0.0;
-    g.evidence = std::string("floor/ceiling peaks along ") + names[best] + " at " + fmt(floor_at) +
-                 " and " + fmt(ceiling_at) + " m holding " +
-                 fmt(100 * (s.low_peak + s.high_peak), "%.1f") + "% of the surface";
-    g.evidence += " (scores x " + fmt(scores[0].score, "%.3f") + ", y " +
-                  fmt(scores[1].score, "%.3f") + ", z " + fmt(scores[2].score, "%.3f") + "); ";
-    g.evidence += sign_why;
+    const double sign_confidence = std::min(1.0, std::abs(total) / (2 * kAmbiguous));
+    g.confidence = std::min(std::min(1.0, 3 * axis_margin), sign_confidence);
+    g.ambiguous = std::abs(total) < kAmbiguous || axis_margin < 0.15;
+
+    std::string evidence = "floor/ceiling planes along " + g.axis + " at " + fmt(g.floor_at) +
+                           " and " + fmt(g.ceiling_at) + " m holding " +
+                           fmt(100 * g.peak_fraction, "%.1f") + "% of the surface; ";
+    evidence += "axis score " + fmt(best.score, "%.3f") + " (" + fmt(100 * best.off_grid, "%.0f") +
+                "% of the normals off its grid) against " + fmt(runner_up, "%.3f") + " for " +
+                (readings.size() > 1 ? axis_name(readings[1].direction) : std::string("none")) +
+                "; sign " + fmt(total, "%+.2f") + " from ";
+    for (const auto& c : cues) {
+        if (!c.why.empty()) evidence += cue_text(c) + ", ";
+    }
+    evidence += "prior: " + cue_text(prior_cue);
+    evidence += "; confidence " + fmt(g.confidence);
+    g.evidence = evidence;
     return g;
 }
 

@@ -7,32 +7,51 @@
 
 namespace floorscan::cloud {
 
-// The proper rotation (det +1) that takes `axis` ("+x", "-x", "+y", "-y", "+z", "-z") to +z by
-// the shortest turn: a quarter turn about a horizontal axis, or a half turn about x for "-z".
-// Throws UsageError for other strings.
-Eigen::Matrix3d up_rotation(const std::string& axis);
+// The proper rotation (det +1) that takes the up direction to +z by the shortest turn. `up` is
+// an axis ("+x", "-x", "+y", "-y", "+z", "-z": a quarter turn about a horizontal axis, or a half
+// turn about x for "-z") or a vector "x,y,z" (any length > 0). Throws UsageError for anything
+// else.
+Eigen::Matrix3d up_rotation(const std::string& up);
+Eigen::Matrix3d up_rotation(const Vec3d& up);
+
+// What the file or its format says about up, as evidence beside the scan's own: scanners and
+// their formats (LAS, E57, PCD) write z up; graphics and AR meshes are y up (glTF by its
+// specification) or z up.
+struct UpPrior {
+    double z_axis_factor = 1.1;  // the z axis's score is multiplied by this
+    double z_sign = 0.3;         // sign evidence for +z when z is the axis (units of the cues)
+    double y_sign = 0.2;         // ... for +y when y is
+    std::string why = "point clouds and meshes are mostly z or y up";
+};
 
 struct UpGuess {
-    std::string axis = "+z";
+    std::string axis = "+z";  // "+y", or the vector when it is no file axis
+    Vec3d direction = Vec3d::UnitZ();
     Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
     std::string evidence;
-    // Coordinates (m) of the floor and ceiling peaks along the up axis, as input coordinates
-    // along that axis, and the fraction of the surface they hold; 0 when not found.
+    // 0..1: how clearly the readings (axis, then sign) win; below 0.5 the answer is a guess and
+    // a warning names --up.
+    double confidence = 0;
+    bool ambiguous = false;
+    // Coordinates (m) of the floor and ceiling along the up direction, as input coordinates
+    // projected on it, and the fraction of the surface they hold; 0 when not found.
     double floor_at = 0, ceiling_at = 0;
     double peak_fraction = 0;
 };
 
-// Finds the up axis of an indoor scan (coordinates in metres, any axes) from its floor and
-// ceiling. The cloud is first reduced to one point per 5 cm voxel, so that counts measure
-// surface area rather than closeness to the sensor. For each axis, the coordinate histogram
-// (2 cm bins) gives each position a peak strength: the points within +-6 cm minus the level
-// 20-50 cm to the emptier side. The two strongest peaks at least 1.5 m apart are the floor and
-// ceiling candidates; their strength, reduced when they are much further apart than a storey
-// (2.2-3.6 m), scores the axis, and the best axis wins. Surface normals, when the cloud has
-// them, weigh each axis by the fraction of normals along it. The sign comes from the normals of
-// horizontal surfaces between floor and ceiling when they agree (table tops and seats face
-// up; floors and ceilings both face into the room, so they cannot tell), otherwise from where
-// the rest of the surface lies: furniture stands in the lower half.
-UpGuess detect_up_axis(const PointCloud& cloud_in_m);
+// Finds the up direction of an indoor scan (coordinates in metres, any frame, tilted too).
+// The cloud is reduced to one point per 5 cm voxel, so that counts measure surface area rather
+// than closeness to the sensor, and its normals are estimated. Candidate directions are the most
+// common normal directions (floor and ceiling share one, each wall direction another). Along
+// each, the heights of the points facing that way give planes; the two strongest at least
+// 1.5 m apart are a floor and a ceiling, scored by their strength (less when much further apart
+// than a storey) and by how many normals lie along or across the direction (walls at every
+// angle, furniture turned any way and open door leaves all stand upright: across the true up,
+// but not across a wall's normal). The z axis is preferred by a factor where readings are close.
+// The sign comes from gravity, summed over every storey: with oriented normals (meshes), the
+// horizontal surfaces between floor and ceiling (table tops, seats) face the same way as the
+// floor and the opposite way to the ceiling; thin horizontal surfaces lie within 1.2 m of the
+// floor; more clutter stands near the floor than hangs near the ceiling; and the prior.
+UpGuess detect_up_axis(const PointCloud& cloud_in_m, const UpPrior& prior = {});
 
 }  // namespace floorscan::cloud

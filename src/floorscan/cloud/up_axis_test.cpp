@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <cmath>
 #include <random>
 
 #include "floorscan/core/error.h"
@@ -91,6 +93,42 @@ TEST(UpAxis, FindsYUpAndMinusZUp) {
         PointCloud level = transformed(transformed(base, z_down), z.rotation.cast<float>());
         EXPECT_NEAR((level.positions[5] - base.positions[5]).norm(), 0.0f, 1e-4f);
     }
+}
+
+TEST(UpAxis, FindsATiltedUpDirection) {
+    // A headset's start frame: the room turned 50 degrees about a skew axis.
+    const Eigen::Matrix3f tilt =
+        Eigen::AngleAxisf(50 * M_PI / 180, Eigen::Vector3f(1, 2, 0.5).normalized())
+            .toRotationMatrix();
+    for (bool normals : {false, true}) {
+        SCOPED_TRACE(normals ? "with normals" : "points only");
+        UpGuess g = detect_up_axis(transformed(room(0.04, normals), tilt));
+        const Vec3d truth = (tilt * Vec3f::UnitZ()).cast<double>();
+        EXPECT_GT(g.direction.dot(truth), std::cos(2 * M_PI / 180)) << g.evidence;
+        EXPECT_NEAR((g.rotation * truth - Vec3d::UnitZ()).norm(), 0.0, 0.04);
+        EXPECT_NEAR(g.rotation.determinant(), 1.0, 1e-9);
+    }
+}
+
+TEST(UpAxis, OutwardFacingNormalsGiveTheSameSign) {
+    // Some meshes wind their faces the other way: every normal points out of the room.
+    PointCloud c = room(0.04, true);
+    for (auto& n : c.normals) n = -n;
+    EXPECT_EQ(detect_up_axis(c).axis, "+z");
+    Eigen::Matrix3f z_down;
+    z_down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+    EXPECT_EQ(detect_up_axis(transformed(c, z_down)).axis, "-z");
+}
+
+TEST(UpAxis, UpVectorsAreAccepted) {
+    const Eigen::Matrix3d r = up_rotation("0,2,0");
+    EXPECT_NEAR((r * Vec3d::UnitY() - Vec3d::UnitZ()).norm(), 0.0, 1e-12);
+    const Vec3d v = Vec3d(0.3, 0.9, 0.1).normalized();
+    EXPECT_NEAR((up_rotation("0.3,0.9,0.1") * v - Vec3d::UnitZ()).norm(), 0.0, 1e-12);
+    EXPECT_NEAR((up_rotation("0,0,-1") * -Vec3d::UnitZ() - Vec3d::UnitZ()).norm(), 0.0, 1e-12);
+    EXPECT_THROW(up_rotation("0,0,0"), UsageError);
+    EXPECT_THROW(up_rotation("1,2"), UsageError);
+    EXPECT_THROW(up_rotation("1,2,3,4"), UsageError);
 }
 
 TEST(UpAxis, TooFewPointsFallsBack) {
