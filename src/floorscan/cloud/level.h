@@ -14,8 +14,8 @@ struct LevelOptions {
     double significant_fraction = 0.12;  // a floor/ceiling peak holds this share of the largest
     double max_tilt_deg = 6;             // larger tilts are left alone (the up axis is wrong)
     double min_storey_height = 1.8;      // m, floor to ceiling
-    double max_storey_height = 6.0;      // m
-    double max_slab_thickness = 0.8;     // m, ceiling of one storey to the floor of the next
+    double max_storey_height = 15.0;     // m (halls, churches, warehouses)
+    double max_slab_thickness = 1.3;     // m, ceiling of one storey to the floor of the next
     double flat_ceiling_share = 0.5;     // ceiling peaks holding less of the high horizontal
                                          // points than this: a sloped ceiling (quantiles used)
     void validate() const;

@@ -109,8 +109,8 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
             auto k = static_cast<float>(candidates[c].unit->scale);
             for (auto& p : scaled.positions) p *= k;
             UpGuess up = detect_up_axis(scaled);
-            if (up.peak_fraction > 0) {
-                candidates[c].storey = std::abs(up.ceiling_at - up.floor_at);
+            if (up.storey_height > 0) {
+                candidates[c].storey = up.storey_height;
                 candidates[c].cost += outside(candidates[c].storey, 2.1, 4.5);
             } else {
                 candidates[c].cost += 1.0;

@@ -40,7 +40,8 @@ constexpr double kDoorWeight = 2;
 constexpr double kFurnitureReach = 1.2;  // m, table tops and seats stand this high at most
 constexpr double kClutterGap = 0.15, kClutterDepth = 0.9;  // m
 constexpr double kMinSpace = 1.8;                          // m, a storey between two planes
-constexpr double kAmbiguous = 0.5;                         // sign evidence below: a guess
+constexpr double kSpacePlaneShare = 0.3;  // of the strongest plane: floors and ceilings, no tables
+constexpr double kAmbiguous = 0.5;        // sign evidence below: a guess
 
 std::string fmt(double v, const char* f = "%.2f") {
     char buf[64];
@@ -142,7 +143,7 @@ std::vector<std::pair<double, double>> spaces_of(const AxisReading& r) {
     std::vector<double> ts;
     const double strongest = r.planes.empty() ? 0.0 : r.planes.front().strength;
     for (const auto& p : r.planes) {
-        if (p.strength >= 0.15 * strongest) ts.push_back(p.t);
+        if (p.strength >= kSpacePlaneShare * strongest) ts.push_back(p.t);
     }
     std::sort(ts.begin(), ts.end());
     std::vector<std::pair<double, double>> out;
@@ -356,6 +357,9 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
         g.floor_at = positive ? low : -high;
         g.ceiling_at = positive ? high : -low;
         g.peak_fraction = best.pair.low.strength + best.pair.high.strength;
+    }
+    for (const auto& [a, b] : spaces) {
+        if (g.storey_height == 0 || b - a < g.storey_height) g.storey_height = b - a;
     }
     const double sign_confidence = std::min(1.0, std::abs(total) / (2 * kAmbiguous));
     g.confidence = std::min(std::min(1.0, 3 * axis_margin), sign_confidence);

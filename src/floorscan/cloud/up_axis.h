@@ -37,6 +37,9 @@ struct UpGuess {
     // projected on it, and the fraction of the surface they hold; 0 when not found.
     double floor_at = 0, ceiling_at = 0;
     double peak_fraction = 0;
+    // m, the lowest distance between consecutive floor and ceiling planes at least 1.8 m apart
+    // (a multi-storey scan's storey, not its whole height), else floor to ceiling; 0: none.
+    double storey_height = 0;
 };
 
 // Finds the up direction of an indoor scan (coordinates in metres, any frame, tilted too).
