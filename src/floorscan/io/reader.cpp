@@ -246,7 +246,19 @@ FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions
         case Format::kLaz:
             detail::refuse_laz(path);
         case Format::kE57:
-            detail::refuse_e57(path);
+            if (gzip) {
+                TempInflated temp(path);
+                try {
+                    detail::read_e57(temp.path(), sink, options, info);
+                } catch (const InputError&) {
+                    rethrow_for(path);
+                }
+                info.path = path;
+                info.gzip = true;
+                break;
+            }
+            detail::read_e57(path, sink, options, info);
+            break;
         case Format::kUnknown:
             throw FormatError("io", path, at_byte(0),
                               "unrecognised file format (expected PLY, PCD, OBJ, LAS, E57, LAZ "

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -11,6 +12,19 @@ namespace floorscan::io {
 
 enum class Format { kUnknown, kPly, kPcd, kObj, kXyz, kLas, kLaz, kE57 };
 const char* format_name(Format format);
+
+// One scan of a file that holds several (E57 data3D), with the pose that maps its points into the
+// file's frame: point_in_file = rotation * point_in_scan + translation.
+struct ScanPart {
+    std::string name;
+    std::string guid;
+    std::uint64_t records = 0;                                // records declared
+    std::uint64_t points = 0;                                 // valid points delivered
+    std::array<double, 4> rotation_wxyz{1.0, 0.0, 0.0, 0.0};  // unit quaternion
+    std::array<double, 3> translation{0.0, 0.0, 0.0};         // file units
+    bool has_pose = false;
+    std::vector<std::string> fields;
+};
 
 // What a reader learned from a file. Coordinates stay in the file's own units and axes here;
 // cloud/ converts to metres and levels the scan.
@@ -31,6 +45,7 @@ struct FileInfo {
     // The file's axes form a left-handed frame (3DTK .3d scans: x right, y up, z forward), so
     // cloud/ mirrors one axis before levelling to keep plans unmirrored.
     bool left_handed = false;
+    std::vector<ScanPart> scans;  // the scans of a multi-scan format (E57), even a single one
 };
 
 struct ReadOptions {
