@@ -2,7 +2,9 @@ add_library(floorscan_test_support INTERFACE)
 target_include_directories(floorscan_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(floorscan_test_support INTERFACE
     FLOORSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FLOORSCAN_BINARY="$<TARGET_FILE:floorscan>")
+    FLOORSCAN_BINARY="$<TARGET_FILE:floorscan>"
+    # npm packages used as test oracles, installed here on first use (tests/support/install-npm-oracle.sh)
+    FLOORSCAN_NPM_DIR="${PROJECT_BINARY_DIR}/npm")
 
 # End-to-end tests of the floorscan command (tests/*_test.cpp).
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)

@@ -61,6 +61,50 @@ std::string encoding_of(const io::FileInfo& info) {
     return e;
 }
 
+std::string json_strings(const std::vector<std::string>& items) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < items.size(); ++i) out += (i ? "," : "") + json_string(items[i]);
+    return out + "]";
+}
+
+// The scans of a multi-scan file (E57): name, points, pose, fields.
+std::string json_scans(const io::FileInfo& info) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < info.scans.size(); ++i) {
+        const io::ScanPart& p = info.scans[i];
+        const auto& q = p.rotation_wxyz;
+        const auto& t = p.translation;
+        out += i ? "," : "";
+        out += "{\"name\":" + json_string(p.name) + ",\"guid\":" + json_string(p.guid);
+        out += ",\"records\":" + std::to_string(p.records);
+        out += ",\"points\":" + std::to_string(p.points);
+        out += ",\"rotation_wxyz\":[" + number(q[0], "%.17g") + "," + number(q[1], "%.17g") + "," +
+               number(q[2], "%.17g") + "," + number(q[3], "%.17g") + "]";
+        out += ",\"translation\":[" + number(t[0], "%.17g") + "," + number(t[1], "%.17g") + "," +
+               number(t[2], "%.17g") + "]";
+        out += ",\"fields\":" + json_strings(p.fields) + "}";
+    }
+    return out + "]";
+}
+
+void print_scans(const io::FileInfo& info) {
+    if (info.scans.empty()) return;
+    std::printf("  scans      %zu\n", info.scans.size());
+    for (std::size_t i = 0; i < info.scans.size(); ++i) {
+        const io::ScanPart& p = info.scans[i];
+        const auto& q = p.rotation_wxyz;
+        const auto& t = p.translation;
+        std::printf(
+            "    %zu \"%s\": %llu points (%llu records), pose q(w,x,y,z) = (%.6g, %.6g, "
+            "%.6g, %.6g), t = (%.6g, %.6g, %.6g)%s\n      fields",
+            i, p.name.c_str(), static_cast<unsigned long long>(p.points),
+            static_cast<unsigned long long>(p.records), q[0], q[1], q[2], q[3], t[0], t[1], t[2],
+            p.has_pose ? "" : " (no pose: identity)");
+        for (const auto& f : p.fields) std::printf(" %s", f.c_str());
+        std::printf("\n");
+    }
+}
+
 std::string json_object(const cloud::LoadedScan& s) {
     const auto& info = s.info;
     Bounds3 b = input_bounds(s);
@@ -92,6 +136,7 @@ std::string json_object(const cloud::LoadedScan& s) {
     o += ",\"spacing_m\":" + number(s.spacing_m);
     o += ",\"dropped_invalid\":" + std::to_string(info.dropped_invalid);
     o += ",\"sampled_points\":" + std::to_string(s.from_mesh ? s.cloud.size() : 0);
+    if (!info.scans.empty()) o += ",\"scans\":" + json_scans(info);
     o += ",\"seconds\":" + number(s.read_seconds, "%.4f");
     return o + "}";
 }
@@ -115,6 +160,7 @@ void print_text(const cloud::LoadedScan& s) {
     std::printf("  up axis    %s: %s\n", s.up_axis.c_str(), s.up_evidence.c_str());
     std::printf("  dropped    %llu invalid points (NaN/Inf)\n",
                 static_cast<unsigned long long>(info.dropped_invalid));
+    print_scans(info);
     std::printf("  read time  %.3f s\n", s.read_seconds);
 }
 
@@ -122,7 +168,8 @@ void print_text(const cloud::LoadedScan& s) {
 
 void define_info(CLI::App& sub, Action& run) {
     auto opts = std::make_shared<InfoOptions>();
-    sub.add_option("files", opts->files, "Scan files (PLY, PCD, OBJ, LAS, XYZ/TXT/CSV/PTS, .gz)")
+    sub.add_option("files", opts->files,
+                   "Scan files (PLY, PCD, OBJ, LAS, E57, XYZ/TXT/CSV/PTS, .gz)")
         ->required();
     sub.add_flag("--json", opts->json, "Print JSON: one object per file, a list when several");
     sub.add_option("--units", opts->units, "Input units: m|cm|mm|in|ft|auto")

@@ -1,5 +1,7 @@
 // Scan readers, floorscan against PCL, on generated files:
 //   binary PLY, binary PCD, binary_compressed PCD (FLOORSCAN_BENCH_POINTS points, default 10 M)
+//   E57 with float and with scaled-integer coordinates (the same points; floorscan only, PCL
+//   has no E57 reader)
 //   ASCII PLY and XYZ (FLOORSCAN_BENCH_ASCII_POINTS points, default 2 M).
 // Files are written once into FLOORSCAN_BENCH_DATA (default: bench-data beside the binary).
 //
@@ -25,6 +27,7 @@
 #include <vector>
 
 #include "floorscan/core/error.h"
+#include "floorscan/io/e57_writer.h"
 #include "floorscan/io/reader.h"
 #include "floorscan/io/text_writers.h"
 #include "floorscan/io/writers.h"
@@ -138,6 +141,8 @@ std::vector<Case> cases(const std::string& dir) {
         {"pcl/ply_ascii", dir + "/points_ascii.ply", load_pcl_ply},
         {"floorscan/xyz", dir + "/points.xyz", load_floorscan},
         {"pcl/xyz", dir + "/points.xyz", load_pcl_xyz},
+        {"floorscan/e57_float", dir + "/points.e57", load_floorscan},
+        {"floorscan/e57_scaled", dir + "/points_scaled.e57", load_floorscan},
     };
 }
 
@@ -152,6 +157,15 @@ void generate(const std::string& dir, std::size_t n, std::size_t n_ascii) {
         floorscan::io::write_pcd(dir + "/points.pcd", c, floorscan::io::PcdEncoding::kBinary);
         floorscan::io::write_pcd(dir + "/points_lzf.pcd", c,
                                  floorscan::io::PcdEncoding::kBinaryCompressed);
+    }
+    if (missing("points.e57") || missing("points_scaled.e57")) {
+        std::fprintf(stderr, "bench: writing %zu-point E57 files into %s\n", n, dir.c_str());
+        PointCloud c = make_cloud(n);
+        floorscan::io::write_e57(dir + "/points.e57", c);
+        floorscan::io::E57WriteOptions scaled;
+        scaled.coordinates = floorscan::io::E57Coordinates::kScaledInteger;
+        scaled.scale_m = 1e-3;  // the millimetres make_cloud rounds to
+        floorscan::io::write_e57(dir + "/points_scaled.e57", c, scaled);
     }
     if (missing("points_ascii.ply") || missing("points.xyz")) {
         std::fprintf(stderr, "bench: writing %zu-point ASCII files into %s\n", n_ascii,

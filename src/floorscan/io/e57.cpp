@@ -265,7 +265,7 @@ void E57Reader::emit_batch(const FieldMap& map, std::size_t n, ScanPart& part) {
             origin_set_ = true;
             Vec3d origin = Vec3d::Zero();
             for (int k = 0; k < 3; ++k) {
-                if (std::abs(q[k]) > kOriginThreshold) origin[k] = std::round(q[k] / 1e3) * 1e3;
+                if (std::abs(q[k]) > kOriginThreshold) origin[k] = std::round(q[k]);
             }
             emitter_->set_origin(origin);
         }

@@ -10,6 +10,7 @@
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/timing.h"
+#include "floorscan/io/e57_writer.h"
 #include "floorscan/io/text_writers.h"
 #include "floorscan/io/writers.h"
 #include "floorscan/sim/scene.h"
@@ -37,14 +38,15 @@ Eigen::Matrix3d rotation_z(double deg) {
 }  // namespace
 
 std::vector<std::string> output_formats() {
-    return {"ply", "ply-ascii", "pcd", "pcd-ascii", "pcd-compressed",
-            "xyz", "csv",       "las", "obj-mesh"};
+    return {"ply", "ply-ascii", "pcd",      "pcd-ascii", "pcd-compressed", "xyz",
+            "csv", "las",       "obj-mesh", "e57",       "e57-scaled"};
 }
 
 std::string format_extension(const std::string& format) {
     if (format.rfind("ply", 0) == 0) return "ply";
     if (format.rfind("pcd", 0) == 0) return "pcd";
     if (format == "obj-mesh") return "obj";
+    if (format.rfind("e57", 0) == 0) return "e57";
     return format;
 }
 
@@ -58,6 +60,8 @@ void OutputOptions::validate() const {
     }
     if (units != "m" && units != "cm" && units != "mm")
         throw UsageError("sim", "", "--units", "expected m, cm or mm");
+    if (format.rfind("e57", 0) == 0 && units != "m")
+        throw UsageError("sim", "", "--units", "E57 stores metres (ASTM E2807): use --units m");
     if (up != "+z" && up != "+y") throw UsageError("sim", "", "--up", "expected +z or +y");
     if (!std::isfinite(rotate_deg))
         throw UsageError("sim", "", "--rotate", "expected a finite angle");
@@ -148,6 +152,12 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
         if (f == "xyz") io::write_xyz(result.cloud_path, cloud, ' ', false);
         if (f == "csv") io::write_xyz(result.cloud_path, cloud, ',', true);
         if (f == "las") io::write_las(result.cloud_path, cloud);
+        if (f == "e57") io::write_e57(result.cloud_path, cloud);
+        if (f == "e57-scaled") {
+            io::E57WriteOptions e57;
+            e57.coordinates = io::E57Coordinates::kScaledInteger;
+            io::write_e57(result.cloud_path, cloud, e57);
+        }
         result.points = cloud.size();
     }
 
