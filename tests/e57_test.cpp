@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -46,25 +47,30 @@ struct OraclePoint {
     bool has_rgb;
 };
 
-// web-e57's points of `file`, or false when it cannot read the file.
-bool web_e57_points(const std::string& file, const std::string& dir,
-                    std::vector<OraclePoint>& out) {
-    const std::string xyz = dir + "/oracle.xyz";
+// web-e57's points of each file (one node process for all); false where it cannot read one.
+std::vector<bool> web_e57_points(const std::vector<std::string>& files, const std::string& dir,
+                                 std::vector<std::vector<OraclePoint>>& out) {
     std::string cmd = "node --no-warnings --experimental-wasm-modules " +
                       quoted(source_dir() + "/tests/support/web_e57_xyz.mjs") + " " + quoted(kNpm) +
-                      " " + quoted(file) + " " + quoted(xyz) + " 2>/dev/null";
-    if (std::system(cmd.c_str()) != 0) return false;
-    std::ifstream in(xyz);
-    std::string line;
-    out.clear();
-    while (std::getline(in, line)) {
-        std::istringstream s(line);
-        OraclePoint p{};
-        if (!(s >> p.v[0] >> p.v[1] >> p.v[2])) continue;
-        p.has_rgb = static_cast<bool>(s >> p.rgb[0] >> p.rgb[1] >> p.rgb[2]);
-        out.push_back(p);
+                      " " + quoted(dir);
+    for (const auto& f : files) cmd += " " + quoted(f);
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    std::vector<bool> ok(files.size(), false);
+    out.assign(files.size(), {});
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        std::ifstream in(dir + "/" + std::to_string(i) + ".xyz");
+        if (!in) continue;
+        ok[i] = true;
+        std::string line;
+        while (std::getline(in, line)) {
+            std::istringstream s(line);
+            OraclePoint p{};
+            if (!(s >> p.v[0] >> p.v[1] >> p.v[2])) continue;
+            p.has_rgb = static_cast<bool>(s >> p.rgb[0] >> p.rgb[1] >> p.rgb[2]);
+            out[i].push_back(p);
+        }
     }
-    return true;
+    return ok;
 }
 
 std::vector<std::string> shared_e57_files() {
@@ -106,11 +112,15 @@ TEST(E57, EveryFileWebE57ReadsGivesItsPointsThroughInfo) {
     if (!have_web_e57()) GTEST_SKIP() << "npm package web-e57 unavailable (npm unreachable)";
     auto dir = temp_dir("oracle");
     std::size_t compared = 0, refused_by_oracle = 0;
-    for (const auto& file : shared_e57_files()) {
+    const std::vector<std::string> files = shared_e57_files();
+    std::vector<std::vector<OraclePoint>> points;
+    const std::vector<bool> read = web_e57_points(files, dir, points);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        const std::string& file = files[i];
+        const std::vector<OraclePoint>& oracle = points[i];
         SCOPED_TRACE(file);
-        std::vector<OraclePoint> oracle;
         CommandResult r = run_floorscan("info --json " + quoted(file));
-        if (!web_e57_points(file, dir, oracle)) {
+        if (!read[i]) {
             // Checked one by one in src/floorscan/io/e57_test.cpp; here: a clean outcome.
             ++refused_by_oracle;
             EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.output;
@@ -165,15 +175,16 @@ TEST(E57, SimulatedScanRoundTripsThroughWebE57) {
         SCOPED_TRACE(format);
         const std::string out = dir + "/" + format;
         CommandResult sim =
-            run_floorscan("--quiet simulate --preset room-small --sensor ideal -o " + quoted(out) +
-                          " --format " + format);
+            run_floorscan("--quiet simulate --preset room-small --sensor ideal --points 30000 -o " +
+                          quoted(out) + " --format " + format);
         ASSERT_EQ(sim.exit_code, 0) << sim.output;
         const std::string file = out + "/scan.e57";
         CommandResult info = run_floorscan("info --json " + quoted(file));
         ASSERT_EQ(info.exit_code, 0) << info.output;
         if (!have_web_e57()) GTEST_SKIP() << "npm package web-e57 unavailable (npm unreachable)";
-        std::vector<OraclePoint> oracle;
-        ASSERT_TRUE(web_e57_points(file, dir, oracle)) << "web-e57 cannot read our file";
+        std::vector<std::vector<OraclePoint>> points;
+        ASSERT_TRUE(web_e57_points({file}, dir, points)[0]) << "web-e57 cannot read our file";
+        const std::vector<OraclePoint>& oracle = points[0];
         EXPECT_EQ(info_json_value(info.output, "points"), std::to_string(oracle.size()));
         expect_same_points(file, oracle);
     }
@@ -186,22 +197,19 @@ TEST(E57, PlanOfAnE57ScanMatchesItsPly) {
     const char* formats[2] = {"ply", "e57"};
     for (int k = 0; k < 2; ++k) {
         const std::string out = dir + "/" + formats[k];
-        CommandResult sim =
-            run_floorscan("--quiet simulate --preset room-small --sensor kinect_v1 -o " +
-                          quoted(out) + " --format " + formats[k]);
+        CommandResult sim = run_floorscan(
+            "--quiet simulate --preset room-small --sensor kinect_v1 --points 300000 -o " +
+            quoted(out) + " --format " + formats[k]);
         ASSERT_EQ(sim.exit_code, 0) << sim.output;
         CommandResult plan = run_floorscan("--quiet plan " + quoted(out + "/scan." + formats[k]) +
                                            " -o " + quoted(out + "/plan"));
         ASSERT_EQ(plan.exit_code, 0) << plan.output;
         json[k] = read_text(out + "/plan/plan.json");
     }
-    // Equal but for the input file's name and format.
-    auto rooms = [](const std::string& j) { return j.substr(j.find("\"rooms\"")); };
-    auto walls = [](const std::string& j) {
-        return j.substr(j.find("\"walls\""), j.find("\"rooms\"") - j.find("\"walls\""));
-    };
-    EXPECT_EQ(rooms(json[0]).substr(0, 2000), rooms(json[1]).substr(0, 2000));
-    EXPECT_EQ(walls(json[0]), walls(json[1]));
+    // The same levels, walls and rooms (the timings and the input's name differ).
+    const auto a = nlohmann::json::parse(json[0]), b = nlohmann::json::parse(json[1]);
+    ASSERT_TRUE(a.contains("levels"));
+    EXPECT_EQ(a["levels"], b["levels"]);
 }
 
 }  // namespace

@@ -1,17 +1,19 @@
-// Converts an E57 file to XYZ text with the npm package web-e57 (an independent reader used as
-// a test oracle): node --experimental-wasm-modules web_e57_xyz.mjs NPM_PREFIX IN.e57 OUT.xyz
-// Exit 0 on success, 3 when web-e57 cannot read the file (its message on stderr).
+// Converts E57 files to XYZ text with the npm package web-e57 (an independent reader used as a
+// test oracle), in one process so that the WebAssembly module is compiled once:
+//   node --experimental-wasm-modules web_e57_xyz.mjs NPM_PREFIX OUT_DIR IN.e57...
+// writes OUT_DIR/<i>.xyz for the i-th input, or OUT_DIR/<i>.err with web-e57's message.
 import { promises as fs } from "fs";
 import { pathToFileURL } from "url";
 import path from "path";
 
-const [prefix, input, output] = process.argv.slice(2);
+const [prefix, outDir, ...inputs] = process.argv.slice(2);
 const { convertE57 } = await import(
     pathToFileURL(path.join(prefix, "node_modules", "web-e57", "e57.js")).href);
-try {
-    const xyz = convertE57(new Uint8Array(await fs.readFile(input)), "XYZ");
-    await fs.writeFile(output, xyz);
-} catch (e) {
-    console.error(`web-e57: ${String(e)}`);
-    process.exit(3);
+for (const [i, input] of inputs.entries()) {
+    try {
+        const xyz = convertE57(new Uint8Array(await fs.readFile(input)), "XYZ");
+        await fs.writeFile(path.join(outDir, `${i}.xyz`), xyz);
+    } catch (e) {
+        await fs.writeFile(path.join(outDir, `${i}.err`), String(e));
+    }
 }

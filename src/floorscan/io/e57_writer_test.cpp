@@ -51,8 +51,13 @@ TEST(E57Writer, FloatRoundTripKeepsEveryAttribute) {
     EXPECT_EQ(s.info.scans.size(), 1u);
     EXPECT_EQ(s.info.dropped_invalid, 0u);
     for (std::size_t i = 0; i < c.size(); ++i) {
-        // Float positions about the reader's origin (the first point, to the metre).
-        ASSERT_LT((at(s.cloud, i) - at(c, i)).norm(), 2e-6) << i;
+        // Float positions about the reader's origin (the first point to the metre on axes
+        // beyond 10 km, else 0): within 1 ulp of the float the cloud keeps.
+        const Vec3d want = at(c, i), got = at(s.cloud, i);
+        for (int k = 0; k < 3; ++k) {
+            const double local = std::abs(want[k] - s.cloud.origin[k]);
+            ASSERT_NEAR(got[k], want[k], 1e-6 + local * 1.2e-7) << i;
+        }
         ASSERT_EQ(s.cloud.colors[i], c.colors[i]) << i;
         ASSERT_EQ(s.cloud.intensities[i], c.intensities[i]) << i;
         ASSERT_LT((s.cloud.normals[i] - c.normals[i]).norm(), 1e-6f) << i;
