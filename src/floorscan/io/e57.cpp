@@ -3,7 +3,6 @@
 #include <array>
 #include <cmath>
 #include <cstring>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -137,10 +136,10 @@ public:
                    "XML section");
         section_ = e57::parse_xml(xml, file_, fh.xml_physical);
         describe(fh);
-        emitter_.emplace(sink_, options_, info_, attributes_);
+        reserve_chunk();
         sink_.begin(info_);
         for (std::size_t i = 0; i < section_.scans.size(); ++i) read_scan(i);
-        emitter_->flush();
+        flush();
         if (info_.points == 0) {
             throw InputError("io", path_, "",
                              "the E57 file holds no valid points (" +
@@ -194,7 +193,18 @@ private:
     }
 
     void read_scan(std::size_t index);
+    void place_batch(const FieldMap& map, std::size_t n);
     void emit_batch(const FieldMap& map, std::size_t n, ScanPart& part);
+    void flush();
+    // The reader fills its chunk itself rather than through PointEmitter: its batches are
+    // columns, appended in one loop.
+    void reserve_chunk() {
+        const std::size_t n = options_.chunk_points;
+        chunk_.positions.reserve(n);
+        if (attributes_.normals) chunk_.normals.reserve(n);
+        if (attributes_.colors) chunk_.colors.reserve(n);
+        if (attributes_.intensities) chunk_.intensities.reserve(n);
+    }
 
     std::string path_;
     PointSink& sink_;
@@ -203,12 +213,14 @@ private:
     PagedFile file_;
     e57::XmlSection section_;
     Attributes attributes_;
-    std::optional<PointEmitter> emitter_;
+    PointCloud chunk_;
     bool origin_set_ = false;
     Eigen::Matrix3d rotation_;
     Eigen::Vector3d translation_;
     std::array<std::vector<double>, 11> columns_;  // xyz, state, intensity, rgb, normal xyz
     std::array<std::array<double, 2>, 3> color_range_{};
+    std::array<double, 3> color_scale_{};
+    bool color_identity_ = false;
 };
 
 void E57Reader::read_scan(std::size_t index) {
@@ -223,7 +235,11 @@ void E57Reader::read_scan(std::size_t index) {
     if (attributes_.colors) {
         for (int c = 0; c < 3; ++c) {
             color_range_[c] = color_range(s, c, s.fields[static_cast<std::size_t>(map.color[c])]);
+            color_scale_[c] = 255.0 / (color_range_[c][1] - color_range_[c][0]);
         }
+        color_identity_ = true;
+        for (const auto& range : color_range_)
+            color_identity_ = color_identity_ && range[0] == 0.0 && range[1] == 255.0;
     }
     // The fields this reader uses, each decoded into its column; the others are never read.
     std::vector<std::pair<int, std::size_t>> wanted;
@@ -243,50 +259,88 @@ void E57Reader::read_scan(std::size_t index) {
     }
 }
 
+// Columns 0..2 become the batch's coordinates in the file frame, relative to the cloud's origin
+// (set from the first valid point, to the metre on axes beyond 10 km).
+void E57Reader::place_batch(const FieldMap& map, std::size_t n) {
+    double* x = columns_[0].data();
+    double* y = columns_[1].data();
+    double* z = columns_[2].data();
+    if (map.spherical) {  // range, azimuth, elevation (ASTM E2807, 8.4.2)
+        for (std::size_t i = 0; i < n; ++i) {
+            const double r = x[i], az = y[i], el = z[i], horizontal = r * std::cos(el);
+            x[i] = horizontal * std::cos(az);
+            y[i] = horizontal * std::sin(az);
+            z[i] = r * std::sin(el);
+        }
+    }
+    const Eigen::Matrix3d& r = rotation_;
+    const Eigen::Vector3d& t = translation_;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double a = x[i], b = y[i], c = z[i];
+        x[i] = r(0, 0) * a + r(0, 1) * b + r(0, 2) * c + t.x();
+        y[i] = r(1, 0) * a + r(1, 1) * b + r(1, 2) * c + t.y();
+        z[i] = r(2, 0) * a + r(2, 1) * b + r(2, 2) * c + t.z();
+    }
+    const double* state = map.state >= 0 ? columns_[3].data() : nullptr;
+    for (std::size_t i = 0; i < n && !origin_set_; ++i) {
+        const Vec3d q(x[i], y[i], z[i]);
+        if ((state && state[i] != 0.0) || !q.allFinite()) continue;
+        origin_set_ = true;
+        for (int k = 0; k < 3; ++k) {
+            chunk_.origin[k] = std::abs(q[k]) > kOriginThreshold ? std::round(q[k]) : 0.0;
+        }
+    }
+    const Vec3d& o = chunk_.origin;
+    for (std::size_t i = 0; i < n; ++i) {
+        x[i] -= o.x();
+        y[i] -= o.y();
+        z[i] -= o.z();
+    }
+}
+
 void E57Reader::emit_batch(const FieldMap& map, std::size_t n, ScanPart& part) {
-    const double* c0 = columns_[0].data();
-    const double* c1 = columns_[1].data();
-    const double* c2 = columns_[2].data();
+    place_batch(map, n);
+    const double* x = columns_[0].data();
+    const double* y = columns_[1].data();
+    const double* z = columns_[2].data();
     const double* state = map.state >= 0 ? columns_[3].data() : nullptr;
     for (std::size_t i = 0; i < n; ++i) {
         // Invalid states (ASTM E2807, 8.4.3): 0 valid, 1 a direction only, 2 no measurement.
-        if (state && state[i] != 0.0) {
+        const Vec3f p(to_float(x[i]), to_float(y[i]), to_float(z[i]));
+        if ((state && state[i] != 0.0) || !finite3(p.x(), p.y(), p.z())) {
             ++info_.dropped_invalid;
             continue;
         }
-        Eigen::Vector3d p(c0[i], c1[i], c2[i]);
-        if (map.spherical) {
-            const double r = c0[i], az = c1[i], el = c2[i];
-            p = Eigen::Vector3d(r * std::cos(el) * std::cos(az), r * std::cos(el) * std::sin(az),
-                                r * std::sin(el));
-        }
-        const Eigen::Vector3d q = rotation_ * p + translation_;
-        if (!origin_set_ && q.allFinite()) {
-            origin_set_ = true;
-            Vec3d origin = Vec3d::Zero();
-            for (int k = 0; k < 3; ++k) {
-                if (std::abs(q[k]) > kOriginThreshold) origin[k] = std::round(q[k]);
-            }
-            emitter_->set_origin(origin);
-        }
-        const Vec3d& o = emitter_->origin();
-        Vec3f point(to_float(q.x() - o.x()), to_float(q.y() - o.y()), to_float(q.z() - o.z()));
-        Vec3f normal = Vec3f::Zero();
-        Rgb8 color{0, 0, 0};
-        float intensity = 0.0f;
+        chunk_.positions.push_back(p);
+        ++part.points;
         if (attributes_.normals) {
-            normal = (rotation_ * Eigen::Vector3d(columns_[8][i], columns_[9][i], columns_[10][i]))
-                         .cast<float>();
+            chunk_.normals.push_back(
+                (rotation_ * Eigen::Vector3d(columns_[8][i], columns_[9][i], columns_[10][i]))
+                    .cast<float>());
         }
         if (attributes_.colors) {
+            Rgb8 color;
             for (int k = 0; k < 3; ++k) {
-                const auto& [lo, hi] = color_range_[k];
-                color[k] = clamp_u8((columns_[5 + k][i] - lo) / (hi - lo) * 255.0);
+                const double v = columns_[5 + k][i];
+                // 8-bit colours (limits 0..255) as they are, others scaled to 0..255.
+                color[k] = color_identity_ && v >= 0.0 && v <= 255.0
+                               ? static_cast<std::uint8_t>(v)
+                               : clamp_u8((v - color_range_[k][0]) * color_scale_[k]);
             }
+            chunk_.colors.push_back(color);
         }
-        if (attributes_.intensities) intensity = to_float(columns_[4][i]);
-        if (emitter_->add(point, normal, color, intensity)) ++part.points;
+        if (attributes_.intensities) chunk_.intensities.push_back(to_float(columns_[4][i]));
+        if (chunk_.positions.size() >= options_.chunk_points) flush();
     }
+}
+
+void E57Reader::flush() {
+    if (chunk_.empty()) return;
+    info_.points += chunk_.size();
+    sink_.consume(chunk_);
+    const Vec3d origin = chunk_.origin;
+    chunk_.clear();
+    chunk_.origin = origin;
 }
 
 }  // namespace
