@@ -184,6 +184,10 @@ TEST(E57Reader, BrokenFilesNameTheByteAndTheStage) {
     write_e57(dir + "/good.e57", c);
     const std::string good = read_text(dir + "/good.e57");
     const std::string bad = dir + "/bad.e57";
+    // A bare signature: the 48-byte header without its page.
+    write_text(bad, std::string("ASTM-E57") + std::string(40, '\0'));
+    EXPECT_EQ(detect_format(bad), Format::kE57);
+    EXPECT_NE(what_of(bad).find("E57 file header: truncated"), std::string::npos);
     // A flipped bit in a data page.
     std::string flipped = good;
     flipped[5000] ^= 0x10;

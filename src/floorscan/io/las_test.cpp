@@ -199,7 +199,7 @@ TEST(Las, BadHeadersAreRejectedBeforeAllocating) {
     EXPECT_THROW(read_scan(dir + "/none.las"), InputError);
 }
 
-TEST(Las, LazAndE57AreRefusedWithAConverter) {
+TEST(Las, LazIsRefusedWithAConverter) {
     auto dir = temp_dir("laz");
     std::string laz = make_las(2, 3, kPoints, 0.01, Vec3d::Zero());
     put_at<std::uint8_t>(laz, 104, 0x83);  // LAZ: bit 7 of the point data format
@@ -212,12 +212,6 @@ TEST(Las, LazAndE57AreRefusedWithAConverter) {
     write_text(dir + "/b.laz", make_las(2, 0, kPoints, 0.01, Vec3d::Zero()));
     EXPECT_EQ(detect_format(dir + "/b.laz"), Format::kLaz);
     EXPECT_THROW(read_scan(dir + "/b.laz"), FormatError);
-
-    write_text(dir + "/c.e57", std::string("ASTM-E57") + std::string(40, '\0'));
-    EXPECT_EQ(detect_format(dir + "/c.e57"), Format::kE57);
-    msg = error_of(dir + "/c.e57");
-    EXPECT_NE(msg.find("E57"), std::string::npos);
-    EXPECT_NE(msg.find("pdal translate"), std::string::npos) << msg;
 }
 
 }  // namespace

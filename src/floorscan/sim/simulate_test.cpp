@@ -218,7 +218,10 @@ TEST(Simulate, WritesEveryFormatTheReadersAccept) {
 
 TEST(Simulate, OptionsAreValidated) {
     SimulateOptions o;
-    o.output.format = "e57";
+    o.output.format = "e58";
+    EXPECT_THROW(o.validate(), UsageError);
+    o.output.format = "e57";  // metres by the format's definition
+    o.output.units = "cm";
     EXPECT_THROW(o.validate(), UsageError);
     o = SimulateOptions();
     o.output.units = "in";
