@@ -135,6 +135,7 @@ public:
         file_.read(e57::physical_to_logical(fh.xml_physical), xml.data(), xml.size(),
                    "XML section");
         section_ = e57::parse_xml(xml, file_, fh.xml_physical);
+        check_total_records(fh);
         describe(fh);
         reserve_chunk();
         sink_.begin(info_);
@@ -154,6 +155,23 @@ public:
     }
 
 private:
+    // Scans are read one by one, each checked against its own section; their records together
+    // must fit in the file too (each takes a bit at least), or a reserve of the declared total
+    // could exhaust memory.
+    void check_total_records(const FileHeader& fh) const {
+        std::uint64_t total = 0;
+        const std::uint64_t limit = file_.physical_size() * 8;
+        for (const auto& s : section_.scans) {
+            total += std::min(s.records, limit + 1);
+            if (total > limit) {
+                file_.fail(fh.xml_physical,
+                           "E57 XML section: the scans' recordCounts add up to "
+                           "more records than a file of " +
+                               std::to_string(file_.physical_size()) + " bytes can hold");
+            }
+        }
+    }
+
     // FileInfo from the header and the XML: the scans, their fields, the attributes delivered.
     void describe(const FileHeader& fh) {
         info_.format = Format::kE57;

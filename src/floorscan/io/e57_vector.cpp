@@ -79,6 +79,7 @@ VectorReader::VectorReader(const PagedFile& file, const ScanHeader& scan, std::s
         s.bytes.assign(8, 0);
     }
     raw_.resize(kDecodeBlock);
+    cache_.reserve(kMaxCachedPackets);
 }
 
 void VectorReader::fail(std::uint64_t logical, const std::string& detail) const {

@@ -220,6 +220,13 @@ TEST(E57Reader, BrokenFilesNameTheByteAndTheStage) {
     EXPECT_NE(what_of(bad).find("cannot fit"), std::string::npos);
     edit_xml("recordCount=\"5000\"", "recordCount=\"5001\"");
     EXPECT_NE(what_of(bad).find("the section ends after"), std::string::npos);
+    // A thousand scans sharing one section: each fits, together they cannot.
+    std::string text = xml_of(good);
+    const auto from = text.find("<vectorChild"), to = text.find("</vectorChild>") + 14;
+    std::string many;
+    for (int k = 0; k < 1000; ++k) many += text.substr(from, to - from);
+    write_text(bad, with_xml(good, text.replace(from, to - from, many)));
+    EXPECT_NE(what_of(bad).find("add up to"), std::string::npos);
     edit_xml("<e57Root", "<e57Rot");
     EXPECT_NE(what_of(bad).find("XML section"), std::string::npos);
     edit_xml("type=\"Float\" precision=\"single\"", "type=\"String\"");

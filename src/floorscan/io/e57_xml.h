@@ -39,7 +39,7 @@ struct ScanHeader {
     Eigen::Vector3d translation = Eigen::Vector3d::Zero();
     bool has_pose = false;
     std::vector<Field> fields;
-    // colorLimits (red, green, blue minimum and maximum) when declared, else NaN.
+    // colorLimits (red, green, blue minimum and maximum) when has_color_limits.
     std::array<double, 3> color_minimum{}, color_maximum{};
     bool has_color_limits = false;
 
