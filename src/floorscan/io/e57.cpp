@@ -156,19 +156,21 @@ public:
 
 private:
     // Scans are read one by one, each checked against its own section; their records together
-    // must fit in the file too (each takes a bit at least), or a reserve of the declared total
-    // could exhaust memory.
+    // must fit in the file too (each record takes its fields' bits, a bit at least), or a
+    // reserve of the declared total could exhaust memory.
     void check_total_records(const FileHeader& fh) const {
-        std::uint64_t total = 0;
-        const std::uint64_t limit = file_.physical_size() * 8;
+        double bits = 0.0;  // a bound, so double precision is enough and cannot overflow
         for (const auto& s : section_.scans) {
-            total += std::min(s.records, limit + 1);
-            if (total > limit) {
-                file_.fail(fh.xml_physical,
-                           "E57 XML section: the scans' recordCounts add up to "
-                           "more records than a file of " +
-                               std::to_string(file_.physical_size()) + " bytes can hold");
-            }
+            std::uint64_t per_record = 0;
+            for (const auto& f : s.fields) per_record += f.bits;
+            bits += static_cast<double>(s.records) *
+                    static_cast<double>(std::max<std::uint64_t>(per_record, 1));
+        }
+        if (bits > 8.0 * static_cast<double>(file_.physical_size())) {
+            file_.fail(fh.xml_physical,
+                       "E57 XML section: the scans' recordCounts add up to "
+                       "more data than a file of " +
+                           std::to_string(file_.physical_size()) + " bytes can hold");
         }
     }
 

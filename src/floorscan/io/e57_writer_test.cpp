@@ -217,7 +217,7 @@ TEST(E57Reader, BrokenFilesNameTheByteAndTheStage) {
     edit_xml("fileOffset=\"48\"", "fileOffset=\"99999999\"");
     EXPECT_NE(what_of(bad).find("outside the file"), std::string::npos);
     edit_xml("recordCount=\"5000\"", "recordCount=\"9000000000000\"");
-    EXPECT_NE(what_of(bad).find("cannot fit"), std::string::npos);
+    EXPECT_NE(what_of(bad).find("add up to"), std::string::npos);
     edit_xml("recordCount=\"5000\"", "recordCount=\"5001\"");
     EXPECT_NE(what_of(bad).find("the section ends after"), std::string::npos);
     // A thousand scans sharing one section: each fits, together they cannot.
@@ -231,6 +231,26 @@ TEST(E57Reader, BrokenFilesNameTheByteAndTheStage) {
     EXPECT_NE(what_of(bad).find("XML section"), std::string::npos);
     edit_xml("type=\"Float\" precision=\"single\"", "type=\"String\"");
     EXPECT_NE(what_of(bad).find("not supported"), std::string::npos);
+}
+
+// Two scans: the first declares more records than its section holds, the second fewer, so the
+// total fits the file and only the section's own bound catches it.
+TEST(E57Reader, ARecordCountBeyondItsSectionIsRefused) {
+    auto dir = temp_dir("e57");
+    PointCloud a = random_cloud(5000, 1, false), b = random_cloud(5000, 2, false);
+    E57ScanToWrite sa, sb;
+    sa.cloud = &a;
+    sb.cloud = &b;
+    write_e57(dir + "/two.e57", {sa, sb});
+    const std::string good = read_text(dir + "/two.e57");
+    std::string text = xml_of(good);
+    const auto first = text.find("recordCount=\"5000\"");
+    text.replace(first, 18, "recordCount=\"9000\"");
+    text.replace(text.find("recordCount=\"5000\"", first + 1), 18, "recordCount=\"10\"");
+    write_text(dir + "/bad.e57", with_xml(good, text));
+    const std::string what = what_of(dir + "/bad.e57");
+    EXPECT_NE(what.find("cannot fit"), std::string::npos) << what;
+    EXPECT_NE(what.find("scan 0"), std::string::npos) << what;
 }
 
 TEST(E57Reader, AGzippedFileReadsLikeThePlainOne) {
