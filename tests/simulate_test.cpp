@@ -67,8 +67,10 @@ TEST(SimulateCli, ListsPresetsAndRejectsBadInput) {
     r = run_floorscan("simulate --preset no-such-room -o '" + dir + "'");
     EXPECT_EQ(r.exit_code, 2);
     EXPECT_NE(r.output.find("unknown preset"), std::string::npos) << r.output;
-    r = run_floorscan("simulate --preset room-small --format e57 -o '" + dir + "'");
+    r = run_floorscan("simulate --preset room-small --format e58 -o '" + dir + "'");
     EXPECT_EQ(r.exit_code, 2) << r.output;
+    r = run_floorscan("simulate --preset room-small --format e57 --units mm -o '" + dir + "'");
+    EXPECT_EQ(r.exit_code, 2) << r.output;  // E57 is metres only
     testing::write_text(dir + "/layout.json", R"({"levels": [{"walls": [], "rooms": []}]})");
     r = run_floorscan("simulate --layout '" + dir + "/layout.json' -o '" + dir + "/out'");
     EXPECT_EQ(r.exit_code, 1) << r.output;
