@@ -136,9 +136,10 @@ TEST(E57, EveryFileWebE57ReadsGivesItsPointsThroughInfo) {
         expect_same_points(file, oracle);
         ++compared;
     }
-    // 28 files with points, 8 the oracle cannot read (see SOURCE.md), of the 43 files.
-    EXPECT_GE(compared, 25u);
-    EXPECT_GE(refused_by_oracle, 4u);
+    // Of the 44 files: 28 with points, 7 without, 9 web-e57 cannot read (4 of them corrupt; the
+    // others are listed in SOURCE.md).
+    EXPECT_GE(compared, 28u);
+    EXPECT_GE(refused_by_oracle, 9u);
 }
 
 TEST(E57, InfoListsTheScansWithTheirPoses) {

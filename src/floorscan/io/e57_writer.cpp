@@ -190,16 +190,24 @@ std::uint64_t write_section(PageWriter& w, const std::vector<OutField>& fields, 
     return e57::logical_to_physical(start);
 }
 
-// A GUID-shaped identifier derived from the content, so equal inputs give equal files.
-std::string content_guid(const std::string& seed, std::uint64_t salt) {
-    std::uint64_t h = 1469598103934665603ull ^ salt;
+// A GUID-shaped identifier derived from the content (FNV-1a of `seed`, then a 64-bit mix), so
+// equal inputs give equal files.
+std::string content_guid(const std::string& seed) {
+    std::uint64_t h = 1469598103934665603ull;
     for (char ch : seed) h = (h ^ static_cast<unsigned char>(ch)) * 1099511628211ull;
-    std::uint64_t g = h * 0x9E3779B97F4A7C15ull;
+    auto mix = [](std::uint64_t x) {
+        x ^= x >> 33;
+        x *= 0xff51afd7ed558ccdull;
+        x ^= x >> 33;
+        x *= 0xc4ceb9fe1a85ec53ull;
+        return x ^ (x >> 33);
+    };
+    const std::uint64_t a = mix(h), b = mix(h + 0x9E3779B97F4A7C15ull);
     char buf[48];
-    std::snprintf(buf, sizeof buf, "{%08x-%04x-%04x-%04x-%012llx}", static_cast<unsigned>(h >> 32),
-                  static_cast<unsigned>(h >> 16) & 0xFFFF, static_cast<unsigned>(h) & 0xFFFF,
-                  static_cast<unsigned>(g >> 48),
-                  static_cast<unsigned long long>(g & 0xFFFFFFFFFFFFull));
+    std::snprintf(buf, sizeof buf, "{%08x-%04x-%04x-%04x-%012llx}", static_cast<unsigned>(a >> 32),
+                  static_cast<unsigned>(a >> 16) & 0xFFFF, static_cast<unsigned>(a) & 0xFFFF,
+                  static_cast<unsigned>(b >> 48),
+                  static_cast<unsigned long long>(b & 0xFFFFFFFFFFFFull));
     return buf;
 }
 
@@ -244,7 +252,9 @@ struct WrittenScan {
 void xml_scan(pugi::xml_node data3d, const WrittenScan& w, std::size_t index) {
     const PointCloud& c = *w.scan->cloud;
     pugi::xml_node s = child(data3d, "vectorChild", "Structure");
-    child_string(s, "guid", content_guid(w.scan->name, index + 1));
+    child_string(s, "guid",
+                 content_guid("scan " + std::to_string(index) + " " + w.scan->name + " " +
+                              std::to_string(c.size())));
     child_string(s, "name", w.scan->name);
     // The cloud's origin joins the pose: file = R (origin + position) + t.
     const Eigen::Quaterniond q = w.scan->rotation.normalized();
@@ -281,7 +291,9 @@ std::string xml_text(const std::vector<WrittenScan>& written) {
     root.append_attribute("xmlns") = "http://www.astm.org/COMMIT/E57/2010-e57-v1.0";
     root.append_attribute("xmlns:nor") = "http://www.libe57.org/E57_NOR_surface_normals.txt";
     child_string(root, "formatName", "ASTM E57 3D Imaging Data File");
-    child_string(root, "guid", content_guid("floorscan", written.size()));
+    std::string seed = "file";
+    for (const auto& w : written) seed += " " + std::to_string(w.scan->cloud->size());
+    child_string(root, "guid", content_guid(seed));
     child_integer(root, "versionMajor", 1);
     child_integer(root, "versionMinor", 0);
     child_string(root, "e57LibraryVersion", "floorscan");

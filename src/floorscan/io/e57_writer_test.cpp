@@ -102,6 +102,9 @@ TEST(E57Writer, SeveralScansWithPosesMergeInOneFrame) {
     write_e57(dir + "/m.e57", scans);
     Scan s = read_scan(dir + "/m.e57");
     ASSERT_EQ(s.info.scans.size(), 3u);
+    EXPECT_FALSE(s.info.scans[0].guid.empty());
+    EXPECT_NE(s.info.scans[0].guid, s.info.scans[1].guid);
+    EXPECT_NE(s.info.scans[1].guid, s.info.scans[2].guid);
     // The middle scan has no attributes, so the merged cloud carries none.
     EXPECT_FALSE(s.cloud.has_colors());
     std::size_t i = 0;
