@@ -12,6 +12,11 @@ test=(python3 librecad libgtest-dev libbenchmark-dev clang libclang-rt-14-dev li
 
 want=("${build[@]}")
 [ "${1:-}" = "--test" ] && want+=("${test[@]}")
+# Node.js runs the independent readers the tests compare against (npm's web-e57, laz-perf,
+# web-ifc); a machine that has node and npm from elsewhere keeps them.
+if [ "${1:-}" = "--test" ] && ! { command -v node && command -v npm; } >/dev/null 2>&1; then
+    want+=(nodejs npm)
+fi
 
 missing=()
 for pkg in "${want[@]}"; do
