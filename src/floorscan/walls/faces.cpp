@@ -13,6 +13,8 @@ void WallOptions::validate() const {
     if (!(vertical_max_nz > 0 && vertical_max_nz < 1)) bad("vertical_max_nz must be in (0, 1)");
     if (!(band_height > 0.05)) bad("band_height must be > 0.05 m");
     if (!(band_top_margin >= 0)) bad("band_top_margin must be >= 0");
+    if (!(band_max_above_floor_m > band_min_above_floor))
+        bad("band_max_above_floor_m must be above band_min_above_floor");
     if (!(direction_bin_deg > 0 && direction_bin_deg <= 5))
         bad("direction_bin_deg must be in (0, 5]");
     if (!(direction_tolerance_deg > 0 && direction_tolerance_deg < 45)) {
@@ -35,7 +37,10 @@ void WallOptions::validate() const {
 
 std::pair<double, double> wall_band(double floor_z, double ceiling_low_z,
                                     const WallOptions& options) {
-    double high = ceiling_low_z - options.band_top_margin;
+    // In halls and lobbies the band stays at a room's height: the walls are seen best there, and
+    // it is still above the doors.
+    double high =
+        std::min(ceiling_low_z - options.band_top_margin, floor_z + options.band_max_above_floor_m);
     double low = std::max(high - options.band_height, floor_z + options.band_min_above_floor);
     if (low > high - 0.1) low = std::max(floor_z + 0.3, high - 0.3);
     return {low, high};

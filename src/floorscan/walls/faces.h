@@ -8,10 +8,11 @@
 namespace floorscan::walls {
 
 struct WallOptions {
-    double vertical_max_nz = 0.3;       // |normal.z| below this: a vertical surface point
-    double band_height = 0.6;           // m, the wall band ends this far below the lowest ceiling
-    double band_top_margin = 0.06;      // m, gap between band and ceiling (ceiling corner noise)
-    double band_min_above_floor = 1.4;  // m, the band never reaches lower (furniture)
+    double vertical_max_nz = 0.3;         // |normal.z| below this: a vertical surface point
+    double band_height = 0.6;             // m, the wall band ends this far below the lowest ceiling
+    double band_top_margin = 0.06;        // m, gap between band and ceiling (ceiling corner noise)
+    double band_min_above_floor = 1.4;    // m, the band never reaches lower (furniture)
+    double band_max_above_floor_m = 3.4;  // m, nor higher (tall rooms)
     double direction_bin_deg = 0.5;
     double direction_tolerance_deg = 8;  // a point belongs to a direction within this angle
     double min_direction_share = 0.03;   // of the vertical points, for a dominant direction
