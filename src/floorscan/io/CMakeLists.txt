@@ -1,1 +1,2 @@
-floorscan_stage(io DEPS core LIBS ZLIB::ZLIB liblzf::liblzf)
+find_package(Threads REQUIRED)
+floorscan_stage(io DEPS core LIBS ZLIB::ZLIB liblzf::liblzf Threads::Threads)

@@ -13,8 +13,8 @@ void read_pcd(const std::string& path, PointSink& sink, const ReadOptions& optio
 void read_obj(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 void read_las(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
-// LAZ and E57 are recognised and refused with a message naming a converter.
-[[noreturn]] void refuse_laz(const std::string& path);
+// LAS and LAZ: read_las decodes LASzip-compressed point data (laz.h).
+// E57 is recognised and refused with a message naming a converter.
 [[noreturn]] void refuse_e57(const std::string& path);
 
 }  // namespace floorscan::io::detail

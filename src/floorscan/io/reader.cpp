@@ -214,6 +214,7 @@ FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions
         case Format::kPly:
         case Format::kPcd:
         case Format::kLas:
+        case Format::kLaz:  // read_las decodes the LASzip-compressed points
             if (gzip) {
                 TempInflated temp(path);
                 try {
@@ -243,8 +244,6 @@ FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions
         case Format::kXyz:
             detail::read_xyz(path, sink, options, info);
             break;
-        case Format::kLaz:
-            detail::refuse_laz(path);
         case Format::kE57:
             detail::refuse_e57(path);
         case Format::kUnknown:

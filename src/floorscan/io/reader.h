@@ -18,6 +18,7 @@ struct FileInfo {
     std::string path;
     Format format = Format::kUnknown;
     std::string encoding;               // "ascii", "binary_little_endian", "binary_compressed", ...
+    std::string compression;            // LAZ: the LASzip version, compressor and chunking
     bool gzip = false;                  // the file was gzip-compressed
     std::uint64_t declared_points = 0;  // count from the header, known at begin() (0 = unknown)
     std::uint64_t points = 0;           // points (or mesh vertices) delivered

@@ -3,13 +3,6 @@
 
 namespace floorscan::io::detail {
 
-void refuse_laz(const std::string& path) {
-    throw FormatError("io", path, "",
-                      "LAZ (compressed LAS) is not supported: no LAZ decoder exists "
-                      "in Debian 12; convert it first, e.g. `laszip -i in.laz -o out.las` or "
-                      "`pdal translate in.laz out.las`");
-}
-
 void refuse_e57(const std::string& path) {
     throw FormatError("io", path, "",
                       "E57 is not supported: no E57 decoder exists in Debian 12; "
