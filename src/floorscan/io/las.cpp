@@ -167,8 +167,8 @@ void LasPointBuilder::add(const RecordBlock& block) {
         // Float positions about a rounded origin keep georeferenced coordinates precise.
         Vec3d origin = Vec3d::Zero();
         for (int k = 0; k < 3; ++k) {
-            double first = get<std::int32_t>(block.data, 4 * k) * header_.scale[k] +
-                           header_.offset[k];
+            double first =
+                get<std::int32_t>(block.data, 4 * k) * header_.scale[k] + header_.offset[k];
             if (std::abs(first) > kOriginThreshold) origin[k] = std::round(first / 1000.0) * 1000.0;
         }
         shift_ = header_.offset - origin;
@@ -217,7 +217,8 @@ void LasPointBuilder::decide_colour_depth(const RecordBlock& block) {
     const std::size_t probe = std::min(block.count, kColourProbe);
     for (std::size_t i = 0; i < probe && !sixteen_bit_; ++i) {
         const char* r = block.data + i * block.stride + block.rgb_offset;
-        for (int c = 0; c < 3; ++c) sixteen_bit_ = sixteen_bit_ || get<std::uint16_t>(r, 2 * c) > 255;
+        for (int c = 0; c < 3; ++c)
+            sixteen_bit_ = sixteen_bit_ || get<std::uint16_t>(r, 2 * c) > 255;
     }
     depth_known_ = true;
 }
@@ -255,8 +256,8 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
     info.format = Format::kLas;
     const LasHeader header = parse_las_header(path, file.data(), file.size());
     if (header.compressed) info.format = Format::kLaz;
-    info.encoding = "LAS 1." + std::to_string(header.minor) + " point format " +
-                    std::to_string(header.format);
+    info.encoding =
+        "LAS 1." + std::to_string(header.minor) + " point format " + std::to_string(header.format);
     info.fields = field_names(header.format);
     info.declared_points = header.count;
     LasPointBuilder builder(header, options, sink, info);

@@ -12,14 +12,14 @@
 namespace floorscan::io::detail {
 
 struct LasHeader {
-    int minor = 0;                 // LAS 1.<minor>
-    int format = 0;                // point data format 0-10 (compression bits removed)
-    bool compressed = false;       // LASzip: bit 7 (or, in old writers, 6) of the format byte
-    std::size_t header_size = 0;   // bytes of the public header block
-    std::size_t data_offset = 0;   // offset to the point data
+    int minor = 0;                // LAS 1.<minor>
+    int format = 0;               // point data format 0-10 (compression bits removed)
+    bool compressed = false;      // LASzip: bit 7 (or, in old writers, 6) of the format byte
+    std::size_t header_size = 0;  // bytes of the public header block
+    std::size_t data_offset = 0;  // offset to the point data
     std::size_t record_length = 0;
     std::uint32_t vlr_count = 0;
-    std::uint64_t count = 0;       // points, legacy or LAS 1.4 count
+    std::uint64_t count = 0;  // points, legacy or LAS 1.4 count
     Vec3d scale = Vec3d::Ones();
     Vec3d offset = Vec3d::Zero();
 };

@@ -199,7 +199,7 @@ TEST(Las, BadHeadersAreRejectedBeforeAllocating) {
     EXPECT_THROW(read_scan(dir + "/none.las"), InputError);
 }
 
-TEST(Las, LazAndE57AreRefusedWithAConverter) {
+TEST(Las, LazWithoutLaszipVlrIsRefusedAndE57WithAConverter) {
     auto dir = temp_dir("laz");
     std::string laz = make_las(2, 3, kPoints, 0.01, Vec3d::Zero());
     put_at<std::uint8_t>(laz, 104, 0x83);  // LAZ: bit 7 of the point data format
@@ -207,11 +207,12 @@ TEST(Las, LazAndE57AreRefusedWithAConverter) {
     EXPECT_EQ(detect_format(dir + "/a.las"), Format::kLaz);
     std::string msg = error_of(dir + "/a.las");
     EXPECT_NE(msg.find("LAZ"), std::string::npos);
-    EXPECT_NE(msg.find("laszip"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("LASzip VLR"), std::string::npos) << msg;
 
+    // Uncompressed points named .laz are read as LAS.
     write_text(dir + "/b.laz", make_las(2, 0, kPoints, 0.01, Vec3d::Zero()));
     EXPECT_EQ(detect_format(dir + "/b.laz"), Format::kLaz);
-    EXPECT_THROW(read_scan(dir + "/b.laz"), FormatError);
+    EXPECT_EQ(read_scan(dir + "/b.laz").cloud.size(), kPoints.size());
 
     write_text(dir + "/c.e57", std::string("ASTM-E57") + std::string(40, '\0'));
     EXPECT_EQ(detect_format(dir + "/c.e57"), Format::kE57);

@@ -25,10 +25,10 @@ T get(const char* base, std::size_t offset) {
 }
 
 const char* item_name(std::uint16_t type) {
-    static const char* const kNames[] = {"BYTE",      "SHORT",        "INT",      "LONG",
-                                         "FLOAT",     "DOUBLE",       "POINT10",  "GPSTIME11",
-                                         "RGB12",     "WAVEPACKET13", "POINT14",  "RGB14",
-                                         "RGBNIR14",  "WAVEPACKET14", "BYTE14"};
+    static const char* const kNames[] = {"BYTE",     "SHORT",        "INT",     "LONG",
+                                         "FLOAT",    "DOUBLE",       "POINT10", "GPSTIME11",
+                                         "RGB12",    "WAVEPACKET13", "POINT14", "RGB14",
+                                         "RGBNIR14", "WAVEPACKET14", "BYTE14"};
     return type < 15 ? kNames[type] : "unknown";
 }
 
@@ -51,8 +51,9 @@ std::string layout_items(const std::vector<Item>& items, std::uint16_t compresso
     const std::uint16_t version = layout.layered ? 3 : 2;
     layout.version = version;
     if (items.empty() || items[0].type != point) {
-        return std::string("the first item is ") + (items.empty() ? "missing" : item_text(items[0])) +
-               ", " + item_name(point) + " expected for compressor " + std::to_string(compressor);
+        return std::string("the first item is ") +
+               (items.empty() ? "missing" : item_text(items[0])) + ", " + item_name(point) +
+               " expected for compressor " + std::to_string(compressor);
     }
     std::size_t i = 1;
     auto next_is = [&](std::uint16_t type) { return i < items.size() && items[i].type == type; };
@@ -60,7 +61,8 @@ std::string layout_items(const std::vector<Item>& items, std::uint16_t compresso
         layout.gps_time = true;
         ++i;
     }
-    if (next_is(layout.layered ? kItemRgb14 : kItemRgb12) || (layout.layered && next_is(kItemRgbNir14))) {
+    if (next_is(layout.layered ? kItemRgb14 : kItemRgb12) ||
+        (layout.layered && next_is(kItemRgbNir14))) {
         layout.rgb = true;
         layout.nir = items[i].type == kItemRgbNir14;
         ++i;
@@ -81,7 +83,8 @@ std::string layout_items(const std::vector<Item>& items, std::uint16_t compresso
                    (old ? " (version 1 items are written by LASzip 1.x)" : "");
         }
         const bool sized = it.type == kItemByte || it.type == kItemByte14;
-        if (sized ? it.size == 0 : it.size != kSizes[it.type]) return "bad size of " + item_text(it);
+        if (sized ? it.size == 0 : it.size != kSizes[it.type])
+            return "bad size of " + item_text(it);
         layout.point_size += it.size;
     }
     return "";
@@ -89,8 +92,10 @@ std::string layout_items(const std::vector<Item>& items, std::uint16_t compresso
 
 // The items of each point data format: formats 0-5 as compressor 2, 6-10 as compressor 3.
 std::string check_format(const laz::PointLayout& layout, int format) {
-    static const bool kGps[11] = {false, true, false, true, true, true, true, true, true, true, true};
-    static const bool kRgb[11] = {false, false, true, true, false, true, false, true, true, false, true};
+    static const bool kGps[11] = {false, true, false, true, true, true,
+                                  true,  true, true,  true, true};
+    static const bool kRgb[11] = {false, false, true, true,  false, true,
+                                  false, true,  true, false, true};
     const bool layered_format = format >= 6;
     if (layout.layered != layered_format) {
         return std::string(layout.layered ? "POINT14" : "POINT10") + " items for point format " +
@@ -151,8 +156,8 @@ std::pair<std::size_t, std::size_t> find_vlr(const std::string& path, const char
 
 std::string LaszipVlr::describe() const {
     std::string s = "LASzip " + std::to_string(version_major) + "." +
-                    std::to_string(version_minor) + "r" + std::to_string(version_revision) +
-                    ", " + compressor_name(compressor) + ", ";
+                    std::to_string(version_minor) + "r" + std::to_string(version_revision) + ", " +
+                    compressor_name(compressor) + ", ";
     s += chunk_size == kVariableChunks ? std::string("variable chunks")
                                        : std::to_string(chunk_size) + "-point chunks";
     return s;
@@ -162,9 +167,9 @@ LaszipVlr parse_laszip_vlr(const std::string& path, const char* d, std::size_t,
                            const LasHeader& header) {
     const auto [at, length] = find_vlr(path, d, header);
     if (length < 34) {
-        throw FormatError("io", path, at_byte(at),
-                          "the LASzip VLR has " + std::to_string(length) +
-                              " bytes, at least 34 expected");
+        throw FormatError(
+            "io", path, at_byte(at),
+            "the LASzip VLR has " + std::to_string(length) + " bytes, at least 34 expected");
     }
     LaszipVlr vlr;
     vlr.compressor = get<std::uint16_t>(d, at);
@@ -174,8 +179,8 @@ LaszipVlr parse_laszip_vlr(const std::string& path, const char* d, std::size_t,
     vlr.version_revision = get<std::uint16_t>(d, at + 6);
     vlr.chunk_size = get<std::uint32_t>(d, at + 12);
     const std::size_t num_items = get<std::uint16_t>(d, at + 32);
-    const std::string version = "LASzip " + std::to_string(vlr.version_major) + "." +
-                                std::to_string(vlr.version_minor);
+    const std::string version =
+        "LASzip " + std::to_string(vlr.version_major) + "." + std::to_string(vlr.version_minor);
     if (vlr.compressor != 2 && vlr.compressor != 3) {
         throw FormatError("io", path, at_byte(at),
                           version + " " + compressor_name(vlr.compressor) +
@@ -184,8 +189,9 @@ LaszipVlr parse_laszip_vlr(const std::string& path, const char* d, std::size_t,
     }
     if (coder != 0) {
         throw FormatError("io", path, at_byte(at + 2),
-                          "LASzip coder " + std::to_string(coder) + " is not supported (0, "
-                          "arithmetic, is)");
+                          "LASzip coder " + std::to_string(coder) +
+                              " is not supported (0, "
+                              "arithmetic, is)");
     }
     if (vlr.chunk_size == 0) {
         throw FormatError("io", path, at_byte(at + 12), "the LASzip chunk size is 0");
@@ -198,8 +204,8 @@ LaszipVlr parse_laszip_vlr(const std::string& path, const char* d, std::size_t,
     std::vector<Item> items;
     for (std::size_t i = 0; i < num_items; ++i) {
         const std::size_t p = at + 34 + 6 * i;
-        items.push_back({get<std::uint16_t>(d, p), get<std::uint16_t>(d, p + 2),
-                         get<std::uint16_t>(d, p + 4)});
+        items.push_back(
+            {get<std::uint16_t>(d, p), get<std::uint16_t>(d, p + 2), get<std::uint16_t>(d, p + 4)});
     }
     std::string why = layout_items(items, vlr.compressor, vlr.layout);
     if (why.empty()) why = check_format(vlr.layout, header.format);
@@ -248,9 +254,10 @@ std::uint64_t chunk_table_offset(const std::string& path, const char* d, std::si
 }  // namespace
 
 namespace {
-void decode_chunk_entries(const std::string& path, laz::ArithmeticDecoder& dec, laz::IntegerDecoder& ic,
-                          std::uint64_t table, std::uint64_t start, const LasHeader& header,
-                          const LaszipVlr& vlr, std::vector<LazChunk>& chunks) {
+void decode_chunk_entries(const std::string& path, laz::ArithmeticDecoder& dec,
+                          laz::IntegerDecoder& ic, std::uint64_t table, std::uint64_t start,
+                          const LasHeader& header, const LaszipVlr& vlr,
+                          std::vector<LazChunk>& chunks) {
     const bool variable = vlr.chunk_size == kVariableChunks;
     const auto n = static_cast<std::uint32_t>(chunks.size());
     std::uint32_t prev_points = 0, prev_bytes = 0;
@@ -262,7 +269,8 @@ void decode_chunk_entries(const std::string& path, laz::ArithmeticDecoder& dec, 
                 ic.decompress(dec, static_cast<std::int32_t>(prev_points), 0));
             c.points = prev_points;
         } else {
-            c.points = static_cast<std::uint32_t>(std::min<std::uint64_t>(vlr.chunk_size, remaining));
+            c.points =
+                static_cast<std::uint32_t>(std::min<std::uint64_t>(vlr.chunk_size, remaining));
         }
         prev_bytes = static_cast<std::uint32_t>(
             ic.decompress(dec, static_cast<std::int32_t>(prev_bytes), 1));
@@ -327,6 +335,5 @@ std::vector<LazChunk> read_chunk_table(const std::string& path, const char* d, s
     }
     return chunks;
 }
-
 
 }  // namespace floorscan::io::detail

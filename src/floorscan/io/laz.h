@@ -41,7 +41,7 @@ std::vector<LazChunk> read_chunk_table(const std::string& path, const char* d, s
 
 // Decodes the points of a LAZ file into `builder`, in file order, on thread_count() threads.
 void read_laz_points(const std::string& path, const char* d, std::size_t size,
-                     const LasHeader& header, const ReadOptions& options,
-                     LasPointBuilder& builder, FileInfo& info);
+                     const LasHeader& header, const ReadOptions& options, LasPointBuilder& builder,
+                     FileInfo& info);
 
 }  // namespace floorscan::io::detail

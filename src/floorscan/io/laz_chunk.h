@@ -39,10 +39,10 @@ constexpr std::size_t kRecordRgbOffset = 14;
 
 // A point as LASzip items, checked against the LAS point format by the VLR parser.
 struct PointLayout {
-    bool layered = false;        // compressor 3 (POINT14 items), else compressor 2 (POINT10)
-    bool gps_time = false;       // GPSTIME11 (pointwise only; layered points carry it inside)
-    bool rgb = false;            // RGB12 / RGB14 / RGBNIR14
-    bool nir = false;            // RGBNIR14
+    bool layered = false;           // compressor 3 (POINT14 items), else compressor 2 (POINT10)
+    bool gps_time = false;          // GPSTIME11 (pointwise only; layered points carry it inside)
+    bool rgb = false;               // RGB12 / RGB14 / RGBNIR14
+    bool nir = false;               // RGBNIR14
     std::uint32_t extra_bytes = 0;  // BYTE / BYTE14
     std::uint32_t point_size = 0;   // raw bytes of one point: the LAS record length
     std::uint32_t version = 2;      // item version (2 pointwise, 3 layered)

@@ -33,9 +33,8 @@ void decode_chunk(const Job& job, laz::ChunkDecoder& decoder, std::size_t i,
     } catch (const laz::DecodeError& e) {
         throw FormatError("io", job.path, at_byte(e.offset()),
                           "chunk " + std::to_string(i + 1) + " of " +
-                              std::to_string(job.chunks.size()) + " (" +
-                              std::to_string(c.points) + " points from byte " +
-                              std::to_string(c.offset) + "): " + e.what());
+                              std::to_string(job.chunks.size()) + " (" + std::to_string(c.points) +
+                              " points from byte " + std::to_string(c.offset) + "): " + e.what());
     }
 }
 
@@ -122,9 +121,8 @@ std::unique_ptr<laz::ChunkDecoder> make_decoder(const LaszipVlr& vlr, laz::Wante
 
 void decode_chunks(const Job& job, const LaszipVlr& vlr, laz::Wanted wanted,
                    const Deliver& deliver) {
-    const std::size_t threads =
-        std::min<std::size_t>(static_cast<std::size_t>(std::max(1, thread_count())),
-                              job.chunks.size());
+    const std::size_t threads = std::min<std::size_t>(
+        static_cast<std::size_t>(std::max(1, thread_count())), job.chunks.size());
     if (threads <= 1) {
         auto decoder = make_decoder(vlr, wanted);
         std::vector<laz::Record> records;
@@ -143,8 +141,8 @@ void decode_chunks(const Job& job, const LaszipVlr& vlr, laz::Wanted wanted,
 }  // namespace
 
 void read_laz_points(const std::string& path, const char* d, std::size_t size,
-                     const LasHeader& header, const ReadOptions& options,
-                     LasPointBuilder& builder, FileInfo& info) {
+                     const LasHeader& header, const ReadOptions& options, LasPointBuilder& builder,
+                     FileInfo& info) {
     const LaszipVlr vlr = parse_laszip_vlr(path, d, size, header);
     info.compression = vlr.describe();
     const std::vector<LazChunk> chunks = read_chunk_table(path, d, size, header, vlr);

@@ -13,7 +13,8 @@ namespace floorscan::io::laz {
 
 namespace {
 
-constexpr int kPoint14Layers = 9;  // xy, z, classification, flags, intensity, angle, user, source, gps
+constexpr int kPoint14Layers =
+    9;  // xy, z, classification, flags, intensity, angle, user, source, gps
 constexpr int kLayerXy = 0, kLayerZ = 1, kLayerIntensity = 4;
 
 // The state of one scanner channel for the returns, x y, z and intensity layers.
@@ -23,7 +24,9 @@ struct Channel {
         for (auto& m : number_of_returns) m.init(16);
         for (auto& m : return_number) m.init(16);
     }
-    void start(const Channel& from) { start(from.x, from.y, from.z, from.intensity, from.r, from.n); }
+    void start(const Channel& from) {
+        start(from.x, from.y, from.z, from.intensity, from.r, from.n);
+    }
     void start(std::int32_t px, std::int32_t py, std::int32_t pz, std::uint16_t pi,
                std::uint32_t pr, std::uint32_t pn) {
         for (auto& m : changed) m.reset();

@@ -10,7 +10,9 @@ namespace floorscan::io::laz {
 
 namespace {
 
-std::uint32_t wrap_add(std::uint32_t a, std::int32_t b) { return a + static_cast<std::uint32_t>(b); }
+std::uint32_t wrap_add(std::uint32_t a, std::int32_t b) {
+    return a + static_cast<std::uint32_t>(b);
+}
 
 // LAS point format 0: x y z, intensity, the return bit byte, classification, scan angle rank,
 // user data, point source ID. Each field is coded against the previous point.
