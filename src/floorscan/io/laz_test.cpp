@@ -1,9 +1,13 @@
 #include "floorscan/io/laz.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -274,6 +278,62 @@ TEST(Laz, CorruptInputGivesOneErrorLine) {
             (void)error_of(dir + "/flip.laz");
         }
     }
+}
+
+// The points laz-perf decoded (tests/laz_oracle/decode.js), or none when it failed on the file.
+std::vector<laz::Record> lazperf_points(const std::string& file, const std::string& out) {
+    const std::string cmd = "node '" + testing::source_dir() + "/tests/laz_oracle/decode.js' '" +
+                            std::string(FLOORSCAN_NPM_DIR) + "/node_modules/laz-perf' '" + file +
+                            "' '" + out + "' 2>/dev/null";
+    if (std::system(cmd.c_str()) != 0) return {};
+    const std::string bytes = read_text(out);
+    std::vector<laz::Record> r(bytes.size() / sizeof(laz::Record));
+    std::memcpy(r.data(), bytes.data(), r.size() * sizeof(laz::Record));
+    return r;
+}
+
+// An independent decoder, npm laz-perf (WASM), against every LAZ file in ../shared/data: every
+// point's integer coordinates, intensity and colour equal.
+TEST(LazOracle, EveryPointMatchesLazPerf) {
+    FLOORSCAN_REQUIRE_SHARED(kLazDir);
+    const std::string setup = "'" + testing::source_dir() + "/scripts/npm-oracles.sh' '" +
+                              std::string(FLOORSCAN_NPM_DIR) + "'";
+    const int rc = std::system(setup.c_str());
+    if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0) {
+        GTEST_SKIP() << "laz-perf (npm) could not be installed into " << FLOORSCAN_NPM_DIR
+                     << ": no oracle, skipping";
+    }
+    std::vector<std::string> files = {shared_data("kaarta-two-storey-laz/indoor.laz")};
+    for (const auto& e : std::filesystem::directory_iterator(shared_data(kLazDir))) {
+        if (e.path().extension() == ".laz") files.push_back(e.path().string());
+    }
+    const std::string dir = temp_dir("oracle");
+    std::size_t compared = 0;
+    for (const auto& file : files) {
+        SCOPED_TRACE(file);
+        if (!std::filesystem::exists(file)) continue;
+        const auto oracle = lazperf_points(file, dir + "/points.bin");
+        if (oracle.empty()) {
+            std::printf("laz-perf failed on %s: no oracle for this file\n", file.c_str());
+            continue;
+        }
+        Decoded ours = decode_laz(file);
+        ASSERT_EQ(ours.records.size(), oracle.size());
+        const bool rgb = detail::las_rgb_offset(ours.header.format) != 0;
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < oracle.size(); ++i) {
+            const auto& a = ours.records[i];
+            const auto& b = oracle[i];
+            const bool same = a.x == b.x && a.y == b.y && a.z == b.z &&
+                              a.intensity == b.intensity &&
+                              (!rgb || std::memcmp(a.rgb, b.rgb, 6) == 0);
+            if (!same && differ++ < 3) ADD_FAILURE() << "point " << i << " differs";
+        }
+        EXPECT_EQ(differ, 0u);
+        ++compared;
+        std::printf("%s: %zu points equal to laz-perf's\n", file.c_str(), oracle.size());
+    }
+    EXPECT_GE(compared, 1u);
 }
 
 }  // namespace
