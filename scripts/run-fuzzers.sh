@@ -16,6 +16,16 @@ run_one() {
     name=$(basename "$target")
     corpus=$(mktemp -d)
     [ -d "$root/fuzz/corpus/$name" ] && cp -r "$root/fuzz/corpus/$name/." "$corpus/"
+    # fuzz/corpus/<target>.shared lists seeds in ../shared/data (third-party files stay there).
+    if [ -f "$root/fuzz/corpus/$name.shared" ]; then
+        local pattern file
+        while read -r pattern; do
+            [[ -z $pattern || $pattern == \#* ]] && continue
+            for file in "$root"/../shared/data/$pattern; do
+                [ -f "$file" ] && cp "$file" "$corpus/"
+            done
+        done <"$root/fuzz/corpus/$name.shared"
+    fi
     echo "fuzz: $name for ${seconds}s ($(ls "$corpus" | wc -l) seeds)"
     if "$target" "$corpus" -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 \
             -timeout=10 -artifact_prefix="$crashes/$name-" -print_final_stats=0 \

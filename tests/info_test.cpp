@@ -138,6 +138,7 @@ TEST(Info, RealFiles) {
         {"pcl-room-scans/room_scan1.pcd", "\"PCD\"", "\"m\"", "\"+z\""},
         {"3dtk-corridor-scans/scan000.3d", "\"XYZ\"", "\"cm\"", "\"+y\""},
         {"aria-mps-semidense/global_points.csv.gz", "\"XYZ\"", "\"m\"", "\"+z\""},
+        {"kaarta-two-storey-laz/indoor.laz", "\"LAZ\"", "\"m\"", "\"+y\""},
     };
     int seen = 0;
     for (const auto& c : cases) {
@@ -151,6 +152,20 @@ TEST(Info, RealFiles) {
         EXPECT_EQ(json_value(r.output, "up_axis"), c.up);
     }
     if (seen == 0) GTEST_SKIP() << "../shared/data is absent: skipping real-data test";
+}
+
+TEST(Info, LazReportsTheLaszipVersionAndCompressor) {
+    const char* path = "laz-las-test-files/1_4_w_evlr.laz";
+    if (!have_shared_data(path)) GTEST_SKIP() << "../shared/data is absent: skipping";
+    CommandResult r = run_floorscan("info '" + shared_data(path) + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("LAZ, LAS 1.4 point format 6"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("compressed LASzip "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("layered chunked (compressor 3)"), std::string::npos) << r.output;
+    r = run_floorscan("info --json '" + shared_data(path) + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(json_value(r.output, "compression").find("LASzip"), std::string::npos) << r.output;
+    EXPECT_EQ(json_value(r.output, "points"), "1000");
 }
 
 }  // namespace

@@ -78,6 +78,7 @@ std::string json_object(const cloud::LoadedScan& s) {
     o += "\"path\":" + json_string(info.path);
     o += ",\"format\":" + json_string(io::format_name(info.format));
     o += ",\"encoding\":" + json_string(info.encoding);
+    o += ",\"compression\":" + json_string(info.compression);
     o += ",\"gzip\":" + std::string(info.gzip ? "true" : "false");
     o += ",\"points\":" + std::to_string(info.points);
     o += ",\"faces\":" + std::to_string(info.faces);
@@ -101,6 +102,7 @@ void print_text(const cloud::LoadedScan& s) {
     Bounds3 b = input_bounds(s);
     std::printf("%s\n", info.path.c_str());
     std::printf("  format     %s, %s\n", io::format_name(info.format), encoding_of(info).c_str());
+    if (!info.compression.empty()) std::printf("  compressed %s\n", info.compression.c_str());
     std::printf("  points     %llu", static_cast<unsigned long long>(info.points));
     if (info.faces > 0 || s.from_mesh) {
         std::printf(", faces %llu (sampled to %zu points)",
@@ -122,7 +124,8 @@ void print_text(const cloud::LoadedScan& s) {
 
 void define_info(CLI::App& sub, Action& run) {
     auto opts = std::make_shared<InfoOptions>();
-    sub.add_option("files", opts->files, "Scan files (PLY, PCD, OBJ, LAS, XYZ/TXT/CSV/PTS, .gz)")
+    sub.add_option("files", opts->files,
+                   "Scan files (PLY, PCD, OBJ, LAS, LAZ, XYZ/TXT/CSV/PTS, .gz)")
         ->required();
     sub.add_flag("--json", opts->json, "Print JSON: one object per file, a list when several");
     sub.add_option("--units", opts->units, "Input units: m|cm|mm|in|ft|auto")
