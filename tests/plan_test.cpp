@@ -2,7 +2,9 @@
 
 #include <Eigen/LU>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "floorscan/model/floor_plan.h"
 #include "support/test_support.h"
@@ -68,6 +70,39 @@ TEST(PlanCli, NoWallsGivesAClearErrorAndNoOutputs) {
     EXPECT_EQ(plan.exit_code, 1) << plan.output;
     EXPECT_NE(plan.output.find("floorscan plan:"), std::string::npos) << plan.output;
     EXPECT_FALSE(std::filesystem::exists(dir + "/out/plan.json"));
+}
+
+// Every number of plan.json's levels (walls, rooms, openings, dimensions), depth first.
+void level_numbers(const nlohmann::json& j, std::vector<double>& out) {
+    if (j.is_number()) out.push_back(j.get<double>());
+    if (j.is_array() || j.is_object()) {
+        for (const auto& v : j) level_numbers(v, out);
+    }
+}
+
+// The Kaarta LAZ scan (y up) and its PLY twin (decoded by npm laz-perf, turned to z up): both go
+// through unit and up-axis detection, and must give the same plan.
+TEST(PlanCli, KaartaLazAndItsPlyTwinGiveTheSamePlan) {
+    const std::string dir = "kaarta-two-storey-laz";
+    if (!testing::have_shared_data(dir + "/indoor.laz")) {
+        GTEST_SKIP() << "../shared/data/" << dir << " is absent: skipping real-data test";
+    }
+    const std::string out = testing::temp_dir("kaarta");
+    std::vector<double> numbers[2];
+    const char* inputs[2] = {"indoor.laz", "indoor_zup.ply"};
+    for (int i = 0; i < 2; ++i) {
+        auto plan = run_floorscan("-q plan '" + testing::shared_data(dir + "/" + inputs[i]) +
+                                  "' -o '" + out + "/" + std::to_string(i) + "' --no-render");
+        ASSERT_EQ(plan.exit_code, 0) << plan.output;
+        std::ifstream in(out + "/" + std::to_string(i) + "/plan.json");
+        level_numbers(nlohmann::json::parse(in)["levels"], numbers[i]);
+    }
+    ASSERT_EQ(numbers[0].size(), numbers[1].size());
+    ASSERT_FALSE(numbers[0].empty());
+    for (std::size_t k = 0; k < numbers[0].size(); ++k) {
+        // 1 mm: the two inputs round their coordinates to float differently.
+        EXPECT_NEAR(numbers[0][k], numbers[1][k], 1e-3) << "number " << k;
+    }
 }
 
 }  // namespace

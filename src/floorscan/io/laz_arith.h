@@ -265,6 +265,56 @@ private:
     bool high_ = true;
 };
 
+inline void Median5::add(std::int32_t v) {
+    if (high_) {
+        if (v < v_[2]) {
+            v_[4] = v_[3];
+            v_[3] = v_[2];
+            if (v < v_[0]) {
+                v_[2] = v_[1];
+                v_[1] = v_[0];
+                v_[0] = v;
+            } else if (v < v_[1]) {
+                v_[2] = v_[1];
+                v_[1] = v;
+            } else {
+                v_[2] = v;
+            }
+        } else {
+            if (v < v_[3]) {
+                v_[4] = v_[3];
+                v_[3] = v;
+            } else {
+                v_[4] = v;
+            }
+            high_ = false;
+        }
+    } else {
+        if (v_[2] < v) {
+            v_[0] = v_[1];
+            v_[1] = v_[2];
+            if (v_[4] < v) {
+                v_[2] = v_[3];
+                v_[3] = v_[4];
+                v_[4] = v;
+            } else if (v_[3] < v) {
+                v_[2] = v_[3];
+                v_[3] = v;
+            } else {
+                v_[2] = v;
+            }
+        } else {
+            if (v_[1] < v) {
+                v_[0] = v_[1];
+                v_[1] = v;
+            } else {
+                v_[0] = v;
+            }
+            high_ = true;
+        }
+    }
+}
+
 // LASzip's U8_FOLD and U8_CLAMP.
 inline std::uint8_t fold_u8(std::int32_t n) { return static_cast<std::uint8_t>(n & 0xFF); }
 inline std::int32_t clamp_u8(std::int32_t n) { return n <= 0 ? 0 : n >= 255 ? 255 : n; }
