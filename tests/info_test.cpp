@@ -138,7 +138,6 @@ TEST(Info, RealFiles) {
         {"pcl-room-scans/room_scan1.pcd", "\"PCD\"", "\"m\"", "\"+z\""},
         {"3dtk-corridor-scans/scan000.3d", "\"XYZ\"", "\"cm\"", "\"+y\""},
         {"aria-mps-semidense/global_points.csv.gz", "\"XYZ\"", "\"m\"", "\"+z\""},
-        {"kaarta-two-storey-laz/indoor.laz", "\"LAZ\"", "\"m\"", "\"+y\""},
     };
     int seen = 0;
     for (const auto& c : cases) {

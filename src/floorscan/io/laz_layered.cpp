@@ -84,6 +84,10 @@ public:
     void decode(const std::uint8_t* begin, const std::uint8_t* end, std::uint64_t file_offset,
                 std::uint32_t count, Record* out) override {
         if (count == 0) return;
+        if (count == 1 && static_cast<std::size_t>(end - begin) >= layout_.point_size) {
+            start_chunk(begin, out[0]);  // a lone point is stored raw; its layers are empty
+            return;
+        }
         const std::size_t header = layout_.point_size + 4 + 4 * static_cast<std::size_t>(layers_);
         if (static_cast<std::size_t>(end - begin) < header) {
             throw DecodeError(file_offset, "the chunk is shorter than its first point and its " +
