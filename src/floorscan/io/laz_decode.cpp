@@ -42,19 +42,17 @@ class Pipeline {
 public:
     Pipeline(const Job& job, std::vector<std::unique_ptr<laz::ChunkDecoder>>& decoders)
         : job_(job), slots_(decoders.size() + 1) {
-        for (auto& d : decoders) {
-            laz::ChunkDecoder* decoder = d.get();
-            workers_.emplace_back([this, decoder] { work(*decoder); });
+        try {
+            for (auto& d : decoders) {
+                laz::ChunkDecoder* decoder = d.get();
+                workers_.emplace_back([this, decoder] { work(*decoder); });
+            }
+        } catch (...) {
+            stop_and_join();  // the threads started before one could not be
+            throw;
         }
     }
-    ~Pipeline() {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            stop_ = true;
-        }
-        changed_.notify_all();
-        for (auto& t : workers_) t.join();
-    }
+    ~Pipeline() { stop_and_join(); }
 
     void deliver_all(const Deliver& deliver) {
         for (std::size_t i = 0; i < job_.chunks.size(); ++i) {
@@ -75,6 +73,16 @@ public:
     }
 
 private:
+    void stop_and_join() {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            stop_ = true;
+        }
+        changed_.notify_all();
+        for (auto& t : workers_) t.join();
+        workers_.clear();
+    }
+
     struct Slot {
         std::vector<laz::Record> records;
         std::exception_ptr error;
