@@ -156,6 +156,23 @@ TEST(Laz, AerialAndExtraBytesFilesLieInTheirHeaderBounds) {
     }
 }
 
+// Layered chunks skip the layers a reader does not want; x y z come out the same.
+TEST(Laz, SkippedLayersLeaveXyzUnchanged) {
+    FLOORSCAN_REQUIRE_SHARED(kLazDir);
+    const std::string path = shared_data(std::string(kLazDir) + "/1_4_w_evlr.laz");
+    Decoded all = decode_laz(path, {true, true});
+    Decoded xyz = decode_laz(path, {false, false});
+    ASSERT_EQ(all.records.size(), xyz.records.size());
+    std::size_t intensity_differs = 0;
+    for (std::size_t i = 0; i < all.records.size(); ++i) {
+        ASSERT_EQ(all.records[i].x, xyz.records[i].x) << i;
+        ASSERT_EQ(all.records[i].y, xyz.records[i].y) << i;
+        ASSERT_EQ(all.records[i].z, xyz.records[i].z) << i;
+        intensity_differs += all.records[i].intensity != xyz.records[i].intensity;
+    }
+    EXPECT_GT(intensity_differs, 0u);  // the intensity layer was indeed not decoded
+}
+
 TEST(Laz, ReadScanIsTheSameOnOneAndTwoThreads) {
     FLOORSCAN_REQUIRE_SHARED(kLazDir);
     for (const char* name : {"autzen_trim.laz", "1_4_w_evlr.laz"}) {
