@@ -1,5 +1,6 @@
 find_package(Threads REQUIRED)
-floorscan_stage(io DEPS core LIBS ZLIB::ZLIB liblzf::liblzf Threads::Threads)
+floorscan_stage(io DEPS core LIBS ZLIB::ZLIB liblzf::liblzf Threads::Threads
+                pugixml::pugixml)
 if(TARGET floorscan_io_tests)
     # npm test oracles (laz-perf) are installed here by scripts/npm-oracles.sh at test time.
     target_compile_definitions(floorscan_io_tests PRIVATE

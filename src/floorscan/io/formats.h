@@ -13,8 +13,7 @@ void read_pcd(const std::string& path, PointSink& sink, const ReadOptions& optio
 void read_obj(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 void read_las(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
-// LAS and LAZ: read_las decodes LASzip-compressed point data (laz.h).
-// E57 is recognised and refused with a message naming a converter.
-[[noreturn]] void refuse_e57(const std::string& path);
+void read_e57(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
+// read_las also decodes LASzip-compressed point data (LAZ, laz.h).
 
 }  // namespace floorscan::io::detail
