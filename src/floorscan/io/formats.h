@@ -14,7 +14,6 @@ void read_obj(const std::string& path, PointSink& sink, const ReadOptions& optio
 void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 void read_las(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 void read_e57(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
-// LAZ is recognised and refused with a message naming a converter.
-[[noreturn]] void refuse_laz(const std::string& path);
+// read_las also decodes LASzip-compressed point data (LAZ, laz.h).
 
 }  // namespace floorscan::io::detail
