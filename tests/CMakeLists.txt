@@ -3,7 +3,7 @@ target_include_directories(floorscan_test_support INTERFACE ${CMAKE_CURRENT_SOUR
 target_compile_definitions(floorscan_test_support INTERFACE
     FLOORSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FLOORSCAN_BINARY="$<TARGET_FILE:floorscan>"
-    # npm packages used as test oracles, installed here on first use (tests/support/install-npm-oracle.sh)
+    # npm packages used as test oracles, installed here on first use (scripts/npm-oracles.sh)
     FLOORSCAN_NPM_DIR="${PROJECT_BINARY_DIR}/npm")
 
 # End-to-end tests of the floorscan command (tests/*_test.cpp).

@@ -32,12 +32,7 @@ std::string quoted(const std::string& s) {
 
 // Installs web-e57 once; false (and a message) when npm is unreachable.
 bool have_web_e57() {
-    static const bool ok = [] {
-        std::string cmd = quoted(source_dir() + "/tests/support/install-npm-oracle.sh") + " " +
-                          quoted(kNpm) + " web-e57@1.2.0";
-        if (std::system(cmd.c_str()) != 0) return false;
-        return fs::exists(kNpm + "/node_modules/web-e57/package.json");
-    }();
+    static const bool ok = npm_oracle("web-e57@1.2.0");
     return ok;
 }
 

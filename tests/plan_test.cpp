@@ -100,8 +100,9 @@ TEST(PlanCli, KaartaLazAndItsPlyTwinGiveTheSamePlan) {
     ASSERT_EQ(numbers[0].size(), numbers[1].size());
     ASSERT_FALSE(numbers[0].empty());
     for (std::size_t k = 0; k < numbers[0].size(); ++k) {
-        // 1 mm: the two inputs round their coordinates to float differently.
-        EXPECT_NEAR(numbers[0][k], numbers[1][k], 1e-3) << "number " << k;
+        // Within the 1.5 cm voxel: the grid is laid in each file's own axes and origin, so the
+        // two downsampled clouds differ by a fraction of a voxel.
+        EXPECT_NEAR(numbers[0][k], numbers[1][k], 0.015) << "number " << k;
     }
 }
 

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace floorscan::testing {
 
@@ -23,7 +24,28 @@ inline bool have_shared_data(const std::string& relative) {
     return std::filesystem::exists(shared_data(relative));
 }
 
-// A fresh empty folder for one test, removed at the end of the test binary's run by the OS tmp.
+// The folders temp_dir made, removed when the test binary exits.
+class TempFolders {
+public:
+    static TempFolders& instance() {
+        static TempFolders folders;
+        return folders;
+    }
+    void add(const std::filesystem::path& dir) { dirs_.push_back(dir); }
+    ~TempFolders() {
+        if (std::getenv("FLOORSCAN_KEEP_TEMP")) return;  // to look at a failed test's files
+        for (const auto& dir : dirs_) {
+            std::error_code ignored;
+            std::filesystem::remove_all(dir, ignored);
+        }
+    }
+
+private:
+    std::vector<std::filesystem::path> dirs_;
+};
+
+// A fresh empty folder for one test, removed when the test binary exits (kept with
+// FLOORSCAN_KEEP_TEMP set).
 inline std::string temp_dir(const std::string& name) {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string test = info ? std::string(info->test_suite_name()) + "_" + info->name() : "test";
@@ -31,7 +53,20 @@ inline std::string temp_dir(const std::string& name) {
                ("floorscan_" + test + "_" + name + "_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
+    TempFolders::instance().add(dir);
     return dir.string();
+}
+
+// The folder the npm test oracles are installed into (under the build tree).
+inline std::string npm_dir() { return FLOORSCAN_NPM_DIR; }
+
+// Installs an npm package the tests use as an independent oracle (scripts/npm-oracles.sh), once
+// per build tree; false when node, npm or the registry cannot be reached (the test then skips).
+inline bool npm_oracle(const std::string& package_at_version) {
+    const std::string cmd = "'" + source_dir() + "/scripts/npm-oracles.sh' '" + npm_dir() + "' '" +
+                            package_at_version + "'";
+    const int rc = std::system(cmd.c_str());
+    return WIFEXITED(rc) && WEXITSTATUS(rc) == 0;
 }
 
 inline std::string read_text(const std::string& path) {

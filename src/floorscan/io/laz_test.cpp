@@ -313,10 +313,7 @@ std::vector<laz::Record> lazperf_points(const std::string& file, const std::stri
 // point's integer coordinates, intensity and colour equal.
 TEST(LazOracle, EveryPointMatchesLazPerf) {
     FLOORSCAN_REQUIRE_SHARED(kLazDir);
-    const std::string setup = "'" + testing::source_dir() + "/scripts/npm-oracles.sh' '" +
-                              std::string(FLOORSCAN_NPM_DIR) + "'";
-    const int rc = std::system(setup.c_str());
-    if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0) {
+    if (!testing::npm_oracle("laz-perf@0.0.7")) {
         GTEST_SKIP() << "laz-perf (npm) could not be installed into " << FLOORSCAN_NPM_DIR
                      << ": no oracle, skipping";
     }
