@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "floorscan/core/error.h"
 #include "floorscan/sim/depth_noise.h"
+#include "floorscan/sim/families.h"
 #include "floorscan/sim/presets.h"
 #include "floorscan/sim/simulate.h"
 
@@ -15,12 +16,15 @@ namespace {
 struct SimulateArgs {
     std::string preset;
     std::string layout_path;
+    std::string family;
     bool random_apartment = false;
     int rooms = 4;
     bool no_oblique = false;
     bool list_presets = false;
+    bool list_families = false;
     std::string out_dir;
     std::string offset_text;
+    double up_spin = 0;
     sim::SimulateOptions options;
 };
 
@@ -33,35 +37,53 @@ Eigen::Vector3d parse_offset(const std::string& text) {
     return {x, y, z};
 }
 
+// The layout the options name, and what gt.json records about its source.
+sim::Layout chosen_layout(const SimulateArgs& a, CLI::App& sub, nlohmann::json& input) {
+    if (!a.preset.empty()) {
+        input["preset"] = a.preset;
+        return sim::preset_layout(a.preset);
+    }
+    if (!a.layout_path.empty()) {
+        input["layout_file"] = a.layout_path;
+        return sim::load_layout(a.layout_path);
+    }
+    if (!a.family.empty()) {
+        sim::FamilyOptions f;
+        f.seed = a.options.capture.seed;
+        f.rooms = sub.count("--rooms") ? a.rooms : 0;
+        input["family"] = {{"name", a.family}, {"seed", f.seed}, {"rooms", f.rooms}};
+        return sim::family_layout(a.family, f);
+    }
+    sim::RandomApartmentOptions r;
+    r.rooms = a.rooms;
+    r.seed = a.options.capture.seed;
+    r.allow_oblique = !a.no_oblique;
+    input["random_apartment"] = {{"rooms", a.rooms}, {"seed", r.seed}};
+    return sim::random_apartment(r);
+}
+
 int run_simulate(SimulateArgs& a, CLI::App& sub) {
     if (a.list_presets) {
         for (const auto& p : sim::preset_list())
             std::printf("%-16s %s\n", p.name.c_str(), p.description.c_str());
         return 0;
     }
-    int sources = !a.preset.empty() + !a.layout_path.empty() + a.random_apartment;
+    if (a.list_families) {
+        for (const auto& f : sim::family_list())
+            std::printf("%-14s %s\n", f.name.c_str(), f.description.c_str());
+        return 0;
+    }
+    int sources =
+        !a.preset.empty() + !a.layout_path.empty() + !a.family.empty() + a.random_apartment;
     if (sources != 1) {
-        throw UsageError("simulate", "", "",
-                         "give exactly one of --preset NAME, --layout FILE, --random-apartment");
+        throw UsageError(
+            "simulate", "", "",
+            "give exactly one of --preset NAME, --layout FILE, --family NAME, --random-apartment");
     }
     if (a.out_dir.empty())
         throw UsageError("simulate", "", "-o", "an output folder is required (-o DIR)");
     nlohmann::json input = nlohmann::json::object();
-    sim::Layout layout;
-    if (!a.preset.empty()) {
-        layout = sim::preset_layout(a.preset);
-        input["preset"] = a.preset;
-    } else if (!a.layout_path.empty()) {
-        layout = sim::load_layout(a.layout_path);
-        input["layout_file"] = a.layout_path;
-    } else {
-        sim::RandomApartmentOptions r;
-        r.rooms = a.rooms;
-        r.seed = a.options.capture.seed;
-        r.allow_oblique = !a.no_oblique;
-        layout = sim::random_apartment(r);
-        input["random_apartment"] = {{"rooms", a.rooms}, {"seed", r.seed}};
-    }
+    sim::Layout layout = chosen_layout(a, sub, input);
     sim::CaptureOptions& c = a.options.capture;
     const sim::CaptureDefaults& d = layout.capture;
     if (!sub.count("--sensor") && d.sensor) c.sensor = *d.sensor;
@@ -70,11 +92,12 @@ int run_simulate(SimulateArgs& a, CLI::App& sub) {
     if (!sub.count("--outliers") && d.outliers) c.outliers = *d.outliers;
     if (!sub.count("--rotate") && d.rotate_deg) a.options.output.rotate_deg = *d.rotate_deg;
     if (!a.offset_text.empty()) a.options.output.offset = parse_offset(a.offset_text);
+    if (sub.count("--up-spin")) a.options.output.up_spin_deg = a.up_spin;
     a.options.validate();
     sim::SimulateResult r = sim::simulate_to_folder(layout, a.options, a.out_dir, input);
     std::printf("simulate: %zu %s, %zu rooms, %zu levels, %zu sensor stops, %.2f s -> %s\n",
-                r.points, a.options.output.format == "obj-mesh" ? "vertices" : "points", r.rooms,
-                r.levels, r.stops, r.seconds, r.cloud_path.c_str());
+                r.points, r.triangles > 0 ? "vertices" : "points", r.rooms, r.levels, r.stops,
+                r.seconds, r.cloud_path.c_str());
     return 0;
 }
 
@@ -86,8 +109,11 @@ void define_simulate(CLI::App& sub, Action& run) {
     sub.add_option("--layout", a->layout_path, "Layout JSON file (docs/layout-schema.md)");
     sub.add_flag("--random-apartment", a->random_apartment,
                  "Generate a random apartment (with --rooms, --seed)");
-    sub.add_option("--rooms", a->rooms, "Rooms of a random apartment besides the corridor")
-        ->check(CLI::Range(1, 12));
+    sub.add_option("--family", a->family, "Layout family drawn from --seed (see --list-families)");
+    sub.add_flag("--list-families", a->list_families, "List the layout families and exit");
+    sub.add_option("--rooms", a->rooms,
+                   "Rooms of a random apartment besides the corridor (1-12), or of a family")
+        ->check(CLI::Range(1, 24));
     sub.add_flag("--no-oblique", a->no_oblique,
                  "Random apartments: never cut a corner with a 45 degree wall");
     sub.add_flag("--list-presets", a->list_presets, "List the built-in scenes and exit");
@@ -116,7 +142,15 @@ void define_simulate(CLI::App& sub, Action& run) {
     sub.add_option("--offset", a->offset_text, "Add X,Y,Z metres to the output (after --rotate)");
     sub.add_option("--units", a->options.output.units, "Output units: m, cm, mm")
         ->capture_default_str();
-    sub.add_option("--up", a->options.output.up, "Output up axis: +z or +y")->capture_default_str();
+    sub.add_option("--up", a->options.output.up,
+                   "Output up: +z, -z, +x, -x, +y, -y or a vector X,Y,Z (a tilted frame)")
+        ->capture_default_str();
+    sub.add_option(
+        "--up-spin", a->up_spin,
+        "Degrees about the output up (default: 0 for an axis, from --seed for a vector)");
+    sub.add_option("--voxel-size", a->options.output.voxel_m,
+                   "Grid of --format voxels and coarse-mesh, metres")
+        ->capture_default_str();
     std::string formats;
     for (const auto& f : sim::output_formats()) formats += (formats.empty() ? "" : ", ") + f;
     sub.add_option("--format", a->options.output.format, "Output format: " + formats)

@@ -17,6 +17,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
+// m: no sensor stop under a lower ceiling (an attic's eaves), and every stop at least
+// kStopHeadroom below the ceiling.
+constexpr double kLowestStopCeiling = 1.5;
+constexpr double kStopHeadroom = 0.25;
+// Rooms up to 36 m^2 get 2-6 stops; a hall gets one per this many m^2 beyond.
+constexpr double kHallAreaPerStop = 10.0;
 
 std::uint64_t splitmix(std::uint64_t x) {
     x += 0x9e3779b97f4a7c15ULL;
@@ -56,7 +62,8 @@ std::vector<Vec2> room_stops(const Scene& scene, const SceneRoom& room, std::siz
             for (double y = box.min().y() + 0.1; y < box.max().y(); y += 0.2) {
                 Vec2 p(x, y);
                 if (!point_in_polygon(room.polygon, p) ||
-                    distance_to_polygon(room.polygon, p) < clearance)
+                    distance_to_polygon(room.polygon, p) < clearance ||
+                    room.ceiling_height_at(p) < kLowestStopCeiling)
                     continue;
                 bool blocked = std::any_of(obstacles.begin(), obstacles.end(), [&](const auto& o) {
                     return point_in_polygon(o, p) || distance_to_polygon(o, p) < 0.6 * clearance;
@@ -95,6 +102,7 @@ struct Frame {
 };
 
 struct FrameOut {
+    std::size_t stop = 0;
     std::vector<Vec3f> points;
     std::vector<Rgb8> colors;
     std::vector<std::uint32_t> triangles;  // kNoTriangle for strays and flying pixels
@@ -114,6 +122,8 @@ Rgb8 surface_color(const Triangle& t) {
             return {160, 110, 64};
         case SurfaceKind::kSlab:
             return {140, 140, 140};
+        case SurfaceKind::kStair:
+            return {176, 150, 120};
         case SurfaceKind::kFurniture: {
             static const Rgb8 kPalette[] = {{90, 110, 160},  {170, 80, 70},  {200, 170, 90},
                                             {100, 150, 110}, {130, 90, 140}, {90, 90, 90}};
@@ -149,6 +159,7 @@ public:
 #pragma omp parallel for schedule(dynamic) num_threads(threads)
         for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(frames_.size()); ++i) {
             std::mt19937_64 rng(stream_seed(options_.seed, salt, static_cast<std::uint64_t>(i)));
+            out[i].stop = frames_[i].stop;
             shoot(frames_[i], per_frame * frames_[i].density, rng, out[i]);
         }
         if (seen) {
@@ -162,6 +173,9 @@ public:
     }
 
     const std::vector<SensorStop>& stops() const { return stops_; }
+    Vec3 drifted_stop(std::size_t s) const {
+        return drift_[stops_[s].segment].apply(stops_[s].position);
+    }
     std::size_t segments() const { return drift_.size(); }
 
 private:
@@ -398,8 +412,13 @@ std::vector<SensorStop> plan_walk(const Scene& scene, const std::string& sensor,
         double h = is_tls(model) ? uniform(rng, 1.4, 1.6) : uniform(rng, 1.0, 1.6);
         return scene.level_floor_z[level] + h;
     };
-    auto add = [&](const Vec2& p, std::size_t level) {
-        stops.push_back({Vec3(p.x(), p.y(), height(level)), segment});
+    auto add = [&](const Vec2& p, std::size_t level, const SceneRoom* room) {
+        double z = height(level);
+        if (room) {
+            z = std::min(z,
+                         scene.level_floor_z[level] + room->ceiling_height_at(p) - kStopHeadroom);
+        }
+        stops.push_back({Vec3(p.x(), p.y(), z), segment});
     };
     // Depth-first through the doorways: every room entered starts a new walk segment.
     std::function<void(std::size_t)> visit = [&](std::size_t r) {
@@ -411,20 +430,25 @@ std::vector<SensorStop> plan_walk(const Scene& scene, const std::string& sensor,
                     room.polygon[(i + 1) % n].x() * room.polygon[i].y();
         }
         area = std::abs(area) / 2;
+        std::size_t most =
+            std::max<std::size_t>(6, static_cast<std::size_t>(area / kHallAreaPerStop));
         std::size_t count =
-            is_tls(model) ? (area > 30 ? 2 : 1)
-                          : std::clamp<std::size_t>(1 + static_cast<std::size_t>(area / 6), 2, 6);
-        for (const auto& p : room_stops(scene, room, count)) add(p, room.level);
+            is_tls(model)
+                ? (area > 30 ? std::max<std::size_t>(2, static_cast<std::size_t>(area / 80)) : 1)
+                : std::clamp<std::size_t>(1 + static_cast<std::size_t>(area / 6), 2, most);
+        for (const auto& p : room_stops(scene, room, count)) add(p, room.level, &room);
         for (const auto& door : scene.doors) {
             int other = door.room_left == static_cast<int>(r)    ? door.room_right
                         : door.room_right == static_cast<int>(r) ? door.room_left
                                                                  : -1;
-            if (other < 0 || visited[other]) continue;
+            if (other < 0 || visited[other] || !scene.rooms[other].scanned) continue;
             if (!is_tls(model)) {
                 double side = door.room_left == static_cast<int>(r) ? 1 : -1;
-                add(door.center + side * (0.5 * door.thickness + 0.3) * door.normal, door.level);
+                add(door.center + side * (0.5 * door.thickness + 0.3) * door.normal, door.level,
+                    nullptr);
                 ++segment;
-                add(door.center - side * (0.5 * door.thickness + 0.3) * door.normal, door.level);
+                add(door.center - side * (0.5 * door.thickness + 0.3) * door.normal, door.level,
+                    nullptr);
             } else {
                 ++segment;
             }
@@ -433,7 +457,7 @@ std::vector<SensorStop> plan_walk(const Scene& scene, const std::string& sensor,
         }
     };
     for (std::size_t r = 0; r < scene.rooms.size(); ++r) {
-        if (visited[r]) continue;
+        if (visited[r] || !scene.rooms[r].scanned) continue;
         visit(r);
         ++segment;
     }
@@ -495,6 +519,8 @@ CaptureResult capture_scene(const Scene& scene, const CaptureOptions& options) {
                 static_cast<double>(keep - kept)) {
                 cloud.positions.push_back(f.points[i]);
                 cloud.colors.push_back(f.colors[i]);
+                if (options.record_origins)
+                    result.point_origin.push_back(static_cast<std::uint32_t>(f.stop));
                 ++kept;
             }
         }
@@ -506,6 +532,11 @@ CaptureResult capture_scene(const Scene& scene, const CaptureOptions& options) {
                uniform(rng, box.min().z(), box.max().z()));
         cloud.positions.push_back(p.cast<float>());
         cloud.colors.push_back(Rgb8{128, 128, 128});
+        if (options.record_origins) result.point_origin.push_back(CaptureResult::kNoOrigin);
+    }
+    if (options.record_origins) {
+        for (std::size_t s = 0; s < capturer.stops().size(); ++s)
+            result.origins.push_back(capturer.drifted_stop(s));
     }
     result.rays = static_cast<std::size_t>(rays + pilot_rays);
     result.stops = capturer.stops();

@@ -17,6 +17,7 @@ struct CaptureOptions {
     double outliers = 0;          // share of points that are outliers (0 to 0.5)
     double window_returns = 0.3;  // chance that a ray leaving through a window returns from outside
     double density_variation = 0.3;  // 0: every frame equally dense; 1: frames from 0 to 2x
+    bool record_origins = false;     // fill CaptureResult::point_origin (meshing needs the rays)
     void validate() const;
 };
 
@@ -32,6 +33,12 @@ struct CaptureResult {
     std::vector<SensorStop> stops;
     std::size_t rays = 0;
     std::size_t segments = 0;
+    // With record_origins: per point the index into `origins` of the position it was seen from
+    // (kNoOrigin for the outliers spread over the building's box), and per stop that position as
+    // the drift moved it, in the frame of the points.
+    std::vector<std::uint32_t> point_origin;
+    std::vector<Vec3> origins;
+    static constexpr std::uint32_t kNoOrigin = 0xffffffffu;
 };
 
 // Sensor stops along a walk through every room and its doorways, 1.0 to 1.6 m above the floor.

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "floorscan/core/error.h"
+#include "floorscan/sim/layout_reader.h"
 
 namespace floorscan::sim {
 
@@ -43,117 +44,17 @@ const char* furniture_kind_name(FurnitureKind kind) {
     return "box";
 }
 
+using layout_json::index_path;
+using layout_json::Reader;
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Reads fields of one JSON object and reports problems with the object's path.
-class Reader {
-public:
-    Reader(const json& j, std::string source, std::string path)
-        : j_(j), source_(std::move(source)), path_(std::move(path)) {
-        if (!j_.is_object()) fail("expected an object");
-    }
-
-    [[noreturn]] void fail(const std::string& what, const std::string& key = "") const {
-        throw FormatError("sim", source_, key.empty() ? path_ : sub(key), what);
-    }
-    std::string sub(const std::string& key) const {
-        return path_.empty() ? key : path_ + "." + key;
-    }
-    bool has(const char* key) const { return j_.contains(key) && !j_.at(key).is_null(); }
-    const json& at(const char* key) const {
-        if (!has(key)) fail(std::string("missing field \"") + key + "\"");
-        return j_.at(key);
-    }
-
-    double number(const char* key) const {
-        const json& v = at(key);
-        if (!v.is_number()) fail("expected a number", key);
-        double d = v.get<double>();
-        if (!std::isfinite(d)) fail("expected a finite number", key);
-        return d;
-    }
-    double number(const char* key, double fallback) const {
-        return has(key) ? number(key) : fallback;
-    }
-    double positive(const char* key, double fallback) const {
-        double d = number(key, fallback);
-        if (!(d > 0)) fail("must be greater than 0", key);
-        return d;
-    }
-    std::string text(const char* key, const std::string& fallback) const {
-        if (!has(key)) return fallback;
-        if (!at(key).is_string()) fail("expected a string", key);
-        return at(key).get<std::string>();
-    }
-    bool flag(const char* key, bool fallback) const {
-        if (!has(key)) return fallback;
-        if (!at(key).is_boolean()) fail("expected true or false", key);
-        return at(key).get<bool>();
-    }
-    Vec2 point(const char* key) const { return point_at(at(key), sub(key)); }
-    Vec2 point_at(const json& v, const std::string& where) const {
-        if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
-            throw FormatError("sim", source_, where, "expected a point [x, y]");
-        }
-        return {v[0].get<double>(), v[1].get<double>()};
-    }
-    std::vector<Vec2> points(const char* key) const {
-        const json& v = at(key);
-        if (!v.is_array()) fail("expected an array of points [x, y]", key);
-        std::vector<Vec2> out;
-        for (std::size_t i = 0; i < v.size(); ++i) {
-            out.push_back(point_at(v[i], sub(key) + "[" + std::to_string(i) + "]"));
-        }
-        return out;
-    }
-    const json& array(const char* key) const {
-        static const json kEmpty = json::array();
-        if (!has(key)) return kEmpty;
-        if (!at(key).is_array()) fail("expected an array", key);
-        return at(key);
-    }
-    void only(std::initializer_list<const char*> keys) const {
-        for (const auto& item : j_.items()) {
-            const std::string& k = item.key();
-            if (std::none_of(keys.begin(), keys.end(), [&](const char* s) { return k == s; })) {
-                fail("unknown field \"" + k + "\"", k);
-            }
-        }
-    }
-    const std::string& path() const { return path_; }
-    const std::string& source() const { return source_; }
-
-private:
-    const json& j_;
-    std::string source_;
-    std::string path_;
-};
 
 std::string metres(double v) {
     std::ostringstream out;
     out << v << " m";
     return out.str();
-}
-
-std::string index_path(const std::string& base, const char* key, std::size_t i) {
-    return (base.empty() ? std::string(key) : base + "." + key) + "[" + std::to_string(i) + "]";
-}
-
-LayoutCeiling read_ceiling(const Reader& r) {
-    LayoutCeiling c;
-    if (r.has("height")) {
-        r.only({"height"});
-        c.low = c.high = r.positive("height", 2.5);
-        return c;
-    }
-    r.only({"low", "high", "rise_direction_deg"});
-    c.low = r.positive("low", 2.5);
-    c.high = r.positive("high", c.low);
-    c.rise_direction_deg = r.number("rise_direction_deg", 0);
-    if (c.high < c.low) r.fail("\"high\" must not be below \"low\"", "high");
-    return c;
 }
 
 FurnitureKind furniture_kind(const Reader& r) {
@@ -198,7 +99,7 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
                        std::size_t index, double default_floor) {
     Reader r(lj, source, where);
     r.only({"name", "floor_z", "ceiling_z", "slab_thickness", "walls", "rooms", "openings",
-            "furniture"});
+            "furniture", "stairs", "voids"});
     LayoutLevel level;
     level.name = r.text("name", index == 0 ? "Ground floor" : "Level " + std::to_string(index));
     level.floor_z = r.number("floor_z", default_floor);
@@ -221,7 +122,7 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
     const json& rooms = r.array("rooms");
     for (std::size_t i = 0; i < rooms.size(); ++i) {
         Reader rr(rooms[i], source, index_path(where, "rooms", i));
-        rr.only({"id", "name", "outline", "polygon", "ceiling"});
+        rr.only({"id", "name", "outline", "polygon", "ceiling", "scanned"});
         LayoutRoom room;
         room.id = rr.text("id", "r" + std::to_string(i));
         room.name = rr.text("name", "Room " + std::to_string(i + 1));
@@ -230,7 +131,9 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
         if (rr.has("outline")) room.outline = rr.points("outline");
         if (rr.has("polygon")) room.polygon = rr.points("polygon");
         if (rr.has("ceiling"))
-            room.ceiling = read_ceiling(Reader(rr.at("ceiling"), source, rr.sub("ceiling")));
+            room.ceiling =
+                layout_json::read_ceiling(Reader(rr.at("ceiling"), source, rr.sub("ceiling")));
+        room.scanned = rr.flag("scanned", true);
         level.rooms.push_back(room);
     }
     const json& openings = r.array("openings");
@@ -264,7 +167,8 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
     const json& furniture = r.array("furniture");
     for (std::size_t i = 0; i < furniture.size(); ++i) {
         Reader f(furniture[i], source, index_path(where, "furniture", i));
-        f.only({"type", "size", "center", "rotation_deg", "wall", "at", "side", "shelves"});
+        f.only({"type", "size", "center", "rotation_deg", "wall", "at", "side", "shelves",
+                "elevation"});
         LayoutFurniture item;
         item.kind = furniture_kind(f);
         item.size = default_size(item.kind);
@@ -288,8 +192,11 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
         }
         item.shelves = static_cast<int>(f.number("shelves", 4));
         if (item.shelves < 0 || item.shelves > 20) f.fail("expected 0 to 20", "shelves");
+        item.elevation = f.number("elevation", 0);
+        if (item.elevation < 0) f.fail("must not be negative", "elevation");
         level.furniture.push_back(item);
     }
+    layout_json::read_level_extras(r, level);
     return level;
 }
 
@@ -329,6 +236,15 @@ void check_simple_polygon(const std::vector<Vec2>& poly, const std::string& sour
             }
         }
     }
+}
+
+// Above the level's floor: the flat ceiling or the highest room ceiling (a default wall's height).
+double highest_ceiling(const LayoutLevel& level) {
+    double h = level.ceiling_z - level.floor_z;
+    for (const auto& room : level.rooms) {
+        if (room.ceiling) h = std::max(h, room.ceiling->top());
+    }
+    return h;
 }
 
 }  // namespace
@@ -388,9 +304,10 @@ void validate_layout(const Layout& layout, const std::string& source) {
                     }
                 }
             }
-            if (room.ceiling && level.floor_z + room.ceiling->high > level.ceiling_z + 3.0) {
+            // A double-height room reaches the ceiling of the storey above.
+            if (room.ceiling && level.floor_z + room.ceiling->high > level.ceiling_z + 6.0) {
                 throw FormatError("sim", source, rw + ".ceiling",
-                                  "more than 3 m above the level's ceiling_z");
+                                  "more than 6 m above the level's ceiling_z");
             }
         }
         std::map<std::string, std::vector<std::pair<double, double>>> spans;
@@ -412,7 +329,7 @@ void validate_layout(const Layout& layout, const std::string& source) {
             }
             if (w.height && o.top >= *w.height)
                 throw FormatError("sim", source, ow + ".top", "at or above the wall's height");
-            if (o.top >= level.ceiling_z - level.floor_z)
+            if (!w.height && o.top >= highest_ceiling(level))
                 throw FormatError("sim", source, ow + ".top", "at or above the ceiling");
             for (const auto& [a, b] : spans[o.wall]) {
                 if (o.at - o.width / 2 < b + 0.05 && o.at + o.width / 2 > a - 0.05) {
@@ -430,6 +347,7 @@ void validate_layout(const Layout& layout, const std::string& source) {
                                   "no wall \"" + f.wall + "\" on this level");
             }
         }
+        layout_json::validate_level_extras(layout, li, source);
     }
 }
 
@@ -501,15 +419,8 @@ json to_json(const Layout& layout) {
             json jr = {{"id", r.id}, {"name", r.name}};
             if (!r.outline.empty()) jr["outline"] = pts(r.outline);
             if (!r.polygon.empty()) jr["polygon"] = pts(r.polygon);
-            if (r.ceiling) {
-                if (r.ceiling->sloped()) {
-                    jr["ceiling"] = {{"low", r.ceiling->low},
-                                     {"high", r.ceiling->high},
-                                     {"rise_direction_deg", r.ceiling->rise_direction_deg}};
-                } else {
-                    jr["ceiling"] = {{"height", r.ceiling->low}};
-                }
-            }
+            if (r.ceiling) jr["ceiling"] = layout_json::ceiling_json(*r.ceiling);
+            if (!r.scanned) jr["scanned"] = false;
             rooms.push_back(jr);
         }
         for (const auto& o : level.openings) {
@@ -535,16 +446,19 @@ json to_json(const Layout& layout) {
                 jf["side"] = f.side > 0 ? "left" : "right";
             }
             if (f.kind == FurnitureKind::kShelf) jf["shelves"] = f.shelves;
+            if (f.elevation > 0) jf["elevation"] = f.elevation;
             furniture.push_back(jf);
         }
-        levels.push_back({{"name", level.name},
-                          {"floor_z", level.floor_z},
-                          {"ceiling_z", level.ceiling_z},
-                          {"slab_thickness", level.slab_thickness},
-                          {"walls", walls},
-                          {"rooms", rooms},
-                          {"openings", openings},
-                          {"furniture", furniture}});
+        json jl = {{"name", level.name},
+                   {"floor_z", level.floor_z},
+                   {"ceiling_z", level.ceiling_z},
+                   {"slab_thickness", level.slab_thickness},
+                   {"walls", walls},
+                   {"rooms", rooms},
+                   {"openings", openings},
+                   {"furniture", furniture}};
+        layout_json::level_extras_json(level, jl);
+        levels.push_back(jl);
     }
     json out = {{"schema", "floorscan.layout/1"}, {"name", layout.name}, {"levels", levels}};
     json capture = json::object();
@@ -577,6 +491,13 @@ void transform_layout(Layout& layout, double rotate_deg, const Vec2& shift) {
                 tf(f.center);
                 f.rotation_deg += rotate_deg;
             }
+        }
+        for (auto& st : level.stairs) {
+            tf(st.start);
+            st.direction_deg += rotate_deg;
+        }
+        for (auto& v : level.voids) {
+            for (auto& p : v) tf(p);
         }
     }
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -36,12 +37,22 @@ struct LayoutOpening {
 };
 
 // A ceiling over one room: flat at `low` when low == high, else a plane rising from `low` to
-// `high` across the room along `rise_direction_deg`.
+// `high` across the room along `rise_direction_deg`. A gable rises from `low` at both extremes
+// across that direction to `high` at the ridge halfway (an attic over knee walls); `cap` cuts
+// either shape flat at that height (an attic's collar ceiling).
 struct LayoutCeiling {
     double low = 2.5;  // m above the level floor
     double high = 2.5;
     double rise_direction_deg = 0;
+    bool gable = false;
+    std::optional<double> cap;  // m above the level floor, between low and high
     bool sloped() const { return high != low; }
+    double top() const { return cap ? std::min(*cap, high) : high; }
+    static LayoutCeiling flat(double height) {
+        LayoutCeiling c;
+        c.low = c.high = height;
+        return c;
+    }
 };
 
 struct LayoutRoom {
@@ -52,6 +63,9 @@ struct LayoutRoom {
     std::vector<Vec2> outline;
     std::vector<Vec2> polygon;
     std::optional<LayoutCeiling> ceiling;  // default: flat at the level's ceiling
+    // false: built (walls, ceiling) but never entered by the walk and not in gt.json, like the
+    // next room seen through an open door of a single-room scan.
+    bool scanned = true;
 };
 
 enum class FurnitureKind { kBox, kTable, kShelf, kCupboard, kSofa, kBed };
@@ -68,6 +82,21 @@ struct LayoutFurniture {
     double at = 0;            // m from the wall start to the furniture's centre
     double side = 1;          // +1: on the wall's left (CCW normal) side
     int shelves = 4;          // boards inside shelves
+    double elevation = 0;     // m from the floor to its underside (wall cupboards, soffits)
+};
+
+// A straight flight of stairs from its level's floor up to the next level's floor (or `rise`):
+// `steps` solid steps over a run of `length` from `start` (the middle of the bottom step's front
+// edge) along `direction_deg`. The next level's floor has a hole over it.
+struct LayoutStair {
+    std::string id;
+    Vec2 start = Vec2::Zero();
+    double direction_deg = 0;
+    double width = 1.0;                   // m
+    double length = 3.0;                  // m, horizontal run
+    int steps = 14;                       // risers
+    std::optional<double> rise;           // m; default: up to the next level's floor
+    std::vector<Vec2> footprint() const;  // counter-clockwise
 };
 
 struct LayoutLevel {
@@ -79,6 +108,10 @@ struct LayoutLevel {
     std::vector<LayoutRoom> rooms;
     std::vector<LayoutOpening> openings;
     std::vector<LayoutFurniture> furniture;
+    std::vector<LayoutStair> stairs;
+    // Convex holes in this level's floor slab (and in the ceilings of the level below them):
+    // stairwells beyond the stairs' own, the upper part of double-height spaces.
+    std::vector<std::vector<Vec2>> voids;
 };
 
 // Capture defaults carried by a layout (presets use them); command-line options override them.

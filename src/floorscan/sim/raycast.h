@@ -10,7 +10,15 @@ namespace floorscan::sim {
 using Vec3 = Eigen::Vector3d;
 
 // What a surface is, for colours and for the simulator's bookkeeping.
-enum class SurfaceKind : std::uint8_t { kWall, kFloor, kCeiling, kFurniture, kDoorLeaf, kSlab };
+enum class SurfaceKind : std::uint8_t {
+    kWall,
+    kFloor,
+    kCeiling,
+    kFurniture,
+    kDoorLeaf,
+    kSlab,
+    kStair
+};
 
 struct Triangle {
     Vec3 a, b, c;

@@ -5,13 +5,25 @@
 #include <map>
 
 #include "floorscan/core/error.h"
+#include "floorscan/sim/scene_mesh.h"
 
 namespace floorscan::sim {
+
+double wall_height(const LayoutLevel& level, const LayoutWall& wall) {
+    if (wall.height) return *wall.height;
+    double h = level.ceiling_z - level.floor_z;
+    for (const auto& room : level.rooms) {
+        if (room.ceiling) h = std::max(h, room.ceiling->top());
+    }
+    return h;
+}
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kOnLine = 1e-6;
+// m above the floor: furniture hung higher (soffits, bulkheads) does not keep the walk away.
+constexpr double kHeadHeight = 1.7;
 
 Vec2 perp(const Vec2& v) { return {-v.y(), v.x()}; }
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -146,15 +158,6 @@ private:
     Scene& scene_;
 };
 
-double wall_height(const LayoutLevel& level, const LayoutWall& wall) {
-    if (wall.height) return *wall.height;
-    double h = level.ceiling_z - level.floor_z;
-    for (const auto& room : level.rooms) {
-        if (room.ceiling) h = std::max(h, room.ceiling->high);
-    }
-    return h;
-}
-
 std::vector<WallFrame> wall_frames(const LayoutLevel& level) {
     std::vector<WallFrame> frames;
     for (std::size_t i = 0; i < level.walls.size(); ++i) {
@@ -239,62 +242,25 @@ double SceneRoom::ceiling_height_at(const Vec2& p) const {
     double a = ceiling.rise_direction_deg * kPi / 180.0;
     Vec2 d(std::cos(a), std::sin(a));
     double f = std::clamp((p - rise_origin).dot(d) / rise_span, 0.0, 1.0);
-    return ceiling.low + (ceiling.high - ceiling.low) * f;
+    if (ceiling.gable) f = 1 - std::abs(2 * f - 1);
+    double h = ceiling.low + (ceiling.high - ceiling.low) * f;
+    return ceiling.cap ? std::min(h, *ceiling.cap) : h;
 }
 
-bool point_in_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-    bool inside = false;
-    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-        const Vec2& a = poly[i];
-        const Vec2& b = poly[j];
-        if ((a.y() > p.y()) != (b.y() > p.y()) &&
-            p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-            inside = !inside;
-        }
+std::vector<double> SceneRoom::ceiling_kinks() const {
+    if (!ceiling.sloped()) return {};
+    double a = ceiling.rise_direction_deg * kPi / 180.0;
+    double lo = rise_origin.dot(Vec2(std::cos(a), std::sin(a)));
+    std::vector<double> fractions;
+    if (ceiling.gable) fractions.push_back(0.5);
+    if (ceiling.cap) {
+        double f = (*ceiling.cap - ceiling.low) / (ceiling.high - ceiling.low);
+        fractions.push_back(ceiling.gable ? f / 2 : f);
+        if (ceiling.gable) fractions.push_back(1 - f / 2);
     }
-    return inside;
-}
-
-std::vector<std::array<std::size_t, 3>> triangulate_polygon(const std::vector<Vec2>& polygon) {
-    std::vector<std::array<std::size_t, 3>> out;
-    std::vector<std::size_t> idx(polygon.size());
-    for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = i;
-    if (signed_area(polygon) < 0) std::reverse(idx.begin(), idx.end());
-    std::size_t guard = 0;
-    while (idx.size() > 3 && guard++ < 10 * polygon.size() * polygon.size()) {
-        bool clipped = false;
-        for (std::size_t k = 0, n = idx.size(); k < n; ++k) {
-            std::size_t ia = idx[(k + n - 1) % n], ib = idx[k], ic = idx[(k + 1) % n];
-            const Vec2 &a = polygon[ia], &b = polygon[ib], &c = polygon[ic];
-            double turn = cross2(b - a, c - b);
-            if (turn <= 1e-14) {
-                if (std::abs(turn) <= 1e-14 && (c - a).norm() > 0) {
-                    idx.erase(idx.begin() + k);  // collinear corner: drop it
-                    clipped = true;
-                    break;
-                }
-                continue;
-            }
-            bool ear = true;
-            for (std::size_t m : idx) {
-                if (m == ia || m == ib || m == ic) continue;
-                const Vec2& p = polygon[m];
-                if (cross2(b - a, p - a) >= -1e-14 && cross2(c - b, p - b) >= -1e-14 &&
-                    cross2(a - c, p - c) >= -1e-14) {
-                    ear = false;
-                    break;
-                }
-            }
-            if (!ear) continue;
-            out.push_back({ia, ib, ic});
-            idx.erase(idx.begin() + k);
-            clipped = true;
-            break;
-        }
-        if (!clipped) break;
-    }
-    if (idx.size() == 3) out.push_back({idx[0], idx[1], idx[2]});
-    return out;
+    std::vector<double> cuts;
+    for (double f : fractions) cuts.push_back(lo + f * rise_span);
+    return cuts;
 }
 
 std::vector<Vec2> interior_polygon(const LayoutLevel& level, const std::vector<Vec2>& outline_in,
@@ -346,149 +312,222 @@ std::vector<Vec2> interior_polygon(const LayoutLevel& level, const std::vector<V
     return poly;
 }
 
-Scene build_scene(const Layout& layout) {
-    Scene scene;
-    Builder b(scene);
-    std::uint32_t furniture_id = 0;
-    for (std::size_t li = 0; li < layout.levels.size(); ++li) {
-        const LayoutLevel& level = layout.levels[li];
-        std::string where = "levels[" + std::to_string(li) + "]";
-        double z0 = level.floor_z;
-        scene.level_floor_z.push_back(z0);
-        auto frames = wall_frames(level);
-        std::map<std::string, std::size_t> wall_index;
-        for (std::size_t i = 0; i < level.walls.size(); ++i) wall_index[level.walls[i].id] = i;
+namespace {
 
-        Eigen::AlignedBox2d extent;
-        std::vector<std::vector<Vec2>> leaves;
-        for (std::size_t wi = 0; wi < frames.size(); ++wi) {
-            const WallFrame& f = frames[wi];
-            std::vector<std::pair<double, double>> gaps;
-            std::vector<const LayoutOpening*> cut;
-            for (const auto& o : level.openings) {
-                if (o.wall == level.walls[wi].id) cut.push_back(&o);
-            }
-            std::sort(cut.begin(), cut.end(), [](auto* a, auto* c) { return a->at < c->at; });
-            auto id = static_cast<std::uint32_t>(wi);
-            double u_left = f.left0, u_right = f.right0;
-            for (const LayoutOpening* o : cut) {
-                double a = o->at - o->width / 2, c = o->at + o->width / 2;
-                b.add_prism({f.left(u_left), f.right(u_right), f.right(a), f.left(a)}, z0,
-                            z0 + f.height, SurfaceKind::kWall, id);
-                std::vector<Vec2> gap{f.left(a), f.right(a), f.right(c), f.left(c)};
-                b.add_prism(gap, z0, z0 + o->bottom, SurfaceKind::kWall, id);
-                b.add_prism(gap, z0 + o->top, z0 + f.height, SurfaceKind::kWall, id);
-                u_left = u_right = c;
-                if (o->kind == OpeningKind::kDoor) {
-                    double s = o->leaf_side;
-                    double leaf = std::min(0.04, f.thickness - 0.03);
-                    auto door_id = static_cast<std::uint32_t>(&*o - level.openings.data());
-                    if (o->open) {
-                        double reach = o->width - 0.01;
-                        Vec2 hinge = f.at(a, s * 0.5 * f.thickness);
-                        Vec2 centre = hinge + (0.02) * f.dir + s * (reach / 2) * f.normal;
-                        b.add_box(centre, f.dir, 0.02, reach / 2, z0 + 0.01, z0 + o->top - 0.005,
-                                  SurfaceKind::kDoorLeaf, door_id);
-                        leaves.push_back({centre - 0.02 * f.dir - reach / 2 * f.normal,
-                                          centre + 0.02 * f.dir - reach / 2 * f.normal,
-                                          centre + 0.02 * f.dir + reach / 2 * f.normal,
-                                          centre - 0.02 * f.dir + reach / 2 * f.normal});
-                    } else {
-                        double v = s * (0.5 * f.thickness - 0.02 - leaf / 2);
-                        b.add_box(f.at(o->at, v), f.dir, o->width / 2 - 0.003, leaf / 2, z0 + 0.01,
-                                  z0 + o->top - 0.005, SurfaceKind::kDoorLeaf, door_id);
-                    }
-                }
-                if (o->kind != OpeningKind::kWindow) {
-                    SceneDoor door;
-                    door.level = li;
-                    door.center = f.at(o->at, 0);
-                    door.normal = f.normal;
-                    door.width = o->width;
-                    door.thickness = f.thickness;
-                    // Closed doors cannot be walked through; they stay out of the walk.
-                    if (o->kind == OpeningKind::kOpening || o->open) scene.doors.push_back(door);
-                }
-            }
-            b.add_prism({f.left(u_left), f.right(u_right), f.right(f.right1), f.left(f.left1)}, z0,
-                        z0 + f.height, SurfaceKind::kWall, id);
-            for (double u : {f.left0, f.left1}) extent.extend(f.left(u));
-            for (double u : {f.right0, f.right1}) extent.extend(f.right(u));
-        }
+// What building one level needs besides the layout.
+struct LevelBuild {
+    const Layout& layout;
+    std::size_t li;
+    const LayoutLevel& level;
+    std::vector<WallFrame> frames;
+    Eigen::AlignedBox2d extent;
+    std::vector<std::vector<Vec2>> obstacles;  // walk keeps away: door leaves, furniture, stairs
+};
 
-        // The floor under the whole level (rays through doorways meet it too); upper levels stand
-        // on a slab whose underside is hidden above the lower level's ceilings.
-        std::vector<Vec2> slab{extent.min(), Vec2(extent.max().x(), extent.min().y()), extent.max(),
-                               Vec2(extent.min().x(), extent.max().y())};
-        if (li == 0) {
-            for (const auto& t : triangulate_polygon(slab)) {
-                b.add_triangle(Vec3(slab[t[0]].x(), slab[t[0]].y(), z0),
-                               Vec3(slab[t[1]].x(), slab[t[1]].y(), z0),
-                               Vec3(slab[t[2]].x(), slab[t[2]].y(), z0), SurfaceKind::kFloor, 0);
-            }
-        } else {
-            b.add_prism(slab, z0 - level.slab_thickness, z0, SurfaceKind::kSlab,
-                        static_cast<std::uint32_t>(li));
-        }
-
-        for (std::size_t ri = 0; ri < level.rooms.size(); ++ri) {
-            const LayoutRoom& lr = level.rooms[ri];
-            SceneRoom room;
-            room.id = lr.id;
-            room.name = lr.name;
-            room.level = li;
-            room.polygon =
-                lr.outline.empty()
-                    ? lr.polygon
-                    : interior_polygon(level, lr.outline, "layout",
-                                       where + ".rooms[" + std::to_string(ri) + "].outline");
-            if (signed_area(room.polygon) < 0)
-                std::reverse(room.polygon.begin(), room.polygon.end());
-            double flat = level.ceiling_z - level.floor_z;
-            room.ceiling = lr.ceiling ? *lr.ceiling : LayoutCeiling{flat, flat, 0};
-            if (room.ceiling.sloped()) {
-                double a = room.ceiling.rise_direction_deg * kPi / 180.0;
-                Vec2 d(std::cos(a), std::sin(a));
-                double lo = 1e300, hi = -1e300;
-                for (const auto& p : room.polygon) {
-                    double s = p.dot(d);
-                    if (s < lo) lo = s, room.rise_origin = p;
-                    hi = std::max(hi, s);
-                }
-                room.rise_span = std::max(hi - lo, 1e-6);
-            }
-            auto room_id = static_cast<std::uint32_t>(scene.rooms.size());
-            for (const auto& t : triangulate_polygon(room.polygon)) {
-                Vec3 v[3];
-                for (int k = 0; k < 3; ++k) {
-                    const Vec2& p = room.polygon[t[k]];
-                    v[k] = Vec3(p.x(), p.y(), z0 + room.ceiling_height_at(p));
-                }
-                b.add_triangle(v[0], v[1], v[2], SurfaceKind::kCeiling, room_id);
-            }
-            scene.rooms.push_back(std::move(room));
-        }
-
-        std::vector<std::vector<Vec2>> obstacles = leaves;
-        for (const auto& f : level.furniture) {
-            Vec2 center = f.center;
-            double angle = f.rotation_deg * kPi / 180.0;
-            if (!f.wall.empty()) {
-                const WallFrame& w = frames[wall_index.at(f.wall)];
-                Vec2 n = f.side * w.normal;
-                center = w.at(f.at, f.side * 0.5 * w.thickness) + n * (f.size.y() / 2 + 0.005);
-                Vec2 back = -n;
-                angle = std::atan2(-back.x(), back.y());
-            }
-            furniture_parts(b, f, center, angle, z0, furniture_id++);
-            Vec2 ax(std::cos(angle), std::sin(angle));
-            Vec2 ay = perp(ax);
-            double hx = f.size.x() / 2, hy = f.size.y() / 2;
-            obstacles.push_back({center - hx * ax - hy * ay, center + hx * ax - hy * ay,
-                                 center + hx * ax + hy * ay, center - hx * ax + hy * ay});
-        }
-        scene.obstacles.push_back(std::move(obstacles));
+void add_door_leaf(Builder& b, LevelBuild& c, const WallFrame& f, const LayoutOpening& o,
+                   double a) {
+    double z0 = c.level.floor_z;
+    double s = o.leaf_side;
+    double leaf = std::min(0.04, f.thickness - 0.03);
+    auto door_id = static_cast<std::uint32_t>(&o - c.level.openings.data());
+    if (o.open) {
+        double reach = o.width - 0.01;
+        Vec2 hinge = f.at(a, s * 0.5 * f.thickness);
+        Vec2 centre = hinge + (0.02) * f.dir + s * (reach / 2) * f.normal;
+        b.add_box(centre, f.dir, 0.02, reach / 2, z0 + 0.01, z0 + o.top - 0.005,
+                  SurfaceKind::kDoorLeaf, door_id);
+        c.obstacles.push_back({centre - 0.02 * f.dir - reach / 2 * f.normal,
+                               centre + 0.02 * f.dir - reach / 2 * f.normal,
+                               centre + 0.02 * f.dir + reach / 2 * f.normal,
+                               centre - 0.02 * f.dir + reach / 2 * f.normal});
+    } else {
+        double v = s * (0.5 * f.thickness - 0.02 - leaf / 2);
+        b.add_box(f.at(o.at, v), f.dir, o.width / 2 - 0.003, leaf / 2, z0 + 0.01,
+                  z0 + o.top - 0.005, SurfaceKind::kDoorLeaf, door_id);
     }
+}
+
+// Wall pieces beside, below and above every opening; door leaves; walkable doorways.
+void build_walls(Builder& b, Scene& scene, LevelBuild& c) {
+    const LayoutLevel& level = c.level;
+    double z0 = level.floor_z;
+    for (std::size_t wi = 0; wi < c.frames.size(); ++wi) {
+        const WallFrame& f = c.frames[wi];
+        std::vector<const LayoutOpening*> cut;
+        for (const auto& o : level.openings) {
+            if (o.wall == level.walls[wi].id) cut.push_back(&o);
+        }
+        std::sort(cut.begin(), cut.end(), [](auto* a, auto* e) { return a->at < e->at; });
+        auto id = static_cast<std::uint32_t>(wi);
+        double u_left = f.left0, u_right = f.right0;
+        for (const LayoutOpening* o : cut) {
+            double a = o->at - o->width / 2, e = o->at + o->width / 2;
+            b.add_prism({f.left(u_left), f.right(u_right), f.right(a), f.left(a)}, z0,
+                        z0 + f.height, SurfaceKind::kWall, id);
+            std::vector<Vec2> gap{f.left(a), f.right(a), f.right(e), f.left(e)};
+            b.add_prism(gap, z0, z0 + o->bottom, SurfaceKind::kWall, id);
+            b.add_prism(gap, z0 + o->top, z0 + f.height, SurfaceKind::kWall, id);
+            u_left = u_right = e;
+            if (o->kind == OpeningKind::kDoor) add_door_leaf(b, c, f, *o, a);
+            // Closed doors cannot be walked through; they stay out of the walk.
+            if (o->kind == OpeningKind::kOpening || (o->kind == OpeningKind::kDoor && o->open)) {
+                SceneDoor door;
+                door.level = c.li;
+                door.center = f.at(o->at, 0);
+                door.normal = f.normal;
+                door.width = o->width;
+                door.thickness = f.thickness;
+                scene.doors.push_back(door);
+            }
+        }
+        b.add_prism({f.left(u_left), f.right(u_right), f.right(f.right1), f.left(f.left1)}, z0,
+                    z0 + f.height, SurfaceKind::kWall, id);
+        for (double u : {f.left0, f.left1}) c.extent.extend(f.left(u));
+        for (double u : {f.right0, f.right1}) c.extent.extend(f.right(u));
+    }
+}
+
+// The floor under the whole level (rays through doorways meet it too); upper levels stand on a
+// slab whose underside is hidden above the lower level's ceilings, cut where stairs come up and
+// over double-height spaces.
+void build_floor(Builder& b, LevelBuild& c) {
+    const Eigen::AlignedBox2d& e = c.extent;
+    std::vector<Vec2> slab{e.min(), Vec2(e.max().x(), e.min().y()), e.max(),
+                           Vec2(e.min().x(), e.max().y())};
+    double z0 = c.level.floor_z;
+    auto v3 = [](const Vec2& p, double z) { return Vec3(p.x(), p.y(), z); };
+    if (c.li == 0) {
+        for (const auto& t : triangulate_polygon(slab))
+            b.add_triangle(v3(slab[t[0]], z0), v3(slab[t[1]], z0), v3(slab[t[2]], z0),
+                           SurfaceKind::kFloor, 0);
+        return;
+    }
+    auto holes = floor_holes(c.layout, c.li);
+    auto id = static_cast<std::uint32_t>(c.li);
+    double z1 = z0 - c.level.slab_thickness;
+    if (holes.empty()) {
+        b.add_prism(slab, z1, z0, SurfaceKind::kSlab, id);
+        return;
+    }
+    for (const auto& t : region_triangles(slab, holes, Vec2::UnitX(), {})) {
+        b.add_triangle(v3(t[0], z0), v3(t[1], z0), v3(t[2], z0), SurfaceKind::kSlab, id);
+        b.add_triangle(v3(t[0], z1), v3(t[1], z1), v3(t[2], z1), SurfaceKind::kSlab, id);
+    }
+    holes.push_back(slab);
+    for (const auto& ring : holes) {
+        for (std::size_t i = 0, n = ring.size(); i < n; ++i) {
+            const Vec2& p = ring[i];
+            const Vec2& q = ring[(i + 1) % n];
+            b.add_triangle(v3(p, z1), v3(q, z1), v3(q, z0), SurfaceKind::kSlab, id);
+            b.add_triangle(v3(p, z1), v3(q, z0), v3(p, z0), SurfaceKind::kSlab, id);
+        }
+    }
+    c.obstacles.insert(c.obstacles.end(), holes.begin(), holes.end() - 1);
+}
+
+SceneRoom scene_room(const LevelBuild& c, std::size_t ri) {
+    const LayoutLevel& level = c.level;
+    const LayoutRoom& lr = level.rooms[ri];
+    SceneRoom room;
+    room.id = lr.id;
+    room.name = lr.name;
+    room.level = c.li;
+    room.scanned = lr.scanned;
+    std::string where = "levels[" + std::to_string(c.li) + "].rooms[" + std::to_string(ri) + "]";
+    room.polygon = lr.outline.empty()
+                       ? lr.polygon
+                       : interior_polygon(level, lr.outline, "layout", where + ".outline");
+    if (signed_area(room.polygon) < 0) std::reverse(room.polygon.begin(), room.polygon.end());
+    double flat = level.ceiling_z - level.floor_z;
+    room.ceiling = lr.ceiling ? *lr.ceiling : LayoutCeiling::flat(flat);
+    if (room.ceiling.sloped()) {
+        double a = room.ceiling.rise_direction_deg * kPi / 180.0;
+        Vec2 d(std::cos(a), std::sin(a));
+        double lo = 1e300, hi = -1e300;
+        for (const auto& p : room.polygon) {
+            double s = p.dot(d);
+            if (s < lo) lo = s, room.rise_origin = p;
+            hi = std::max(hi, s);
+        }
+        room.rise_span = std::max(hi - lo, 1e-6);
+    }
+    return room;
+}
+
+// Room ceilings at their (flat, sloped or gabled) height, cut where the level above has holes
+// that reach down to them.
+void build_rooms(Builder& b, Scene& scene, const LevelBuild& c) {
+    double z0 = c.level.floor_z;
+    bool above = c.li + 1 < c.layout.levels.size();
+    auto holes = above ? floor_holes(c.layout, c.li + 1) : std::vector<std::vector<Vec2>>{};
+    for (std::size_t ri = 0; ri < c.level.rooms.size(); ++ri) {
+        SceneRoom room = scene_room(c, ri);
+        auto room_id = static_cast<std::uint32_t>(scene.rooms.size());
+        bool cut =
+            !holes.empty() && z0 + room.ceiling.top() < c.layout.levels[c.li + 1].floor_z - 1e-6;
+        auto kinks = room.ceiling_kinks();
+        auto lift = [&](const Vec2& p) {
+            return Vec3(p.x(), p.y(), z0 + room.ceiling_height_at(p));
+        };
+        if (!cut && kinks.empty()) {
+            for (const auto& t : triangulate_polygon(room.polygon))
+                b.add_triangle(lift(room.polygon[t[0]]), lift(room.polygon[t[1]]),
+                               lift(room.polygon[t[2]]), SurfaceKind::kCeiling, room_id);
+        } else {
+            double a = room.ceiling.rise_direction_deg * kPi / 180.0;
+            Vec2 d(std::cos(a), std::sin(a));
+            for (const auto& t :
+                 region_triangles(room.polygon, cut ? holes : decltype(holes){}, d, kinks))
+                b.add_triangle(lift(t[0]), lift(t[1]), lift(t[2]), SurfaceKind::kCeiling, room_id);
+        }
+        scene.rooms.push_back(std::move(room));
+    }
+}
+
+void build_furniture(Builder& b, LevelBuild& c, std::uint32_t& furniture_id) {
+    double z0 = c.level.floor_z;
+    std::map<std::string, std::size_t> wall_index;
+    for (std::size_t i = 0; i < c.level.walls.size(); ++i) wall_index[c.level.walls[i].id] = i;
+    for (const auto& f : c.level.furniture) {
+        Vec2 center = f.center;
+        double angle = f.rotation_deg * kPi / 180.0;
+        if (!f.wall.empty()) {
+            const WallFrame& w = c.frames[wall_index.at(f.wall)];
+            Vec2 n = f.side * w.normal;
+            center = w.at(f.at, f.side * 0.5 * w.thickness) + n * (f.size.y() / 2 + 0.005);
+            Vec2 back = -n;
+            angle = std::atan2(-back.x(), back.y());
+        }
+        furniture_parts(b, f, center, angle, z0 + f.elevation, furniture_id++);
+        // Things hung above head height (soffits, bulkheads) leave the floor free.
+        if (f.elevation > kHeadHeight) continue;
+        Vec2 ax(std::cos(angle), std::sin(angle));
+        Vec2 ay = perp(ax);
+        double hx = f.size.x() / 2, hy = f.size.y() / 2;
+        c.obstacles.push_back({center - hx * ax - hy * ay, center + hx * ax - hy * ay,
+                               center + hx * ax + hy * ay, center - hx * ax + hy * ay});
+    }
+}
+
+// Solid steps, each a box from the floor to its tread.
+void build_stairs(Builder& b, LevelBuild& c) {
+    double z0 = c.level.floor_z;
+    for (std::size_t si = 0; si < c.level.stairs.size(); ++si) {
+        const LayoutStair& st = c.level.stairs[si];
+        double rise = st.rise ? *st.rise : c.layout.levels[c.li + 1].floor_z - z0;
+        double a = st.direction_deg * kPi / 180.0;
+        Vec2 d(std::cos(a), std::sin(a));
+        double tread = st.length / st.steps;
+        for (int k = 0; k < st.steps; ++k) {
+            Vec2 centre = st.start + (k + 0.5) * tread * d;
+            b.add_box(centre, d, tread / 2, st.width / 2, z0, z0 + (k + 1) * rise / st.steps,
+                      SurfaceKind::kStair, static_cast<std::uint32_t>(si));
+        }
+        c.obstacles.push_back(st.footprint());
+    }
+}
+
+void link_doors(Scene& scene) {
     for (auto& door : scene.doors) {
         double reach = 0.5 * door.thickness + 0.25;
         for (std::size_t r = 0; r < scene.rooms.size(); ++r) {
@@ -499,78 +538,27 @@ Scene build_scene(const Layout& layout) {
                 door.room_right = static_cast<int>(r);
         }
     }
-    scene.bvh = Bvh(scene.triangles);
-    return scene;
 }
 
-model::FloorPlan ground_truth(const Layout& layout, const Scene& scene) {
-    model::FloorPlan plan;
-    plan.schema = "floorscan.gt/1";
+}  // namespace
+
+Scene build_scene(const Layout& layout) {
+    Scene scene;
+    Builder b(scene);
+    std::uint32_t furniture_id = 0;
     for (std::size_t li = 0; li < layout.levels.size(); ++li) {
-        const LayoutLevel& level = layout.levels[li];
-        model::Level out;
-        out.name = level.name;
-        out.floor_z = level.floor_z;
-        out.ceiling_z = level.ceiling_z;
-        for (const auto& room : scene.rooms) {
-            if (room.level != li) continue;
-            model::Room r;
-            r.id = room.id;
-            r.name = room.name;
-            r.polygon = room.polygon;
-            model::finish_room_geometry(r);
-            r.ceiling_min_m = room.ceiling.low;
-            r.ceiling_max_m = room.ceiling.high;
-            r.ceiling_height_m = room.ceiling.low;
-            if (room.ceiling.sloped()) {
-                // Median over the floor area, from a 2 cm grid.
-                Eigen::AlignedBox2d box;
-                for (const auto& p : room.polygon) box.extend(p);
-                std::vector<double> heights;
-                for (double x = box.min().x() + 0.01; x < box.max().x(); x += 0.02) {
-                    for (double y = box.min().y() + 0.01; y < box.max().y(); y += 0.02) {
-                        if (point_in_polygon(room.polygon, {x, y}))
-                            heights.push_back(room.ceiling_height_at({x, y}));
-                    }
-                }
-                if (!heights.empty()) {
-                    std::nth_element(heights.begin(), heights.begin() + heights.size() / 2,
-                                     heights.end());
-                    r.ceiling_height_m = heights[heights.size() / 2];
-                }
-            }
-            out.rooms.push_back(std::move(r));
-        }
-        for (const auto& w : level.walls) {
-            model::Wall wall;
-            wall.id = w.id;
-            wall.start = w.start;
-            wall.end = w.end;
-            wall.thickness_m = w.thickness;
-            wall.height_m = wall_height(level, w);
-            wall.observed_fraction = 1.0;
-            out.walls.push_back(wall);
-        }
-        for (const auto& o : level.openings) {
-            const LayoutWall* w = nullptr;
-            for (const auto& c : level.walls) {
-                if (c.id == o.wall) w = &c;
-            }
-            model::Opening op;
-            op.id = o.id;
-            op.type = o.kind == OpeningKind::kDoor     ? model::OpeningType::kDoor
-                      : o.kind == OpeningKind::kWindow ? model::OpeningType::kWindow
-                                                       : model::OpeningType::kOpening;
-            op.wall = o.wall;
-            op.center = w->start + o.at * (w->end - w->start).normalized();
-            op.width_m = o.width;
-            op.bottom_m = o.bottom;
-            op.top_m = o.top;
-            out.openings.push_back(op);
-        }
-        plan.levels.push_back(std::move(out));
+        LevelBuild c{layout, li, layout.levels[li], wall_frames(layout.levels[li]), {}, {}};
+        scene.level_floor_z.push_back(c.level.floor_z);
+        build_walls(b, scene, c);
+        build_floor(b, c);
+        build_rooms(b, scene, c);
+        build_furniture(b, c, furniture_id);
+        build_stairs(b, c);
+        scene.obstacles.push_back(std::move(c.obstacles));
     }
-    return plan;
+    link_doors(scene);
+    scene.bvh = Bvh(scene.triangles);
+    return scene;
 }
 
 }  // namespace floorscan::sim

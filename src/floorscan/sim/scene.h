@@ -18,7 +18,10 @@ struct SceneRoom {
     LayoutCeiling ceiling;            // heights above the level floor
     Vec2 rise_origin = Vec2::Zero();  // sloped ceilings: where the height is `low`
     double rise_span = 1;             // distance along the rise direction from low to high
+    bool scanned = true;              // false: never entered by the walk, not in gt.json
     double ceiling_height_at(const Vec2& p) const;  // above the level floor
+    // Where the ceiling bends (gable ridge, cap edges), as offsets along the rise direction.
+    std::vector<double> ceiling_kinks() const;
 };
 
 // A doorway the capture walks through.
@@ -45,6 +48,9 @@ struct Scene {
 };
 
 Scene build_scene(const Layout& layout);
+
+// A wall's height above its level's floor: its own, else the level's highest ceiling.
+double wall_height(const LayoutLevel& level, const LayoutWall& wall);
 
 // The exact plan of the layout in the model of floor_plan.h (schema "floorscan.gt/1"), in the
 // layout's world frame; the caller fills `frame` and `input`.

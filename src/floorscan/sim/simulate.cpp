@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 
@@ -12,6 +13,7 @@
 #include "floorscan/core/timing.h"
 #include "floorscan/io/text_writers.h"
 #include "floorscan/io/writers.h"
+#include "floorscan/sim/coarse.h"
 #include "floorscan/sim/scene.h"
 
 namespace floorscan::sim {
@@ -25,26 +27,47 @@ double unit_scale(const std::string& units) {
     return 1.0;
 }
 
-Eigen::Matrix3d up_matrix(const std::string& up) {
-    Eigen::Matrix3d u = Eigen::Matrix3d::Identity();
-    if (up == "+y") u << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // (x, y, z) -> (x, z, -y)
-    return u;
-}
-
 Eigen::Matrix3d rotation_z(double deg) {
     return Eigen::AngleAxisd(deg * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+// The file's up as a unit vector: an axis name or "X,Y,Z". False when it is neither.
+bool parse_up(const std::string& up, Eigen::Vector3d* v) {
+    static const std::pair<const char*, Eigen::Vector3d> kAxes[] = {
+        {"+x", Eigen::Vector3d::UnitX()}, {"-x", -Eigen::Vector3d::UnitX()},
+        {"+y", Eigen::Vector3d::UnitY()}, {"-y", -Eigen::Vector3d::UnitY()},
+        {"+z", Eigen::Vector3d::UnitZ()}, {"-z", -Eigen::Vector3d::UnitZ()}};
+    for (const auto& [name, axis] : kAxes) {
+        if (up == name) {
+            *v = axis;
+            return true;
+        }
+    }
+    double x = 0, y = 0, z = 0;
+    char extra = 0;
+    if (std::sscanf(up.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &extra) != 3) return false;
+    *v = Eigen::Vector3d(x, y, z);
+    if (!v->allFinite() || v->norm() < 1e-9) return false;
+    v->normalize();
+    return true;
+}
+
+bool is_axis_name(const std::string& up) { return up.size() == 2; }
+
+bool mesh_format(const std::string& f) {
+    return f == "obj-mesh" || f == "coarse-mesh" || f == "coarse-mesh-obj";
 }
 }  // namespace
 
 std::vector<std::string> output_formats() {
-    return {"ply", "ply-ascii", "pcd", "pcd-ascii", "pcd-compressed",
-            "xyz", "csv",       "las", "obj-mesh"};
+    return {"ply", "ply-ascii", "pcd",    "pcd-ascii",   "pcd-compressed",  "xyz",
+            "csv", "las",       "voxels", "coarse-mesh", "coarse-mesh-obj", "obj-mesh"};
 }
 
 std::string format_extension(const std::string& format) {
-    if (format.rfind("ply", 0) == 0) return "ply";
+    if (format.rfind("ply", 0) == 0 || format == "voxels" || format == "coarse-mesh") return "ply";
     if (format.rfind("pcd", 0) == 0) return "pcd";
-    if (format == "obj-mesh") return "obj";
+    if (format == "obj-mesh" || format == "coarse-mesh-obj") return "obj";
     return format;
 }
 
@@ -58,12 +81,19 @@ void OutputOptions::validate() const {
     }
     if (units != "m" && units != "cm" && units != "mm")
         throw UsageError("sim", "", "--units", "expected m, cm or mm");
-    if (up != "+z" && up != "+y") throw UsageError("sim", "", "--up", "expected +z or +y");
+    Eigen::Vector3d v;
+    if (!parse_up(up, &v))
+        throw UsageError("sim", "", "--up",
+                         "expected +z, -z, +x, -x, +y, -y or a non-zero vector X,Y,Z");
+    if (up_spin_deg && !std::isfinite(*up_spin_deg))
+        throw UsageError("sim", "", "--up-spin", "expected a finite angle");
     if (!std::isfinite(rotate_deg))
         throw UsageError("sim", "", "--rotate", "expected a finite angle");
     if (!offset.allFinite() || offset.cwiseAbs().maxCoeff() > 1e7) {
         throw UsageError("sim", "", "--offset", "expected finite offsets within 1e7 m");
     }
+    if (!(voxel_m >= 0.01 && voxel_m <= 1.0))
+        throw UsageError("sim", "", "--voxel-size", "expected 0.01 to 1 m");
 }
 
 void SimulateOptions::validate() const {
@@ -71,20 +101,181 @@ void SimulateOptions::validate() const {
     output.validate();
 }
 
+double default_up_spin_deg(std::uint64_t seed) {
+    std::uint64_t x = seed * 0x9e3779b97f4a7c15ULL + 0x632be59bd9b4e019ULL;
+    x = (x ^ (x >> 31)) * 0xbf58476d1ce4e5b9ULL;
+    return static_cast<double>(x >> 11) / static_cast<double>(1ULL << 53) * 360.0;
+}
+
+Eigen::Matrix3d up_matrix(const OutputOptions& output) {
+    Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+    parse_up(output.up, &up);
+    Eigen::Matrix3d u = Eigen::Matrix3d::Identity();
+    if (output.up == "+y") {
+        u << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // (x, y, z) -> (x, z, -y)
+    } else if (output.up == "-y") {
+        u << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // (x, y, z) -> (x, -z, y)
+    } else if (output.up == "+x") {
+        u << 0, 0, 1, 1, 0, 0, 0, 1, 0;  // (x, y, z) -> (z, x, y)
+    } else if (output.up == "-x") {
+        u << 0, 0, -1, 0, 1, 0, 1, 0, 0;  // (x, y, z) -> (-z, y, x)
+    } else if (output.up == "-z") {
+        u << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // half a turn about x
+    } else if (!is_axis_name(output.up)) {
+        u = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), up).toRotationMatrix();
+    }
+    double spin = output.up_spin_deg.value_or(0.0);
+    return u * rotation_z(spin);
+}
+
 model::Frame file_to_world(const OutputOptions& output) {
     // file = U (Rz w + o) / s  =>  w = Rz^T U^T (s file) - Rz^T o.
     Eigen::Matrix3d rz = rotation_z(output.rotate_deg);
     model::Frame frame;
     frame.scale_to_m = unit_scale(output.units);
-    frame.rotation = rz.transpose() * up_matrix(output.up).transpose();
+    frame.rotation = rz.transpose() * up_matrix(output).transpose();
     frame.translation =
         -rz.transpose() * output.offset + Eigen::Vector3d::Zero();  // no -0 in gt.json
     return frame;
 }
 
-SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& options,
+namespace {
+
+// Maps world points into the file frame; large offsets go into the cloud's double-precision
+// origin so that float positions stay exact.
+struct FileTransform {
+    explicit FileTransform(const OutputOptions& out)
+        : scale(unit_scale(out.units)),
+          rz(rotation_z(out.rotate_deg)),
+          u(up_matrix(out)),
+          offset(out.offset) {
+        if (out.offset.cwiseAbs().maxCoeff() > 1e4)
+            origin = (u * out.offset / scale).array().round().matrix();
+    }
+    // Metres, axes of the file, before the origin is taken off.
+    Eigen::Vector3d metric(const Eigen::Vector3d& w) const { return u * (rz * w + offset); }
+    Eigen::Vector3d file(const Eigen::Vector3d& w) const { return metric(w) / scale - origin; }
+    double scale;
+    Eigen::Matrix3d rz, u;
+    Eigen::Vector3d offset;
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+};
+
+// The scene triangles that at least one ray hit, whole.
+TriangleMesh seen_triangles(const Scene& scene, const CaptureResult& capture,
+                            const FileTransform& tf) {
+    TriangleMesh mesh;
+    std::map<std::tuple<double, double, double>, std::uint32_t> index;
+    auto vertex = [&](const Vec3& w) {
+        auto key = std::make_tuple(w.x(), w.y(), w.z());
+        auto it = index.find(key);
+        if (it != index.end()) return it->second;
+        auto id = static_cast<std::uint32_t>(mesh.vertices.size());
+        mesh.vertices.push_back((tf.file(w) + tf.origin).cast<float>());
+        index.emplace(key, id);
+        return id;
+    };
+    for (std::size_t t = 0; t < scene.triangles.size(); ++t) {
+        if (!capture.seen[t]) continue;
+        const Triangle& tri = scene.triangles[t];
+        mesh.triangles.push_back({vertex(tri.a), vertex(tri.b), vertex(tri.c)});
+    }
+    return mesh;
+}
+
+// The capture fused into a surface in the file's axes (metres), then scaled to its units.
+TriangleMesh coarse_mesh(CaptureResult& capture, const FileTransform& tf, double voxel_m) {
+    PointCloud metric;
+    metric.positions.reserve(capture.cloud.size());
+    for (const auto& p : capture.cloud.positions)
+        metric.positions.push_back(tf.metric(p.cast<double>()).cast<float>());
+    std::vector<Vec3> origins;
+    for (const auto& o : capture.origins) origins.push_back(tf.metric(o));
+    FusionOptions fusion;
+    fusion.voxel_m = voxel_m;
+    fusion.front_m = 3 * voxel_m;
+    fusion.behind_m = voxel_m;
+    TriangleMesh mesh = fused_mesh(metric, capture.point_origin, origins, fusion);
+    for (auto& v : mesh.vertices) v /= static_cast<float>(tf.scale);
+    return mesh;
+}
+
+void write_points(const std::string& path, const std::string& f, const PointCloud& cloud) {
+    if (f == "ply" || f == "voxels")
+        io::write_ply(path, cloud, io::PlyEncoding::kBinaryLittleEndian);
+    if (f == "ply-ascii") io::write_ply(path, cloud, io::PlyEncoding::kAscii);
+    if (f == "pcd") io::write_pcd(path, cloud, io::PcdEncoding::kBinary);
+    if (f == "pcd-ascii") io::write_pcd(path, cloud, io::PcdEncoding::kAscii);
+    if (f == "pcd-compressed") io::write_pcd(path, cloud, io::PcdEncoding::kBinaryCompressed);
+    if (f == "xyz") io::write_xyz(path, cloud, ' ', false);
+    if (f == "csv") io::write_xyz(path, cloud, ',', true);
+    if (f == "las") io::write_las(path, cloud);
+}
+
+// Writes the scan in the requested format; fills the point (or vertex) and triangle counts.
+void write_scan(const Scene& scene, CaptureResult& capture, const OutputOptions& out,
+                SimulateResult& result) {
+    FileTransform tf(out);
+    const std::string& f = out.format;
+    if (mesh_format(f)) {
+        TriangleMesh mesh = f == "obj-mesh" ? seen_triangles(scene, capture, tf)
+                                            : coarse_mesh(capture, tf, out.voxel_m);
+        if (f == "coarse-mesh") {
+            io::write_ply_mesh(result.cloud_path, mesh);
+        } else {
+            io::write_obj(result.cloud_path, mesh);
+        }
+        result.triangles = mesh.triangles.size();
+        result.points = mesh.vertices.size();
+        return;
+    }
+    PointCloud& cloud = capture.cloud;
+    for (auto& p : cloud.positions) p = tf.file(p.cast<double>()).cast<float>();
+    cloud.origin = tf.origin;
+    if (f == "voxels") {
+        // Voxels of the file's axes in metres: the grid is made before the units are applied.
+        PointCloud centres = occupancy_voxels(cloud, out.voxel_m / tf.scale);
+        write_points(result.cloud_path, f, centres);
+        result.points = centres.size();
+        return;
+    }
+    write_points(result.cloud_path, f, cloud);
+    result.points = cloud.size();
+}
+
+nlohmann::json gt_input(nlohmann::json input, const Layout& layout, const SimulateOptions& o,
+                        const SimulateResult& result) {
+    const OutputOptions& out = o.output;
+    input["generator"] = "floorscan simulate";
+    input["layout"] = layout.name;
+    input["file"] = std::filesystem::path(result.cloud_path).filename().string();
+    input["format"] = out.format;
+    input["units"] = out.units;
+    input["up"] = out.up;
+    if (out.up_spin_deg) input["up_spin_deg"] = *out.up_spin_deg;
+    if (out.format == "voxels" || out.format.rfind("coarse-mesh", 0) == 0)
+        input["voxel_m"] = out.voxel_m;
+    input["rotate_deg"] = out.rotate_deg;
+    input["offset"] = {out.offset.x(), out.offset.y(), out.offset.z()};
+    input["sensor"] = o.capture.sensor;
+    input["seed"] = o.capture.seed;
+    input["drift"] = o.capture.drift;
+    input["outliers"] = o.capture.outliers;
+    input["window_returns"] = o.capture.window_returns;
+    input["density_variation"] = o.capture.density_variation;
+    return input;
+}
+
+}  // namespace
+
+SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& options_in,
                                   const std::string& dir, nlohmann::json input) {
-    options.validate();
+    options_in.validate();
+    SimulateOptions options = options_in;
+    OutputOptions& out = options.output;
+    if (!out.up_spin_deg && !is_axis_name(out.up))
+        out.up_spin_deg = default_up_spin_deg(options.capture.seed);
+    options.capture.record_origins = out.format.rfind("coarse-mesh", 0) == 0;
     Stopwatch clock;
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
@@ -98,76 +289,14 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
     log::verbose(log::str("simulate: ", capture.stops.size(), " sensor stops in ", capture.segments,
                           " segments, ", capture.rays, " rays, ", clock.seconds(), " s"));
 
-    const OutputOptions& out = options.output;
-    double scale = unit_scale(out.units);
-    Eigen::Matrix3d rz = rotation_z(out.rotate_deg);
-    Eigen::Matrix3d u = up_matrix(out.up);
-    // Large offsets go into the cloud's double-precision origin so float positions stay exact.
-    Eigen::Vector3d file_origin = Eigen::Vector3d::Zero();
-    if (out.offset.cwiseAbs().maxCoeff() > 1e4)
-        file_origin = (u * out.offset / scale).array().round().matrix();
-    auto to_file = [&](const Eigen::Vector3d& w) -> Eigen::Vector3d {
-        return u * (rz * w + out.offset) / scale - file_origin;
-    };
-
     SimulateResult result;
     result.cloud_path =
         (std::filesystem::path(dir) / ("scan." + format_extension(out.format))).string();
-    if (out.format == "obj-mesh") {
-        TriangleMesh mesh;
-        std::map<std::tuple<double, double, double>, std::uint32_t> index;
-        auto vertex = [&](const Vec3& w) {
-            auto key = std::make_tuple(w.x(), w.y(), w.z());
-            auto it = index.find(key);
-            if (it != index.end()) return it->second;
-            auto id = static_cast<std::uint32_t>(mesh.vertices.size());
-            mesh.vertices.push_back((to_file(w) + file_origin).cast<float>());
-            index.emplace(key, id);
-            return id;
-        };
-        for (std::size_t t = 0; t < scene.triangles.size(); ++t) {
-            if (!capture.seen[t]) continue;
-            const Triangle& tri = scene.triangles[t];
-            mesh.triangles.push_back({vertex(tri.a), vertex(tri.b), vertex(tri.c)});
-        }
-        io::write_obj(result.cloud_path, mesh);
-        result.triangles = mesh.triangles.size();
-        result.points = mesh.vertices.size();
-    } else {
-        PointCloud& cloud = capture.cloud;
-        for (auto& p : cloud.positions) p = to_file(p.cast<double>()).cast<float>();
-        cloud.origin = file_origin;
-        const std::string& f = out.format;
-        if (f == "ply")
-            io::write_ply(result.cloud_path, cloud, io::PlyEncoding::kBinaryLittleEndian);
-        if (f == "ply-ascii") io::write_ply(result.cloud_path, cloud, io::PlyEncoding::kAscii);
-        if (f == "pcd") io::write_pcd(result.cloud_path, cloud, io::PcdEncoding::kBinary);
-        if (f == "pcd-ascii") io::write_pcd(result.cloud_path, cloud, io::PcdEncoding::kAscii);
-        if (f == "pcd-compressed")
-            io::write_pcd(result.cloud_path, cloud, io::PcdEncoding::kBinaryCompressed);
-        if (f == "xyz") io::write_xyz(result.cloud_path, cloud, ' ', false);
-        if (f == "csv") io::write_xyz(result.cloud_path, cloud, ',', true);
-        if (f == "las") io::write_las(result.cloud_path, cloud);
-        result.points = cloud.size();
-    }
+    write_scan(scene, capture, out, result);
 
     model::FloorPlan gt = ground_truth(layout, scene);
     gt.frame = file_to_world(out);
-    input["generator"] = "floorscan simulate";
-    input["layout"] = layout.name;
-    input["file"] = std::filesystem::path(result.cloud_path).filename().string();
-    input["format"] = out.format;
-    input["units"] = out.units;
-    input["up"] = out.up;
-    input["rotate_deg"] = out.rotate_deg;
-    input["offset"] = {out.offset.x(), out.offset.y(), out.offset.z()};
-    input["sensor"] = options.capture.sensor;
-    input["seed"] = options.capture.seed;
-    input["drift"] = options.capture.drift;
-    input["outliers"] = options.capture.outliers;
-    input["window_returns"] = options.capture.window_returns;
-    input["density_variation"] = options.capture.density_variation;
-    gt.input = input;
+    gt.input = gt_input(input, layout, options, result);
     gt.points_in = result.points;
     gt.points_used = result.points;
     nlohmann::json stops = nlohmann::json::array();

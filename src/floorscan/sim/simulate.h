@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,13 @@ struct OutputOptions {
     double rotate_deg = 0;                             // about the vertical, degrees
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // m, added after the rotation (z up)
     std::string units = "m";                           // m, cm or mm
-    std::string up = "+z";                             // +z or +y
-    std::string format = "ply";                        // one of output_formats()
+    // The file's up: +z, -z, +x, -x, +y, -y, or a vector "X,Y,Z" (a tilted frame).
+    std::string up = "+z";
+    // Degrees about the file's up after the turn to it. Unset: 0 for the axis names, and for a
+    // vector a spin drawn from the capture seed (a headset's start frame has any heading).
+    std::optional<double> up_spin_deg;
+    std::string format = "ply";  // one of output_formats()
+    double voxel_m = 0.08;       // voxels and coarse meshes: the grid spacing
     void validate() const;
 };
 
@@ -35,6 +41,10 @@ std::string format_extension(const std::string& format);
 
 // The gt.json frame for these output options: maps file coordinates onto the world frame.
 model::Frame file_to_world(const OutputOptions& output);
+// U: turns the world's z-up frame into the file's (before units), with the spin about the up.
+Eigen::Matrix3d up_matrix(const OutputOptions& output);
+// The spin a vector --up gets when none is given: uniform in [0, 360) from the seed.
+double default_up_spin_deg(std::uint64_t seed);
 
 struct SimulateResult {
     std::string cloud_path;
