@@ -40,8 +40,14 @@ void print_table(const eval::EvalResult& r, const eval::EvalOptions& options) {
                 eval::align_mode_name(r.alignment), t.angle_rad * kDegrees, t.translation.x(),
                 t.translation.y(), t.z_offset);
     for (const auto& w : r.warnings) std::printf("warning: %s\n", w.c_str());
-    std::printf("levels: plan %d, ground truth %d, matched %d\n\n", r.plan_levels, r.gt_levels,
-                r.matched_levels);
+    std::printf("levels: plan %d, ground truth %d, matched %d, missed %d\n", r.plan_levels,
+                r.gt_levels, r.matched_levels, r.gt_levels - r.matched_levels);
+    if (r.up.known) {
+        std::printf("up direction: %s (plan up %.1f deg from the ground truth's)\n\n",
+                    r.up.verdict.c_str(), r.up.angle_deg);
+    } else {
+        std::printf("up direction: unknown (the files do not name the same input)\n\n");
+    }
     const auto& s = r.overall;
     std::printf("  %-26s %6s %6s %6s\n", "", "P", "R", "F1");
     const std::string rooms = log::str("rooms (IoU >= ", options.room_iou_threshold, ")");
@@ -70,6 +76,13 @@ void print_table(const eval::EvalResult& r, const eval::EvalOptions& options) {
     print_error("window width", s.windows.width_error_m, 100, "cm");
     std::printf("\n  walls: plan %d, ground truth %d; spurious walls shorter than %.2f m: %d\n",
                 s.plan_walls, s.gt_walls, options.short_wall_m, s.spurious_short_walls);
+    const auto& f = s.floor;
+    std::printf("  floor coverage: %.3f (%.2f of %.2f m2 of ground-truth floor in a plan room)\n",
+                f.coverage(), f.covered_m2, f.gt_floor_m2);
+    std::printf(
+        "  room overlap: %.2f m2 (%.2f %% of the ground-truth floor) in two or more rooms\n",
+        f.overlap_m2, 100 * f.overlap_share());
+    if (f.stair_rooms) std::printf("  plan rooms on stairs: %d\n", f.stair_rooms);
 }
 
 }  // namespace

@@ -1,11 +1,13 @@
 #include "floorscan/eval/evaluate.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
+#include "floorscan/eval/floor_cover.h"
 #include "floorscan/eval/hungarian.h"
 #include "floorscan/eval/polygon_overlap.h"
 
@@ -118,6 +120,13 @@ json opening_json(const OpeningScore& s) {
     return j;
 }
 
+json floor_json(const FloorScore& f) {
+    return {{"gt_floor_m2", f.gt_floor_m2},       {"covered_m2", f.covered_m2},
+            {"coverage", f.coverage()},           {"overlap_m2", f.overlap_m2},
+            {"overlap_share", f.overlap_share()}, {"plan_area_m2", f.plan_area_m2},
+            {"stair_rooms", f.stair_rooms}};
+}
+
 json scores_json(const Scores& s) {
     json matches = json::array();
     for (const auto& m : s.room_matches) {
@@ -146,7 +155,45 @@ json scores_json(const Scores& s) {
             {"walls",
              {{"predicted", s.plan_walls},
               {"ground_truth", s.gt_walls},
-              {"spurious_short", s.spurious_short_walls}}}};
+              {"spurious_short", s.spurious_short_walls}}},
+            {"floor", floor_json(s.floor)}};
+}
+
+// Floor coverage, overlap and rooms on stairs of one level pair.
+FloorScore score_floor(const model::Level& plan, const model::Level& gt, const LevelHoles& holes) {
+    std::vector<Polygon> gt_rooms, plan_rooms, cut = holes.stairs;
+    cut.insert(cut.end(), holes.voids.begin(), holes.voids.end());
+    for (const auto& r : gt.rooms) gt_rooms.push_back(r.polygon);
+    for (const auto& r : plan.rooms) plan_rooms.push_back(r.polygon);
+    const FloorAreas areas = floor_areas(gt_rooms, cut, plan_rooms);
+    FloorScore f;
+    f.gt_floor_m2 = areas.floor_m2;
+    f.covered_m2 = areas.covered_m2;
+    f.overlap_m2 = areas.overlap_m2;
+    f.plan_area_m2 = areas.plan_m2;
+    for (const auto& room : plan_rooms) {
+        double on_stairs = 0;
+        for (const auto& stair : holes.stairs) on_stairs += polygon_intersection_area(room, stair);
+        if (on_stairs > 0.5 * polygon_region_area(room)) ++f.stair_rooms;
+    }
+    return f;
+}
+
+std::vector<Polygon> extra_polygons(const json& list, std::size_t level) {
+    std::vector<Polygon> out;
+    if (!list.is_array()) return out;
+    for (const auto& item : list) {
+        if (!item.is_object() || !item.contains("polygon") || !item.contains("level")) continue;
+        const json& l = item.at("level");
+        if (!l.is_number_unsigned() || l.get<std::size_t>() != level) continue;
+        Polygon poly;
+        for (const auto& p : item.at("polygon")) {
+            if (p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number())
+                poly.emplace_back(p[0].get<double>(), p[1].get<double>());
+        }
+        if (poly.size() >= 3) out.push_back(std::move(poly));
+    }
+    return out;
 }
 
 void add_tolerance_scores(std::vector<ToleranceScore>& into,
@@ -229,6 +276,46 @@ void ErrorStats::add(const ErrorStats& other) {
     max = std::max(max, other.max);
 }
 
+void FloorScore::add(const FloorScore& other) {
+    gt_floor_m2 += other.gt_floor_m2;
+    covered_m2 += other.covered_m2;
+    overlap_m2 += other.overlap_m2;
+    plan_area_m2 += other.plan_area_m2;
+    stair_rooms += other.stair_rooms;
+}
+
+std::vector<LevelHoles> gt_level_holes(const model::FloorPlan& gt) {
+    std::vector<LevelHoles> out(gt.levels.size());
+    const json none = json::array();
+    const json& stairs = gt.extra.contains("stairs") ? gt.extra.at("stairs") : none;
+    const json& voids = gt.extra.contains("floor_voids") ? gt.extra.at("floor_voids") : none;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        out[i].stairs = extra_polygons(stairs, i);
+        out[i].voids = extra_polygons(voids, i);
+    }
+    return out;
+}
+
+UpCheck check_up(const model::FloorPlan& plan, const model::FloorPlan& gt) {
+    UpCheck up;
+    if (!frames_refer_to_same_input(plan, gt)) return up;
+    up.known = true;
+    const Eigen::Matrix3d m = gt.frame.rotation * plan.frame.rotation.transpose();
+    up.plan_up_in_gt = m.col(2).normalized();
+    up.angle_deg = std::acos(std::clamp(up.plan_up_in_gt.z(), -1.0, 1.0)) * 180.0 / kPi;
+    up.determinant = m.determinant();
+    // Levelling errs by well under a degree; beyond this the plan stands on another axis.
+    constexpr double kUpTolerance = 5.0;  // degrees
+    if (up.angle_deg <= kUpTolerance) {
+        up.verdict = up.determinant > 0 ? "right" : "mirrored";
+    } else if (up.angle_deg >= 180.0 - kUpTolerance) {
+        up.verdict = "upside down";
+    } else {
+        up.verdict = "axis wrong";
+    }
+    return up;
+}
+
 void Scores::add(const Scores& other) {
     rooms.add(other.rooms);
     iou_sum += other.iou_sum;
@@ -248,6 +335,7 @@ void Scores::add(const Scores& other) {
     plan_walls += other.plan_walls;
     gt_walls += other.gt_walls;
     spurious_short_walls += other.spurious_short_walls;
+    floor.add(other.floor);
 }
 
 std::vector<Vec2> room_corners(const std::vector<Vec2>& polygon, double collinear_tolerance_m) {
@@ -278,8 +366,10 @@ std::vector<Vec2> room_corners(const std::vector<Vec2>& polygon, double collinea
     return corners;
 }
 
-Scores score_level(const model::Level& plan, const model::Level& gt, const EvalOptions& options) {
+Scores score_level(const model::Level& plan, const model::Level& gt, const EvalOptions& options,
+                   const LevelHoles& holes) {
     Scores s;
+    s.floor = score_floor(plan, gt, holes);
     const std::size_t np = plan.rooms.size();
     const std::size_t ng = gt.rooms.size();
     s.rooms.predicted = static_cast<int>(np);
@@ -381,6 +471,8 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
                           result.gt_from_plan.translation.x(), ", ",
                           result.gt_from_plan.translation.y(), ")"));
 
+    result.up = check_up(plan, gt);
+    const auto holes = gt_level_holes(gt);
     const model::FloorPlan plan_in_gt = transformed(plan, result.gt_from_plan);
     const auto pairs = match_levels(plan_in_gt, gt, 0.0, 0.0);
     result.matched_levels = static_cast<int>(pairs.size());
@@ -391,7 +483,7 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
         LevelResult level;
         level.plan_level = plan_in_gt.levels[i].name;
         level.gt_level = gt.levels[j].name;
-        level.scores = score_level(plan_in_gt.levels[i], gt.levels[j], options);
+        level.scores = score_level(plan_in_gt.levels[i], gt.levels[j], options, holes[j]);
         result.levels.push_back(std::move(level));
     }
     for (std::size_t i = 0; i < plan.levels.size(); ++i) {
@@ -405,13 +497,24 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
         if (gt_used[j]) continue;
         LevelResult level;
         level.gt_level = gt.levels[j].name;
-        level.scores = score_level(empty, gt.levels[j], options);
+        level.scores = score_level(empty, gt.levels[j], options, holes[j]);
         result.levels.push_back(std::move(level));
     }
     if (result.levels.empty()) result.overall = score_level(empty, empty, options);
     for (const auto& level : result.levels) result.overall.add(level.scores);
     return result;
 }
+
+namespace {
+json up_json(const UpCheck& up) {
+    if (!up.known) return {{"verdict", up.verdict}};
+    const auto& v = up.plan_up_in_gt;
+    return {{"verdict", up.verdict},
+            {"plan_up_in_gt", {v.x(), v.y(), v.z()}},
+            {"angle_deg", up.angle_deg},
+            {"determinant", up.determinant}};
+}
+}  // namespace
 
 json to_json(const EvalResult& r) {
     json warnings = json::array();
@@ -430,13 +533,17 @@ json to_json(const EvalResult& r) {
         j["gt_level"] = level.gt_level.empty() ? json(nullptr) : json(level.gt_level);
         levels.push_back(j);
     }
-    return {
-        {"schema", "floorscan.eval/1"},
-        {"alignment", alignment},
-        {"level_count",
-         {{"plan", r.plan_levels}, {"ground_truth", r.gt_levels}, {"matched", r.matched_levels}}},
-        {"overall", scores_json(r.overall)},
-        {"levels", levels}};
+    return {{"schema", "floorscan.eval/1"},
+            {"alignment", alignment},
+            {"level_count",
+             {{"plan", r.plan_levels},
+              {"ground_truth", r.gt_levels},
+              {"matched", r.matched_levels},
+              {"missed", r.gt_levels - r.matched_levels},
+              {"extra", r.plan_levels - r.matched_levels}}},
+            {"up_direction", up_json(r.up)},
+            {"overall", scores_json(r.overall)},
+            {"levels", levels}};
 }
 
 }  // namespace floorscan::eval

@@ -64,6 +64,35 @@ struct OpeningScore {
     ErrorStats width_error_m;  // |plan - gt| of matched openings
 };
 
+// The floor of the ground truth (its rooms less stairs and floor holes) against the plan's rooms.
+struct FloorScore {
+    double gt_floor_m2 = 0;
+    double covered_m2 = 0;    // GT floor inside some plan room
+    double overlap_m2 = 0;    // inside two or more plan rooms
+    double plan_area_m2 = 0;  // inside some plan room
+    int stair_rooms = 0;      // plan rooms lying mostly (> 50 %) on a GT stair
+    double coverage() const { return gt_floor_m2 > 0 ? covered_m2 / gt_floor_m2 : 1.0; }
+    double overlap_share() const { return gt_floor_m2 > 0 ? overlap_m2 / gt_floor_m2 : 0.0; }
+    void add(const FloorScore& other);
+};
+
+// Where the GT keeps what is no room: stairs and holes in a level's floor (gt.json's "stairs" and
+// "floor_voids", by level index).
+struct LevelHoles {
+    std::vector<std::vector<model::Vec2>> stairs;
+    std::vector<std::vector<model::Vec2>> voids;
+};
+
+// Whether the plan's up is the GT's up, from the two frames: M = R_gt R_plan^T maps plan
+// directions into the GT frame; the plan's up must land on the GT's up and M must not mirror.
+struct UpCheck {
+    bool known = false;  // both files carry frames of the same input
+    Eigen::Vector3d plan_up_in_gt = Eigen::Vector3d::UnitZ();
+    double angle_deg = 0;  // between the plan's up and the GT's
+    double determinant = 1;
+    std::string verdict = "unknown";  // right, mirrored, upside down, axis wrong, unknown
+};
+
 struct Scores {
     Prf rooms;
     double iou_sum = 0;  // of the counted room matches
@@ -76,6 +105,7 @@ struct Scores {
     int plan_walls = 0;
     int gt_walls = 0;
     int spurious_short_walls = 0;  // plan walls shorter than short_wall_m matching no GT wall
+    FloorScore floor;
     void add(const Scores& other);
 };
 
@@ -95,14 +125,22 @@ struct EvalResult {
     int matched_levels = 0;
     std::vector<LevelResult> levels;
     Scores overall;
+    UpCheck up;
 };
 
 // Scores `plan` against `gt` after moving the plan into the GT frame (see AlignMode).
 EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
                     const EvalOptions& options);
 
-// Scores two levels already in the same frame.
-Scores score_level(const model::Level& plan, const model::Level& gt, const EvalOptions& options);
+// Scores two levels already in the same frame; `holes` are the GT level's stairs and voids.
+Scores score_level(const model::Level& plan, const model::Level& gt, const EvalOptions& options,
+                   const LevelHoles& holes = {});
+
+// The stairs and floor holes of every GT level, from gt.json's extra fields.
+std::vector<LevelHoles> gt_level_holes(const model::FloorPlan& gt);
+
+// The up check of two plans' frames (known only when both name the same input).
+UpCheck check_up(const model::FloorPlan& plan, const model::FloorPlan& gt);
 
 // Room vertices that are corners: duplicates and nearly collinear vertices removed.
 std::vector<model::Vec2> room_corners(const std::vector<model::Vec2>& polygon,
