@@ -124,7 +124,8 @@ json floor_json(const FloorScore& f) {
     return {{"gt_floor_m2", f.gt_floor_m2},       {"covered_m2", f.covered_m2},
             {"coverage", f.coverage()},           {"overlap_m2", f.overlap_m2},
             {"overlap_share", f.overlap_share()}, {"plan_area_m2", f.plan_area_m2},
-            {"stair_rooms", f.stair_rooms}};
+            {"stair_rooms", f.stair_rooms},       {"merging_rooms", f.merging_rooms},
+            {"split_rooms", f.split_rooms}};
 }
 
 json scores_json(const Scores& s) {
@@ -179,13 +180,36 @@ FloorScore score_floor(const model::Level& plan, const model::Level& gt, const L
     return f;
 }
 
+// A plan room merges GT rooms when it holds a large part of two or more of them; a GT room is
+// split when large parts of it lie in two or more plan rooms. "Large": at least kLargePart of the
+// GT room's area and at least kLargeArea.
+constexpr double kLargePart = 0.3;
+constexpr double kLargeArea = 1.0;  // m^2
+
+void count_merges_and_splits(const Eigen::MatrixXd& inter, const std::vector<double>& gt_area,
+                             FloorScore* f) {
+    auto large = [&](Eigen::Index i, Eigen::Index j) {
+        return inter(i, j) >= kLargeArea && inter(i, j) >= kLargePart * gt_area[j];
+    };
+    for (Eigen::Index i = 0; i < inter.rows(); ++i) {
+        int parts = 0;
+        for (Eigen::Index j = 0; j < inter.cols(); ++j) parts += large(i, j);
+        if (parts >= 2) ++f->merging_rooms;
+    }
+    for (Eigen::Index j = 0; j < inter.cols(); ++j) {
+        int parts = 0;
+        for (Eigen::Index i = 0; i < inter.rows(); ++i) parts += large(i, j);
+        if (parts >= 2) ++f->split_rooms;
+    }
+}
+
 std::vector<Polygon> extra_polygons(const json& list, std::size_t level) {
     std::vector<Polygon> out;
     if (!list.is_array()) return out;
     for (const auto& item : list) {
         if (!item.is_object() || !item.contains("polygon") || !item.contains("level")) continue;
         const json& l = item.at("level");
-        if (!l.is_number_unsigned() || l.get<std::size_t>() != level) continue;
+        if (!l.is_number_integer() || l.get<long long>() != static_cast<long long>(level)) continue;
         Polygon poly;
         for (const auto& p : item.at("polygon")) {
             if (p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number())
@@ -282,6 +306,8 @@ void FloorScore::add(const FloorScore& other) {
     overlap_m2 += other.overlap_m2;
     plan_area_m2 += other.plan_area_m2;
     stair_rooms += other.stair_rooms;
+    merging_rooms += other.merging_rooms;
+    split_rooms += other.split_rooms;
 }
 
 std::vector<LevelHoles> gt_level_holes(const model::FloorPlan& gt) {
@@ -375,11 +401,18 @@ Scores score_level(const model::Level& plan, const model::Level& gt, const EvalO
     s.rooms.predicted = static_cast<int>(np);
     s.rooms.ground_truth = static_cast<int>(ng);
     Eigen::MatrixXd iou = Eigen::MatrixXd::Zero(np, ng);
+    Eigen::MatrixXd inter = Eigen::MatrixXd::Zero(np, ng);
+    std::vector<double> plan_area(np), gt_area(ng);
+    for (std::size_t i = 0; i < np; ++i) plan_area[i] = polygon_region_area(plan.rooms[i].polygon);
+    for (std::size_t j = 0; j < ng; ++j) gt_area[j] = polygon_region_area(gt.rooms[j].polygon);
     for (std::size_t i = 0; i < np; ++i) {
         for (std::size_t j = 0; j < ng; ++j) {
-            iou(i, j) = polygon_iou(plan.rooms[i].polygon, gt.rooms[j].polygon);
+            inter(i, j) = polygon_intersection_area(plan.rooms[i].polygon, gt.rooms[j].polygon);
+            const double uni = plan_area[i] + gt_area[j] - inter(i, j);
+            iou(i, j) = uni > 0 ? inter(i, j) / uni : 0.0;
         }
     }
+    count_merges_and_splits(inter, gt_area, &s.floor);
     const Eigen::MatrixXd cost = Eigen::MatrixXd::Ones(np, ng) - iou;
     const auto assignment = assign_min_cost(cost);
     for (std::size_t i = 0; i < assignment.size(); ++i) {

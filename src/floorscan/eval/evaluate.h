@@ -71,6 +71,8 @@ struct FloorScore {
     double overlap_m2 = 0;    // inside two or more plan rooms
     double plan_area_m2 = 0;  // inside some plan room
     int stair_rooms = 0;      // plan rooms lying mostly (> 50 %) on a GT stair
+    int merging_rooms = 0;    // plan rooms holding large parts of two or more GT rooms
+    int split_rooms = 0;      // GT rooms with large parts in two or more plan rooms
     double coverage() const { return gt_floor_m2 > 0 ? covered_m2 / gt_floor_m2 : 1.0; }
     double overlap_share() const { return gt_floor_m2 > 0 ? overlap_m2 / gt_floor_m2 : 0.0; }
     void add(const FloorScore& other);

@@ -130,7 +130,8 @@ PointCloud occupancy_voxels(const PointCloud& cloud, double voxel_m, int min_poi
     };
     Bounds3 bounds;
     for (const auto& p : cloud.positions) bounds.extend(p.cast<double>());
-    Vec3 corner = bounds.min - Vec3::Constant(voxel_m);
+    // The grid is aligned with the frame's origin, as mapping software keeps it.
+    Vec3 corner = ((bounds.min / voxel_m).array().floor() - 1).matrix() * voxel_m;
     std::unordered_map<std::uint64_t, Cell> cells;
     std::vector<std::uint64_t> order;  // first occupation, so the output is deterministic
     for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -265,7 +266,9 @@ TriangleMesh fused_mesh(const PointCloud& cloud, const std::vector<std::uint32_t
     for (const auto& o : origins) bounds.extend(o - cloud.origin);
     if (cloud.empty()) return {};
     double margin = options.front_m + 2 * options.voxel_m;
-    Tsdf field(bounds.min - Vec3::Constant(margin), options.voxel_m);
+    Vec3 corner =
+        ((bounds.min.array() - margin) / options.voxel_m).floor().matrix() * options.voxel_m;
+    Tsdf field(corner, options.voxel_m);
     for (std::size_t i = 0; i < cloud.size(); ++i) {
         if (point_origin[i] >= origins.size()) continue;
         integrate(field, origins[point_origin[i]] - cloud.origin, cloud.positions[i].cast<double>(),

@@ -204,9 +204,12 @@ TEST(Simulate, WritesEveryFormatTheReadersAccept) {
             if (std::string(e.what()).find("not built yet") == std::string::npos) throw;
             continue;
         }
-        if (format == "obj-mesh") {
+        if (format == "obj-mesh" || format.rfind("coarse-mesh", 0) == 0) {
             ASSERT_TRUE(scan.mesh.has_value());
             EXPECT_GT(scan.mesh->triangles.size(), 10u);
+        } else if (format == "voxels") {
+            EXPECT_GT(scan.cloud.size(), 100u);
+            EXPECT_LT(scan.cloud.size(), 2000u);
         } else {
             EXPECT_EQ(scan.cloud.size(), 2000u);
         }
@@ -230,7 +233,82 @@ TEST(Simulate, OptionsAreValidated) {
     o.capture.outliers = 0.9;
     EXPECT_THROW(o.validate(), UsageError);
     o = SimulateOptions();
+    for (const char* bad : {"up", "+w", "0,0,0", "1,2", "nan,0,1"}) {
+        o.output.up = bad;
+        EXPECT_THROW(o.validate(), UsageError) << bad;
+    }
+    o = SimulateOptions();
+    o.output.voxel_m = 0;
+    EXPECT_THROW(o.validate(), UsageError);
+    o = SimulateOptions();
     EXPECT_NO_THROW(o.validate());
+}
+
+TEST(Simulate, AnyUpDirectionMapsBackOntoTheFloor) {
+    // Every axis and a tilted vector: gt.json's frame takes the file back to the world, floor at
+    // z = 0, and the file's up is the direction asked for.
+    for (const char* up : {"+z", "-z", "+x", "-x", "+y", "-y", "0.3,0.9,0.1", "-0.5,0.2,-0.8"}) {
+        SCOPED_TRACE(up);
+        OutputOptions out;
+        out.up = up;
+        out.rotate_deg = 21;
+        out.units = "cm";
+        Transformed t = simulate_and_read_back(temp_dir("up"), "room-medium", "ideal", out);
+        expect_walls_on_gt_faces(t, 2e-4, 1e-4);
+        double lowest = 1e9;
+        for (const auto& p : t.points_in_plan) lowest = std::min(lowest, p.z());
+        EXPECT_NEAR(lowest, 0, 1e-3);
+        Eigen::Vector3d wanted;
+        out.up_spin_deg = t.gt.input.value("up_spin_deg", 0.0);
+        Eigen::Vector3d file_up = up_matrix(out) * Eigen::Vector3d::UnitZ();
+        Eigen::Vector3d world_up = t.gt.frame.rotation * file_up;
+        EXPECT_NEAR(world_up.z(), 1, 1e-9);
+        EXPECT_NEAR(t.gt.frame.rotation.determinant(), 1, 1e-9);
+        if (std::string(up).size() > 2) {
+            std::sscanf(up, "%lf,%lf,%lf", &wanted.x(), &wanted.y(), &wanted.z());
+            EXPECT_NEAR(file_up.dot(wanted.normalized()), 1, 1e-9);
+            EXPECT_TRUE(t.gt.input.contains("up_spin_deg"));
+        }
+    }
+}
+
+TEST(Simulate, VoxelMapsAndFusedMeshesLieOnTheSurfaces) {
+    for (const char* format : {"voxels", "coarse-mesh"}) {
+        SCOPED_TRACE(format);
+        SimulateOptions o;
+        o.capture = small_capture("ideal", 200000);
+        o.capture.window_returns = 0;
+        o.output.format = format;
+        std::string dir = temp_dir(format);
+        SimulateResult r = simulate_to_folder(preset_layout("room-small"), o, dir);
+        io::Scan scan = io::read_scan(r.cloud_path);
+        std::vector<Vec3f> points = scan.mesh ? scan.mesh->vertices : scan.cloud.positions;
+        ASSERT_GT(points.size(), 500u);
+        // room-small: interior 3.0 x 2.5 m from (0, 0), ceiling 2.6 m. Every voxel centre or mesh
+        // vertex is within one voxel of a floor, ceiling or wall face (or beyond the walls, where
+        // the rays leave through the door and window).
+        std::size_t near = 0;
+        for (const auto& q : points) {
+            Eigen::Vector3d p = q.cast<double>() + scan.cloud.origin;
+            double d = std::min({std::abs(p.z()), std::abs(p.z() - 2.6), std::abs(p.x()),
+                                 std::abs(p.x() - 3.0), std::abs(p.y()), std::abs(p.y() - 2.5)});
+            near += d < 0.08;
+        }
+        EXPECT_GT(near, 0.97 * points.size());
+        if (scan.mesh) {
+            // Fused faces look toward where the rays came from: floor faces up.
+            std::size_t up = 0, floor = 0;
+            for (const auto& t : scan.mesh->triangles) {
+                Vec3f a = scan.mesh->vertices[t[0]], b = scan.mesh->vertices[t[1]],
+                      c = scan.mesh->vertices[t[2]];
+                if (std::max({a.z(), b.z(), c.z()}) > 0.05) continue;
+                ++floor;
+                up += (b - a).cross(c - a).z() > 0;
+            }
+            ASSERT_GT(floor, 100u);
+            EXPECT_GT(up, 0.95 * floor);
+        }
+    }
 }
 
 TEST(RandomApartment, PlausibleForManySeeds) {
