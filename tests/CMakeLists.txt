@@ -4,8 +4,12 @@ target_compile_definitions(floorscan_test_support INTERFACE
     FLOORSCAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FLOORSCAN_BINARY="$<TARGET_FILE:floorscan>")
 
-# End-to-end tests of the floorscan command (tests/*_test.cpp).
+# End-to-end tests of the floorscan command (tests/*_test.cpp); the real-scan and golden-output
+# tests plan whole scans and run apart, labelled "slow" (left out of the sanitizer run).
+set(slow_cli_tests ${CMAKE_CURRENT_SOURCE_DIR}/real_scans_test.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/golden_test.cpp)
 file(GLOB cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+list(REMOVE_ITEM cli_tests ${slow_cli_tests})
 if(cli_tests)
     add_executable(floorscan_cli_tests ${cli_tests})
     target_link_libraries(floorscan_cli_tests PRIVATE floorscan_test_support floorscan_model
@@ -15,6 +19,13 @@ if(cli_tests)
     gtest_discover_tests(floorscan_cli_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli)
 endif()
+add_executable(floorscan_slow_cli_tests ${slow_cli_tests})
+target_link_libraries(floorscan_slow_cli_tests PRIVATE floorscan_test_support floorscan_model
+                      floorscan_io floorscan_eval GTest::gtest_main)
+add_dependencies(floorscan_slow_cli_tests floorscan)
+floorscan_warnings(floorscan_slow_cli_tests)
+gtest_discover_tests(floorscan_slow_cli_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "slow;cli;real" TIMEOUT 600)
 
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)

@@ -32,9 +32,15 @@ TEST(PlanCli, RotatedSimulatedRoomScoresPerfectly) {
     }
     nlohmann::json scores = eval_json(dir);
     const auto& overall = scores["overall"];
+    // Measured: the room, its door and window found, width 0.14 %, length 0.09 % off, the whole
+    // floor in the room. Limits: every item found, errors within 0.5 % (three times the measured).
     EXPECT_DOUBLE_EQ(overall["rooms"]["f1"].get<double>(), 1.0);
-    EXPECT_LT(overall["width_error"]["max"].get<double>(), 0.015);
-    EXPECT_LT(overall["length_error"]["max"].get<double>(), 0.015);
+    EXPECT_LT(overall["width_error"]["max"].get<double>(), 0.005);
+    EXPECT_LT(overall["length_error"]["max"].get<double>(), 0.005);
+    EXPECT_EQ(overall["doors"]["tp"], overall["doors"]["ground_truth"]);
+    EXPECT_EQ(overall["windows"]["tp"], overall["windows"]["ground_truth"]);
+    EXPECT_GE(overall["floor"]["coverage"].get<double>(), 0.99);
+    EXPECT_EQ(scores["up_direction"]["verdict"], "right");
     EXPECT_EQ(overall["walls"]["spurious_short"].get<int>(), 0);
     // The frame maps the input to the plan: a pure rotation about z, scale 1.
     model::FloorPlan result = model::load_plan(dir + "/out/plan.json");
@@ -50,10 +56,20 @@ TEST(PlanCli, ApartmentWithDoorsIsSegmented) {
     ASSERT_EQ(plan.exit_code, 0) << plan.output;
     nlohmann::json scores = eval_json(dir);
     const auto& overall = scores["overall"];
-    EXPECT_GE(overall["rooms"]["f1"].get<double>(), 0.99);
-    EXPECT_LT(overall["width_error"]["mean"].get<double>(), 0.01);
-    EXPECT_LT(overall["length_error"]["mean"].get<double>(), 0.01);
-    EXPECT_GE(overall["doors"]["recall"].get<double>(), 0.5);
+    // Measured: 4 of 4 rooms, 4 of 4 doors, 2 of 2 windows (and one extra), width 0.02 % mean
+    // (0.04 % max), length 0.17 % mean (0.31 % max), floor covered, no overlap. Limits: every
+    // room, door and window found; errors within three times the measured.
+    EXPECT_DOUBLE_EQ(overall["rooms"]["f1"].get<double>(), 1.0);
+    EXPECT_LT(overall["width_error"]["mean"].get<double>(), 0.005);
+    EXPECT_LT(overall["length_error"]["mean"].get<double>(), 0.005);
+    EXPECT_LT(overall["width_error"]["max"].get<double>(), 0.01);
+    EXPECT_LT(overall["length_error"]["max"].get<double>(), 0.01);
+    EXPECT_EQ(overall["doors"]["ground_truth"], 4);
+    EXPECT_EQ(overall["doors"]["tp"], 4);
+    EXPECT_EQ(overall["doors"]["predicted"], 4);
+    EXPECT_EQ(overall["windows"]["tp"], overall["windows"]["ground_truth"]);
+    EXPECT_GE(overall["floor"]["coverage"].get<double>(), 0.99);
+    EXPECT_LE(overall["floor"]["overlap_m2"].get<double>(), 0.01);
 }
 
 TEST(PlanCli, NoWallsGivesAClearErrorAndNoOutputs) {

@@ -9,7 +9,7 @@
       reads RESULTS_DIR/<scene>/{eval.json,status,seconds} and writes the "## Random suite"
       section: median / 5th percentile / worst per metric, failures by class, every failing scene
       with the arguments that reproduce it.
-  suite.py check RESULTS_DIR SCENES CHECKS KNOWN_FAILURES
+  suite.py check CHECKS KNOWN_FAILURES RESULTS_DIR SCENES [RESULTS_DIR SCENES...]
       the per-scene guard: every "scene | metric | op | value" line of CHECKS must hold, except
       the "scene metric" pairs listed in KNOWN_FAILURES (expected to fail; a listed check that
       passes is reported so that its line can go). Exit 1 on an unexpected failure.
@@ -368,13 +368,16 @@ def compare(actual, op, value):
 
 
 def check(argv):
-    results_dir, scenes_path, checks_path, known_path = argv
+    checks_path, known_path = argv[0], argv[1]
     known = set()
     for line in open(known_path):
         line = line.split("#", 1)[0].split()
         if len(line) >= 2:
             known.add((line[0], line[1]))
-    rows = {name: scene_metrics(results_dir, name) for name, _ in read_scenes(scenes_path)}
+    rows = {}
+    for i in range(2, len(argv) - 1, 2):
+        for name, _ in read_scenes(argv[i + 1]):
+            rows[name] = scene_metrics(argv[i], name)
     failed = passed = expected = unexpected = 0
     for line in open(checks_path):
         line = line.split("#", 1)[0].strip()

@@ -227,18 +227,20 @@ model::Room only_room_of(const std::string& relative) {
 
 // Both PCL scans see the same room from two positions, the second turned by about 40 degrees.
 // The far short walls are seen in a few scan lines only, and the floor between them partly; the
-// rays from the scanner still show the room reaching them. Issue #4: width, length and area
-// agree within 2 %.
-TEST(Pipeline, RealPclRoomScansAgreeWithinTwoPercent) {
+// rays from the scanner still show the room reaching them. Measured 4.58 x 10.64 m (48.67 m2)
+// and 4.60 x 10.63 m (48.77 m2): each within 1 % of that, and the two within 0.5 % of each other.
+TEST(Pipeline, RealPclRoomScansAgreeWithinHalfAPercent) {
     FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan1.pcd");
     FLOORSCAN_REQUIRE_SHARED("pcl-room-scans/room_scan2.pcd");
     model::Room first = only_room_of("pcl-room-scans/room_scan1.pcd");
     model::Room second = only_room_of("pcl-room-scans/room_scan2.pcd");
-    EXPECT_GT(first.width_m, 4.0);
-    EXPECT_LT(first.width_m, 5.2);
-    EXPECT_NEAR(second.width_m, first.width_m, 0.02 * first.width_m);
-    EXPECT_NEAR(second.length_m, first.length_m, 0.02 * first.length_m);
-    EXPECT_NEAR(second.area_m2, first.area_m2, 0.02 * first.area_m2);
+    EXPECT_NEAR(first.width_m, 4.58, 0.046);
+    EXPECT_NEAR(first.length_m, 10.64, 0.106);
+    EXPECT_NEAR(second.width_m, 4.60, 0.046);
+    EXPECT_NEAR(second.length_m, 10.63, 0.106);
+    EXPECT_NEAR(second.width_m, first.width_m, 0.005 * first.width_m);
+    EXPECT_NEAR(second.length_m, first.length_m, 0.005 * first.length_m);
+    EXPECT_NEAR(second.area_m2, first.area_m2, 0.005 * first.area_m2);
 }
 
 // A 180-degree corridor scan whose walls do not close still gives the corridor (about 2.4 m wide),
@@ -247,9 +249,10 @@ TEST(Pipeline, RealPclRoomScansAgreeWithinTwoPercent) {
 TEST(Pipeline, RealCorridorScanGivesTheCorridor) {
     FLOORSCAN_REQUIRE_SHARED("3dtk-corridor-scans/scan000.3d");
     model::Room room = only_room_of("3dtk-corridor-scans/scan000.3d");
-    EXPECT_GT(room.width_m, 2.0);
-    EXPECT_LT(room.width_m, 2.6);
-    EXPECT_GT(room.length_m, 6.0);
+    // Measured 2.36 x 9.04 m: the width within 2 %, the length (the floor seen solidly, which
+    // moves with how far the scan's sparse far end counts) within 3 %.
+    EXPECT_NEAR(room.width_m, 2.36, 0.047);
+    EXPECT_NEAR(room.length_m, 9.04, 0.27);
 }
 
 }  // namespace
