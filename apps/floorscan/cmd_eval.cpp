@@ -43,8 +43,16 @@ void print_table(const eval::EvalResult& r, const eval::EvalOptions& options) {
     std::printf("levels: plan %d, ground truth %d, matched %d, missed %d\n", r.plan_levels,
                 r.gt_levels, r.matched_levels, r.gt_levels - r.matched_levels);
     if (r.up.known) {
-        std::printf("up direction: %s (plan up %.1f deg from the ground truth's)\n\n",
+        std::printf("up direction: %s (plan up %.1f deg from the ground truth's)\n",
                     r.up.verdict.c_str(), r.up.angle_deg);
+        const auto& c = r.placement;
+        if (c.known && c.misplaced) {
+            std::printf(
+                "placement: the plan is not where its frame says: its rooms fit %.2f m "
+                "and %.1f deg away (summed IoU +%.2f)\n",
+                c.offset_m, c.rotation_deg, c.fit_gain);
+        }
+        std::printf("\n");
     } else {
         std::printf("up direction: unknown (the files do not name the same input)\n\n");
     }
@@ -82,6 +90,8 @@ void print_table(const eval::EvalResult& r, const eval::EvalOptions& options) {
     std::printf(
         "  room overlap: %.2f m2 (%.2f %% of the ground-truth floor) in two or more rooms\n",
         f.overlap_m2, 100 * f.overlap_share());
+    std::printf("  plan rooms merging ground-truth rooms: %d; ground-truth rooms split: %d\n",
+                f.merging_rooms, f.split_rooms);
     if (f.stair_rooms) std::printf("  plan rooms on stairs: %d\n", f.stair_rooms);
 }
 

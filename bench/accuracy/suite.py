@@ -40,6 +40,8 @@ CLASSES = [
     ("no_plan", "no plan at all"),
     ("up_axis", "up axis wrong"),
     ("mirror", "upside down / mirror"),
+    ("units", "units wrong"),
+    ("misplaced", "plan shifted from its own frame"),
     ("storey_lost", "storey lost"),
     ("merged", "rooms merged"),
     ("split", "room split"),
@@ -163,6 +165,12 @@ def scene_metrics(results_dir, name):
         "windows_gt": o["windows"]["ground_truth"], "windows_tp": o["windows"]["tp"],
         "windows_predicted": o["windows"]["predicted"],
         "up": e.get("up_direction", {}).get("verdict", "unknown"),
+        "scale_ratio": e.get("up_direction", {}).get("scale_ratio", 1.0),
+        # Shifted, not turned: a turned fit of symmetric rooms is no evidence, and with the up
+        # wrong the plan is wrong anyway.
+        "misplaced": bool((e.get("placement") or {}).get("misplaced", False))
+        and (e.get("placement") or {}).get("rotation_deg", 180) < 3
+        and e.get("up_direction", {}).get("verdict") == "right",
         "levels_gt": e["level_count"]["ground_truth"],
         "levels_matched": e["level_count"]["matched"],
     })
@@ -181,6 +189,10 @@ def failure_classes(r):
         out.append("up_axis")
     if r["up"] in ("upside down", "mirrored"):
         out.append("mirror")
+    if abs(r["scale_ratio"] - 1) > 0.01:
+        out.append("units")
+    if r["misplaced"]:
+        out.append("misplaced")
     if r["levels_missed"] > 0:
         out.append("storey_lost")
     if r["merging_rooms"] > 0:

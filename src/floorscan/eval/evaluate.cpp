@@ -330,6 +330,7 @@ UpCheck check_up(const model::FloorPlan& plan, const model::FloorPlan& gt) {
     up.plan_up_in_gt = m.col(2).normalized();
     up.angle_deg = std::acos(std::clamp(up.plan_up_in_gt.z(), -1.0, 1.0)) * 180.0 / kPi;
     up.determinant = m.determinant();
+    up.scale_ratio = gt.frame.scale_to_m > 0 ? plan.frame.scale_to_m / gt.frame.scale_to_m : 0.0;
     // Levelling errs by well under a degree; beyond this the plan stands on another axis.
     constexpr double kUpTolerance = 5.0;  // degrees
     if (up.angle_deg <= kUpTolerance) {
@@ -473,6 +474,45 @@ Scores score_level(const model::Level& plan, const model::Level& gt, const EvalO
     return s;
 }
 
+namespace {
+
+Rigid2 fitted(const model::FloorPlan& plan, const model::FloorPlan& gt, double* score) {
+    // Before the fit only relative floor heights are comparable.
+    const auto pairs = match_levels(plan, gt, lowest_floor(plan), lowest_floor(gt));
+    std::vector<LevelPair> level_pairs;
+    for (const auto& [i, j] : pairs) level_pairs.push_back({&plan.levels[i], &gt.levels[j]});
+    return fit_gt_from_plan(level_pairs, score);
+}
+
+PlacementCheck check_placement(const model::FloorPlan& plan, const model::FloorPlan& gt,
+                               const EvalResult& by_frames) {
+    constexpr double kGain = 0.5;      // summed IoU: half a room
+    constexpr double kOffset = 0.25;   // m
+    constexpr double kRotation = 3.0;  // degrees
+    PlacementCheck c;
+    Vec2 centre = Vec2::Zero();
+    int n = 0;
+    for (const auto& level : plan.levels) {
+        for (const auto& room : level.rooms) {
+            for (const auto& p : room.polygon) centre += p, ++n;
+        }
+    }
+    if (n == 0) return c;
+    centre /= n;
+    double score = 0;
+    const Rigid2 fit = fitted(plan, gt, &score);
+    c.known = true;
+    c.fit_gain = score - by_frames.overall.iou_sum;
+    c.offset_m = (fit.apply(centre) - by_frames.gt_from_plan.apply(centre)).norm();
+    c.rotation_deg =
+        std::abs(std::remainder(fit.angle_rad - by_frames.gt_from_plan.angle_rad, 2 * kPi)) *
+        180.0 / kPi;
+    c.misplaced = c.fit_gain >= kGain && (c.offset_m > kOffset || c.rotation_deg > kRotation);
+    return c;
+}
+
+}  // namespace
+
 EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
                     const EvalOptions& options) {
     options.validate();
@@ -492,11 +532,7 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
     if (mode == AlignMode::kFrames) {
         result.gt_from_plan = gt_from_plan_by_frames(plan, gt, &result.warnings);
     } else if (mode == AlignMode::kFit) {
-        // Before the fit only relative floor heights are comparable.
-        const auto pairs = match_levels(plan, gt, lowest_floor(plan), lowest_floor(gt));
-        std::vector<LevelPair> level_pairs;
-        for (const auto& [i, j] : pairs) level_pairs.push_back({&plan.levels[i], &gt.levels[j]});
-        result.gt_from_plan = fit_gt_from_plan(level_pairs, &result.fit_score);
+        result.gt_from_plan = fitted(plan, gt, &result.fit_score);
     }
     for (const auto& w : result.warnings) log::warn("eval: " + w);
     log::verbose(log::str("eval: alignment ", align_mode_name(mode), ", rotation ",
@@ -535,6 +571,7 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
     }
     if (result.levels.empty()) result.overall = score_level(empty, empty, options);
     for (const auto& level : result.levels) result.overall.add(level.scores);
+    if (mode == AlignMode::kFrames) result.placement = check_placement(plan, gt, result);
     return result;
 }
 
@@ -545,7 +582,16 @@ json up_json(const UpCheck& up) {
     return {{"verdict", up.verdict},
             {"plan_up_in_gt", {v.x(), v.y(), v.z()}},
             {"angle_deg", up.angle_deg},
-            {"determinant", up.determinant}};
+            {"determinant", up.determinant},
+            {"scale_ratio", up.scale_ratio}};
+}
+
+json placement_json(const PlacementCheck& c) {
+    if (!c.known) return nullptr;
+    return {{"fit_gain", c.fit_gain},
+            {"offset_m", c.offset_m},
+            {"rotation_deg", c.rotation_deg},
+            {"misplaced", c.misplaced}};
 }
 }  // namespace
 
@@ -575,6 +621,7 @@ json to_json(const EvalResult& r) {
               {"missed", r.gt_levels - r.matched_levels},
               {"extra", r.plan_levels - r.matched_levels}}},
             {"up_direction", up_json(r.up)},
+            {"placement", placement_json(r.placement)},
             {"overall", scores_json(r.overall)},
             {"levels", levels}};
 }

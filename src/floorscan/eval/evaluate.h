@@ -93,6 +93,18 @@ struct UpCheck {
     double angle_deg = 0;  // between the plan's up and the GT's
     double determinant = 1;
     std::string verdict = "unknown";  // right, mirrored, upside down, axis wrong, unknown
+    double scale_ratio = 1;           // plan scale_to_m / GT scale_to_m: 1 when the units are right
+};
+
+// Whether the plan sits where its own frame says: with frames alignment, the rigid fit of its
+// rooms (AlignMode::kFit) is computed too; a plan whose fit matches at least half a room's IoU
+// more, moved by more than 0.25 m or 3 degrees, is misplaced in its frame.
+struct PlacementCheck {
+    bool known = false;   // frames were used and the fit ran
+    double fit_gain = 0;  // summed room IoU of the fit less that of the frames
+    double offset_m = 0;  // how far the fit moves the plan's centre from where frames put it
+    double rotation_deg = 0;
+    bool misplaced = false;
 };
 
 struct Scores {
@@ -128,6 +140,7 @@ struct EvalResult {
     std::vector<LevelResult> levels;
     Scores overall;
     UpCheck up;
+    PlacementCheck placement;
 };
 
 // Scores `plan` against `gt` after moving the plan into the GT frame (see AlignMode).
