@@ -63,113 +63,42 @@ struct RealScan {
 // What a person sees (SOURCE.md of each folder and its pictures). Where the pipeline is right
 // today the limits are the measured figures less the stated margin; where it is wrong they are
 // what a person expects, and the check is in known_failures.txt.
-const std::vector<RealScan>& real_scans() {
-    static const std::vector<RealScan> kScans = {
-        // One furnished room, one storey, seen from one position. Coverage measured 1.00 and
-        // 0.93 (some floor seen across the long wall near the scanner is outside the room);
-        // limits 0.05 below.
-        {"pcl-room-scan1",
-         "pcl-room-scans/room_scan1.pcd",
-         {0, 0, 1},
-         1.0,
-         false,
-         {-1.27},
-         {1, 1},
-         {{1, 1}},
-         {0.95}},
-        {"pcl-room-scan2",
-         "pcl-room-scans/room_scan2.pcd",
-         {0, 0, 1},
-         1.0,
-         false,
-         {-1.27},
-         {1, 1},
-         {{1, 1}},
-         {0.88}},
-        // A corridor with side openings onto a hall, which the plan leaves out (the hall's floor
-        // seen through the openings is outside the corridor). Coverage measured 0.83, 0.91 and
-        // 0.99; limits 0.05 below.
-        {"3dtk-scan000",
-         "3dtk-corridor-scans/scan000.3d",
-         {0, 1, 0},
-         0.01,
-         true,
-         {-0.45},
-         {1, 1},
-         {{1, 2}},
-         {0.78}},
-        {"3dtk-scan001",
-         "3dtk-corridor-scans/scan001.3d",
-         {0, 1, 0},
-         0.01,
-         true,
-         {-0.45},
-         {1, 1},
-         {{1, 2}},
-         {0.86}},
-        {"3dtk-scan002",
-         "3dtk-corridor-scans/scan002.3d",
-         {0, 1, 0},
-         0.01,
-         true,
-         {-0.45},
-         {1, 1},
-         {{1, 2}},
-         {0.94}},
-        // Two storeys; the lower one has about five rooms, the ~6 x 6 m room among them, and every
-        // seen floor region lies in a room. Upper storey coverage measured 0.81; limit 0.75.
-        {"hololens2-apartment",
-         "hololens2-apartment/world_mesh_zup.ply",
-         {0, 0, 1},
-         1.0,
-         false,
-         {0.0, 2.76},
-         {2, 2},
-         {{3, 7}, {1, 4}},
-         {0.9, 0.75}},
-        // One storey: a kitchen with an island, an adjacent area and a long partly scanned space,
-        // each a room, the seen floor in them.
-        {"hololens2-kitchen",
-         "hololens2-kitchen/world_mesh_zup.ply",
-         {0, 0, 1},
-         1.0,
-         false,
-         {0.0},
-         {1, 1},
-         {{2, 5}},
-         {0.9}},
-        // Two storeys joined by stairs, a lobby, angled walls; rooms over 80 % of the seen floor.
-        {"kaarta-indoor-zup",
-         "kaarta-two-storey-laz/indoor_zup.ply",
-         {0, 0, 1},
-         1.0,
-         false,
-         {-1.3, 4.4},
-         {2, 2},
-         {{1, 12}, {1, 12}},
-         {0.8, 0.8}},
-        {"kaarta-indoor-laz",
-         "kaarta-two-storey-laz/indoor.laz",
-         {0, 1, 0},
-         1.0,
-         false,
-         {-1.3, 4.4},
-         {2, 2},
-         {{1, 12}, {1, 12}},
-         {0.8, 0.8}},
-        // Sparse semi-dense SLAM points of one or more rooms (floor at -1.55 m): at least a room.
-        {"aria-semidense",
-         "aria-mps-semidense/global_points.csv.gz",
-         {0, 0, 1},
-         1.0,
-         false,
-         {-1.55},
-         {1, 1},
-         {{1, 6}},
-         {0.5}},
-    };
-    return kScans;
-}
+// clang-format off
+const std::vector<RealScan> kRealScans = {
+    // One furnished room, one storey, seen from one position. Coverage measured 1.00 and 0.93
+    // (some floor seen across the long wall near the scanner is outside the room); limits 0.05
+    // below.
+    {"pcl-room-scan1", "pcl-room-scans/room_scan1.pcd", {0, 0, 1}, 1.0, false, {-1.27},
+     {1, 1}, {{1, 1}}, {0.95}},
+    {"pcl-room-scan2", "pcl-room-scans/room_scan2.pcd", {0, 0, 1}, 1.0, false, {-1.27},
+     {1, 1}, {{1, 1}}, {0.88}},
+    // A corridor with side openings onto a hall, which the plan leaves out (the hall's floor seen
+    // through the openings is outside the corridor). Coverage measured 0.83, 0.91 and 0.99;
+    // limits 0.05 below.
+    {"3dtk-scan000", "3dtk-corridor-scans/scan000.3d", {0, 1, 0}, 0.01, true, {-0.45},
+     {1, 1}, {{1, 2}}, {0.78}},
+    {"3dtk-scan001", "3dtk-corridor-scans/scan001.3d", {0, 1, 0}, 0.01, true, {-0.45},
+     {1, 1}, {{1, 2}}, {0.86}},
+    {"3dtk-scan002", "3dtk-corridor-scans/scan002.3d", {0, 1, 0}, 0.01, true, {-0.45},
+     {1, 1}, {{1, 2}}, {0.94}},
+    // Two storeys; the lower one has about five rooms, the ~6 x 6 m room among them, and every
+    // seen floor region lies in a room. Upper storey coverage measured 0.81; limit 0.75.
+    {"hololens2-apartment", "hololens2-apartment/world_mesh_zup.ply", {0, 0, 1}, 1.0, false,
+     {0.0, 2.76}, {2, 2}, {{3, 7}, {1, 4}}, {0.9, 0.75}},
+    // One storey: a kitchen with an island, an adjacent area and a long partly scanned space,
+    // each a room, the seen floor in them.
+    {"hololens2-kitchen", "hololens2-kitchen/world_mesh_zup.ply", {0, 0, 1}, 1.0, false,
+     {0.0}, {1, 1}, {{2, 5}}, {0.9}},
+    // Two storeys joined by stairs, a lobby, angled walls; rooms over 80 % of the seen floor.
+    {"kaarta-indoor-zup", "kaarta-two-storey-laz/indoor_zup.ply", {0, 0, 1}, 1.0, false,
+     {-1.3, 4.4}, {2, 2}, {{1, 12}, {1, 12}}, {0.8, 0.8}},
+    {"kaarta-indoor-laz", "kaarta-two-storey-laz/indoor.laz", {0, 1, 0}, 1.0, false,
+     {-1.3, 4.4}, {2, 2}, {{1, 12}, {1, 12}}, {0.8, 0.8}},
+    // Sparse semi-dense SLAM points of one or more rooms (floor at -1.55 m): at least a room.
+    {"aria-semidense", "aria-mps-semidense/global_points.csv.gz", {0, 0, 1}, 1.0, false,
+     {-1.55}, {1, 1}, {{1, 6}}, {0.5}},
+};
+// clang-format on
 
 std::set<std::pair<std::string, std::string>> known_failures() {
     std::set<std::pair<std::string, std::string>> out;
@@ -343,7 +272,7 @@ TEST_P(RealScans, LookRightToAPerson) {
     if (!std::getenv("FLOORSCAN_REAL_SCANS_DEBUG")) std::filesystem::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(SharedData, RealScans, ::testing::ValuesIn(real_scans()),
+INSTANTIATE_TEST_SUITE_P(SharedData, RealScans, ::testing::ValuesIn(kRealScans),
                          [](const ::testing::TestParamInfo<RealScan>& info) {
                              std::string n = info.param.name;
                              for (auto& c : n)

@@ -249,6 +249,96 @@ double highest_ceiling(const LayoutLevel& level) {
 
 }  // namespace
 
+namespace {
+
+using WallIndex = std::map<std::string, std::size_t>;
+
+WallIndex validate_walls(const LayoutLevel& level, const std::string& source,
+                         const std::string& where) {
+    WallIndex wall_index;
+    for (std::size_t i = 0; i < level.walls.size(); ++i) {
+        const LayoutWall& w = level.walls[i];
+        std::string ww = index_path(where, "walls", i);
+        if (!wall_index.emplace(w.id, i).second)
+            throw FormatError("sim", source, ww + ".id", "duplicate wall id \"" + w.id + "\"");
+        if ((w.end - w.start).norm() < 2 * w.thickness) {
+            throw FormatError("sim", source, ww,
+                              "a wall must be at least twice as long as it is thick");
+        }
+        if (w.thickness > 1.0)
+            throw FormatError("sim", source, ww + ".thickness", "thicker than 1 m");
+    }
+    return wall_index;
+}
+
+void validate_rooms(const LayoutLevel& level, const std::string& source, const std::string& where) {
+    std::set<std::string> ids;
+    for (std::size_t i = 0; i < level.rooms.size(); ++i) {
+        const LayoutRoom& room = level.rooms[i];
+        std::string rw = index_path(where, "rooms", i);
+        if (!ids.insert(room.id).second)
+            throw FormatError("sim", source, rw + ".id", "duplicate room id \"" + room.id + "\"");
+        const auto& poly = room.outline.empty() ? room.polygon : room.outline;
+        std::string key = room.outline.empty() ? ".polygon" : ".outline";
+        check_simple_polygon(poly, source, rw + key);
+        for (std::size_t k = 0; !room.outline.empty() && k < poly.size(); ++k) {
+            const Vec2& a = poly[k];
+            const Vec2& b = poly[(k + 1) % poly.size()];
+            bool on_wall =
+                std::any_of(level.walls.begin(), level.walls.end(), [&](const LayoutWall& w) {
+                    return point_on_segment(a, w.start, w.end, 1e-6) &&
+                           point_on_segment(b, w.start, w.end, 1e-6);
+                });
+            if (!on_wall) {
+                throw FormatError("sim", source, rw + ".outline[" + std::to_string(k) + "]",
+                                  "the outline edge from this corner does not lie on a "
+                                  "wall's centre line");
+            }
+        }
+        // A double-height room reaches the ceiling of the storey above.
+        if (room.ceiling && level.floor_z + room.ceiling->high > level.ceiling_z + 6.0) {
+            throw FormatError("sim", source, rw + ".ceiling",
+                              "more than 6 m above the level's ceiling_z");
+        }
+    }
+}
+
+void validate_openings(const LayoutLevel& level, const WallIndex& wall_index,
+                       const std::string& source, const std::string& where) {
+    std::map<std::string, std::vector<std::pair<double, double>>> spans;
+    for (std::size_t i = 0; i < level.openings.size(); ++i) {
+        const LayoutOpening& o = level.openings[i];
+        std::string ow = index_path(where, "openings", i);
+        auto it = wall_index.find(o.wall);
+        if (it == wall_index.end())
+            throw FormatError("sim", source, ow + ".wall",
+                              "no wall \"" + o.wall + "\" on this level");
+        const LayoutWall& w = level.walls[it->second];
+        double len = (w.end - w.start).norm();
+        double margin = w.thickness;
+        if (o.at - o.width / 2 < margin || o.at + o.width / 2 > len - margin) {
+            throw FormatError("sim", source, ow + ".at",
+                              "the opening must stay at least one wall thickness from the "
+                              "wall's ends (wall length " +
+                                  metres(len) + ")");
+        }
+        if (w.height && o.top >= *w.height)
+            throw FormatError("sim", source, ow + ".top", "at or above the wall's height");
+        if (!w.height && o.top >= highest_ceiling(level))
+            throw FormatError("sim", source, ow + ".top", "at or above the ceiling");
+        for (const auto& [a, b] : spans[o.wall]) {
+            if (o.at - o.width / 2 < b + 0.05 && o.at + o.width / 2 > a - 0.05) {
+                throw FormatError(
+                    "sim", source, ow,
+                    "overlaps another opening in wall \"" + o.wall + "\" (keep 5 cm between)");
+            }
+        }
+        spans[o.wall].emplace_back(o.at - o.width / 2, o.at + o.width / 2);
+    }
+}
+
+}  // namespace
+
 void validate_layout(const Layout& layout, const std::string& source) {
     if (layout.levels.empty())
         throw FormatError("sim", source, "levels", "a layout needs at least one level");
@@ -265,81 +355,9 @@ void validate_layout(const Layout& layout, const std::string& source) {
             throw FormatError("sim", source, where + ".walls", "a level needs walls");
         if (level.rooms.empty())
             throw FormatError("sim", source, where + ".rooms", "a level needs rooms");
-        std::map<std::string, std::size_t> wall_index;
-        for (std::size_t i = 0; i < level.walls.size(); ++i) {
-            const LayoutWall& w = level.walls[i];
-            std::string ww = index_path(where, "walls", i);
-            if (!wall_index.emplace(w.id, i).second)
-                throw FormatError("sim", source, ww + ".id", "duplicate wall id \"" + w.id + "\"");
-            if ((w.end - w.start).norm() < 2 * w.thickness) {
-                throw FormatError("sim", source, ww,
-                                  "a wall must be at least twice as long as it is thick");
-            }
-            if (w.thickness > 1.0)
-                throw FormatError("sim", source, ww + ".thickness", "thicker than 1 m");
-        }
-        std::set<std::string> ids;
-        for (std::size_t i = 0; i < level.rooms.size(); ++i) {
-            const LayoutRoom& room = level.rooms[i];
-            std::string rw = index_path(where, "rooms", i);
-            if (!ids.insert(room.id).second)
-                throw FormatError("sim", source, rw + ".id",
-                                  "duplicate room id \"" + room.id + "\"");
-            const auto& poly = room.outline.empty() ? room.polygon : room.outline;
-            std::string key = room.outline.empty() ? ".polygon" : ".outline";
-            check_simple_polygon(poly, source, rw + key);
-            if (!room.outline.empty()) {
-                for (std::size_t k = 0; k < poly.size(); ++k) {
-                    const Vec2& a = poly[k];
-                    const Vec2& b = poly[(k + 1) % poly.size()];
-                    bool on_wall = std::any_of(
-                        level.walls.begin(), level.walls.end(), [&](const LayoutWall& w) {
-                            return point_on_segment(a, w.start, w.end, 1e-6) &&
-                                   point_on_segment(b, w.start, w.end, 1e-6);
-                        });
-                    if (!on_wall) {
-                        throw FormatError("sim", source, rw + ".outline[" + std::to_string(k) + "]",
-                                          "the outline edge from this corner does not lie on a "
-                                          "wall's centre line");
-                    }
-                }
-            }
-            // A double-height room reaches the ceiling of the storey above.
-            if (room.ceiling && level.floor_z + room.ceiling->high > level.ceiling_z + 6.0) {
-                throw FormatError("sim", source, rw + ".ceiling",
-                                  "more than 6 m above the level's ceiling_z");
-            }
-        }
-        std::map<std::string, std::vector<std::pair<double, double>>> spans;
-        for (std::size_t i = 0; i < level.openings.size(); ++i) {
-            const LayoutOpening& o = level.openings[i];
-            std::string ow = index_path(where, "openings", i);
-            auto it = wall_index.find(o.wall);
-            if (it == wall_index.end())
-                throw FormatError("sim", source, ow + ".wall",
-                                  "no wall \"" + o.wall + "\" on this level");
-            const LayoutWall& w = level.walls[it->second];
-            double len = (w.end - w.start).norm();
-            double margin = w.thickness;
-            if (o.at - o.width / 2 < margin || o.at + o.width / 2 > len - margin) {
-                throw FormatError("sim", source, ow + ".at",
-                                  "the opening must stay at least one wall thickness from the "
-                                  "wall's ends (wall length " +
-                                      metres(len) + ")");
-            }
-            if (w.height && o.top >= *w.height)
-                throw FormatError("sim", source, ow + ".top", "at or above the wall's height");
-            if (!w.height && o.top >= highest_ceiling(level))
-                throw FormatError("sim", source, ow + ".top", "at or above the ceiling");
-            for (const auto& [a, b] : spans[o.wall]) {
-                if (o.at - o.width / 2 < b + 0.05 && o.at + o.width / 2 > a - 0.05) {
-                    throw FormatError(
-                        "sim", source, ow,
-                        "overlaps another opening in wall \"" + o.wall + "\" (keep 5 cm between)");
-                }
-            }
-            spans[o.wall].emplace_back(o.at - o.width / 2, o.at + o.width / 2);
-        }
+        WallIndex wall_index = validate_walls(level, source, where);
+        validate_rooms(level, source, where);
+        validate_openings(level, wall_index, source, where);
         for (std::size_t i = 0; i < level.furniture.size(); ++i) {
             const LayoutFurniture& f = level.furniture[i];
             if (!f.wall.empty() && !wall_index.count(f.wall)) {
