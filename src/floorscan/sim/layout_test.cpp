@@ -5,6 +5,7 @@
 #include <string>
 
 #include "floorscan/core/error.h"
+#include "floorscan/model/floor_plan.h"
 #include "support/test_support.h"
 
 namespace floorscan::sim {
@@ -125,6 +126,69 @@ TEST(Layout, ErrorsNameTheJsonPath) {
     j = small_layout();
     j["schema"] = "floorscan.layout/9";
     EXPECT_EQ(error_position(j), "schema");
+}
+
+// Two storeys: a stair up, a void above, an attic ceiling, a hung cupboard, an unscanned room.
+json storeys_layout() {
+    json j = small_layout();
+    json upper = j["levels"][0];
+    j["levels"][0]["stairs"] = json::parse(
+        R"([{"id": "st", "start": [0.8, 0.6], "direction_deg": 0, "width": 0.9, "length": 2.6,
+             "steps": 14}])");
+    j["levels"][0]["furniture"].push_back(json::parse(
+        R"({"type": "cupboard", "wall": "c", "at": 3.0, "side": "left", "size": [0.8, 0.35, 0.7],
+            "elevation": 1.45})"));
+    j["levels"][0]["rooms"][0].erase("ceiling");
+    upper["name"] = "Upper";
+    upper["floor_z"] = 2.8;
+    upper["ceiling_z"] = 5.3;
+    upper["voids"] = json::parse("[[[3, 2], [3.8, 2], [3.8, 2.8], [3, 2.8]]]");
+    upper["rooms"][0]["ceiling"] =
+        json::parse(R"({"low": 1.0, "high": 2.5, "rise_direction_deg": 90, "shape": "gable",
+                        "cap": 2.3})");
+    upper["rooms"][0]["scanned"] = false;
+    for (auto& o : upper["openings"]) o["top"] = 0.95;  // under the knee-high eaves
+    upper["openings"][1]["bottom"] = 0.5;
+    j["levels"].push_back(upper);
+    return j;
+}
+
+TEST(Layout, StairsVoidsGablesElevationAndUnscannedRoomsRoundTrip) {
+    Layout a = parse_layout(storeys_layout(), "a");
+    ASSERT_EQ(a.levels.size(), 2u);
+    ASSERT_EQ(a.levels[0].stairs.size(), 1u);
+    EXPECT_EQ(a.levels[0].stairs[0].steps, 14);
+    EXPECT_DOUBLE_EQ(a.levels[0].furniture.back().elevation, 1.45);
+    const LayoutCeiling& c = *a.levels[1].rooms[0].ceiling;
+    EXPECT_TRUE(c.gable);
+    EXPECT_DOUBLE_EQ(c.top(), 2.3);
+    EXPECT_FALSE(a.levels[1].rooms[0].scanned);
+    ASSERT_EQ(a.levels[1].voids.size(), 1u);
+    Layout b = parse_layout(to_json(a), "b");
+    EXPECT_EQ(to_json(a).dump(), to_json(b).dump());
+    std::vector<Vec2> foot = a.levels[0].stairs[0].footprint();
+    EXPECT_NEAR(model::polygon_area(foot), 0.9 * 2.6, 1e-12);
+}
+
+TEST(Layout, StairsAndVoidsAreValidated) {
+    json j = storeys_layout();
+    j["levels"][0]["stairs"][0]["steps"] = 6;  // 47 cm risers
+    EXPECT_EQ(error_position(j), "levels[0].stairs[0]");
+    j = storeys_layout();
+    j["levels"][1]["voids"][0] = json::parse("[[3, 2], [3.8, 2.8], [3.8, 2], [3, 2.8]]");
+    EXPECT_EQ(error_position(j), "levels[1].voids[0]");  // not convex
+    j = storeys_layout();
+    j["levels"][0]["voids"] = j["levels"][1]["voids"];
+    EXPECT_EQ(error_position(j), "levels[0].voids[0]");  // no slab under the ground floor
+    j = storeys_layout();
+    j["levels"][1]["rooms"][0]["ceiling"]["cap"] = 0.9;
+    EXPECT_EQ(error_position(j), "levels[1].rooms[0].ceiling.cap");
+    j = storeys_layout();
+    j["levels"][1]["stairs"] = j["levels"][0]["stairs"];  // the top level has none above
+    EXPECT_EQ(error_position(j), "levels[1].stairs[0].rise");
+    j = storeys_layout();
+    j["levels"][0]["furniture"].back()["elevation"] = -1;
+    EXPECT_EQ(error_position(j), "levels[0].furniture[2].elevation");
 }
 
 TEST(Layout, LoadReportsFileProblems) {
