@@ -1,11 +1,13 @@
 #include "floorscan/eval/evaluate.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
+#include "floorscan/eval/floor_checks.h"
 #include "floorscan/eval/hungarian.h"
 #include "floorscan/eval/polygon_overlap.h"
 
@@ -146,7 +148,8 @@ json scores_json(const Scores& s) {
             {"walls",
              {{"predicted", s.plan_walls},
               {"ground_truth", s.gt_walls},
-              {"spurious_short", s.spurious_short_walls}}}};
+              {"spurious_short", s.spurious_short_walls}}},
+            {"floor", floor_json(s.floor)}};
 }
 
 void add_tolerance_scores(std::vector<ToleranceScore>& into,
@@ -248,6 +251,7 @@ void Scores::add(const Scores& other) {
     plan_walls += other.plan_walls;
     gt_walls += other.gt_walls;
     spurious_short_walls += other.spurious_short_walls;
+    floor.add(other.floor);
 }
 
 std::vector<Vec2> room_corners(const std::vector<Vec2>& polygon, double collinear_tolerance_m) {
@@ -278,18 +282,27 @@ std::vector<Vec2> room_corners(const std::vector<Vec2>& polygon, double collinea
     return corners;
 }
 
-Scores score_level(const model::Level& plan, const model::Level& gt, const EvalOptions& options) {
+Scores score_level(const model::Level& plan, const model::Level& gt, const EvalOptions& options,
+                   const LevelHoles& holes) {
     Scores s;
+    s.floor = score_floor(plan, gt, holes);
     const std::size_t np = plan.rooms.size();
     const std::size_t ng = gt.rooms.size();
     s.rooms.predicted = static_cast<int>(np);
     s.rooms.ground_truth = static_cast<int>(ng);
     Eigen::MatrixXd iou = Eigen::MatrixXd::Zero(np, ng);
+    Eigen::MatrixXd inter = Eigen::MatrixXd::Zero(np, ng);
+    std::vector<double> plan_area(np), gt_area(ng);
+    for (std::size_t i = 0; i < np; ++i) plan_area[i] = polygon_region_area(plan.rooms[i].polygon);
+    for (std::size_t j = 0; j < ng; ++j) gt_area[j] = polygon_region_area(gt.rooms[j].polygon);
     for (std::size_t i = 0; i < np; ++i) {
         for (std::size_t j = 0; j < ng; ++j) {
-            iou(i, j) = polygon_iou(plan.rooms[i].polygon, gt.rooms[j].polygon);
+            inter(i, j) = polygon_intersection_area(plan.rooms[i].polygon, gt.rooms[j].polygon);
+            const double uni = plan_area[i] + gt_area[j] - inter(i, j);
+            iou(i, j) = uni > 0 ? inter(i, j) / uni : 0.0;
         }
     }
+    count_merges_and_splits(inter, gt_area, &s.floor);
     const Eigen::MatrixXd cost = Eigen::MatrixXd::Ones(np, ng) - iou;
     const auto assignment = assign_min_cost(cost);
     for (std::size_t i = 0; i < assignment.size(); ++i) {
@@ -350,6 +363,45 @@ Scores score_level(const model::Level& plan, const model::Level& gt, const EvalO
     return s;
 }
 
+namespace {
+
+Rigid2 fitted(const model::FloorPlan& plan, const model::FloorPlan& gt, double* score) {
+    // Before the fit only relative floor heights are comparable.
+    const auto pairs = match_levels(plan, gt, lowest_floor(plan), lowest_floor(gt));
+    std::vector<LevelPair> level_pairs;
+    for (const auto& [i, j] : pairs) level_pairs.push_back({&plan.levels[i], &gt.levels[j]});
+    return fit_gt_from_plan(level_pairs, score);
+}
+
+PlacementCheck check_placement(const model::FloorPlan& plan, const model::FloorPlan& gt,
+                               const EvalResult& by_frames) {
+    constexpr double kGain = 0.5;      // summed IoU: half a room
+    constexpr double kOffset = 0.25;   // m
+    constexpr double kRotation = 3.0;  // degrees
+    PlacementCheck c;
+    Vec2 centre = Vec2::Zero();
+    int n = 0;
+    for (const auto& level : plan.levels) {
+        for (const auto& room : level.rooms) {
+            for (const auto& p : room.polygon) centre += p, ++n;
+        }
+    }
+    if (n == 0) return c;
+    centre /= n;
+    double score = 0;
+    const Rigid2 fit = fitted(plan, gt, &score);
+    c.known = true;
+    c.fit_gain = score - by_frames.overall.iou_sum;
+    c.offset_m = (fit.apply(centre) - by_frames.gt_from_plan.apply(centre)).norm();
+    c.rotation_deg =
+        std::abs(std::remainder(fit.angle_rad - by_frames.gt_from_plan.angle_rad, 2 * kPi)) *
+        180.0 / kPi;
+    c.misplaced = c.fit_gain >= kGain && (c.offset_m > kOffset || c.rotation_deg > kRotation);
+    return c;
+}
+
+}  // namespace
+
 EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
                     const EvalOptions& options) {
     options.validate();
@@ -369,11 +421,7 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
     if (mode == AlignMode::kFrames) {
         result.gt_from_plan = gt_from_plan_by_frames(plan, gt, &result.warnings);
     } else if (mode == AlignMode::kFit) {
-        // Before the fit only relative floor heights are comparable.
-        const auto pairs = match_levels(plan, gt, lowest_floor(plan), lowest_floor(gt));
-        std::vector<LevelPair> level_pairs;
-        for (const auto& [i, j] : pairs) level_pairs.push_back({&plan.levels[i], &gt.levels[j]});
-        result.gt_from_plan = fit_gt_from_plan(level_pairs, &result.fit_score);
+        result.gt_from_plan = fitted(plan, gt, &result.fit_score);
     }
     for (const auto& w : result.warnings) log::warn("eval: " + w);
     log::verbose(log::str("eval: alignment ", align_mode_name(mode), ", rotation ",
@@ -381,6 +429,8 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
                           result.gt_from_plan.translation.x(), ", ",
                           result.gt_from_plan.translation.y(), ")"));
 
+    result.up = check_up(plan, gt);
+    const auto holes = gt_level_holes(gt);
     const model::FloorPlan plan_in_gt = transformed(plan, result.gt_from_plan);
     const auto pairs = match_levels(plan_in_gt, gt, 0.0, 0.0);
     result.matched_levels = static_cast<int>(pairs.size());
@@ -391,7 +441,7 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
         LevelResult level;
         level.plan_level = plan_in_gt.levels[i].name;
         level.gt_level = gt.levels[j].name;
-        level.scores = score_level(plan_in_gt.levels[i], gt.levels[j], options);
+        level.scores = score_level(plan_in_gt.levels[i], gt.levels[j], options, holes[j]);
         result.levels.push_back(std::move(level));
     }
     for (std::size_t i = 0; i < plan.levels.size(); ++i) {
@@ -405,11 +455,12 @@ EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
         if (gt_used[j]) continue;
         LevelResult level;
         level.gt_level = gt.levels[j].name;
-        level.scores = score_level(empty, gt.levels[j], options);
+        level.scores = score_level(empty, gt.levels[j], options, holes[j]);
         result.levels.push_back(std::move(level));
     }
     if (result.levels.empty()) result.overall = score_level(empty, empty, options);
     for (const auto& level : result.levels) result.overall.add(level.scores);
+    if (mode == AlignMode::kFrames) result.placement = check_placement(plan, gt, result);
     return result;
 }
 
@@ -430,13 +481,18 @@ json to_json(const EvalResult& r) {
         j["gt_level"] = level.gt_level.empty() ? json(nullptr) : json(level.gt_level);
         levels.push_back(j);
     }
-    return {
-        {"schema", "floorscan.eval/1"},
-        {"alignment", alignment},
-        {"level_count",
-         {{"plan", r.plan_levels}, {"ground_truth", r.gt_levels}, {"matched", r.matched_levels}}},
-        {"overall", scores_json(r.overall)},
-        {"levels", levels}};
+    return {{"schema", "floorscan.eval/1"},
+            {"alignment", alignment},
+            {"level_count",
+             {{"plan", r.plan_levels},
+              {"ground_truth", r.gt_levels},
+              {"matched", r.matched_levels},
+              {"missed", r.gt_levels - r.matched_levels},
+              {"extra", r.plan_levels - r.matched_levels}}},
+            {"up_direction", up_json(r.up)},
+            {"placement", placement_json(r.placement)},
+            {"overall", scores_json(r.overall)},
+            {"levels", levels}};
 }
 
 }  // namespace floorscan::eval
