@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "cmd_sensor.h"
 #include "commands.h"
 #include "floorscan/core/atomic_file.h"
 #include "floorscan/core/error.h"
@@ -17,6 +18,7 @@
 #include "floorscan/model/floor_plan.h"
 #include "floorscan/plan/pipeline.h"
 #include "floorscan/sensor/analysis.h"
+#include "floorscan/sensor/report.h"
 #include "floorscan/sensor/resolution.h"
 #include "floorscan/sensor/room.h"
 
@@ -24,72 +26,53 @@ namespace floorscan::app {
 
 namespace {
 
+std::string na(double v, const char* format) {
+    if (!std::isfinite(v)) return "NA";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, format, v);
+    return buf;
+}
+
 struct ResolutionArgs {
     std::string scene, regions, out_dir, png_scale = "mm";
     depth::InputOptions input;
 };
 
 int run_resolution(ResolutionArgs& a) {
-    auto spec = sensor::read_resolution_spec(a.regions);
     a.input.read.png = depth::parse_png_scale(a.png_scale);
-    if (a.input.distance_mm <= 0 && spec.wall_distance_mm > 0)
-        a.input.distance_mm = spec.wall_distance_mm;
-    auto reports = sensor::analyze_input(a.scene, a.input, sensor::AnalysisOptions{}, true);
-    if (reports.size() != 1 || reports[0].distances.size() != 1) {
-        throw UsageError("sensor", a.scene, "", "a resolution scene is one sensor at one distance");
-    }
-    const auto& d = reports[0].distances[0];
-    auto r = sensor::measure_resolution(d.mean_image, d.width, d.height, spec);
+    sensor::ResolutionRun run = sensor::analyze_resolution(a.scene, a.regions, a.input);
+    const sensor::ResolutionResult& r = run.result;
     std::ostringstream md;
-    md << "Distance resolution of " << reports[0].sensor << " (" << d.frames << " frames), wall at "
+    md << "Distance resolution of " << run.sensor << " (" << run.frames << " frames), wall at "
        << r.wall_depth_mm << " mm (" << (r.wall_from_region ? "wall region" : "tape distance")
        << ")\n\n"
-       << "| region | true offset (mm) | measured offset (mm) | error (mm) | valid (%) |\n"
-       << "|---|---|---|---|---|\n";
-    nlohmann::json j;
-    j["schema"] = "floorscan.sensor-resolution/1";
-    j["sensor"] = reports[0].sensor;
-    j["wall_depth_mm"] = r.wall_depth_mm;
-    j["regions"] = nlohmann::json::array();
-    char buf[256];
+       << "| region | true offset (mm) | measured offset (mm) | error (mm) | error (% of distance) "
+          "| valid (%) |\n|---|---|---|---|---|---|\n";
     for (const auto& rr : r.regions) {
-        std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %+.2f | %.1f |\n", rr.label.c_str(),
-                      rr.true_offset_mm, rr.measured_offset_mm, rr.error_mm, rr.valid_pct);
-        md << buf;
-        j["regions"].push_back(
-            {{"label", rr.label},
-             {"true_offset_mm", rr.true_offset_mm},
-             {"measured_offset_mm", std::isfinite(rr.measured_offset_mm)
-                                        ? nlohmann::json(rr.measured_offset_mm)
-                                        : nlohmann::json()},
-             {"error_mm",
-              std::isfinite(rr.error_mm) ? nlohmann::json(rr.error_mm) : nlohmann::json()},
-             {"valid_pct", rr.valid_pct}});
+        md << "| " << rr.label << " | " << na(rr.true_offset_mm, "%.1f") << " | "
+           << na(rr.measured_offset_mm, "%.2f") << " | " << na(rr.error_mm, "%+.2f") << " | "
+           << na(rr.error_pct, "%+.3f") << " | " << na(rr.valid_pct, "%.1f") << " |\n";
     }
-    std::snprintf(buf, sizeof buf, "\nAverage |error| %.2f mm, mean error %+.2f mm\n",
-                  r.mean_abs_error_mm, r.mean_error_mm);
-    md << buf;
-    j["mean_abs_error_mm"] = r.mean_abs_error_mm;
-    j["mean_error_mm"] = r.mean_error_mm;
+    md << "\nAverage |error| " << na(r.mean_abs_error_mm, "%.2f") << " mm ("
+       << na(r.mean_abs_error_pct, "%.3f") << " % of distance), mean error "
+       << na(r.mean_error_mm, "%+.2f") << " mm";
+    if (r.missing > 0) md << "; " << r.missing << " regions without a valid pixel (NA)";
+    md << "\n";
     std::fputs(md.str().c_str(), stdout);
     if (!a.out_dir.empty()) {
         std::filesystem::create_directories(a.out_dir);
         write_file_atomic(a.out_dir + "/resolution.md", md.str());
-        write_file_atomic(a.out_dir + "/resolution.json", j.dump(2) + "\n");
+        write_file_atomic(a.out_dir + "/resolution.json",
+                          sensor::resolution_json(run).dump(2) + "\n");
     }
     return 0;
 }
 
-struct RoomArgs {
-    std::string plan, cloud, plan_dir, room, out;
-    sensor::RoomDimensions tape;
-};
-
-// The room-modelling check of a sensor: its reconstruction of a room, planned by the floor-plan
-// pipeline (the app joins the two halves; sensor/ does not include plan/), or a plan made before.
-model::FloorPlan plan_for_room_check(const RoomArgs& a) {
+// The plan of the room check: the sensor's reconstruction planned by the floor-plan pipeline
+// (the app joins the two halves; sensor/ does not include plan/), or a plan made before.
+model::FloorPlan plan_for_room_check(const RoomInputs& a) {
     if (a.cloud.empty() == a.plan.empty()) {
-        throw UsageError("sensor", "", "", "give either --cloud (a reconstruction) or --plan");
+        throw UsageError("sensor", "", "", "give either a reconstruction (cloud) or a plan");
     }
     if (a.plan.empty()) {
         std::string dir = a.plan_dir.empty() ? a.cloud + ".plan" : a.plan_dir;
@@ -100,53 +83,29 @@ model::FloorPlan plan_for_room_check(const RoomArgs& a) {
     return model::load_plan(a.plan);
 }
 
+struct RoomArgs {
+    RoomInputs in;
+    std::string out;
+};
+
 int run_room(const RoomArgs& a) {
-    model::FloorPlan plan = plan_for_room_check(a);
-    const std::string& source = a.plan.empty() ? a.cloud : a.plan;
-    const model::Room* chosen = nullptr;
-    for (const auto& level : plan.levels) {
-        for (const auto& room : level.rooms) {
-            bool named = !a.room.empty() && (room.id == a.room || room.name == a.room);
-            if (named || (a.room.empty() && (!chosen || room.area_m2 > chosen->area_m2)))
-                chosen = &room;
-        }
-    }
-    if (!chosen) {
-        throw InputError(
-            "sensor", source, "",
-            a.room.empty() ? "the plan has no rooms" : "no room \"" + a.room + "\" in the plan");
-    }
-    sensor::RoomDimensions modelled{chosen->width_m, chosen->length_m, chosen->ceiling_height_m};
-    auto c = sensor::check_room(modelled, a.tape);
-    std::printf("room %s: %s\n", chosen->id.c_str(), chosen->name.c_str());
-    nlohmann::json j;
-    j["schema"] = "floorscan.sensor-room/1";
-    j["plan"] = a.plan;
-    j["cloud"] = a.cloud;
-    j["room"] = chosen->id;
-    for (const auto& d : c.dims) {
+    sensor::RoomResult r = room_result(a.in);
+    std::printf("room %s: %s\n", r.room.c_str(), r.room_name.c_str());
+    for (const auto& d : r.check.dims) {
         if (!d.compared) {
             std::printf("  %-6s  not compared\n", d.name.c_str());
             continue;
         }
         std::printf("  %-6s  model %.3f m  tape %.3f m  error %+.3f m (%+.2f %%)\n", d.name.c_str(),
                     d.modelled_m, d.tape_m, d.error_m, d.error_pct);
-        j[d.name] = {{"modelled_m", d.modelled_m},
-                     {"tape_m", d.tape_m},
-                     {"error_m", d.error_m},
-                     {"error_pct", d.error_pct}};
     }
-    std::printf("  max |error| %.3f m, mean |error| %.2f %%\n", c.max_abs_error_m,
-                c.mean_abs_error_pct);
-    j["max_abs_error_m"] = c.max_abs_error_m;
-    j["mean_abs_error_pct"] = c.mean_abs_error_pct;
-    if (!a.out.empty()) write_file_atomic(a.out, j.dump(2) + "\n");
+    std::printf("  max |error| %.3f m (%.2f %%), mean |error| %.2f %%\n", r.check.max_abs_error_m,
+                r.check.max_abs_error_pct, r.check.mean_abs_error_pct);
+    if (!a.out.empty()) write_file_atomic(a.out, sensor::room_json(r).dump(2) + "\n");
     return 0;
 }
 
-}  // namespace
-
-void define_sensor_extra(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>>& actions) {
+void define_resolution(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>>& actions) {
     auto re = std::make_shared<ResolutionArgs>();
     CLI::App* res =
         sub.add_subcommand("resolution", "Offsets of labelled objects from the wall in a scene");
@@ -157,22 +116,29 @@ void define_sensor_extra(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>
     res->add_option("--png-scale", re->png_scale, "16-bit PNG values: mm, tum, sun");
     res->add_option("-o,--out", re->out_dir, "Also write resolution.md and resolution.json here");
     actions.emplace_back(res, [re] { return run_resolution(*re); });
+}
 
+void define_room(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>>& actions) {
     auto ro = std::make_shared<RoomArgs>();
     CLI::App* room =
         sub.add_subcommand("room", "Room dimensions of a plan against tape measurements");
     CLI::Option* plan_option =
-        room->add_option("--plan", ro->plan, "plan.json made from the sensor's reconstruction");
-    room->add_option("--cloud", ro->cloud, "The sensor's reconstruction of the room: plan it first")
+        room->add_option("--plan", ro->in.plan, "plan.json made from the sensor's reconstruction");
+    room->add_option("--cloud", ro->in.cloud,
+                     "The sensor's reconstruction of the room: plan it first")
         ->excludes(plan_option);
-    room->add_option("--plan-dir", ro->plan_dir, "Where --cloud's plan goes (default CLOUD.plan)");
-    room->add_option("--width", ro->tape.width_m, "Tape-measured width (m)")->required();
-    room->add_option("--length", ro->tape.length_m, "Tape-measured length (m)")->required();
-    room->add_option("--height", ro->tape.height_m, "Tape-measured height (m)");
-    room->add_option("--room", ro->room, "Room id or name (default: the largest)");
-    room->add_option("-o,--out", ro->out, "Write the errors as JSON here");
+    room->add_option("--plan-dir", ro->in.plan_dir,
+                     "Where --cloud's plan goes (default CLOUD.plan)");
+    room->add_option("--width", ro->in.tape.width_m, "Tape-measured width (m)")->required();
+    room->add_option("--length", ro->in.tape.length_m, "Tape-measured length (m)")->required();
+    room->add_option("--height", ro->in.tape.height_m, "Tape-measured height (m)");
+    room->add_option("--room", ro->in.room, "Room id or name (default: the largest)");
+    room->add_option("-o,--out", ro->out,
+                     "Write the errors as JSON here (for sensor analyze --room)");
     actions.emplace_back(room, [ro] { return run_room(*ro); });
+}
 
+void define_capture(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>>& actions) {
     auto ca = std::make_shared<depth::CaptureOptions>();
     CLI::App* cap = sub.add_subcommand("capture", "Record Kinect v1 frames through libfreenect");
     cap->add_option("--distance", ca->distance_mm, "Tape-measured distance to the wall (mm)")
@@ -188,6 +154,40 @@ void define_sensor_extra(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>
         std::printf("wrote %zu frames to %s\n", files.size(), ca->out_dir.c_str());
         return 0;
     });
+}
+
+}  // namespace
+
+sensor::RoomResult room_result(const RoomInputs& in) {
+    model::FloorPlan plan = plan_for_room_check(in);
+    const std::string& source = in.plan.empty() ? in.cloud : in.plan;
+    const model::Room* chosen = nullptr;
+    for (const auto& level : plan.levels) {
+        for (const auto& room : level.rooms) {
+            bool named = !in.room.empty() && (room.id == in.room || room.name == in.room);
+            if (named || (in.room.empty() && (!chosen || room.area_m2 > chosen->area_m2)))
+                chosen = &room;
+        }
+    }
+    if (!chosen) {
+        throw InputError(
+            "sensor", source, "",
+            in.room.empty() ? "the plan has no rooms" : "no room \"" + in.room + "\" in the plan");
+    }
+    sensor::RoomDimensions modelled{chosen->width_m, chosen->length_m, chosen->ceiling_height_m};
+    sensor::RoomResult r;
+    r.plan = in.plan;
+    r.cloud = in.cloud;
+    r.room = chosen->id;
+    r.room_name = chosen->name;
+    r.check = sensor::check_room(modelled, in.tape);
+    return r;
+}
+
+void define_sensor_extra(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>>& actions) {
+    define_resolution(sub, actions);
+    define_room(sub, actions);
+    define_capture(sub, actions);
 }
 
 }  // namespace floorscan::app

@@ -275,6 +275,7 @@ DepthFrame decode_image(const Message& m, const BagRecording& rec, const std::st
     frame.timestamp_s = m.time_s;
     frame.mm.resize(static_cast<std::size_t>(width) * height);
     const double unit_mm = rec.depth_units_m * 1000.0;
+    frame.unit_mm = item == 2 ? unit_mm : 0.0;
     const auto* u = reinterpret_cast<const unsigned char*>(data.data());
     for (std::uint32_t y = 0; y < height; ++y) {
         const unsigned char* row = u + static_cast<std::size_t>(y) * step;
@@ -364,11 +365,13 @@ BagRecording read_bag(const std::string& path, std::size_t max_frames) {
             std::memcpy(&v, m.data.data(), 4);
             if (topic_ends_with(conn.topic, "/option/Depth Units/value") && v > 0 &&
                 std::isfinite(v)) {
-                rec.depth_units_m = v;
+                // A float32 (0.001f = 0.0010000000475 m): the decimal it stands for keeps
+                // 16-bit depths whole multiples of the unit (2013 mm, not 2013.0001 mm).
+                rec.depth_units_m = decimal_from_float(v);
                 rec.depth_units_from_file = true;
             } else if (topic_ends_with(conn.topic, "/option/Stereo Baseline/value") && v > 0 &&
                        std::isfinite(v)) {
-                rec.intrinsics.baseline_mm = v;
+                rec.intrinsics.baseline_mm = decimal_from_float(v);
             }
         } else if (conn.type == "diagnostic_msgs/KeyValue" &&
                    topic_ends_with(conn.topic, "/info") && rec.device.empty()) {

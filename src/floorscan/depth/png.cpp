@@ -133,6 +133,7 @@ DepthFrame read_png_frame(const std::string& path, PngScale scale) {
                 break;
         }
     }
+    frame.unit_mm = scale == PngScale::kTum ? 0.2 : 1.0;  // TUM: 1/5000 m
     return frame;
 }
 

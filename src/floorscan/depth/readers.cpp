@@ -29,8 +29,8 @@ void check_size(const std::string& path, long long width, long long height) {
 
 // The fast path for the plain decimals depth CSVs hold ("1234", "1234.56"): digits, an optional
 // fraction, at most 15 digits (exact in a double). Returns nullptr for anything else (signs,
-// exponents, nan), which std::from_chars then handles.
-const char* parse_plain_decimal(const char* p, const char* end, double* out) {
+// exponents, nan), which std::from_chars then handles. `*decimals` gets the fraction's digits.
+const char* parse_plain_decimal(const char* p, const char* end, double* out, int* decimals) {
     static const double kPow10[] = {1,   1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                     1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
     std::uint64_t mantissa = 0;
@@ -50,6 +50,7 @@ const char* parse_plain_decimal(const char* p, const char* end, double* out) {
     if (digits == 0 || digits > 15) return nullptr;
     if (p < end && (*p == 'e' || *p == 'E' || *p == '.')) return nullptr;
     *out = static_cast<double>(mantissa) / kPow10[fraction];
+    *decimals = fraction;
     return p;
 }
 
@@ -109,6 +110,83 @@ float kinect_disparity_to_mm(unsigned raw) {
     return static_cast<float>(351.3 / (1092.5 - raw) * 1000.0);
 }
 
+namespace {
+bool is_separator(char c) { return c == ',' || c == ';' || c == '\t'; }
+
+// One value of a CSV line at `q` (after blanks), scaled to millimetres; NaN is an invalid pixel.
+// Returns the end of the number; `*decimals` gets its fraction digits (-1: not a plain decimal).
+const char* parse_csv_value(const char* q, const char* eol, const std::string& path,
+                            std::size_t line, double value_scale, float* out, int* decimals) {
+    double v = 0;
+    const char* start = q;
+    if (*q == '+') ++q;
+    const char* next = parse_plain_decimal(q, eol, &v, decimals);
+    std::errc ec = std::errc();
+    if (!next) {
+        *decimals = -1;
+        auto res = std::from_chars(q, eol, v);
+        next = res.ptr;
+        ec = res.ec;
+    }
+    if (ec != std::errc()) {
+        if (eol - start >= 3 &&
+            (std::strncmp(start, "nan", 3) == 0 || std::strncmp(start, "NaN", 3) == 0)) {
+            v = std::nan("");
+            next = start + 3;
+        } else {
+            std::string token(start, std::min<std::ptrdiff_t>(eol - start, 20));
+            throw FormatError("depth", path, at_line(line), "not a number: \"" + token + "\"");
+        }
+    }
+    v *= value_scale;
+    if (!(v >= 0 && v <= 1e7) && !std::isnan(v)) {
+        throw FormatError("depth", path, at_line(line), "depth value out of range");
+    }
+    *out = std::isnan(v) ? 0.0f : static_cast<float>(v);
+    if (next < eol && !is_separator(*next) && *next != ' ' && *next != '\r') {
+        throw FormatError("depth", path, at_line(line), "unexpected character in number");
+    }
+    return next;
+}
+
+// Appends the values of one line to `frame.mm` and returns how many. A line with a comma,
+// semicolon or tab uses those as separators (blanks around them are padding, and an empty field
+// between two separators is an invalid pixel); a line without any is separated by blanks.
+long long parse_csv_line(const char* p, const char* eol, const std::string& path,
+                         std::size_t line, double value_scale, DepthFrame& frame,
+                         int* max_decimals) {
+    bool explicit_separators = false;
+    for (const char* c = p; c < eol && !explicit_separators; ++c) explicit_separators |= is_separator(*c);
+    long long count = 0;
+    bool any = false;
+    const char* q = p;
+    while (q < eol) {
+        while (q < eol && (*q == ' ' || *q == '\r')) ++q;
+        if (q >= eol) break;
+        if (is_separator(*q)) {
+            if (!any) {
+                frame.mm.push_back(0.0f);
+                ++count;
+            }
+            ++q;
+            any = false;
+            continue;
+        }
+        if (any && explicit_separators) {
+            throw FormatError("depth", path, at_line(line), "two numbers without a separator");
+        }
+        float v = 0;
+        int decimals = 0;
+        q = parse_csv_value(q, eol, path, line, value_scale, &v, &decimals);
+        *max_decimals = decimals < 0 || *max_decimals < 0 ? -1 : std::max(*max_decimals, decimals);
+        frame.mm.push_back(v);
+        ++count;
+        any = true;
+    }
+    return count;
+}
+}  // namespace
+
 DepthFrame read_csv_frame(const std::string& path, double value_scale) {
     const std::string text = read_file_bytes(path);
     DepthFrame frame;
@@ -118,62 +196,12 @@ DepthFrame read_csv_frame(const std::string& path, double value_scale) {
     if (end - p >= 3 && std::memcmp(p, "\xEF\xBB\xBF", 3) == 0) p += 3;
     std::size_t line = 0;
     long long width = -1;
+    int max_decimals = 0;
     while (p < end) {
         ++line;
         const char* eol = static_cast<const char*>(std::memchr(p, '\n', end - p));
         if (!eol) eol = end;
-        const char* q = p;
-        long long count = 0;
-        bool any = false;
-        while (q < eol) {
-            while (q < eol && (*q == ' ' || *q == '\r')) ++q;
-            if (q >= eol) break;
-            if (*q == ',' || *q == ';' || *q == '\t') {
-                // An empty field between two separators is an invalid pixel.
-                if (!any) {
-                    frame.mm.push_back(0.0f);
-                    ++count;
-                }
-                ++q;
-                any = false;
-                continue;
-            }
-            if (any) {
-                throw FormatError("depth", path, at_line(line), "two numbers without a separator");
-            }
-            double v = 0;
-            const char* start = q;
-            if (*q == '+') ++q;
-            const char* next = parse_plain_decimal(q, eol, &v);
-            std::errc ec = std::errc();
-            if (!next) {
-                auto res = std::from_chars(q, eol, v);
-                next = res.ptr;
-                ec = res.ec;
-            }
-            if (ec != std::errc()) {
-                if (eol - start >= 3 &&
-                    (std::strncmp(start, "nan", 3) == 0 || std::strncmp(start, "NaN", 3) == 0)) {
-                    v = std::nan("");
-                    next = start + 3;
-                } else {
-                    std::string token(start, std::min<std::ptrdiff_t>(eol - start, 20));
-                    throw FormatError("depth", path, at_line(line),
-                                      "not a number: \"" + token + "\"");
-                }
-            }
-            v *= value_scale;
-            if (!(v >= 0 && v <= 1e7) && !std::isnan(v)) {
-                throw FormatError("depth", path, at_line(line), "depth value out of range");
-            }
-            frame.mm.push_back(std::isnan(v) ? 0.0f : static_cast<float>(v));
-            ++count;
-            any = true;
-            q = next;
-            if (q < eol && *q != ',' && *q != ';' && *q != '\t' && *q != ' ' && *q != '\r') {
-                throw FormatError("depth", path, at_line(line), "unexpected character in number");
-            }
-        }
+        long long count = parse_csv_line(p, eol, path, line, value_scale, frame, &max_decimals);
         p = eol + 1;
         if (count == 0) continue;  // blank line
         if (width < 0) {
@@ -192,6 +220,10 @@ DepthFrame read_csv_frame(const std::string& path, double value_scale) {
     if (width <= 0) throw FormatError("depth", path, "", "no depth values");
     check_size(path, width, frame.height);
     frame.width = static_cast<int>(width);
+    // The last decimal written is the finest unit the file can hold (exponents: unknown).
+    if (max_decimals >= 0 && max_decimals <= 6) {
+        frame.unit_mm = value_scale / std::pow(10.0, max_decimals);
+    }
     return frame;
 }
 
@@ -307,6 +339,8 @@ DepthFrame read_npy_frame(const std::string& path, double value_scale) {
         }
         frame.mm[i] = checked_mm(v * value_scale, path, "value " + std::to_string(i));
     }
+    // Integer samples are whole raw units; float samples are checked by detect_depth_unit().
+    if (item == 2) frame.unit_mm = value_scale;
     return frame;
 }
 
@@ -360,6 +394,8 @@ DepthFrame read_pgm_frame(const std::string& path, PgmMode mode) {
             frame.mm[i] = static_cast<float>((u[2 * i] << 8) | u[2 * i + 1]);
         }
     }
+    // Millimetre PGMs hold whole millimetres; Kinect disparity levels are not evenly spaced in z.
+    frame.unit_mm = mode == PgmMode::kMillimetres ? 1.0 : 0.0;
     return frame;
 }
 

@@ -12,103 +12,125 @@ namespace floorscan::sensor {
 
 namespace {
 double get(const nlohmann::json& j, const char* key) {
+    if (!j.is_object()) return NAN;
     auto it = j.find(key);
     return it != j.end() && it->is_number() ? it->get<double>() : NAN;
 }
 
 std::string fmt(double v, int decimals = 1) {
-    if (!std::isfinite(v)) return "-";
+    if (!std::isfinite(v)) return "NA";
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
     return buf;
 }
 
-double mean_of(const std::vector<double>& v) {
-    double s = 0;
-    int n = 0;
-    for (double x : v) {
-        if (std::isfinite(x)) s += x, ++n;
+Polynomial noise_model_from(const nlohmann::json& m) {
+    Polynomial p;
+    if (!m.contains("noise_model") || !m["noise_model"].is_object()) return p;
+    const auto& nm = m["noise_model"];
+    p.c = {get(nm, "a"), get(nm, "b"), get(nm, "c")};
+    for (double& c : p.c) c = std::isfinite(c) ? c : 0.0;
+    p.degree = nm.value("degree", -1);
+    p.dof = nm.value("dof", 0);
+    if (nm.contains("cov") && nm["cov"].is_array() && nm["cov"].size() == 3) {
+        for (int i = 0; i < 3; ++i) {
+            for (int k = 0; k < 3 && nm["cov"][i].is_array() && k < int(nm["cov"][i].size());
+                 ++k) {
+                p.cov[i][k] = nm["cov"][i][k].is_number() ? nm["cov"][i][k].get<double>() : 0.0;
+            }
+        }
+    } else {
+        p.dof = 0;
     }
-    return n ? s / n : NAN;
+    return p;
+}
+
+std::string test_cell(const TestResult& t) {
+    if (!t.measured) return "NA";
+    int dec = t.key == "usable_range" ? 0 : 1;
+    return fmt(t.value, dec) + " " + (t.pass ? "PASS" : "FAIL");
+}
+
+std::string limit_text(const TestResult& t) {
+    int dec = t.key == "usable_range" ? 0 : 1;
+    return std::string(t.upper ? "<= " : ">= ") + fmt(t.limit, dec) + " " + t.unit;
 }
 }  // namespace
 
-void CompareThresholds::validate() const {
-    if (!(max_accuracy_pct > 0) || !(max_noisy_pct >= 0) || !(min_usable_range_mm >= 0)) {
-        throw UsageError("sensor", "", "", "compare thresholds must be positive");
-    }
+nlohmann::json thresholds_json(const Thresholds& t) {
+    return {{"max_noisy_pct", t.max_noisy_pct},       {"max_accuracy_pct", t.max_accuracy_pct},
+            {"min_fill_pct", t.min_fill_pct},         {"max_plane_rms_pct", t.max_plane_rms_pct},
+            {"min_range_mm", t.min_range_mm},         {"max_resolution_mm", t.max_resolution_mm},
+            {"max_room_error_pct", t.max_room_error_pct}};
 }
 
-CompareRow summarize_metrics(const nlohmann::json& m, const std::string& source,
-                             const CompareThresholds& t) {
+SensorFacts facts_from_metrics(const nlohmann::json& m, const std::string& source) {
     if (!m.is_object() || m.value("schema", "") != "floorscan.sensor/1" ||
         !m.contains("distances") || !m["distances"].is_array() || m["distances"].empty()) {
         throw FormatError("sensor", source, "",
                           "not a floorscan.sensor/1 metrics.json with distances");
     }
+    SensorFacts f;
+    f.sensor = m.value("sensor", "sensor");
+    f.method = m.value("method", "default") == "dissertation" ? Method::kDissertation
+                                                              : Method::kDefault;
+    const bool diss = f.method == Method::kDissertation;
+    std::size_t i = 0;
+    for (const auto& d : m["distances"]) {
+        const std::string where = "distance " + std::to_string(i++);
+        DistanceFacts x;
+        x.distance_mm = get(d, "distance_mm");
+        if (!(x.distance_mm > 0)) throw FormatError("sensor", source, where, "no distance_mm");
+        const nlohmann::json& set = diss && d.contains("dissertation") ? d["dissertation"] : d;
+        x.noisy_pct = get(set, "noisy_pixels_pct");
+        x.accuracy_pct = diss ? get(set, "offset_clean_pct") : get(d, "z_accuracy_pct");
+        x.fill_pct = get(d, "fill_rate_pct");
+        x.plane_rms_pct = get(d, "plane_fit_rms_pct");
+        f.distances.push_back(x);
+    }
+    std::sort(f.distances.begin(), f.distances.end(),
+              [](const DistanceFacts& a, const DistanceFacts& b) {
+                  return a.distance_mm < b.distance_mm;
+              });
+    f.noise_model = noise_model_from(m);
+    if (m.contains("resolution") && m["resolution"].is_object()) {
+        const auto& r = m["resolution"];
+        f.resolution = ResolutionFacts{get(r, "distance_mm"), get(r, "mean_abs_error_mm"),
+                                       get(r, "mean_abs_error_pct"), r.value("regions_count", 0),
+                                       r.value("missing", 0)};
+    }
+    if (m.contains("room") && m["room"].is_object()) {
+        const auto& r = m["room"];
+        f.room = RoomFacts{r.value("room", ""), get(r, "max_abs_error_pct"),
+                           get(r, "max_abs_error_m")};
+    }
+    return f;
+}
+
+CompareRow summarize_metrics(const nlohmann::json& m, const std::string& source,
+                             const Thresholds& t) {
+    SensorFacts f = facts_from_metrics(m, source);
     CompareRow r;
     r.source = source;
-    r.sensor = m.value("sensor", "sensor");
-    std::vector<double> zero, noisy, range, range_clean, abs_clean, fill, rms;
-    r.worst_offset_pct = 0;
-    for (const auto& d : m["distances"]) {
-        double dist = get(d, "distance_mm");
-        if (r.distances == 0 || dist < r.min_distance_mm) r.min_distance_mm = dist;
-        r.max_distance_mm = std::max(r.max_distance_mm, dist);
-        ++r.distances;
-        zero.push_back(get(d, "zero_pixels_pct"));
-        noisy.push_back(get(d, "noisy_pixels_pct"));
-        range.push_back(get(d, "avg_range_mm"));
-        range_clean.push_back(get(d, "avg_range_clean_mm"));
-        double off = get(d, "offset_clean_pct");
-        if (!std::isfinite(off)) off = get(d, "offset_pct");
-        abs_clean.push_back(std::abs(off));
-        if (std::isfinite(off) && std::abs(off) >= std::abs(r.worst_offset_pct)) {
-            r.worst_offset_pct = off;
-            r.worst_offset_distance_mm = dist;
-        }
-        fill.push_back(get(d, "fill_rate_pct"));
-        rms.push_back(get(d, "plane_fit_rms_mm") / dist * 100.0);
+    r.sensor = f.sensor;
+    r.method = f.method;
+    r.distances = static_cast<int>(f.distances.size());
+    r.min_distance_mm = f.distances.front().distance_mm;
+    r.max_distance_mm = f.distances.back().distance_mm;
+    if (f.noise_model.degree >= 0) {
+        r.sigma_at_1m_mm = f.noise_model(1.0);
+        r.sigma_at_3m_mm = f.noise_model(3.0);
+        r.sigma_ci_1m_mm = f.noise_model.ci95(1.0);
+        r.sigma_ci_3m_mm = f.noise_model.ci95(3.0);
+    } else {
+        r.sigma_at_1m_mm = r.sigma_at_3m_mm = r.sigma_ci_1m_mm = r.sigma_ci_3m_mm = NAN;
     }
-    r.mean_zero_pct = mean_of(zero);
-    r.mean_noisy_pct = mean_of(noisy);
-    r.mean_range_mm = mean_of(range);
-    r.mean_range_clean_mm = mean_of(range_clean);
-    r.mean_abs_offset_clean_pct = mean_of(abs_clean);
-    r.mean_fill_pct = mean_of(fill);
-    r.mean_plane_rms_pct = mean_of(rms);
-    if (m.contains("noise_model") && m["noise_model"].is_object()) {
-        const auto& nm = m["noise_model"];
-        double a = get(nm, "a"), b = get(nm, "b"), c = get(nm, "c");
-        auto sigma = [&](double z) { return a + b * z + c * z * z; };
-        r.sigma_at_1m_mm = sigma(1.0);
-        r.sigma_at_3m_mm = sigma(3.0);
-    }
-    r.usable_range_mm = get(m, "usable_range_mm");
-    bool acc_ok = std::abs(r.worst_offset_pct) <= t.max_accuracy_pct;
-    bool noisy_ok = std::isfinite(r.mean_noisy_pct) && r.mean_noisy_pct <= t.max_noisy_pct;
-    bool range_ok = std::isfinite(r.usable_range_mm) && r.usable_range_mm >= t.min_usable_range_mm;
-    auto say = [&](bool ok, const std::string& good, const std::string& bad) {
-        r.reasons.push_back(ok ? good : bad);
-    };
-    say(acc_ok,
-        "accuracy within " + fmt(t.max_accuracy_pct) + " % (worst " + fmt(r.worst_offset_pct, 2) +
-            " %)",
-        "accuracy: offset " + fmt(r.worst_offset_pct, 2) + " % at " +
-            fmt(r.worst_offset_distance_mm, 0) + " mm exceeds " + fmt(t.max_accuracy_pct) + " %");
-    say(noisy_ok, "noisy pixels " + fmt(r.mean_noisy_pct) + " % <= " + fmt(t.max_noisy_pct) + " %",
-        "noise: " + fmt(r.mean_noisy_pct) +
-            " % of pixels vary by more than the noisy threshold (limit " + fmt(t.max_noisy_pct) +
-            " %)");
-    say(range_ok, "usable to " + fmt(r.usable_range_mm / 1000, 2) + " m",
-        "range: usable only to " + fmt(r.usable_range_mm / 1000, 2) + " m, needs " +
-            fmt(t.min_usable_range_mm / 1000, 2) + " m");
-    r.pass = acc_ok && noisy_ok && range_ok;
+    r.summary = summarize_sensor(f, t);
     return r;
 }
 
 std::vector<CompareRow> compare_sensors(const std::vector<std::string>& files,
-                                        const CompareThresholds& t) {
+                                        const Thresholds& t) {
     t.validate();
     if (files.empty()) throw UsageError("sensor", "", "", "give at least one metrics.json");
     std::vector<CompareRow> rows;
@@ -123,74 +145,86 @@ std::vector<CompareRow> compare_sensors(const std::vector<std::string>& files,
         }
         rows.push_back(summarize_metrics(j, f, t));
     }
-    auto failures = [](const CompareRow& r) {
-        int n = 0;
-        for (const auto& s : r.reasons) {
-            n += s.rfind("accuracy:", 0) == 0 || s.rfind("noise:", 0) == 0 ||
-                 s.rfind("range:", 0) == 0;
-        }
-        return n;
-    };
-    std::stable_sort(rows.begin(), rows.end(), [&](const CompareRow& a, const CompareRow& b) {
-        if (a.pass != b.pass) return a.pass;
-        if (failures(a) != failures(b)) return failures(a) < failures(b);
-        double ua = std::isfinite(a.usable_range_mm) ? a.usable_range_mm : 0;
-        double ub = std::isfinite(b.usable_range_mm) ? b.usable_range_mm : 0;
-        if (ua != ub) return ua > ub;
-        return a.mean_abs_offset_clean_pct < b.mean_abs_offset_clean_pct;
+    std::stable_sort(rows.begin(), rows.end(), [](const CompareRow& a, const CompareRow& b) {
+        const Summary &x = a.summary, &y = b.summary;
+        if (x.pass != y.pass) return x.pass;
+        if (std::abs(x.total_miss - y.total_miss) > 1e-9) return x.total_miss < y.total_miss;
+        if (x.failed != y.failed) return x.failed < y.failed;
+        return x.usable_max_mm > y.usable_max_mm;
     });
     for (std::size_t i = 0; i < rows.size(); ++i) rows[i].rank = static_cast<int>(i + 1);
     return rows;
 }
 
-std::string compare_markdown(const std::vector<CompareRow>& rows, const CompareThresholds& t) {
+std::string compare_markdown(const std::vector<CompareRow>& rows, const Thresholds& t) {
     std::ostringstream out;
-    out << "| rank | sensor | distances (mm) | zero px (%) | noisy px (%) | avg range (mm) | clean "
-           "range (mm) "
-           "| mean abs offset (%) | worst offset (%) | fill (%) | plane RMS (%) | sigma 1 m (mm) "
-           "| sigma 3 m (mm) | usable to (m) | verdict |\n"
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    out << "## Ranking\n\n| rank | sensor | distances (mm) | sigma 1 m (mm) | sigma 3 m (mm) | "
+           "total miss | verdict |\n|---|---|---|---|---|---|---|\n";
+    auto sigma = [](double v, double ci) {
+        return fmt(v, 2) + (std::isfinite(ci) ? " +- " + fmt(ci, 2) : "");
+    };
     for (const auto& r : rows) {
         out << "| " << r.rank << " | " << r.sensor << " | " << fmt(r.min_distance_mm, 0) << "-"
-            << fmt(r.max_distance_mm, 0) << " (" << r.distances << ") | " << fmt(r.mean_zero_pct)
-            << " | " << fmt(r.mean_noisy_pct) << " | " << fmt(r.mean_range_mm) << " | "
-            << fmt(r.mean_range_clean_mm) << " | " << fmt(r.mean_abs_offset_clean_pct, 2) << " | "
-            << fmt(r.worst_offset_pct, 2) << " | " << fmt(r.mean_fill_pct) << " | "
-            << fmt(r.mean_plane_rms_pct, 2) << " | " << fmt(r.sigma_at_1m_mm, 2) << " | "
-            << fmt(r.sigma_at_3m_mm, 2) << " | " << fmt(r.usable_range_mm / 1000, 2) << " | "
-            << (r.pass ? "PASS" : "FAIL") << " |\n";
+            << fmt(r.max_distance_mm, 0) << " (" << r.distances << ") | "
+            << sigma(r.sigma_at_1m_mm, r.sigma_ci_1m_mm) << " | "
+            << sigma(r.sigma_at_3m_mm, r.sigma_ci_3m_mm) << " | "
+            << fmt(100 * r.summary.total_miss, 0) << " % | "
+            << (r.summary.pass ? "PASS" : "FAIL") << " |\n";
     }
-    out << "\nThresholds: accuracy within " << fmt(t.max_accuracy_pct)
-        << " %, noisy pixels <= " << fmt(t.max_noisy_pct)
-        << " %, usable range >= " << fmt(t.min_usable_range_mm / 1000, 2) << " m.\n\n";
-    for (const auto& r : rows) {
-        out << "- " << r.sensor << ": " << (r.pass ? "PASS" : "FAIL") << " - ";
-        for (std::size_t i = 0; i < r.reasons.size(); ++i) out << (i ? "; " : "") << r.reasons[i];
+    out << "\n## Summary of all tests (the dissertation's Table 5.12)\n\n| test | threshold |";
+    for (const auto& r : rows) out << " " << r.sensor << " |";
+    out << "\n|---|---|";
+    for (std::size_t i = 0; i < rows.size(); ++i) out << "---|";
+    out << "\n";
+    for (std::size_t k = 0; !rows.empty() && k < rows[0].summary.tests.size(); ++k) {
+        const TestResult& head = rows[0].summary.tests[k];
+        out << "| " << head.name << " | " << limit_text(head) << " |";
+        for (const auto& r : rows) out << " " << test_cell(r.summary.tests[k]) << " |";
         out << "\n";
+    }
+    out << "| verdict | all measured tests pass |";
+    for (const auto& r : rows) out << " " << (r.summary.pass ? "PASS" : "FAIL") << " |";
+    out << "\n\nWall tests (noise, accuracy, fill, plane RMS) take the worst distance up to "
+        << fmt(t.min_range_mm, 0)
+        << " mm. Ranking: sensors passing every measured test first, then by the total miss (the "
+           "sum over failed tests of |value - threshold| / threshold), then fewer failed tests, "
+           "then the longer usable range. NA: not measured.\n\n";
+    for (const auto& r : rows) {
+        out << r.rank << ". " << r.sensor << ": " << (r.summary.pass ? "PASS" : "FAIL")
+            << " (total miss " << fmt(100 * r.summary.total_miss, 0)
+            << " %) - " << r.summary.explanation << "\n";
     }
     return out.str();
 }
 
-nlohmann::json compare_json(const std::vector<CompareRow>& rows, const CompareThresholds& t) {
+nlohmann::json compare_json(const std::vector<CompareRow>& rows, const Thresholds& t) {
     nlohmann::json j;
-    j["schema"] = "floorscan.sensor-compare/1";
-    j["thresholds"] = {{"max_accuracy_pct", t.max_accuracy_pct},
-                       {"max_noisy_pct", t.max_noisy_pct},
-                       {"min_usable_range_mm", t.min_usable_range_mm}};
+    j["schema"] = "floorscan.sensor-compare/2";
+    j["thresholds"] = thresholds_json(t);
     j["sensors"] = nlohmann::json::array();
     auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
     for (const auto& r : rows) {
+        nlohmann::json tests = nlohmann::json::object();
+        for (const auto& x : r.summary.tests) {
+            tests[x.key] = {{"value", num(x.value)},     {"limit", x.limit},
+                            {"measured", x.measured},    {"pass", x.pass},
+                            {"miss", x.miss},            {"detail", x.detail}};
+        }
         j["sensors"].push_back({{"rank", r.rank},
                                 {"sensor", r.sensor},
                                 {"source", r.source},
-                                {"pass", r.pass},
-                                {"reasons", r.reasons},
-                                {"mean_noisy_pct", num(r.mean_noisy_pct)},
-                                {"worst_offset_pct", num(r.worst_offset_pct)},
-                                {"mean_abs_offset_clean_pct", num(r.mean_abs_offset_clean_pct)},
-                                {"usable_range_mm", num(r.usable_range_mm)},
+                                {"method", method_name(r.method)},
+                                {"pass", r.summary.pass},
+                                {"total_miss", r.summary.total_miss},
+                                {"failed", r.summary.failed},
+                                {"explanation", r.summary.explanation},
+                                {"tests", tests},
+                                {"usable_min_mm", r.summary.usable_min_mm},
+                                {"usable_range_mm", r.summary.usable_max_mm},
                                 {"sigma_at_1m_mm", num(r.sigma_at_1m_mm)},
-                                {"sigma_at_3m_mm", num(r.sigma_at_3m_mm)}});
+                                {"sigma_at_3m_mm", num(r.sigma_at_3m_mm)},
+                                {"sigma_ci95_1m_mm", num(r.sigma_ci_1m_mm)},
+                                {"sigma_ci95_3m_mm", num(r.sigma_ci_3m_mm)}});
     }
     return j;
 }

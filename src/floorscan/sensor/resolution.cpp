@@ -107,8 +107,9 @@ ResolutionResult measure_resolution(const std::vector<float>& img, int w, int h,
     if (!(out.wall_depth_mm > 0)) {
         throw ProcessingError("sensor", "", "", "the wall region has no valid pixels");
     }
-    double sum_abs = 0, sum = 0;
+    double sum_abs = 0, sum = 0, sum_pct = 0;
     int n = 0;
+    const double wall_true = spec.wall_distance_mm > 0 ? spec.wall_distance_mm : out.wall_depth_mm;
     for (const auto& r : spec.regions) {
         if (r.x0 >= w || r.y0 >= h) {
             throw InputError("sensor", "", r.label,
@@ -123,15 +124,21 @@ ResolutionResult measure_resolution(const std::vector<float>& img, int w, int h,
         rr.valid_pct = 100.0 * v.size() / area;
         rr.measured_offset_mm = out.wall_depth_mm - median(v);
         rr.error_mm = rr.measured_offset_mm - r.offset_mm;
+        rr.true_distance_mm = wall_true - r.offset_mm;
+        rr.error_pct = rr.true_distance_mm > 0 ? 100.0 * rr.error_mm / rr.true_distance_mm : NAN;
         if (std::isfinite(rr.error_mm)) {
             sum_abs += std::abs(rr.error_mm);
             sum += rr.error_mm;
+            sum_pct += std::abs(rr.error_pct);
             ++n;
+        } else {
+            ++out.missing;
         }
         out.regions.push_back(rr);
     }
     out.mean_abs_error_mm = n ? sum_abs / n : NAN;
     out.mean_error_mm = n ? sum / n : NAN;
+    out.mean_abs_error_pct = n ? sum_pct / n : NAN;
     return out;
 }
 

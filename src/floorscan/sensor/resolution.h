@@ -29,14 +29,19 @@ ResolutionSpec read_resolution_spec(const std::string& path);
 struct RegionResult {
     std::string label;
     double true_offset_mm = 0, measured_offset_mm = 0, error_mm = 0;
-    double valid_pct = 0;  // of the region's pixels with a temporal mean
+    double true_distance_mm = 0;  // of the object from the sensor: wall distance - offset
+    double error_pct = 0;         // error_mm / true_distance_mm x 100
+    double valid_pct = 0;         // of the region's pixels with a temporal mean
+    bool seen() const { return valid_pct > 0; }  // else the offsets are NaN ("NA")
 };
 
 struct ResolutionResult {
     double wall_depth_mm = 0;  // reference: median of the wall region, else the tape distance
     bool wall_from_region = false;
     std::vector<RegionResult> regions;
-    double mean_abs_error_mm = 0, mean_error_mm = 0;
+    double mean_abs_error_mm = 0, mean_error_mm = 0;  // over the regions seen
+    double mean_abs_error_pct = 0;                     // |error| as % of the object's distance
+    int missing = 0;                                   // regions without a valid pixel
 };
 
 // Measured offset of a region = wall reference depth - median of its per-pixel temporal means

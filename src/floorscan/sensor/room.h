@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace floorscan::sensor {
@@ -21,9 +22,20 @@ struct DimensionError {
 // and longer sides, so the order in which they were measured does not matter.
 struct RoomCheck {
     std::array<DimensionError, 3> dims;
-    double max_abs_error_m = 0, mean_abs_error_pct = 0;
+    double max_abs_error_m = 0, max_abs_error_pct = 0, mean_abs_error_pct = 0;
 };
 
 RoomCheck check_room(const RoomDimensions& modelled, const RoomDimensions& tape);
+
+// A room check with what it was made from: the plan or the reconstruction and the room's id.
+struct RoomResult {
+    std::string plan, cloud, room, room_name;
+    RoomCheck check;
+};
+
+// `sensor room -o` JSON (schema floorscan.sensor-room/1) and back; reading throws FormatError
+// naming the file.
+nlohmann::json room_json(const RoomResult& r);
+RoomResult read_room_json(const std::string& path);
 
 }  // namespace floorscan::sensor

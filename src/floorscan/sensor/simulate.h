@@ -1,5 +1,6 @@
 #pragma once
 
+#include <random>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,11 @@ struct SimulateOptions {
     std::string format = "csv";  // csv or png
     unsigned long long seed = 1;
     bool resolution_scene = true;  // also render the distance-resolution scene
+    // Wall of the scene (mm); 0 = the simulated distance nearest 1500 mm at which every box lies
+    // inside the model's range.
+    double scene_distance_mm = 0;
+    double bias_pct = 0;         // the sensor reads this much too far (% of the distance)
+    double flying_fraction = 0;  // share of samples replaced by flying pixels (0.6 to 1.4 z)
     void validate() const;
 };
 
@@ -33,9 +39,19 @@ std::string file_token(const std::string& model);
 depth::DepthFrame render_wall(const sim::NoiseModel& model, int width, int height, double focal_px,
                               double distance_mm, double tilt_deg, unsigned long long seed);
 
+// Replaces each valid sample of `frame` (a wall at true_mm) with probability `fraction` by a
+// flying pixel: a depth drawn uniformly from 0.6 to 1.4 times true_mm, as mixed edge returns and
+// multipath give, quantised as the model delivers depths.
+void add_flying_pixels(depth::DepthFrame& frame, const sim::NoiseModel& model, double true_mm,
+                       double fraction, std::mt19937_64& rng);
+
+// The wall distance of the resolution scene: options.scene_distance_mm, else the simulated
+// distance nearest 1500 mm whose nearest box (200 mm in front) is inside the model's range.
+double scene_distance(const sim::NoiseModel& model, const SimulateOptions& options);
+
 // Writes <token>_<distance>_<frame>.<csv|png> per distance and frame, simulation.json with the
 // true sigma and bias per distance, and (when asked) the resolution scene: scene/ frames of the
-// wall at the first distance with boxes standing out from it by known offsets, and
+// wall at scene_distance() with boxes standing out from it by known offsets, and
 // scene/regions.json labelling them. Returns the files written.
 std::vector<std::string> simulate_recording(const std::string& out_dir,
                                             const SimulateOptions& options);
