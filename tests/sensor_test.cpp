@@ -53,7 +53,18 @@ TEST(SensorCli, SimulateAnalyzeWritesEveryOutputWithTheSchemaKeys) {
     }
     for (const char* key : {"a", "b", "c"}) EXPECT_TRUE(m["noise_model"][key].is_number());
     EXPECT_TRUE(m.contains("bias_model"));
-    EXPECT_EQ(m["usable_range_mm"], 2000.0);
+    // D435 at 12 frames: sigma 3.8 mm at 1 m keeps ranges within 25 mm; at 1.5 m (8.5 mm) most
+    // pixels are noisy, so the usable range (noise test included) ends at 1 m.
+    EXPECT_EQ(m["usable_range_mm"], 1000.0);
+    EXPECT_EQ(m["distances"][1]["verdict"]["pass"], true);
+    EXPECT_EQ(m["distances"][2]["verdict"]["noise"]["pass"], false);
+    EXPECT_EQ(m["summary"]["pass"], false);
+    for (const char* key : {"dqt", "dissertation", "depth_unit_mm", "flying_pixels_pct",
+                            "temporal_std_all_mm", "verdict"}) {
+        EXPECT_TRUE(m["distances"][0].contains(key)) << key;
+    }
+    EXPECT_EQ(m["distances"][0]["depth_unit_mm"], 1.0);
+    EXPECT_TRUE(m["noise_model"]["ci95_at_1m_mm"].is_number());
     for (const char* f : {"report.md", "report.html", "accuracy.csv", "noise.csv", "bins.csv"}) {
         EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
     }
@@ -88,9 +99,9 @@ TEST(SensorCli, CompareRanksAndSaysWhy) {
     // per-pixel ranges exceed 25 mm at long range, so it fails on noisy pixels.
     auto first = cmp.output.find("| 1 | tls |");
     EXPECT_NE(first, std::string::npos) << cmp.output;
-    EXPECT_NE(cmp.output.find("tls: PASS"), std::string::npos) << cmp.output;
-    EXPECT_NE(cmp.output.find("kinectv1: FAIL"), std::string::npos) << cmp.output;
-    EXPECT_NE(cmp.output.find("noise:"), std::string::npos) << cmp.output;
+    EXPECT_NE(cmp.output.find("1. tls: PASS"), std::string::npos) << cmp.output;
+    EXPECT_NE(cmp.output.find("2. kinectv1: FAIL"), std::string::npos) << cmp.output;
+    EXPECT_NE(cmp.output.find("noise (noisy pixels)"), std::string::npos) << cmp.output;
     nlohmann::json j = read_json(dir + "/cmp/compare.json");
     EXPECT_EQ(j["sensors"][0]["sensor"], "tls");
     EXPECT_EQ(j["sensors"][0]["pass"], true);
@@ -158,12 +169,25 @@ TEST(SensorCli, TumAndRedwoodFramesAreReported) {
     double step = m["distances"][0]["quantization_step_mm"].get<double>();
     EXPECT_GT(step, 5.0);
     EXPECT_LT(step, 25.0);
+    // One TUM frame is too few for temporal metrics: an error naming the file. Listed twice in a
+    // manifest it is read and reported (its facts: 58,950 invalid pixels).
     std::string tum = temp_dir("tum");
-    r = run_floorscan("sensor analyze '" + shared_data("sensor-open3d-rgbd-formats/TUM_depth.png") +
-                      "' --png-scale tum --distance 2400 -o '" + tum + "'");
+    const std::string tum_png = shared_data("sensor-open3d-rgbd-formats/TUM_depth.png");
+    r = run_floorscan("sensor analyze '" + tum_png + "' --png-scale tum --distance 2400 -o '" +
+                      tum + "/one'");
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("TUM_depth.png"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("at least 2 frames"), std::string::npos) << r.output;
+    write_text(tum + "/manifest.json", "[{\"file\": \"" + tum_png +
+                                           "\", \"distance_mm\": 2400, \"sensor\": \"tum\"}, "
+                                           "{\"file\": \"" + tum_png +
+                                           "\", \"distance_mm\": 2400, \"sensor\": \"tum\"}]");
+    r = run_floorscan("sensor analyze '" + tum + "/manifest.json' --png-scale tum -o '" + tum +
+                      "/out'");
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    nlohmann::json t = read_json(tum + "/metrics.json");
+    nlohmann::json t = read_json(tum + "/out/metrics.json");
     EXPECT_NEAR(t["distances"][0]["zero_pixels_pct"].get<double>(), 100.0 * 58950 / 307200, 1e-6);
+    EXPECT_EQ(t["distances"][0]["depth_unit_mm"], 0.2);  // 1/5000 m
     EXPECT_NEAR(t["distances"][0]["mean_depth_mm"].get<double>(), 2700, 900);
 }
 

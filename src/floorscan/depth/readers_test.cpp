@@ -67,6 +67,24 @@ TEST(CsvReader, ReadsMatrixWithSeparatorsAndInvalidPixels) {
     EXPECT_FLOAT_EQ(t.at(1, 1), 4000.0f);
 }
 
+TEST(CsvReader, ReadsBlankSeparatedMatrices) {
+    std::string dir = temp_dir("csvblank");
+    write_text(dir + "/b.txt", "1000 1001.5   0\n  999  1000 1002 \r\n\n998 997 996\n");
+    DepthFrame f = read_csv_frame(dir + "/b.txt");
+    ASSERT_EQ(f.width, 3);
+    ASSERT_EQ(f.height, 3);
+    EXPECT_FLOAT_EQ(f.at(1, 0), 1001.5f);
+    EXPECT_FLOAT_EQ(f.at(2, 0), 0.0f);
+    EXPECT_FLOAT_EQ(f.at(1, 1), 1000.0f);
+    EXPECT_FLOAT_EQ(f.at(2, 2), 996.0f);
+    EXPECT_DOUBLE_EQ(f.unit_mm, 0.1);  // one decimal written: tenths of a millimetre
+    write_text(dir + "/t.tsv", "1 \t 2\t\t3\n");  // blanks around a tab are padding
+    DepthFrame t = read_csv_frame(dir + "/t.tsv");
+    EXPECT_EQ(t.mm, (std::vector<float>{1, 2, 0, 3}));
+    write_text(dir + "/c.csv", "1000, 1001 1002\n");
+    EXPECT_THROW(read_csv_frame(dir + "/c.csv"), FormatError);  // commas and blanks mixed
+}
+
 TEST(CsvReader, RejectsRaggedRowsAndTextNamingFileAndLine) {
     std::string dir = temp_dir("csvbad");
     write_text(dir + "/r.csv", "1,2,3\n4,5\n");

@@ -296,7 +296,10 @@ void SeriesAccumulator::finish_roi_noise(DistanceMetrics& out) const {
     out.temporal_noise_pct = median_of(rel);
     out.temporal_std_all_mm = px.empty() ? kNaN : std::sqrt(var_all / px.size());
     const double s = median_of(stds);
-    const double margin = std::max({out.depth_unit_mm, out.quantization_step_mm, 1e-3});
+    // Quantised depths stray up to about a level beyond k s (the level spacing counts only
+    // where it is within the noise: two levels of a steady wall and its fliers are not noise).
+    const double margin =
+        std::max({out.depth_unit_mm, std::min(out.quantization_step_mm, 2 * s), 1e-3});
     std::vector<double> k(frames_ + 1, 0.0);
     for (int c = 2; c <= frames_; ++c) {
         k[c] = normal_quantile(1.0 - opt_.flying_false_alarm / (2.0 * c));

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+#include <algorithm>
+
 #include <cmath>
 #include <ctime>
 #include <numeric>
@@ -84,6 +87,101 @@ TEST(SeriesAccumulator, DissertationMetricsOnKnownFrames) {
     EXPECT_FLOAT_EQ(m.range_image[3], 3200.0f);
     EXPECT_TRUE(std::isnan(m.range_image[0]));
     EXPECT_FLOAT_EQ(m.valid_image[4], 25.0f);
+
+    // The dissertation's definitions on the same frames: zero samples are depth 0, so pixel 4
+    // (1000 then three zeros) has range 1000 and mean 250; shares are of all 100 pixels.
+    const DissertationSet& d = m.dissertation;
+    EXPECT_NEAR(d.noisy_pixels_pct, 3.0, 1e-9);
+    EXPECT_NEAR(d.range_bins_pct[0], 2.0, 1e-9);  // never valid and the steady 3500 pixel
+    EXPECT_NEAR(d.range_bins_pct[1], 95.0, 1e-9);
+    EXPECT_NEAR(d.range_bins_pct[9], 3.0, 1e-9);
+    EXPECT_NEAR(d.avg_range_mm, (40 + 3200 + 1000 + 95) / 100.0, 1e-9);
+    EXPECT_NEAR(d.avg_range_clean_mm, 95.0 / 97, 1e-9);
+    const double diss_mean = (1010 + 3500 + 2100 + 250 + 95 * 1000.5) / 100;
+    EXPECT_NEAR(d.mean_depth_mm, diss_mean, 1e-6);
+    EXPECT_NEAR(d.offset_pct, std::abs(diss_mean - 1000) / 10, 1e-6);
+    const double diss_clean = (3500 + 95 * 1000.5) / 97;
+    EXPECT_NEAR(d.mean_depth_clean_mm, diss_clean, 1e-6);
+    EXPECT_NEAR(d.offset_clean_pct, std::abs(diss_clean - 1000) / 10, 1e-6);
+}
+
+TEST(RangeBins, UnitSnappingKeepsEdgesExact) {
+    EXPECT_EQ(range_bin(10.999, 1.0), 7);  // 11 mm
+    EXPECT_EQ(range_bin(11.0001, 1.0), 7);
+    EXPECT_EQ(range_bin(10.0002, 1.0), 6);  // 10 mm
+    EXPECT_EQ(range_bin(1.0000001, 1.0), 1);
+    EXPECT_EQ(range_bin(25.0001, 1.0), 8);
+    EXPECT_EQ(range_bin(9.9999, 0.2), 6);  // 10.0 mm on a 0.2 mm grid
+    EXPECT_EQ(range_bin(10.2001, 0.2), 7);
+    EXPECT_EQ(range_bin(0.2, 0.2), 1);
+    EXPECT_EQ(range_bin(10.0002, 0.0), 7);  // continuous: as given
+}
+
+// The DQT definitions, computed here from the tool's description with other means (SVD, a full
+// sort, the upper median) on one noisy tilted frame.
+TEST(SeriesAccumulator, DqtDefinitionsMatchAnIndependentComputation) {
+    const int w = 60, h = 40;
+    depth::Intrinsics in = intrinsics(w, h, 300);
+    in.baseline_mm = 50;
+    const double gt = 1480;
+    std::mt19937_64 rng(9);
+    std::normal_distribution<double> noise(0.0, 5.0);
+    depth::DepthFrame f = constant_frame(w, h, 0);
+    const double t = 12 * 3.14159265358979 / 180;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            double z = 1500 * std::cos(t) / (std::sin(t) * (x - in.cx) / in.fx + std::cos(t));
+            f.mm[y * w + x] = static_cast<float>(z + noise(rng));
+        }
+    }
+    AnalysisOptions opt;
+    opt.roi_px = {10, 5, 50, 35};
+    SeriesAccumulator acc(gt, in, opt);
+    acc.add(f);
+    acc.add(f);
+    DistanceMetrics m = acc.finish(false);
+    EXPECT_EQ(m.roi.x0, 10);
+    EXPECT_EQ(m.roi.y1, 35);
+    std::vector<Eigen::Vector3d> pts;
+    for (int y = 5; y < 35; ++y) {
+        for (int x = 10; x < 50; ++x) {
+            double z = f.at(x, y);
+            pts.emplace_back((x - in.cx) * z / in.fx, (y - in.cy) * z / in.fy, z);
+        }
+    }
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) c += p;
+    c /= pts.size();
+    Eigen::MatrixXd a(pts.size(), 3);
+    for (std::size_t i = 0; i < pts.size(); ++i) a.row(i) = (pts[i] - c).transpose();
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeThinV);
+    Eigen::Vector3d n = svd.matrixV().col(2);
+    if (n.z() < 0) n = -n;
+    const double off = n.dot(c);
+    std::sort(pts.begin(), pts.end(), [](const auto& p, const auto& q) { return p.z() < q.z(); });
+    const std::size_t k = pts.size() / 200;
+    std::vector<double> dist, err;
+    double ss = 0, ss_disp = 0;
+    for (std::size_t i = k; i < pts.size() - k; ++i) {
+        double d = n.dot(pts[i]) - off;
+        dist.push_back(d);
+        err.push_back(off / n.z() - gt + d);
+        ss += d * d;
+        double e = 50 * 300 / pts[i].norm() - 50 * 300 / (pts[i] - d * n).norm();
+        ss_disp += e * e;
+    }
+    std::sort(err.begin(), err.end());
+    EXPECT_NEAR(m.dqt.z_accuracy_mm, err[err.size() / 2], 1e-6);
+    EXPECT_NEAR(m.dqt.z_accuracy_pct, 100 * err[err.size() / 2] / gt, 1e-6);
+    EXPECT_NEAR(m.dqt.plane_fit_rms_mm, std::sqrt(ss / dist.size()), 1e-6);
+    EXPECT_NEAR(m.dqt.plane_fit_rms_pct, 100 * std::sqrt(ss / dist.size()) / off, 1e-6);
+    EXPECT_NEAR(m.dqt.subpixel_rms_px, std::sqrt(ss_disp / dist.size()), 1e-6);
+    // The wall stands 20 mm behind the stated distance; 5 mm of noise along z is 5 cos 12 deg
+    // perpendicular to it.
+    EXPECT_NEAR(m.tilt_deg, 12.0, 0.3);
+    EXPECT_NEAR(m.z_accuracy_mm, 20.0, 1.0);
+    EXPECT_NEAR(m.dqt.z_accuracy_mm, 20.0, 1.0);
+    EXPECT_NEAR(m.dqt.plane_fit_rms_mm, 5.0 * std::cos(t), 0.3);
 }
 
 TEST(SeriesAccumulator, TemporalNoiseIgnoresEmptyPixels) {

@@ -45,7 +45,7 @@ TEST(Resolution, SimulatedSceneRecoversTheBoxOffsets) {
     simulate_recording(dir, sim);
     auto spec = read_resolution_spec(dir + "/scene/regions.json");
     ASSERT_EQ(spec.regions.size(), 5u);
-    auto reports = analyze_input(dir + "/scene", {}, AnalysisOptions{}, true);
+    auto reports = analyze_input(dir + "/scene", {}, AnalysisOptions{}, Thresholds{}, true);
     ASSERT_EQ(reports.size(), 1u);
     const auto& d = reports[0].distances[0];
     auto r = measure_resolution(d.mean_image, d.width, d.height, spec);

@@ -37,7 +37,7 @@ TEST_P(Recovery, AnalyzeRecoversSigmaAndBias) {
     sim.height = 48;
     sim.resolution_scene = false;
     simulate_recording(dir, sim);
-    auto reports = analyze_input(dir, {}, AnalysisOptions{}, false);
+    auto reports = analyze_input(dir, {}, AnalysisOptions{}, Thresholds{}, false);
     ASSERT_EQ(reports.size(), 1u);
     const SensorReport& r = reports[0];
     EXPECT_EQ(r.sensor, file_token(model_name));
@@ -63,7 +63,17 @@ TEST_P(Recovery, AnalyzeRecoversSigmaAndBias) {
             EXPECT_NEAR(d.quantization_step_mm, step, 0.15 * step);
         }
     }
-    EXPECT_EQ(r.usable_range_mm, 3000.0);
+    // The usable range ends where a wall test first fails, the noise test included: models whose
+    // 30-frame ranges stay within 25 mm reach 3 m; the others stop where their noise grows.
+    double usable = 0;
+    for (const auto& v : r.summary.distances) {
+        if (!v.pass) break;
+        usable = v.distance_mm;
+    }
+    EXPECT_EQ(r.usable_range_mm, usable);
+    if (model_name == "ideal" || model_name == "tls" || model_name == "kinect_v2") {
+        EXPECT_EQ(r.usable_range_mm, 3000.0);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryModel, Recovery,
@@ -83,7 +93,7 @@ TEST(Simulate, TiltedWallIsReportedAndWarned) {
     simulate_recording(dir, sim);
     EXPECT_TRUE(std::filesystem::exists(dir + "/scene/regions.json"));
     depth::InputOptions in;
-    auto reports = analyze_input(dir, in, AnalysisOptions{}, false);
+    auto reports = analyze_input(dir, in, AnalysisOptions{}, Thresholds{}, false);
     ASSERT_EQ(reports.size(), 1u);
     EXPECT_NEAR(reports[0].distances[0].tilt_deg, 6.0, 0.3);
     ASSERT_FALSE(reports[0].warnings.empty());
