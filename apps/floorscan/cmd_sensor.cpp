@@ -48,9 +48,10 @@ void attach_scene(const AnalyzeArgs& a, std::vector<sensor::SensorReport>& repor
     namespace fs = std::filesystem;
     std::string scene = a.scene;
     std::error_code ec;
-    if (scene.empty() && !a.no_scene && fs::is_directory(a.input, ec) &&
-        fs::exists(fs::path(a.input) / "scene" / "regions.json")) {
-        scene = (fs::path(a.input) / "scene").string();
+    const fs::path beside = fs::path(a.input) / "scene";
+    if (scene.empty() && !a.no_scene && fs::is_directory(beside, ec) &&
+        (!a.regions.empty() || fs::exists(beside / "regions.json"))) {
+        scene = beside.string();
     }
     if (scene.empty()) return;
     const std::string regions =
@@ -82,16 +83,17 @@ void print_report(const sensor::SensorReport& r, const std::string& dir) {
                 "(%.2f +- %.2f mm at 1 m, %.2f +- %.2f mm at 3 m); analysed in %.2f s -> %s\n",
                 r.usable_min_mm, r.usable_range_mm, m.c[0], m.c[1], m.c[2], m(1.0), m.ci95(1.0),
                 m(3.0), m.ci95(3.0), r.seconds, (dir + "/report.html").c_str());
-    for (std::size_t i = 0; i < r.distances.size(); ++i) {
+    for (std::size_t i = 0; i < r.distances.size() && i < r.summary.distances.size(); ++i) {
         const auto& d = r.distances[i];
-        const bool pass = i < r.summary.distances.size() && r.summary.distances[i].pass;
+        const auto& v = r.summary.distances[i];  // noise and accuracy by the report's method
         char unit[32] = "continuous";
         if (d.depth_unit_mm > 0) std::snprintf(unit, sizeof unit, "%g mm", d.depth_unit_mm);
         std::printf(
-            "  %7.0f mm: %d frames, unit %s, fill %.1f %%, noisy %.1f %%, Z accuracy %+.2f %%, "
-            "random error %.2f mm (flying %.1f %%), plane RMS %.2f mm, tilt %.1f deg: %s\n",
-            d.distance_mm, d.frames, unit, d.fill_rate_pct, d.noisy_pixels_pct, d.z_accuracy_pct, d.random_error_mm,
-            d.flying_pixels_pct, d.plane_fit_rms_mm, d.tilt_deg, pass ? "PASS" : "FAIL");
+            "  %7.0f mm: %d frames, unit %s, noisy %.1f %%, accuracy %.2f %%, fill %.1f %%, "
+            "plane RMS %.2f %%, random error %.2f mm (flying %.1f %%), tilt %.1f deg: %s\n",
+            d.distance_mm, d.frames, unit, v.tests[0].value, v.tests[1].value, v.tests[2].value,
+            v.tests[3].value, d.random_error_mm, d.flying_pixels_pct, d.tilt_deg,
+            v.pass ? "PASS" : "FAIL");
     }
     for (const auto& w : r.warnings) log::warn(r.sensor + ": " + w);
 }

@@ -238,7 +238,12 @@ ResolutionRun analyze_resolution(const std::string& scene, const std::string& re
     run.regions_file = regions_file;
     ResolutionSpec spec = read_resolution_spec(regions_file);
     if (input.distance_mm <= 0 && spec.wall_distance_mm > 0) {
-        input.distance_mm = spec.wall_distance_mm;
+        // The regions' tape distance stands in for file names without one.
+        try {
+            depth::discover_series(scene, input);
+        } catch (const InputError&) {
+            input.distance_mm = spec.wall_distance_mm;
+        }
     }
     auto reports = analyze_input(scene, input, AnalysisOptions{}, Thresholds{}, true);
     if (reports.size() != 1 || reports[0].distances.size() != 1) {

@@ -150,7 +150,9 @@ std::vector<CompareRow> compare_sensors(const std::vector<std::string>& files,
         if (x.pass != y.pass) return x.pass;
         if (std::abs(x.total_miss - y.total_miss) > 1e-9) return x.total_miss < y.total_miss;
         if (x.failed != y.failed) return x.failed < y.failed;
-        return x.usable_max_mm > y.usable_max_mm;
+        if (x.usable_max_mm != y.usable_max_mm) return x.usable_max_mm > y.usable_max_mm;
+        auto sigma = [](double v) { return std::isfinite(v) ? v : INFINITY; };
+        return sigma(a.sigma_at_3m_mm) < sigma(b.sigma_at_3m_mm);
     });
     for (std::size_t i = 0; i < rows.size(); ++i) rows[i].rank = static_cast<int>(i + 1);
     return rows;
@@ -188,7 +190,7 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, const Threshol
         << fmt(t.min_range_mm, 0)
         << " mm. Ranking: sensors passing every measured test first, then by the total miss (the "
            "sum over failed tests of |value - threshold| / threshold), then fewer failed tests, "
-           "then the longer usable range. NA: not measured.\n\n";
+           "the longer usable range and the smaller sigma at 3 m. NA: not measured.\n\n";
     for (const auto& r : rows) {
         out << r.rank << ". " << r.sensor << ": " << (r.summary.pass ? "PASS" : "FAIL")
             << " (total miss " << fmt(100 * r.summary.total_miss, 0)

@@ -30,7 +30,7 @@ CompareRow summarize_metrics(const nlohmann::json& metrics, const std::string& s
 
 // Reads metrics.json files and ranks them: sensors passing every measured test first, then by the
 // total miss (the sum over failed tests of |value - limit| / limit), then fewer failed tests,
-// then the longer usable range.
+// the longer usable range and the smaller sigma at 3 m.
 std::vector<CompareRow> compare_sensors(const std::vector<std::string>& metrics_files,
                                         const Thresholds& thresholds);
 
