@@ -182,7 +182,7 @@ void draw(Canvas& c, const LineChart& chart) {
 void draw(Canvas& c, const BarChart& chart) {
     Frame f;
     double legend_w = 0;
-    for (const auto& s : chart.series) legend_w = std::max(legend_w, 7.5 * s.name.size() + 44);
+    for (const auto& s : chart.series) legend_w = std::max(legend_w, 8.0 * s.name.size() + 48);
     f.right = kWidth - 20 - legend_w;
     double yhi = 0;
     for (const auto& s : chart.series) {
@@ -248,15 +248,17 @@ void draw_color_bar(Canvas& c, const HeatMap& map, const ColorRange& r) {
         bar[3 * i + 2] = static_cast<unsigned char>(col.b * 255);
     }
     c.image(bx, by, 20, bh, bar, 1, 256);
+    const double label_step = (r.hi - r.lo) / 100;
     if (r.above_pct > 0) {
         c.polygon({{bx, by}, {bx + 20, by}, {bx + 10, by - 14}}, colormap(1));
-        c.text(bx + 24, by - 10, "> " + tick_label(r.hi, (r.hi - r.lo) / 100) + ": " +
-                                     pct_text(r.above_pct) + " % clipped", 11, Anchor::kStart);
+        c.text(bx + 10, by - 32, "> " + tick_label(r.hi, label_step) + ":", 11, Anchor::kMiddle);
+        c.text(bx + 10, by - 19, pct_text(r.above_pct) + " % clipped", 11, Anchor::kMiddle);
     }
     if (r.below_pct > 0) {
         c.polygon({{bx, by + bh}, {bx + 20, by + bh}, {bx + 10, by + bh + 14}}, colormap(0));
-        c.text(bx + 24, by + bh + 16, "< " + tick_label(r.lo, (r.hi - r.lo) / 100) + ": " +
-                                         pct_text(r.below_pct) + " % clipped", 11, Anchor::kStart);
+        c.text(bx + 10, by + bh + 27, "< " + tick_label(r.lo, label_step) + ":", 11,
+               Anchor::kMiddle);
+        c.text(bx + 10, by + bh + 40, pct_text(r.below_pct) + " % clipped", 11, Anchor::kMiddle);
     }
     auto ticks = nice_ticks(r.lo, r.hi, 6);
     double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1;

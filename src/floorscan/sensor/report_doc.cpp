@@ -67,7 +67,7 @@ const char* kStyle =
     "body{font-family:DejaVu Sans,Arial,sans-serif;margin:2em;max-width:1400px}"
     "table{border-collapse:collapse;font-size:13px;margin:1em 0}td,th{border:1px solid #bbb;"
     "padding:3px 6px;text-align:right}td:first-child,th:first-child{text-align:left}"
-    "th{background:#eee}td.pass{background:#dff0d8}td.fail{background:#f8d7da}"
+    "#verdict td,#definitions td{text-align:left}th{background:#eee}td.pass{background:#dff0d8}td.fail{background:#f8d7da}"
     "td.na{color:#777}figure{display:inline-block;margin:8px}"
     "figcaption{font-size:13px;color:#444}.warn{color:#a40}";
 }  // namespace
