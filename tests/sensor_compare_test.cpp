@@ -28,9 +28,9 @@ void measure(const std::string& dir, const std::string& model, const std::string
                               "' --width 3.6 --length 4.2 --height 2.6 -o '" + dir + "/room_" +
                               model + ".json'");
     ASSERT_EQ(room.exit_code, 0) << room.output;
-    auto an = run_floorscan("-q sensor analyze '" + dir + "/rec_" + model + "' --room '" + dir +
-                            "/room_" + model + ".json' " + extra + " -o '" + dir + "/m_" + model +
-                            "'");
+    auto an =
+        run_floorscan("-q sensor analyze '" + dir + "/rec_" + model + "' --room '" + dir +
+                      "/room_" + model + ".json' " + extra + " -o '" + dir + "/m_" + model + "'");
     ASSERT_EQ(an.exit_code, 0) << an.output;
 }
 
@@ -115,11 +115,13 @@ TEST(SensorCompare, DissertationMethodGivesTheStructureOfItsTables) {
         // Bins of all pixels sum to 100; with 1 % dropouts over 60 frames, 1 - 0.99^60 = 45 % of
         // the pixels hold a zero sample and so a range of about the distance: noisy.
         double sum = 0;
-        for (const auto& [bin, v] : d["dissertation"]["range_bins_pct"].items()) sum += v.get<double>();
+        for (const auto& [bin, v] : d["dissertation"]["range_bins_pct"].items())
+            sum += v.get<double>();
         EXPECT_NEAR(sum, 100.0, 1e-6);
         EXPECT_GT(d["dissertation"]["noisy_pixels_pct"].get<double>(), 35.0);
         EXPECT_GE(d["dissertation"]["offset_pct"].get<double>(), 0.0);  // unsigned
-        EXPECT_LE(d["noisy_pixels_pct"].get<double>(), d["dissertation"]["noisy_pixels_pct"].get<double>());
+        EXPECT_LE(d["noisy_pixels_pct"].get<double>(),
+                  d["dissertation"]["noisy_pixels_pct"].get<double>());
     }
     // At 500 mm the zeros make the difference: 45 % noisy by the dissertation's definitions, none
     // by ours.

@@ -25,7 +25,8 @@ void frames(const std::string& dir, const std::string& stem, int n, const char* 
 void expect_input_error(const CommandResult& r, const std::vector<std::string>& needles) {
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-    for (const auto& n : needles) EXPECT_NE(r.output.find(n), std::string::npos) << n << "\n" << r.output;
+    for (const auto& n : needles)
+        EXPECT_NE(r.output.find(n), std::string::npos) << n << "\n" << r.output;
 }
 
 CommandResult analyze(const std::string& dir, const std::string& extra = "") {
@@ -163,7 +164,9 @@ TEST(SensorInput, MissingAndEmptyInputs) {
 TEST(SensorInput, BadSceneRoomAndMetricsFiles) {
     std::string dir = temp_dir("extras");
     frames(dir, "k_1000", 2);
-    write_text(dir + "/regions.json", R"({"regions": [{"x0": 1, "y0": 1, "x1": 0, "y1": 2, "offset_mm": 5}], "wall_distance_mm": 1000})");
+    write_text(
+        dir + "/regions.json",
+        R"({"regions": [{"x0": 1, "y0": 1, "x1": 0, "y1": 2, "offset_mm": 5}], "wall_distance_mm": 1000})");
     frames(dir + "/scene", "k_1000", 2);
     expect_input_error(analyze(dir, "--regions '" + dir + "/regions.json'"),
                        {"regions.json", "region 0", "bounds"});
@@ -179,7 +182,8 @@ TEST(SensorInput, BadSceneRoomAndMetricsFiles) {
     expect_input_error(run_floorscan("sensor compare '" + dir + "/room.json'"),
                        {"room.json", "not a floorscan.sensor/1 metrics.json"});
     write_text(dir + "/bad.json", "{");
-    expect_input_error(run_floorscan("sensor compare '" + dir + "/bad.json'"), {"bad.json", "JSON"});
+    expect_input_error(run_floorscan("sensor compare '" + dir + "/bad.json'"),
+                       {"bad.json", "JSON"});
 }
 
 TEST(SensorInput, UsageErrorsExit2) {

@@ -68,8 +68,10 @@ window.addEventListener('load', function () {
 </script>)";
 
 std::string unescape(std::string s) {
-    for (auto [from, to] : {std::pair<const char*, const char*>{"&lt;", "<"}, {"&gt;", ">"},
-                            {"&quot;", "\""}, {"&amp;", "&"}}) {
+    for (auto [from, to] : {std::pair<const char*, const char*>{"&lt;", "<"},
+                            {"&gt;", ">"},
+                            {"&quot;", "\""},
+                            {"&amp;", "&"}}) {
         for (std::size_t p = 0; (p = s.find(from, p)) != std::string::npos; p += std::strlen(to)) {
             s.replace(p, std::strlen(from), to);
         }
@@ -121,13 +123,14 @@ TEST(SensorReportBrowser, ReportsOpenCleanlyInChromium) {
     std::string dir = temp_dir("report");
     auto sim = run_floorscan(
         "-q sensor simulate --model kinect_v1 --distances 800:2400:400 --frames 20 --width 64 "
-        "--height 48 --flying 0.005 -o '" + dir + "/rec'");
+        "--height 48 --flying 0.005 -o '" +
+        dir + "/rec'");
     ASSERT_EQ(sim.exit_code, 0) << sim.output;
     for (const char* method : {"default", "dissertation"}) {
         SCOPED_TRACE(method);
         const std::string out = dir + "/" + method;
-        auto an = run_floorscan("-q sensor analyze '" + dir + "/rec' --method " + method +
-                                " -o '" + out + "'");
+        auto an = run_floorscan("-q sensor analyze '" + dir + "/rec' --method " + method + " -o '" +
+                                out + "'");
         ASSERT_EQ(an.exit_code, 0) << an.output;
         std::string log;
         nlohmann::json p = check_in_chromium(chromium, out + "/report.html", &log);

@@ -180,7 +180,8 @@ TEST(SensorCli, TumAndRedwoodFramesAreReported) {
     EXPECT_NE(r.output.find("at least 2 frames"), std::string::npos) << r.output;
     write_text(tum + "/manifest.json", "[{\"file\": \"" + tum_png +
                                            "\", \"distance_mm\": 2400, \"sensor\": \"tum\"}, "
-                                           "{\"file\": \"" + tum_png +
+                                           "{\"file\": \"" +
+                                           tum_png +
                                            "\", \"distance_mm\": 2400, \"sensor\": \"tum\"}]");
     r = run_floorscan("sensor analyze '" + tum + "/manifest.json' --png-scale tum -o '" + tum +
                       "/out'");

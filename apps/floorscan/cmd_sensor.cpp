@@ -1,3 +1,5 @@
+#include "cmd_sensor.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -5,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "cmd_sensor.h"
 #include "commands.h"
 #include "floorscan/core/atomic_file.h"
 #include "floorscan/core/error.h"
@@ -38,7 +39,8 @@ sensor::Roi parse_roi(const std::string& s) {
     int v[4];
     char tail = 0;
     if (std::sscanf(s.c_str(), "%d,%d,%d,%d%c", &v[0], &v[1], &v[2], &v[3], &tail) != 4) {
-        throw UsageError("sensor", "", "", "--roi-px takes X0,Y0,X1,Y1 (pixels), got \"" + s + "\"");
+        throw UsageError("sensor", "", "",
+                         "--roi-px takes X0,Y0,X1,Y1 (pixels), got \"" + s + "\"");
     }
     return {v[0], v[1], v[2], v[3]};
 }
@@ -68,8 +70,9 @@ void attach_scene(const AnalyzeArgs& a, std::vector<sensor::SensorReport>& repor
 void attach_room(const AnalyzeArgs& a, std::vector<sensor::SensorReport>& reports) {
     if (a.room_json.empty() && !a.room.given()) return;
     if (reports.size() != 1) {
-        throw UsageError("sensor", a.input, "", "a room result applies to one sensor; the input has " +
-                                                    std::to_string(reports.size()));
+        throw UsageError(
+            "sensor", a.input, "",
+            "a room result applies to one sensor; the input has " + std::to_string(reports.size()));
     }
     reports[0].room =
         a.room_json.empty() ? room_result(a.room) : sensor::read_room_json(a.room_json);
@@ -79,10 +82,11 @@ void print_report(const sensor::SensorReport& r, const std::string& dir) {
     const sensor::Polynomial& m = r.noise_model;
     std::printf("%s: %s - %s\n", r.sensor.c_str(), r.summary.pass ? "PASS" : "FAIL",
                 r.summary.explanation.c_str());
-    std::printf("  usable range %.0f to %.0f mm; sigma(z) = %.3f + %.3f z + %.3f z^2 mm "
-                "(%.2f +- %.2f mm at 1 m, %.2f +- %.2f mm at 3 m); analysed in %.2f s -> %s\n",
-                r.usable_min_mm, r.usable_range_mm, m.c[0], m.c[1], m.c[2], m(1.0), m.ci95(1.0),
-                m(3.0), m.ci95(3.0), r.seconds, (dir + "/report.html").c_str());
+    std::printf(
+        "  usable range %.0f to %.0f mm; sigma(z) = %.3f + %.3f z + %.3f z^2 mm "
+        "(%.2f +- %.2f mm at 1 m, %.2f +- %.2f mm at 3 m); analysed in %.2f s -> %s\n",
+        r.usable_min_mm, r.usable_range_mm, m.c[0], m.c[1], m.c[2], m(1.0), m.ci95(1.0), m(3.0),
+        m.ci95(3.0), r.seconds, (dir + "/report.html").c_str());
     for (std::size_t i = 0; i < r.distances.size() && i < r.summary.distances.size(); ++i) {
         const auto& d = r.distances[i];
         const auto& v = r.summary.distances[i];  // noise and accuracy by the report's method
@@ -124,19 +128,22 @@ void define_analyze(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>>& ac
     c->add_option("input", an->input, "Folder of frames, manifest (JSON/CSV), frame file or .bag")
         ->required();
     c->add_option("-o,--out", an->out_dir, "Output folder")->required();
-    c->add_option("--manifest", an->input_options.manifest,
-                  "Manifest: file, distance_mm, sensor[, fx, fy, cx, cy, baseline_mm, depth_scale]");
+    c->add_option(
+        "--manifest", an->input_options.manifest,
+        "Manifest: file, distance_mm, sensor[, fx, fy, cx, cy, baseline_mm, depth_scale]");
     c->add_option("--distance", an->input_options.distance_mm,
                   "True distance (mm) for every frame of the input");
     c->add_option("--sensor", an->input_options.sensor, "Sensor name (overrides file names)");
-    c->add_option("--png-scale", an->png_scale, "16-bit PNG values: mm (Redwood), tum (5000/m), sun");
+    c->add_option("--png-scale", an->png_scale,
+                  "16-bit PNG values: mm (Redwood), tum (5000/m), sun");
     c->add_option("--pgm", an->pgm, "PGM samples: kinect (LE raw disparity, fakenect/NYU) or mm");
     c->add_option("--value-scale", an->input_options.read.value_scale,
                   "Multiply CSV/NPY values to get mm (1000 for metres)");
     c->add_option("--max-frames", an->input_options.max_frames, "Frames per distance (0 = all)");
     c->add_option("--method", an->method,
                   "default, or dissertation (its definitions: zeros included, % of all pixels)");
-    c->add_option("--noisy-mm", an->options.noisy_range_mm, "Range above which a pixel is noisy (mm)");
+    c->add_option("--noisy-mm", an->options.noisy_range_mm,
+                  "Range above which a pixel is noisy (mm)");
     c->add_option("--roi", an->options.roi_fraction, "Centred ROI, share of each side");
     c->add_option("--roi-px", an->roi_px, "ROI in pixels X0,Y0,X1,Y1 (X1, Y1 exclusive)");
     c->add_option("--trim", an->options.trim_fraction, "Plane fit: share trimmed at each end");
@@ -146,7 +153,8 @@ void define_analyze(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>>& ac
     c->add_flag("--no-scene", an->no_scene, "Skip the resolution scene beside the frames");
     c->add_option("--room", an->room_json, "Room-modelling result of this sensor (sensor room -o)");
     c->add_option("--room-cloud", an->room.cloud, "The sensor's reconstruction of a room: plan it");
-    c->add_option("--room-plan", an->room.plan, "A plan.json made from the sensor's reconstruction");
+    c->add_option("--room-plan", an->room.plan,
+                  "A plan.json made from the sensor's reconstruction");
     c->add_option("--room-width", an->room.tape.width_m, "Tape-measured room width (m)");
     c->add_option("--room-length", an->room.tape.length_m, "Tape-measured room length (m)");
     c->add_option("--room-height", an->room.tape.height_m, "Tape-measured room height (m)");
@@ -161,7 +169,8 @@ struct SimulateArgs {
 
 void define_simulate_recording(CLI::App& sub, std::vector<std::pair<CLI::App*, Action>>& actions) {
     auto si = std::make_shared<SimulateArgs>();
-    CLI::App* c = sub.add_subcommand("simulate", "Render wall recordings with a published noise model");
+    CLI::App* c =
+        sub.add_subcommand("simulate", "Render wall recordings with a published noise model");
     std::string models;
     for (const auto& n : sim::noise_model_names()) models += (models.empty() ? "" : "|") + n;
     c->add_option("--model", si->options.model, models);

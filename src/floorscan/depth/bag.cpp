@@ -321,18 +321,9 @@ void decode_camera_info(const Message& m, Intrinsics* intr, const std::string& p
 }
 }  // namespace
 
-BagRecording read_bag(const std::string& path, std::size_t max_frames) {
-    const std::string bytes = read_file_bytes(path);
-    if (bytes.size() < kMagicLen || bytes.compare(0, kMagicLen, kMagic) != 0) {
-        throw FormatError("depth", path, at_byte(0),
-                          "not a ROS bag v2.0 file (#ROSBAG V2.0 missing)");
-    }
-    BagRecording rec;
-    BagState state{path, {}, {}, {}, &rec};
-    Cursor top(std::string_view(bytes).substr(kMagicLen), path, "", kMagicLen);
-    scan_records(top, 0, true, state);
-
-    // The depth stream: a sensor_msgs/Image topic, preferring RealSense's ".../Depth_N/image/data".
+namespace {
+// The depth stream: a sensor_msgs/Image topic, preferring RealSense's ".../Depth_N/image/data".
+std::uint32_t find_depth_topic(const BagState& state, BagRecording& rec, const std::string& path) {
     std::uint32_t depth_conn = 0;
     bool found = false;
     for (const auto& [id, conn] : state.connections) {
@@ -349,6 +340,12 @@ BagRecording read_bag(const std::string& path, std::size_t max_frames) {
     if (!found) {
         throw InputError("depth", path, "", "no sensor_msgs/Image depth topic in the bag");
     }
+    return depth_conn;
+}
+
+// The camera info beside the depth topic, the Depth Units and Stereo Baseline options and the
+// device name.
+void read_metadata(const BagState& state, BagRecording& rec, const std::string& path) {
     // ".../Depth_0/image/data" -> ".../Depth_0/info/camera_info"
     std::string prefix = rec.depth_topic;
     auto image_pos = prefix.rfind("/image");
@@ -381,6 +378,22 @@ BagRecording read_bag(const std::string& path, std::size_t max_frames) {
             if (key == "Name") rec.device = std::string(value);
         }
     }
+}
+}  // namespace
+
+BagRecording read_bag(const std::string& path, std::size_t max_frames) {
+    const std::string bytes = read_file_bytes(path);
+    if (bytes.size() < kMagicLen || bytes.compare(0, kMagicLen, kMagic) != 0) {
+        throw FormatError("depth", path, at_byte(0),
+                          "not a ROS bag v2.0 file (#ROSBAG V2.0 missing)");
+    }
+    BagRecording rec;
+    BagState state{path, {}, {}, {}, &rec};
+    Cursor top(std::string_view(bytes).substr(kMagicLen), path, "", kMagicLen);
+    scan_records(top, 0, true, state);
+
+    const std::uint32_t depth_conn = find_depth_topic(state, rec, path);
+    read_metadata(state, rec, path);
     rec.intrinsics.depth_scale_mm = rec.depth_units_m * 1000.0;
     std::size_t index = 0;
     for (const auto& m : state.messages) {

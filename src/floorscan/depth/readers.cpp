@@ -152,11 +152,11 @@ const char* parse_csv_value(const char* q, const char* eol, const std::string& p
 // Appends the values of one line to `frame.mm` and returns how many. A line with a comma,
 // semicolon or tab uses those as separators (blanks around them are padding, and an empty field
 // between two separators is an invalid pixel); a line without any is separated by blanks.
-long long parse_csv_line(const char* p, const char* eol, const std::string& path,
-                         std::size_t line, double value_scale, DepthFrame& frame,
-                         int* max_decimals) {
+long long parse_csv_line(const char* p, const char* eol, const std::string& path, std::size_t line,
+                         double value_scale, DepthFrame& frame, int* max_decimals) {
     bool explicit_separators = false;
-    for (const char* c = p; c < eol && !explicit_separators; ++c) explicit_separators |= is_separator(*c);
+    for (const char* c = p; c < eol && !explicit_separators; ++c)
+        explicit_separators |= is_separator(*c);
     long long count = 0;
     bool any = false;
     const char* q = p;
@@ -238,6 +238,49 @@ std::string dict_string(const std::string& header, const std::string& key,
     if (q2 == std::string::npos) throw FormatError("depth", path, "", "bad NPY " + key);
     return header.substr(q1 + 1, q2 - q1 - 1);
 }
+// The dimensions of the NPY header's 'shape' tuple.
+std::vector<long long> npy_shape(const std::string& header, const std::string& path) {
+    auto sk = header.find("'shape'");
+    auto open = sk == std::string::npos ? sk : header.find('(', sk);
+    auto close = open == std::string::npos ? open : header.find(')', open);
+    if (close == std::string::npos) throw FormatError("depth", path, "", "NPY header lacks shape");
+    std::vector<long long> shape;
+    std::string dims = header.substr(open + 1, close - open - 1);
+    const char* p = dims.data();
+    const char* e = p + dims.size();
+    while (p < e) {
+        while (p < e && (*p == ' ' || *p == ',')) ++p;
+        if (p >= e) break;
+        long long d = 0;
+        auto [next, ec] = std::from_chars(p, e, d);
+        if (ec != std::errc() || d < 0) throw FormatError("depth", path, "", "bad NPY shape");
+        shape.push_back(d);
+        p = next;
+        if (p < e && *p == 'L') ++p;
+    }
+    return shape;
+}
+
+// Samples of NPY item size `item` (2: u2, 4: f4, 8: f8) in millimetres.
+void decode_npy_samples(const unsigned char* data, std::size_t item, bool big, double value_scale,
+                        const std::string& path, DepthFrame& frame) {
+    for (std::size_t i = 0; i < frame.mm.size(); ++i) {
+        unsigned char b[8];
+        std::memcpy(b, data + i * item, item);
+        if (big) std::reverse(b, b + item);
+        double v = 0;
+        if (item == 2) {
+            v = b[0] | (b[1] << 8);
+        } else if (item == 4) {
+            float f;
+            std::memcpy(&f, b, 4);
+            v = f;
+        } else {
+            std::memcpy(&v, b, 8);
+        }
+        frame.mm[i] = checked_mm(v * value_scale, path, "value " + std::to_string(i));
+    }
+}
 }  // namespace
 
 DepthFrame read_npy_frame(const std::string& path, double value_scale) {
@@ -272,26 +315,7 @@ DepthFrame read_npy_frame(const std::string& path, double value_scale) {
         header.compare(header.find(':', fo) + 1, 4, "True") == 0) {
         throw FormatError("depth", path, "", "Fortran-order NPY arrays are not supported");
     }
-    auto sk = header.find("'shape'");
-    auto open = sk == std::string::npos ? sk : header.find('(', sk);
-    auto close = open == std::string::npos ? open : header.find(')', open);
-    if (close == std::string::npos) throw FormatError("depth", path, "", "NPY header lacks shape");
-    std::vector<long long> shape;
-    {
-        std::string dims = header.substr(open + 1, close - open - 1);
-        const char* p = dims.data();
-        const char* e = p + dims.size();
-        while (p < e) {
-            while (p < e && (*p == ' ' || *p == ',')) ++p;
-            if (p >= e) break;
-            long long d = 0;
-            auto [next, ec] = std::from_chars(p, e, d);
-            if (ec != std::errc() || d < 0) throw FormatError("depth", path, "", "bad NPY shape");
-            shape.push_back(d);
-            p = next;
-            if (p < e && *p == 'L') ++p;
-        }
-    }
+    std::vector<long long> shape = npy_shape(header, path);
     // Accept (H, W), (1, H, W) and (H, W, 1).
     if (shape.size() == 3 && shape[0] == 1) shape.erase(shape.begin());
     if (shape.size() == 3 && shape[2] == 1) shape.pop_back();
@@ -323,22 +347,7 @@ DepthFrame read_npy_frame(const std::string& path, double value_scale) {
                           "truncated NPY data: " + std::to_string(n) + " values declared");
     }
     frame.mm.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        unsigned char b[8];
-        std::memcpy(b, u + data + i * item, item);
-        if (big) std::reverse(b, b + item);
-        double v = 0;
-        if (item == 2) {
-            v = b[0] | (b[1] << 8);
-        } else if (item == 4) {
-            float f;
-            std::memcpy(&f, b, 4);
-            v = f;
-        } else {
-            std::memcpy(&v, b, 8);
-        }
-        frame.mm[i] = checked_mm(v * value_scale, path, "value " + std::to_string(i));
-    }
+    decode_npy_samples(u + data, item, big, value_scale, path, frame);
     // Integer samples are whole raw units; float samples are checked by detect_depth_unit().
     if (item == 2) frame.unit_mm = value_scale;
     return frame;

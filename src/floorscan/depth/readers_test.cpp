@@ -77,7 +77,7 @@ TEST(CsvReader, ReadsBlankSeparatedMatrices) {
     EXPECT_FLOAT_EQ(f.at(2, 0), 0.0f);
     EXPECT_FLOAT_EQ(f.at(1, 1), 1000.0f);
     EXPECT_FLOAT_EQ(f.at(2, 2), 996.0f);
-    EXPECT_DOUBLE_EQ(f.unit_mm, 0.1);  // one decimal written: tenths of a millimetre
+    EXPECT_DOUBLE_EQ(f.unit_mm, 0.1);             // one decimal written: tenths of a millimetre
     write_text(dir + "/t.tsv", "1 \t 2\t\t3\n");  // blanks around a tab are padding
     DepthFrame t = read_csv_frame(dir + "/t.tsv");
     EXPECT_EQ(t.mm, (std::vector<float>{1, 2, 0, 3}));

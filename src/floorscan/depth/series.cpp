@@ -88,7 +88,8 @@ std::vector<ManifestRow> read_manifest_json(const std::string& path, const std::
         ManifestRow r;
         r.file = e["file"].get<std::string>();
         r.distance_mm = e["distance_mm"].get<double>();
-        if (!(r.distance_mm > 0)) throw FormatError("depth", path, where, "distance_mm must be positive");
+        if (!(r.distance_mm > 0))
+            throw FormatError("depth", path, where, "distance_mm must be positive");
         if (e.contains("sensor") && e["sensor"].is_string()) r.sensor = e["sensor"];
         auto num = [&](const char* key, double* out) {
             if (e.contains(key) && e[key].is_number()) *out = e[key].get<double>();
@@ -122,7 +123,8 @@ ManifestRow manifest_csv_row(const std::vector<std::string>& header,
             r.sensor = v;
         } else if (!v.empty()) {
             auto n = parse_number(v);
-            if (!n) throw FormatError("depth", path, where, key + " is not a number: \"" + v + "\"");
+            if (!n)
+                throw FormatError("depth", path, where, key + " is not a number: \"" + v + "\"");
             if (key == "distance_mm") r.distance_mm = *n;
             if (key == "fx") r.intrinsics.fx = *n;
             if (key == "fy") r.intrinsics.fy = *n;
@@ -255,9 +257,10 @@ void group_by_name(const std::string& input, bool is_dir, const InputOptions& op
         });
         if (row != patterns.end()) {
             std::optional<Intrinsics> intr;
-            if (row->intrinsics.known || row->intrinsics.depth_scale_mm != 1.0) intr = row->intrinsics;
-            groups.add(f, row->distance_mm,
-                       row->sensor.empty() ? sensor_from_name(f) : row->sensor, intr);
+            if (row->intrinsics.known || row->intrinsics.depth_scale_mm != 1.0)
+                intr = row->intrinsics;
+            groups.add(f, row->distance_mm, row->sensor.empty() ? sensor_from_name(f) : row->sensor,
+                       intr);
             continue;
         }
         auto d = distance_from_name(f);

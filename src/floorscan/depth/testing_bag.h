@@ -113,9 +113,10 @@ inline std::string bag_file(const std::string& chunk, bool lz4, std::uint32_t co
         data = packed;
     }
     std::string out = "#ROSBAG V2.0\n";
-    out += record(field("op", std::string(1, '\x03')) + field("conn_count", u32_bytes(connections)) +
-                      field("chunk_count", u32_bytes(1)),
-                  std::string(16, ' '));
+    out +=
+        record(field("op", std::string(1, '\x03')) + field("conn_count", u32_bytes(connections)) +
+                   field("chunk_count", u32_bytes(1)),
+               std::string(16, ' '));
     out += record(field("op", std::string(1, '\x05')) + field("compression", lz4 ? "lz4" : "none") +
                       field("size", u32_bytes(static_cast<std::uint32_t>(chunk.size()))),
                   data);

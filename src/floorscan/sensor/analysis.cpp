@@ -40,8 +40,8 @@ void check_distance(const DistanceMetrics& d, const std::string& first_file,
                            : scale == 1e-3 ? ": the values look like micrometres"
                                            : ": check the units and the stated distance";
         warnings.push_back("implausible units" + at + ": the mean depth is " +
-                           round_str(d.mean_depth_mm, 0.001) + " mm, " +
-                           round_str(ratio, 0.0001) + " x the stated distance" + hint);
+                           round_str(d.mean_depth_mm, 0.001) + " mm, " + round_str(ratio, 0.0001) +
+                           " x the stated distance" + hint);
     } else if (std::abs(ratio - 1) > 0.2) {
         warnings.push_back("the mean depth" + at + " is " + round_str(d.mean_depth_mm, 0.1) +
                            " mm, " + round_str(100 * (ratio - 1), 1) +
@@ -143,12 +143,12 @@ SensorFacts facts_of(const SensorReport& r) {
     if (r.resolution) {
         const auto& res = r.resolution->result;
         f.resolution = ResolutionFacts{r.resolution->distance_mm, res.mean_abs_error_mm,
-                                       res.mean_abs_error_pct,
-                                       static_cast<int>(res.regions.size()), res.missing};
+                                       res.mean_abs_error_pct, static_cast<int>(res.regions.size()),
+                                       res.missing};
     }
     if (r.room) {
-        f.room = RoomFacts{r.room->room, r.room->check.max_abs_error_pct,
-                           r.room->check.max_abs_error_m};
+        f.room =
+            RoomFacts{r.room->room, r.room->check.max_abs_error_pct, r.room->check.max_abs_error_m};
     }
     return f;
 }

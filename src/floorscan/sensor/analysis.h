@@ -53,8 +53,7 @@ depth::Intrinsics default_intrinsics(const std::string& sensor, int width, int h
 std::vector<SensorReport> analyze_input(const std::string& input,
                                         const depth::InputOptions& input_options,
                                         const AnalysisOptions& options,
-                                        const Thresholds& thresholds = {},
-                                        bool keep_images = true);
+                                        const Thresholds& thresholds = {}, bool keep_images = true);
 
 // Fits the models and computes the summary over the distances of `report` (analyze_input calls
 // it; call update_summary after attaching a resolution or room result).

@@ -86,8 +86,10 @@ void write_all(const std::string& dir) {
         for (float v : frames[k]) metres.push_back(static_cast<float>(v / 1000.0));
         write_text(dir + "/npy" + n + ".npy", npy_f4(metres));
     }
-    write_text(dir + "/bag16/k_2000.bag", depth::testing::make_bag_of(kW, kH, frames, 0.001f, false));
-    write_text(dir + "/bag32/k_2000.bag", depth::testing::make_bag_of(kW, kH, frames, 0.001f, true));
+    write_text(dir + "/bag16/k_2000.bag",
+               depth::testing::make_bag_of(kW, kH, frames, 0.001f, false));
+    write_text(dir + "/bag32/k_2000.bag",
+               depth::testing::make_bag_of(kW, kH, frames, 0.001f, true));
 }
 
 depth::Intrinsics analyze_intrinsics() {
@@ -117,7 +119,8 @@ TEST(ExactBins, FloatMetresAndBagsBinLikeIntegerMillimetres) {
     // Teeth: the same float32 metres read without snapping bin differently.
     SeriesAccumulator unsnapped(2000, analyze_intrinsics(), AnalysisOptions{});
     for (int k = 0; k < kFrames; ++k) {
-        unsnapped.add(depth::read_csv_frame(dir + "/e18/k_2000_" + std::to_string(k) + ".csv", 1000));
+        unsnapped.add(
+            depth::read_csv_frame(dir + "/e18/k_2000_" + std::to_string(k) + ".csv", 1000));
     }
     EXPECT_NE(unsnapped.finish(false).range_bins_pct, ref.range_bins_pct);
     for (const auto& [sub, scale] : std::vector<std::pair<std::string, double>>{

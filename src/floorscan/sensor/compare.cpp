@@ -34,8 +34,7 @@ Polynomial noise_model_from(const nlohmann::json& m) {
     p.dof = nm.value("dof", 0);
     if (nm.contains("cov") && nm["cov"].is_array() && nm["cov"].size() == 3) {
         for (int i = 0; i < 3; ++i) {
-            for (int k = 0; k < 3 && nm["cov"][i].is_array() && k < int(nm["cov"][i].size());
-                 ++k) {
+            for (int k = 0; k < 3 && nm["cov"][i].is_array() && k < int(nm["cov"][i].size()); ++k) {
                 p.cov[i][k] = nm["cov"][i][k].is_number() ? nm["cov"][i][k].get<double>() : 0.0;
             }
         }
@@ -58,9 +57,12 @@ std::string limit_text(const TestResult& t) {
 }  // namespace
 
 nlohmann::json thresholds_json(const Thresholds& t) {
-    return {{"max_noisy_pct", t.max_noisy_pct},       {"max_accuracy_pct", t.max_accuracy_pct},
-            {"min_fill_pct", t.min_fill_pct},         {"max_plane_rms_pct", t.max_plane_rms_pct},
-            {"min_range_mm", t.min_range_mm},         {"max_resolution_mm", t.max_resolution_mm},
+    return {{"max_noisy_pct", t.max_noisy_pct},
+            {"max_accuracy_pct", t.max_accuracy_pct},
+            {"min_fill_pct", t.min_fill_pct},
+            {"max_plane_rms_pct", t.max_plane_rms_pct},
+            {"min_range_mm", t.min_range_mm},
+            {"max_resolution_mm", t.max_resolution_mm},
             {"max_room_error_pct", t.max_room_error_pct}};
 }
 
@@ -72,8 +74,8 @@ SensorFacts facts_from_metrics(const nlohmann::json& m, const std::string& sourc
     }
     SensorFacts f;
     f.sensor = m.value("sensor", "sensor");
-    f.method = m.value("method", "default") == "dissertation" ? Method::kDissertation
-                                                              : Method::kDefault;
+    f.method =
+        m.value("method", "default") == "dissertation" ? Method::kDissertation : Method::kDefault;
     const bool diss = f.method == Method::kDissertation;
     std::size_t i = 0;
     for (const auto& d : m["distances"]) {
@@ -101,8 +103,8 @@ SensorFacts facts_from_metrics(const nlohmann::json& m, const std::string& sourc
     }
     if (m.contains("room") && m["room"].is_object()) {
         const auto& r = m["room"];
-        f.room = RoomFacts{r.value("room", ""), get(r, "max_abs_error_pct"),
-                           get(r, "max_abs_error_m")};
+        f.room =
+            RoomFacts{r.value("room", ""), get(r, "max_abs_error_pct"), get(r, "max_abs_error_m")};
     }
     return f;
 }
@@ -170,8 +172,8 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, const Threshol
             << fmt(r.max_distance_mm, 0) << " (" << r.distances << ") | "
             << sigma(r.sigma_at_1m_mm, r.sigma_ci_1m_mm) << " | "
             << sigma(r.sigma_at_3m_mm, r.sigma_ci_3m_mm) << " | "
-            << fmt(100 * r.summary.total_miss, 0) << " % | "
-            << (r.summary.pass ? "PASS" : "FAIL") << " |\n";
+            << fmt(100 * r.summary.total_miss, 0) << " % | " << (r.summary.pass ? "PASS" : "FAIL")
+            << " |\n";
     }
     out << "\n## Summary of all tests (the dissertation's Table 5.12)\n\n| test | threshold |";
     for (const auto& r : rows) out << " " << r.sensor << " |";
@@ -193,8 +195,8 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, const Threshol
            "the longer usable range and the smaller sigma at 3 m. NA: not measured.\n\n";
     for (const auto& r : rows) {
         out << r.rank << ". " << r.sensor << ": " << (r.summary.pass ? "PASS" : "FAIL")
-            << " (total miss " << fmt(100 * r.summary.total_miss, 0)
-            << " %) - " << r.summary.explanation << "\n";
+            << " (total miss " << fmt(100 * r.summary.total_miss, 0) << " %) - "
+            << r.summary.explanation << "\n";
     }
     return out.str();
 }
@@ -208,9 +210,8 @@ nlohmann::json compare_json(const std::vector<CompareRow>& rows, const Threshold
     for (const auto& r : rows) {
         nlohmann::json tests = nlohmann::json::object();
         for (const auto& x : r.summary.tests) {
-            tests[x.key] = {{"value", num(x.value)},     {"limit", x.limit},
-                            {"measured", x.measured},    {"pass", x.pass},
-                            {"miss", x.miss},            {"detail", x.detail}};
+            tests[x.key] = {{"value", num(x.value)}, {"limit", x.limit}, {"measured", x.measured},
+                            {"pass", x.pass},        {"miss", x.miss},   {"detail", x.detail}};
         }
         j["sensors"].push_back({{"rank", r.rank},
                                 {"sensor", r.sensor},

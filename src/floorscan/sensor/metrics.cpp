@@ -216,7 +216,8 @@ void SeriesAccumulator::finish_images(DistanceMetrics& out) const {
         const unsigned c = count_[i];
         out.valid_image[i] = 100.0f * c / frames_;
         if (c > 0) out.mean_image[i] = static_cast<float>(ref_[i] + sum_[i] / c);
-        if (c > 1) out.range_image[i] = static_cast<float>(snapped(max_[i] - min_[i], out.depth_unit_mm));
+        if (c > 1)
+            out.range_image[i] = static_cast<float>(snapped(max_[i] - min_[i], out.depth_unit_mm));
     }
 }
 
@@ -232,7 +233,8 @@ void SeriesAccumulator::finish_dissertation_set(DistanceMetrics& out) const {
     for (std::size_t i = 0; i < n; ++i) {
         const unsigned c = count_[i];
         const double mean = c ? ref_[i] + sum_[i] / c : 0.0;
-        const double range = c ? static_cast<double>(max_[i]) - (static_cast<int>(c) < frames_ ? 0.0f : min_[i]) : 0;
+        const double range =
+            c ? static_cast<double>(max_[i]) - (static_cast<int>(c) < frames_ ? 0.0f : min_[i]) : 0;
         const double mean_with_zeros = mean * c / frames_;
         theirs.mean_all += mean_with_zeros;
         theirs.add_range(range, mean_with_zeros, unit, noisy);

@@ -60,8 +60,8 @@ struct DissertationSet {
 // Intel Depth Quality Tool metrics as the tool computes them (librealsense tools/depth-quality):
 // the plane fitted to every valid ROI point, then 0.5 % of the points dropped at each end of z.
 struct DqtSet {
-    double z_accuracy_mm = 0, z_accuracy_pct = 0;  // median of (plane's z on the axis - GT) +
-                                                   // the point's perpendicular plane distance
+    double z_accuracy_mm = 0, z_accuracy_pct = 0;        // median of (plane's z on the axis - GT) +
+                                                         // the point's perpendicular plane distance
     double plane_fit_rms_mm = 0, plane_fit_rms_pct = 0;  // perpendicular; % of the plane distance
     double subpixel_rms_px = -1;  // RMS of fB/|p| - fB/|p projected onto the plane|; -1 unknown
 };

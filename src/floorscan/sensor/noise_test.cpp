@@ -95,7 +95,8 @@ TEST_P(FlyingRecovery, FittedSigmaWithin5PercentOfTheModel) {
     simulate_recording(dir, sim);
     auto reports = analyze_input(dir, {}, AnalysisOptions{}, Thresholds{}, false);
     ASSERT_EQ(reports.size(), 1u);
-    nlohmann::json truth = nlohmann::json::parse(floorscan::testing::read_text(dir + "/simulation.json"));
+    nlohmann::json truth =
+        nlohmann::json::parse(floorscan::testing::read_text(dir + "/simulation.json"));
     const SensorReport& r = reports[0];
     ASSERT_EQ(r.distances.size(), truth["distances"].size());
     for (std::size_t i = 0; i < r.distances.size(); ++i) {

@@ -164,8 +164,7 @@ void SeriesAccumulator::fit_plane(const depth::DepthFrame& frame) {
     if (!ours.ok || !dqt.ok) return;
     std::vector<char> dqt_keep;
     const std::size_t dqt_k = points_.size() / 200;
-    const bool same_trim =
-        dqt_k == static_cast<std::size_t>(points_.size() * opt_.trim_fraction);
+    const bool same_trim = dqt_k == static_cast<std::size_t>(points_.size() * opt_.trim_fraction);
     if (!same_trim) trim_by_depth(points_, dqt_k, dqt_keep);
     const std::vector<char>& dk = same_trim ? keep_ : dqt_keep;
     const FrameErrors e = plane_errors(points_, keep_, dk, ours, dqt, intr_, distance_mm_);

@@ -149,8 +149,7 @@ void draw(Canvas& c, const LineChart& chart) {
     auto xt = nice_ticks(xlo - xpad, xhi + xpad, 8);
     f.x0 = std::min(xlo - xpad, xt.front());
     f.x1 = std::max(xhi + xpad, xt.back());
-    y_range(f, ylo, yhi, chart.y_from_zero, chart.y_cap,
-            (yhi - ylo) * 0.05 * chart.series.size());
+    y_range(f, ylo, yhi, chart.y_from_zero, chart.y_cap, (yhi - ylo) * 0.05 * chart.series.size());
     draw_axes(c, f, chart.title, chart.x_label, chart.y_label, true);
     std::vector<std::pair<double, double>> occupied;
     for (std::size_t k = 0; k < chart.series.size(); ++k) {
@@ -298,8 +297,8 @@ void draw(Canvas& c, const HeatMap& map) {
         c.text(x + w / 2, y + h + 36,
                "colours clipped to " + tick_label(r.lo, (r.hi - r.lo) / 100) + " - " +
                    tick_label(r.hi, (r.hi - r.lo) / 100) +
-                   (auto_range ? " (2nd to 98th percentile)" : "") + ": " +
-                   pct_text(r.below_pct) + " % below, " + pct_text(r.above_pct) + " % above",
+                   (auto_range ? " (2nd to 98th percentile)" : "") + ": " + pct_text(r.below_pct) +
+                   " % below, " + pct_text(r.above_pct) + " % above",
                12, Anchor::kMiddle);
     }
     draw_color_bar(c, map, r);

@@ -63,7 +63,8 @@ public:
     void polygon(const std::vector<std::pair<double, double>>& pts, Color fill) override {
         if (pts.size() < 3) return;
         cairo_move_to(cr_, pts[0].first, pts[0].second);
-        for (std::size_t i = 1; i < pts.size(); ++i) cairo_line_to(cr_, pts[i].first, pts[i].second);
+        for (std::size_t i = 1; i < pts.size(); ++i)
+            cairo_line_to(cr_, pts[i].first, pts[i].second);
         cairo_close_path(cr_);
         cairo_set_source_rgb(cr_, fill.r, fill.g, fill.b);
         cairo_fill_preserve(cr_);
@@ -233,6 +234,8 @@ private:
 
 std::unique_ptr<Canvas> make_cairo_canvas(cairo_t* cr) { return std::make_unique<CairoCanvas>(cr); }
 std::unique_ptr<Canvas> make_svg_canvas() { return std::make_unique<SvgCanvas>(); }
-std::string svg_document(Canvas& svg_canvas) { return dynamic_cast<SvgCanvas&>(svg_canvas).finish(); }
+std::string svg_document(Canvas& svg_canvas) {
+    return dynamic_cast<SvgCanvas&>(svg_canvas).finish();
+}
 
 }  // namespace floorscan::sensor::plot

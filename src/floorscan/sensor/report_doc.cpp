@@ -67,7 +67,8 @@ const char* kStyle =
     "body{font-family:DejaVu Sans,Arial,sans-serif;margin:2em;max-width:1400px}"
     "table{border-collapse:collapse;font-size:13px;margin:1em 0}td,th{border:1px solid #bbb;"
     "padding:3px 6px;text-align:right}td:first-child,th:first-child{text-align:left}"
-    "#verdict td,#definitions td{text-align:left}th{background:#eee}td.pass{background:#dff0d8}td.fail{background:#f8d7da}"
+    "#verdict td,#definitions "
+    "td{text-align:left}th{background:#eee}td.pass{background:#dff0d8}td.fail{background:#f8d7da}"
     "td.na{color:#777}figure{display:inline-block;margin:8px}"
     "figcaption{font-size:13px;color:#444}.warn{color:#a40}";
 }  // namespace
@@ -107,10 +108,18 @@ std::string Document::markdown() const {
     std::ostringstream out;
     for (const auto& b : blocks_) {
         switch (b.kind) {
-            case Block::Kind::kTitle: out << "# " << b.text << "\n\n"; break;
-            case Block::Kind::kSection: out << "## " << b.text << "\n\n"; break;
-            case Block::Kind::kSubsection: out << "### " << b.text << "\n\n"; break;
-            case Block::Kind::kText: out << b.text << "\n\n"; break;
+            case Block::Kind::kTitle:
+                out << "# " << b.text << "\n\n";
+                break;
+            case Block::Kind::kSection:
+                out << "## " << b.text << "\n\n";
+                break;
+            case Block::Kind::kSubsection:
+                out << "### " << b.text << "\n\n";
+                break;
+            case Block::Kind::kText:
+                out << b.text << "\n\n";
+                break;
             case Block::Kind::kList:
             case Block::Kind::kWarnings:
                 for (const auto& i : b.items) {
@@ -119,8 +128,12 @@ std::string Document::markdown() const {
                 }
                 out << "\n";
                 break;
-            case Block::Kind::kTable: md_table(out, b.table); break;
-            case Block::Kind::kFigure: out << "![" << b.text << "](" << b.png << ")\n\n"; break;
+            case Block::Kind::kTable:
+                md_table(out, b.table);
+                break;
+            case Block::Kind::kFigure:
+                out << "![" << b.text << "](" << b.png << ")\n\n";
+                break;
         }
     }
     return out.str();
@@ -132,10 +145,18 @@ std::string Document::html(const std::string& title) const {
         << escape(title) << "</title>\n<style>" << kStyle << "</style></head>\n<body>\n";
     for (const auto& b : blocks_) {
         switch (b.kind) {
-            case Block::Kind::kTitle: out << "<h1>" << escape(b.text) << "</h1>\n"; break;
-            case Block::Kind::kSection: out << "<h2>" << escape(b.text) << "</h2>\n"; break;
-            case Block::Kind::kSubsection: out << "<h3>" << escape(b.text) << "</h3>\n"; break;
-            case Block::Kind::kText: out << "<p>" << escape(b.text) << "</p>\n"; break;
+            case Block::Kind::kTitle:
+                out << "<h1>" << escape(b.text) << "</h1>\n";
+                break;
+            case Block::Kind::kSection:
+                out << "<h2>" << escape(b.text) << "</h2>\n";
+                break;
+            case Block::Kind::kSubsection:
+                out << "<h3>" << escape(b.text) << "</h3>\n";
+                break;
+            case Block::Kind::kText:
+                out << "<p>" << escape(b.text) << "</p>\n";
+                break;
             case Block::Kind::kList:
             case Block::Kind::kWarnings:
                 out << "<ul>\n";
@@ -146,7 +167,9 @@ std::string Document::html(const std::string& title) const {
                 }
                 out << "</ul>\n";
                 break;
-            case Block::Kind::kTable: html_table(out, b.table); break;
+            case Block::Kind::kTable:
+                html_table(out, b.table);
+                break;
             case Block::Kind::kFigure:
                 out << "<figure>" << b.svg << "<figcaption>" << escape(b.text)
                     << "</figcaption></figure>\n";

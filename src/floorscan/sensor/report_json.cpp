@@ -20,19 +20,24 @@ nlohmann::json bins_json(const std::array<double, kRangeBins>& b) {
 nlohmann::json poly_json(const Polynomial& p, const char* units) {
     nlohmann::json cov = nlohmann::json::array();
     for (const auto& row : p.cov) cov.push_back({row[0], row[1], row[2]});
-    return {{"a", num(p.c[0])},         {"b", num(p.c[1])},
-            {"c", num(p.c[2])},         {"degree", p.degree},
-            {"rms_mm", num(p.rms)},     {"dof", p.dof},
-            {"cov", cov},               {"units", units},
-            {"at_1m_mm", num(p(1.0))},  {"ci95_at_1m_mm", num(p.ci95(1.0))},
-            {"at_3m_mm", num(p(3.0))},  {"ci95_at_3m_mm", num(p.ci95(3.0))}};
+    return {{"a", num(p.c[0])},
+            {"b", num(p.c[1])},
+            {"c", num(p.c[2])},
+            {"degree", p.degree},
+            {"rms_mm", num(p.rms)},
+            {"dof", p.dof},
+            {"cov", cov},
+            {"units", units},
+            {"at_1m_mm", num(p(1.0))},
+            {"ci95_at_1m_mm", num(p.ci95(1.0))},
+            {"at_3m_mm", num(p(3.0))},
+            {"ci95_at_3m_mm", num(p.ci95(3.0))}};
 }
 
 nlohmann::json test_json(const TestResult& t) {
-    return {{"key", t.key},           {"name", t.name},         {"value", num(t.value)},
-            {"limit", t.limit},       {"upper", t.upper},       {"unit", t.unit},
-            {"measured", t.measured}, {"pass", t.pass},         {"miss", t.miss},
-            {"detail", t.detail}};
+    return {{"key", t.key},     {"name", t.name},    {"value", num(t.value)},  {"limit", t.limit},
+            {"upper", t.upper}, {"unit", t.unit},    {"measured", t.measured}, {"pass", t.pass},
+            {"miss", t.miss},   {"detail", t.detail}};
 }
 
 nlohmann::json distance_json(const DistanceMetrics& d, const DistanceVerdict* v) {
@@ -161,7 +166,8 @@ nlohmann::json report_json(const SensorReport& r, const AnalysisOptions& o) {
     j["thresholds"] = thresholds_json(r.thresholds);
     j["distances"] = nlohmann::json::array();
     for (std::size_t i = 0; i < r.distances.size(); ++i) {
-        const DistanceVerdict* v = i < r.summary.distances.size() ? &r.summary.distances[i] : nullptr;
+        const DistanceVerdict* v =
+            i < r.summary.distances.size() ? &r.summary.distances[i] : nullptr;
         j["distances"].push_back(distance_json(r.distances[i], v));
     }
     j["noise_model"] = poly_json(r.noise_model, "random_error_mm = a + b*z_m + c*z_m^2");

@@ -74,14 +74,16 @@ void line_plots(const SensorReport& r, const AnalysisOptions& o, const std::stri
     auto rc = plot::make_line_chart(r.sensor + ": per-pixel temporal range", "true distance (mm)",
                                     "average range max - min (mm)", true);
     rc.series.push_back(plot::make_series("all pixels", c.x, c.range));
-    rc.series.push_back(plot::make_series("without noisy pixels (> " + fmt(o.noisy_range_mm, 0) + " mm)", c.x, c.range_clean));
+    rc.series.push_back(plot::make_series(
+        "without noisy pixels (> " + fmt(o.noisy_range_mm, 0) + " mm)", c.x, c.range_clean));
     out.push_back({"Average per-pixel range against distance",
                    plot::save(rc, dir + "range_vs_distance"), "range_vs_distance"});
     auto ac = plot::make_line_chart(r.sensor + ": accuracy offset", "true distance (mm)",
                                     "offset from true distance (% of distance)", false);
     ac.series.push_back(plot::make_series("mean depth, all pixels", c.x, c.off));
     ac.series.push_back(plot::make_series("mean depth, without noisy pixels", c.x, c.off_clean));
-    ac.series.push_back(plot::make_series("Z accuracy (median, plane)", c.x, c.zacc, true, true, true));
+    ac.series.push_back(
+        plot::make_series("Z accuracy (median, plane)", c.x, c.zacc, true, true, true));
     out.push_back({"Accuracy against distance with and without noisy pixels",
                    plot::save(ac, dir + "accuracy_vs_distance"), "accuracy_vs_distance"});
     auto fc = plot::make_line_chart(r.sensor + ": fill rate in the ROI", "true distance (mm)",
@@ -107,19 +109,21 @@ void model_plot(const SensorReport& r, const std::string& dir, std::vector<Figur
         }
     }
     const Polynomial& m = r.noise_model;
-    nc.series.push_back(plot::make_series("random error (temporal std, flying pixels left out)", c.x, c.sigma,
-                         false, true, false, 0));
-    nc.series.push_back(plot::make_series("fit " + fmt(m.c[0], 3) + " + " + fmt(m.c[1], 3) + " z + " +
-                             fmt(m.c[2], 3) + " z^2 (z in m)",
-                         fx, fsig, true, false, false, 0));
+    nc.series.push_back(plot::make_series("random error (temporal std, flying pixels left out)",
+                                          c.x, c.sigma, false, true, false, 0));
+    nc.series.push_back(plot::make_series("fit " + fmt(m.c[0], 3) + " + " + fmt(m.c[1], 3) +
+                                              " z + " + fmt(m.c[2], 3) + " z^2 (z in m)",
+                                          fx, fsig, true, false, false, 0));
     if (m.dof > 0) {
-        nc.series.push_back(plot::make_series("95 % confidence interval of the fit", fx, lo, true, false, true, 5));
+        nc.series.push_back(
+            plot::make_series("95 % confidence interval of the fit", fx, lo, true, false, true, 5));
         nc.series.push_back(plot::make_series("", fx, hi, true, false, true, 5));
     }
-    nc.series.push_back(plot::make_series("systematic error (mean - true)", c.x, c.bias, false, true, false, 1));
+    nc.series.push_back(
+        plot::make_series("systematic error (mean - true)", c.x, c.bias, false, true, false, 1));
     nc.series.push_back(plot::make_series("fit of systematic error", fx, fb, true, false, true, 1));
-    out.push_back({"Fitted noise and bias curves", plot::save(nc, dir + "noise_model"),
-                   "noise_model"});
+    out.push_back(
+        {"Fitted noise and bias curves", plot::save(nc, dir + "noise_model"), "noise_model"});
 }
 
 void bins_plot(const SensorReport& r, const std::string& dir, std::vector<Figure>& out) {

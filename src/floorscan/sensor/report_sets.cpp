@@ -23,48 +23,45 @@ doc::Table bins_table(const SensorReport& r, bool diss) {
 doc::Table set_table(const SensorReport& r) {
     doc::Table t{"metrics",
                  {"distance (mm)", "frames", "depth unit (mm)", "zero px (% of samples)",
-                  "never valid (% of pixels)", "noisy px (%)", "mean depth (mm)",
-                  "clean mean (mm)", "offset (%)", "clean offset (%)", "avg range (mm)",
-                  "clean range (mm)"},
+                  "never valid (% of pixels)", "noisy px (%)", "mean depth (mm)", "clean mean (mm)",
+                  "offset (%)", "clean offset (%)", "avg range (mm)", "clean range (mm)"},
                  {}};
     for (const auto& d : r.distances) {
-        t.rows.push_back({cell(d.distance_mm, 0), std::to_string(d.frames),
-                          unit_cell(d.depth_unit_mm), cell(d.zero_pixels_pct, 2),
-                          cell(d.never_valid_pct, 2), cell(d.noisy_pixels_pct, 2),
-                          cell(d.mean_depth_mm, 1), cell(d.mean_depth_clean_mm, 1),
-                          cell(d.offset_pct, 3), cell(d.offset_clean_pct, 3),
-                          cell(d.avg_range_mm, 2), cell(d.avg_range_clean_mm, 2)});
+        t.rows.push_back(
+            {cell(d.distance_mm, 0), std::to_string(d.frames), unit_cell(d.depth_unit_mm),
+             cell(d.zero_pixels_pct, 2), cell(d.never_valid_pct, 2), cell(d.noisy_pixels_pct, 2),
+             cell(d.mean_depth_mm, 1), cell(d.mean_depth_clean_mm, 1), cell(d.offset_pct, 3),
+             cell(d.offset_clean_pct, 3), cell(d.avg_range_mm, 2), cell(d.avg_range_clean_mm, 2)});
     }
     return t;
 }
 
 doc::Table noise_table(const SensorReport& r) {
-    doc::Table t{"noise",
-                 {"distance (mm)", "random error (mm)", "with flying px (mm)", "median std (mm)",
-                  "flying px (% of ROI)", "temporal noise (%)", "systematic error (mm)",
-                  "step (mm)", "fill (%)", "plane RMS (mm)", "Z accuracy (%)",
-                  "subpixel RMS (px)", "tilt (deg)"},
-                 {}};
+    doc::Table t{
+        "noise",
+        {"distance (mm)", "random error (mm)", "with flying px (mm)", "median std (mm)",
+         "flying px (% of ROI)", "temporal noise (%)", "systematic error (mm)", "step (mm)",
+         "fill (%)", "plane RMS (mm)", "Z accuracy (%)", "subpixel RMS (px)", "tilt (deg)"},
+        {}};
     for (const auto& d : r.distances) {
-        t.rows.push_back({cell(d.distance_mm, 0), cell(d.random_error_mm, 3),
-                          cell(d.temporal_std_all_mm, 3), cell(d.temporal_std_median_mm, 3),
-                          cell(d.flying_pixels_pct, 2), cell(d.temporal_noise_pct, 3),
-                          cell(d.systematic_error_mm, 2), cell(d.quantization_step_mm, 2),
-                          cell(d.fill_rate_pct, 1), cell(d.plane_fit_rms_mm, 2),
-                          cell(d.z_accuracy_pct, 3),
-                          d.subpixel_rms_px >= 0 ? cell(d.subpixel_rms_px, 4) : "NA",
-                          cell(d.tilt_deg, 2)});
+        t.rows.push_back(
+            {cell(d.distance_mm, 0), cell(d.random_error_mm, 3), cell(d.temporal_std_all_mm, 3),
+             cell(d.temporal_std_median_mm, 3), cell(d.flying_pixels_pct, 2),
+             cell(d.temporal_noise_pct, 3), cell(d.systematic_error_mm, 2),
+             cell(d.quantization_step_mm, 2), cell(d.fill_rate_pct, 1), cell(d.plane_fit_rms_mm, 2),
+             cell(d.z_accuracy_pct, 3), d.subpixel_rms_px >= 0 ? cell(d.subpixel_rms_px, 4) : "NA",
+             cell(d.tilt_deg, 2)});
     }
     return t;
 }
 
 doc::Table dqt_table(const SensorReport& r) {
-    doc::Table t{"dqt",
-                 {"distance (mm)", "Z accuracy, ours (%)", "Z accuracy, DQT (%)",
-                  "plane RMS, ours (mm)", "plane RMS, DQT (mm)", "plane RMS, ours (% of GT)",
-                  "plane RMS, DQT (% of plane distance)", "subpixel RMS, ours (px)",
-                  "subpixel RMS, DQT (px)"},
-                 {}};
+    doc::Table t{
+        "dqt",
+        {"distance (mm)", "Z accuracy, ours (%)", "Z accuracy, DQT (%)", "plane RMS, ours (mm)",
+         "plane RMS, DQT (mm)", "plane RMS, ours (% of GT)", "plane RMS, DQT (% of plane distance)",
+         "subpixel RMS, ours (px)", "subpixel RMS, DQT (px)"},
+        {}};
     for (const auto& d : r.distances) {
         auto px = [](double v) { return v >= 0 ? cell(v, 4) : std::string("NA"); };
         t.rows.push_back({cell(d.distance_mm, 0), cell(d.z_accuracy_pct, 3),
@@ -79,24 +76,28 @@ doc::Table dqt_table(const SensorReport& r) {
 void wall_tests_dissertation(doc::Document& d, const SensorReport& r, const AnalysisOptions& o) {
     const std::string noisy = cell(o.noisy_range_mm, 0);
     d.section("Tables 5.3-5.6: the wall tests per distance");
-    d.text("The dissertation's definitions: every frame's zero samples enter the per-pixel mean "
-           "and range as depth 0, shares are % of all pixels, offsets are |mean - GT| / GT.");
+    d.text(
+        "The dissertation's definitions: every frame's zero samples enter the per-pixel mean "
+        "and range as depth 0, shares are % of all pixels, offsets are |mean - GT| / GT.");
     d.subsection("Zero pixels");
-    doc::Table zero{"", {"distance (mm)", "frames", "zero px (% of samples)",
-                         "never valid (% of pixels)"}, {}};
-    doc::Table noise{"", {"distance (mm)", "noisy px (% of all pixels, range > " + noisy + " mm)",
-                          "avg range (mm)", "avg range without noisy px (mm)"}, {}};
-    doc::Table off{"", {"distance (mm)", "mean depth (mm)", "offset (%)",
-                        "mean without noisy px (mm)", "offset without noisy px (%)"}, {}};
+    doc::Table zero{
+        "", {"distance (mm)", "frames", "zero px (% of samples)", "never valid (% of pixels)"}, {}};
+    doc::Table noise{"",
+                     {"distance (mm)", "noisy px (% of all pixels, range > " + noisy + " mm)",
+                      "avg range (mm)", "avg range without noisy px (mm)"},
+                     {}};
+    doc::Table off{"",
+                   {"distance (mm)", "mean depth (mm)", "offset (%)", "mean without noisy px (mm)",
+                    "offset without noisy px (%)"},
+                   {}};
     for (const auto& x : r.distances) {
         const DissertationSet& s = x.dissertation;
         zero.rows.push_back({cell(x.distance_mm, 0), std::to_string(x.frames),
                              cell(x.zero_pixels_pct, 2), cell(x.never_valid_pct, 2)});
         noise.rows.push_back({cell(x.distance_mm, 0), cell(s.noisy_pixels_pct, 2),
                               cell(s.avg_range_mm, 2), cell(s.avg_range_clean_mm, 2)});
-        off.rows.push_back({cell(x.distance_mm, 0), cell(s.mean_depth_mm, 1),
-                            cell(s.offset_pct, 3), cell(s.mean_depth_clean_mm, 1),
-                            cell(s.offset_clean_pct, 3)});
+        off.rows.push_back({cell(x.distance_mm, 0), cell(s.mean_depth_mm, 1), cell(s.offset_pct, 3),
+                            cell(s.mean_depth_clean_mm, 1), cell(s.offset_clean_pct, 3)});
     }
     d.table(zero);
     d.subsection("Per-pixel range bins (% of all pixels)");
@@ -110,10 +111,13 @@ void wall_tests_dissertation(doc::Document& d, const SensorReport& r, const Anal
 
 void add_default_tables(doc::Document& d, const SensorReport& r, const AnalysisOptions& o) {
     d.section("Metrics per distance");
-    d.text("The dissertation's set over the whole image, zero samples left out: per-pixel means "
-           "over valid samples, ranges (max - min) over pixels with >= 2 valid samples; noisy: "
-           "range > " + cell(o.noisy_range_mm, 0) + " mm, % of pixels with >= 2 samples; clean: "
-           "without noisy pixels; offset = (mean depth - GT) / GT.");
+    d.text(
+        "The dissertation's set over the whole image, zero samples left out: per-pixel means "
+        "over valid samples, ranges (max - min) over pixels with >= 2 valid samples; noisy: "
+        "range > " +
+        cell(o.noisy_range_mm, 0) +
+        " mm, % of pixels with >= 2 samples; clean: "
+        "without noisy pixels; offset = (mean depth - GT) / GT.");
     d.table(set_table(r));
     d.section("Per-pixel range bins (% of pixels with >= 2 valid samples)");
     d.table(bins_table(r, false));
@@ -126,11 +130,12 @@ void add_default_tables(doc::Document& d, const SensorReport& r, const AnalysisO
            "pixels, flying pixels left out (their share beside it).");
     d.table(noise_table(r));
     d.section("Intel Depth Quality Tool definitions beside ours");
-    d.text("Ours fits the plane after trimming and measures Z accuracy along z and the subpixel "
-           "error along the ray; the DQT fits every ROI point, trims 1/200 at each end, and "
-           "measures perpendicular to the plane (Z accuracy = the plane's z on the optical axis "
-           "- GT + the point's signed plane distance; subpixel: fB/|p| - fB/|p projected onto "
-           "the plane|).");
+    d.text(
+        "Ours fits the plane after trimming and measures Z accuracy along z and the subpixel "
+        "error along the ray; the DQT fits every ROI point, trims 1/200 at each end, and "
+        "measures perpendicular to the plane (Z accuracy = the plane's z on the optical axis "
+        "- GT + the point's signed plane distance; subpixel: fB/|p| - fB/|p projected onto "
+        "the plane|).");
     d.table(dqt_table(r));
     if (r.resolution) {
         d.section("Distance resolution");

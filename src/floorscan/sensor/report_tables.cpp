@@ -18,9 +18,11 @@ std::string how_measured(const TestResult& t, const SensorReport& r) {
     const bool diss = r.method == Method::kDissertation;
     const std::string upto = ", distances up to " + cell(r.thresholds.min_range_mm, 0) + " mm";
     if (t.key == "noise") {
-        return std::string("largest share of pixels whose per-pixel range exceeds the noisy "
-                           "threshold (") +
-               (diss ? "% of all pixels, zero samples as depth 0" : "% of pixels with >= 2 samples") +
+        return std::string(
+                   "largest share of pixels whose per-pixel range exceeds the noisy "
+                   "threshold (") +
+               (diss ? "% of all pixels, zero samples as depth 0"
+                     : "% of pixels with >= 2 samples") +
                ")" + upto;
     }
     if (t.key == "accuracy") {
@@ -42,8 +44,8 @@ std::string value_text(const TestResult& t) {
 }
 
 std::string limit_text(const TestResult& t) {
-    return std::string(t.upper ? "<= " : ">= ") +
-           cell(t.limit, t.key == "usable_range" ? 0 : 1) + " " + t.unit;
+    return std::string(t.upper ? "<= " : ">= ") + cell(t.limit, t.key == "usable_range" ? 0 : 1) +
+           " " + t.unit;
 }
 
 std::string verdict_text(const TestResult& t) {
@@ -53,10 +55,11 @@ std::string verdict_text(const TestResult& t) {
 doc::Table summary_table(const SensorReport& r) {
     doc::Table t{"verdict", {"test", "value", "threshold", "result", "detail", "measured as"}, {}};
     for (const auto& x : r.summary.tests) {
-        t.rows.push_back({x.name, x.measured ? value_text(x) : "NA", limit_text(x),
-                          verdict_text(x), x.detail, how_measured(x, r)});
+        t.rows.push_back({x.name, x.measured ? value_text(x) : "NA", limit_text(x), verdict_text(x),
+                          x.detail, how_measured(x, r)});
     }
-    t.rows.push_back({"sensor verdict", "", "all measured tests pass", r.summary.pass ? "PASS" : "FAIL",
+    t.rows.push_back({"sensor verdict", "", "all measured tests pass",
+                      r.summary.pass ? "PASS" : "FAIL",
                       "total miss " + cell(100 * r.summary.total_miss, 0) + " %", ""});
     return t;
 }
@@ -87,9 +90,9 @@ std::string noise_model_text(const SensorReport& r) {
     return "Noise model (random error, flying pixels left out): sigma(z) = " + cell(m.c[0], 4) +
            " + " + cell(m.c[1], 4) + " z + " + cell(m.c[2], 4) + " z^2 mm, z in m; " + at(1.0) +
            " at 1 m, " + at(3.0) + " at 3 m" +
-           (m.dof > 0 ? " (95 % confidence interval, " + std::to_string(m.dof) +
-                            " degrees of freedom)"
-                      : " (no confidence interval: as many coefficients as distances)") +
+           (m.dof > 0
+                ? " (95 % confidence interval, " + std::to_string(m.dof) + " degrees of freedom)"
+                : " (no confidence interval: as many coefficients as distances)") +
            ". Bias model: " + cell(r.bias_model.c[0], 4) + " + " + cell(r.bias_model.c[1], 4) +
            " z + " + cell(r.bias_model.c[2], 4) + " z^2 mm.";
 }
@@ -103,12 +106,12 @@ void add_summary_section(doc::Document& d, const SensorReport& r) {
     d.table(summary_table(r));
     d.text(noise_model_text(r));
     d.subsection("Verdict per distance");
-    d.text("Each distance passes when its noise, accuracy, fill rate and plane-fit RMS all meet "
-           "their thresholds; the usable range is the longest run of passing distances" +
-           std::string(r.summary.usable_max_mm > 0
-                           ? ": " + cell(r.summary.usable_min_mm, 0) + " to " +
-                                 cell(r.summary.usable_max_mm, 0) + " mm."
-                           : ": none of the measured distances."));
+    d.text(
+        "Each distance passes when its noise, accuracy, fill rate and plane-fit RMS all meet "
+        "their thresholds; the usable range is the longest run of passing distances" +
+        std::string(r.summary.usable_max_mm > 0 ? ": " + cell(r.summary.usable_min_mm, 0) + " to " +
+                                                      cell(r.summary.usable_max_mm, 0) + " mm."
+                                                : ": none of the measured distances."));
     d.table(distance_verdicts(r));
 }
 
@@ -123,8 +126,10 @@ void add_resolution_tables(doc::Document& d, const ResolutionRun& run, bool spli
     doc::Table offsets{"", {"object", "true offset (mm)", "measured offset (mm)", "valid (%)"}, {}};
     doc::Table errors{"", {"object", "error (mm)"}, {}};
     doc::Table pct{"", {"object", "true distance (mm)", "error (% of distance)"}, {}};
-    doc::Table all{"", {"object", "true offset (mm)", "measured offset (mm)", "error (mm)",
-                        "error (% of distance)", "valid (%)"}, {}};
+    doc::Table all{"",
+                   {"object", "true offset (mm)", "measured offset (mm)", "error (mm)",
+                    "error (% of distance)", "valid (%)"},
+                   {}};
     for (const auto& x : res.regions) {
         offsets.rows.push_back({x.label, cell(x.true_offset_mm, 1), cell(x.measured_offset_mm, 2),
                                 cell(x.valid_pct, 1)});
@@ -158,8 +163,8 @@ void add_room_tables(doc::Document& d, const RoomResult& room, bool split) {
            ": width and length are the shorter and longer sides of the plan's room.");
     doc::Table dims{"", {"dimension", "modelled (m)", "tape (m)"}, {}};
     doc::Table errs{"", {"dimension", "error (m)", "error (% of tape)"}, {}};
-    doc::Table all{"", {"dimension", "modelled (m)", "tape (m)", "error (m)", "error (% of tape)"},
-                   {}};
+    doc::Table all{
+        "", {"dimension", "modelled (m)", "tape (m)", "error (m)", "error (% of tape)"}, {}};
     for (const auto& x : room.check.dims) {
         if (!x.compared) continue;
         dims.rows.push_back({x.name, cell(x.modelled_m, 3), cell(x.tape_m, 3)});

@@ -40,8 +40,8 @@ struct ResolutionResult {
     bool wall_from_region = false;
     std::vector<RegionResult> regions;
     double mean_abs_error_mm = 0, mean_error_mm = 0;  // over the regions seen
-    double mean_abs_error_pct = 0;                     // |error| as % of the object's distance
-    int missing = 0;                                   // regions without a valid pixel
+    double mean_abs_error_pct = 0;                    // |error| as % of the object's distance
+    int missing = 0;                                  // regions without a valid pixel
 };
 
 // Measured offset of a region = wall reference depth - median of its per-pixel temporal means

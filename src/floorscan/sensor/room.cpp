@@ -74,7 +74,8 @@ RoomResult read_room_json(const std::string& path) {
         throw FormatError("sensor", path, "", std::string("bad JSON: ") + e.what());
     }
     if (!j.is_object() || j.value("schema", "") != "floorscan.sensor-room/1") {
-        throw FormatError("sensor", path, "", "not a floorscan.sensor-room/1 file (sensor room -o)");
+        throw FormatError("sensor", path, "",
+                          "not a floorscan.sensor-room/1 file (sensor room -o)");
     }
     RoomResult r;
     r.plan = j.value("plan", "");

@@ -129,7 +129,8 @@ void add_flying_pixels(depth::DepthFrame& frame, const sim::NoiseModel& model, d
 
 double scene_distance(const sim::NoiseModel& model, const SimulateOptions& options) {
     if (options.scene_distance_mm > 0) return options.scene_distance_mm;
-    const double nearest_box = *std::max_element(std::begin(kSceneOffsets), std::end(kSceneOffsets));
+    const double nearest_box =
+        *std::max_element(std::begin(kSceneOffsets), std::end(kSceneOffsets));
     const double lo = model.min_range_m * 1000.0 + nearest_box + 50, hi = model.max_range_m * 1000;
     double best = 0;
     for (double d : options.distances_mm) {
@@ -250,11 +251,12 @@ std::vector<std::string> simulate_recording(const std::string& out_dir,
                                " m): skipped"));
             continue;
         }
-        truth["distances"].push_back({{"distance_mm", d},
-                                      {"sigma_mm", model.sigma_m(seen) * 1000.0},
-                                      {"bias_mm", (seen * 1000.0 - d)},
-                                      {"quantization_step_mm", model.quantization_step_m(seen) * 1000.0},
-                                      {"dropout", model.dropout}});
+        truth["distances"].push_back(
+            {{"distance_mm", d},
+             {"sigma_mm", model.sigma_m(seen) * 1000.0},
+             {"bias_mm", (seen * 1000.0 - d)},
+             {"quantization_step_mm", model.quantization_step_m(seen) * 1000.0},
+             {"dropout", model.dropout}});
         for (int i = 0; i < options.frames; ++i) {
             auto f = wall_frame(model, width, height, focal, d, options,
                                 options.seed * 1000003ULL + di * 10007ULL + i);

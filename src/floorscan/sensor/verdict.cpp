@@ -87,8 +87,8 @@ void usable_range(Summary& s) {
 }
 
 TestResult resolution_test(const std::optional<ResolutionFacts>& r, const Thresholds& t) {
-    TestResult out = make("resolution", "distance resolution",
-                          r ? r->mean_abs_error_mm : NAN, t.max_resolution_mm, true, "mm");
+    TestResult out = make("resolution", "distance resolution", r ? r->mean_abs_error_mm : NAN,
+                          t.max_resolution_mm, true, "mm");
     if (!r) {
         out.detail = "not measured (no resolution scene)";
         return out;
@@ -158,8 +158,8 @@ Summary summarize_sensor(const SensorFacts& f, const Thresholds& t) {
         for (const auto& v : s.distances) range.push_back(&v);
     }
     for (std::size_t k = 0; k < 4 && !range.empty(); ++k) s.tests.push_back(worst_of(range, k));
-    TestResult usable = make("usable_range", "usable range", s.usable_max_mm, t.min_range_mm,
-                             false, "mm");
+    TestResult usable =
+        make("usable_range", "usable range", s.usable_max_mm, t.min_range_mm, false, "mm");
     usable.detail = s.usable_max_mm > 0 ? "from " + num(s.usable_min_mm, 0) + " to " +
                                               num(s.usable_max_mm, 0) + " mm"
                                         : "no distance passes the four wall tests";

@@ -38,9 +38,9 @@ struct DistanceFacts {
     double noisy_pct = 0, accuracy_pct = 0, fill_pct = 0, plane_rms_pct = 0;
 };
 struct ResolutionFacts {
-    double distance_mm = 0;                  // the scene's wall distance
+    double distance_mm = 0;  // the scene's wall distance
     double mean_abs_error_mm = 0, mean_abs_error_pct = 0;
-    int regions = 0, missing = 0;            // missing: regions without a valid pixel
+    int regions = 0, missing = 0;  // missing: regions without a valid pixel
 };
 struct RoomFacts {
     std::string room;
@@ -69,7 +69,7 @@ struct Summary {
     double usable_min_mm = 0, usable_max_mm = 0;  // 0 when no distance passes
     bool pass = false;  // every measured test passes (and at least the wall tests were measured)
     int failed = 0, not_measured = 0;
-    double total_miss = 0;  // sum of the misses: the ranking key
+    double total_miss = 0;    // sum of the misses: the ranking key
     std::string explanation;  // one line: what fails and by how much, or "meets every threshold"
 };
 
