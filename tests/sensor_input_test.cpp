@@ -176,6 +176,11 @@ TEST(SensorInput, BadSceneRoomAndMetricsFiles) {
                R"({"regions": [{"x": 1, "y": 1, "offset_mm": 5}], "wall_distance_mm": 1000})");
     expect_input_error(analyze(dir, "--scene '" + dir + "/scene2'"),
                        {"scene2", "one sensor at one distance"});
+    write_text(
+        dir + "/outside.json",
+        R"({"regions": [{"label": "far", "x": 9, "y": 9, "offset_mm": 5}], "wall_distance_mm": 1000})");
+    expect_input_error(analyze(dir, "--regions '" + dir + "/outside.json'"),
+                       {"outside.json", "far", "outside the 2x2 image"});
     write_text(dir + "/room.json", R"({"schema": "floorscan.sensor-room/1", "width": {}})");
     expect_input_error(analyze(dir, "--no-scene --room '" + dir + "/room.json'"),
                        {"room.json", "width"});

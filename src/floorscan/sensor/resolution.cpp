@@ -75,6 +75,7 @@ ResolutionSpec read_resolution_spec(const std::string& path) {
         throw FormatError("sensor", path, "", std::string("bad JSON: ") + e.what());
     }
     ResolutionSpec spec;
+    spec.source = path;
     if (!j.is_object() || !j.contains("regions") || !j["regions"].is_array() ||
         j["regions"].empty()) {
         throw FormatError("sensor", path, "", "needs a non-empty \"regions\" array");
@@ -105,14 +106,14 @@ ResolutionResult measure_resolution(const std::vector<float>& img, int w, int h,
         }
     }
     if (!(out.wall_depth_mm > 0)) {
-        throw ProcessingError("sensor", "", "", "the wall region has no valid pixels");
+        throw ProcessingError("sensor", spec.source, "wall", "the wall region has no valid pixels");
     }
     double sum_abs = 0, sum = 0, sum_pct = 0;
     int n = 0;
     const double wall_true = spec.wall_distance_mm > 0 ? spec.wall_distance_mm : out.wall_depth_mm;
     for (const auto& r : spec.regions) {
         if (r.x0 >= w || r.y0 >= h) {
-            throw InputError("sensor", "", r.label,
+            throw InputError("sensor", spec.source, r.label,
                              "region lies outside the " + std::to_string(w) + "x" +
                                  std::to_string(h) + " image");
         }

@@ -17,6 +17,7 @@ struct Region {
 };
 
 struct ResolutionSpec {
+    std::string source;  // the regions file, for error messages
     double wall_distance_mm = 0;
     std::optional<Region> wall;  // where the bare wall is seen; else the tape distance is used
     std::vector<Region> regions;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "floorscan/core/error.h"
 #include "floorscan/sensor/analysis.h"
 #include "floorscan/sensor/room.h"
@@ -32,6 +34,28 @@ TEST(Resolution, MeasuresKnownOffsetsOnASyntheticImage) {
     EXPECT_DOUBLE_EQ(r.mean_abs_error_mm, 10.0 / 3);
     spec.regions.push_back({"out", 30, 0, 31, 1, 5});
     EXPECT_THROW(measure_resolution(img, w, h, spec), InputError);
+}
+
+// A region the sensor does not see (no valid pixel) is NA, left out of the averages, counted.
+TEST(Resolution, UnseenRegionsAreNaAndErrorsArePercentOfTheObjectDistance) {
+    const int w = 20, h = 10;
+    std::vector<float> img(w * h, 2000.0f);
+    for (int y = 4; y < 8; ++y) {
+        for (int x = 2; x < 6; ++x) img[y * w + x] = 1948.0f;  // 50 mm box, measured 52
+        for (int x = 10; x < 14; ++x) img[y * w + x] = NAN;    // 100 mm box: nothing returned
+    }
+    ResolutionSpec spec;
+    spec.wall_distance_mm = 2000;
+    spec.regions = {{"a", 2, 4, 6, 8, 50}, {"b", 10, 4, 14, 8, 100}};
+    auto r = measure_resolution(img, w, h, spec);
+    EXPECT_TRUE(r.regions[0].seen());
+    EXPECT_FALSE(r.regions[1].seen());
+    EXPECT_TRUE(std::isnan(r.regions[1].error_mm));
+    EXPECT_EQ(r.missing, 1);
+    EXPECT_DOUBLE_EQ(r.regions[0].true_distance_mm, 1950.0);
+    EXPECT_DOUBLE_EQ(r.regions[0].error_pct, 100.0 * 2 / 1950);
+    EXPECT_DOUBLE_EQ(r.mean_abs_error_mm, 2.0);
+    EXPECT_DOUBLE_EQ(r.mean_abs_error_pct, 100.0 * 2 / 1950);
 }
 
 TEST(Resolution, SimulatedSceneRecoversTheBoxOffsets) {
