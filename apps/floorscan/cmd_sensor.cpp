@@ -1,5 +1,6 @@
 #include "cmd_sensor.h"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -82,11 +83,21 @@ void print_report(const sensor::SensorReport& r, const std::string& dir) {
     const sensor::Polynomial& m = r.noise_model;
     std::printf("%s: %s - %s\n", r.sensor.c_str(), r.summary.pass ? "PASS" : "FAIL",
                 r.summary.explanation.c_str());
+    auto sigma_at = [&](double z) {
+        char buf[64];
+        double ci = m.ci95(z);
+        if (std::isfinite(ci)) {
+            std::snprintf(buf, sizeof buf, "%.2f +- %.2f mm", m(z), ci);
+        } else {
+            std::snprintf(buf, sizeof buf, "%.2f mm (no CI)", m(z));
+        }
+        return std::string(buf);
+    };
     std::printf(
-        "  usable range %.0f to %.0f mm; sigma(z) = %.3f + %.3f z + %.3f z^2 mm "
-        "(%.2f +- %.2f mm at 1 m, %.2f +- %.2f mm at 3 m); analysed in %.2f s -> %s\n",
-        r.usable_min_mm, r.usable_range_mm, m.c[0], m.c[1], m.c[2], m(1.0), m.ci95(1.0), m(3.0),
-        m.ci95(3.0), r.seconds, (dir + "/report.html").c_str());
+        "  usable range %.0f to %.0f mm; sigma(z) = %.3f + %.3f z + %.3f z^2 mm (%s at 1 m, "
+        "%s at 3 m); analysed in %.2f s -> %s\n",
+        r.usable_min_mm, r.usable_range_mm, m.c[0], m.c[1], m.c[2], sigma_at(1.0).c_str(),
+        sigma_at(3.0).c_str(), r.seconds, (dir + "/report.html").c_str());
     for (std::size_t i = 0; i < r.distances.size() && i < r.summary.distances.size(); ++i) {
         const auto& d = r.distances[i];
         const auto& v = r.summary.distances[i];  // noise and accuracy by the report's method
