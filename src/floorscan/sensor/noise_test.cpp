@@ -27,7 +27,7 @@ depth::Intrinsics intrinsics(int w, int h, double f) {
 // A recording made independently of the simulator: a flat wall, sigma = 0.6 + 0.5 z^2 mm,
 // +0.8 % bias, 2 % dropouts, a never-valid column, 0.5 % flying samples (0.5 to 1.5 times the
 // depth), continuous depths.
-depth::DepthFrame issue_frame(int w, int h, double gt_mm, std::mt19937_64& rng) {
+depth::DepthFrame independent_frame(int w, int h, double gt_mm, std::mt19937_64& rng) {
     const double z = gt_mm / 1000;
     std::normal_distribution<double> noise(0.0, 0.6 + 0.5 * z * z);
     std::uniform_real_distribution<double> u(0, 1), fly(0.5, 1.5);
@@ -50,11 +50,11 @@ TEST(RobustNoise, SigmaModelWithin5PercentOnAnIndependentRecordingWithFlyingPixe
     const int w = 80, h = 60;
     std::mt19937_64 rng(14);
     SensorReport report;
-    report.sensor = "issue";
+    report.sensor = "independent";
     for (int i = 0; i < 10; ++i) {
         const double gt = 800 + i * 2200.0 / 9;
         SeriesAccumulator acc(gt, intrinsics(w, h, 300), AnalysisOptions{});
-        for (int k = 0; k < 60; ++k) acc.add(issue_frame(w, h, gt, rng));
+        for (int k = 0; k < 60; ++k) acc.add(independent_frame(w, h, gt, rng));
         report.distances.push_back(acc.finish(false));
     }
     summarize(report, AnalysisOptions{});
