@@ -275,6 +275,7 @@ DepthFrame decode_image(const Message& m, const BagRecording& rec, const std::st
     frame.timestamp_s = m.time_s;
     frame.mm.resize(static_cast<std::size_t>(width) * height);
     const double unit_mm = rec.depth_units_m * 1000.0;
+    frame.unit_mm = item == 2 ? unit_mm : 0.0;
     const auto* u = reinterpret_cast<const unsigned char*>(data.data());
     for (std::uint32_t y = 0; y < height; ++y) {
         const unsigned char* row = u + static_cast<std::size_t>(y) * step;
@@ -320,18 +321,9 @@ void decode_camera_info(const Message& m, Intrinsics* intr, const std::string& p
 }
 }  // namespace
 
-BagRecording read_bag(const std::string& path, std::size_t max_frames) {
-    const std::string bytes = read_file_bytes(path);
-    if (bytes.size() < kMagicLen || bytes.compare(0, kMagicLen, kMagic) != 0) {
-        throw FormatError("depth", path, at_byte(0),
-                          "not a ROS bag v2.0 file (#ROSBAG V2.0 missing)");
-    }
-    BagRecording rec;
-    BagState state{path, {}, {}, {}, &rec};
-    Cursor top(std::string_view(bytes).substr(kMagicLen), path, "", kMagicLen);
-    scan_records(top, 0, true, state);
-
-    // The depth stream: a sensor_msgs/Image topic, preferring RealSense's ".../Depth_N/image/data".
+namespace {
+// The depth stream: a sensor_msgs/Image topic, preferring RealSense's ".../Depth_N/image/data".
+std::uint32_t find_depth_topic(const BagState& state, BagRecording& rec, const std::string& path) {
     std::uint32_t depth_conn = 0;
     bool found = false;
     for (const auto& [id, conn] : state.connections) {
@@ -348,6 +340,12 @@ BagRecording read_bag(const std::string& path, std::size_t max_frames) {
     if (!found) {
         throw InputError("depth", path, "", "no sensor_msgs/Image depth topic in the bag");
     }
+    return depth_conn;
+}
+
+// The camera info beside the depth topic, the Depth Units and Stereo Baseline options and the
+// device name.
+void read_metadata(const BagState& state, BagRecording& rec, const std::string& path) {
     // ".../Depth_0/image/data" -> ".../Depth_0/info/camera_info"
     std::string prefix = rec.depth_topic;
     auto image_pos = prefix.rfind("/image");
@@ -364,11 +362,13 @@ BagRecording read_bag(const std::string& path, std::size_t max_frames) {
             std::memcpy(&v, m.data.data(), 4);
             if (topic_ends_with(conn.topic, "/option/Depth Units/value") && v > 0 &&
                 std::isfinite(v)) {
-                rec.depth_units_m = v;
+                // A float32 (0.001f = 0.0010000000475 m): the decimal it stands for keeps
+                // 16-bit depths whole multiples of the unit (2013 mm, not 2013.0001 mm).
+                rec.depth_units_m = decimal_from_float(v);
                 rec.depth_units_from_file = true;
             } else if (topic_ends_with(conn.topic, "/option/Stereo Baseline/value") && v > 0 &&
                        std::isfinite(v)) {
-                rec.intrinsics.baseline_mm = v;
+                rec.intrinsics.baseline_mm = decimal_from_float(v);
             }
         } else if (conn.type == "diagnostic_msgs/KeyValue" &&
                    topic_ends_with(conn.topic, "/info") && rec.device.empty()) {
@@ -378,6 +378,22 @@ BagRecording read_bag(const std::string& path, std::size_t max_frames) {
             if (key == "Name") rec.device = std::string(value);
         }
     }
+}
+}  // namespace
+
+BagRecording read_bag(const std::string& path, std::size_t max_frames) {
+    const std::string bytes = read_file_bytes(path);
+    if (bytes.size() < kMagicLen || bytes.compare(0, kMagicLen, kMagic) != 0) {
+        throw FormatError("depth", path, at_byte(0),
+                          "not a ROS bag v2.0 file (#ROSBAG V2.0 missing)");
+    }
+    BagRecording rec;
+    BagState state{path, {}, {}, {}, &rec};
+    Cursor top(std::string_view(bytes).substr(kMagicLen), path, "", kMagicLen);
+    scan_records(top, 0, true, state);
+
+    const std::uint32_t depth_conn = find_depth_topic(state, rec, path);
+    read_metadata(state, rec, path);
     rec.intrinsics.depth_scale_mm = rec.depth_units_m * 1000.0;
     std::size_t index = 0;
     for (const auto& m : state.messages) {
