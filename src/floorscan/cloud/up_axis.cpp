@@ -27,6 +27,9 @@ constexpr double kGridDeg =
     12;  // normals within this of across (or kAlongDeg of along): on the grid
 constexpr double kOffGridWeight = 6;  // axis score factor exp(-weight * off-grid share)
 constexpr double kAlongDeg = 20;      // normals this close: surfaces facing along (sloped too)
+// Normals up to kSlopeDeg from the direction may be pitched roofs over attic rooms and lofts
+// (pitches of 25-50 degrees): they count as this share of an off-grid normal.
+constexpr double kSlopeDeg = 55, kSlopedOffShare = 0.25;
 constexpr std::size_t kMaxModes = 6;
 // Points kept (every n-th) before the 5 cm voxels. On the 10 M-point demo (2.57 M points after
 // the plan's 1.5 cm grid) every third point occupies 233 k of the 301 k voxels that all of them
@@ -78,6 +81,7 @@ struct AxisReading {
     double off_grid = 0;    // share of the normals neither along nor across the direction
     double along = 0;       // share of the normals within kAlongDeg of the direction
     double separation = 0;  // m, between the pair's planes, else the points' extent
+    double doors_m = 0;     // m, total width of doorway-shaped gaps on the walls across it
     double score = 0;
 };
 
@@ -90,6 +94,7 @@ AxisReading read_axis(const PointCloud& sample, const Vec3d& direction, double z
     const double sin_grid = std::sin(kGridDeg * M_PI / 180);
     const Vec3f d = direction.cast<float>();
     const double cos_along = std::cos(kAlongDeg * M_PI / 180);
+    const double cos_slope = std::cos(kSlopeDeg * M_PI / 180);
     double off = 0, along = 0, total = 0;
     for (const auto& n : sample.normals) {
         const float len = n.norm();
@@ -99,6 +104,8 @@ AxisReading read_axis(const PointCloud& sample, const Vec3d& direction, double z
         // Sloped ceilings and ramps lean up to kAlongDeg: along, not off the grid.
         if (c >= cos_along) {
             along += 1;
+        } else if (c >= cos_slope) {
+            off += kSlopedOffShare;
         } else if (c > sin_grid) {
             off += 1;
         }
@@ -247,6 +254,28 @@ Cue door_cue(const PointCloud& sample, const Vec3d& u, const std::vector<NormalM
     return cue;
 }
 
+// Doorways are taller than wide and stand on a floor: across a wrong axis the same gaps are
+// wider than tall and no door. Close calls between axes go to the one whose walls have doorways.
+void weigh_doorways(const PointCloud& sample, const std::vector<NormalMode>& modes,
+                    std::vector<AxisReading>& readings) {
+    constexpr std::size_t kContenders = 3;
+    constexpr double kClose = 0.5;                    // of the best score: a contender
+    constexpr double kBonus = 0.5, kFullDoors = 0.8;  // score factor up to 1 + kBonus, at 0.8 m
+    const double best = readings.empty() ? 0.0 : readings.front().score;
+    for (std::size_t i = 0; i < std::min(kContenders, readings.size()); ++i) {
+        AxisReading& r = readings[i];
+        if (!(r.score >= kClose * best) || best <= 0) continue;
+        const std::vector<Vec3d> walls = walls_across(modes, r.direction);
+        for (const auto& [a, b] : spaces_of(r)) {
+            const DoorGaps g = door_gaps(sample, r.direction, a, b, walls);
+            r.doors_m += g.from_low_m + g.from_high_m;
+        }
+        r.score *= 1 + kBonus * std::min(1.0, r.doors_m / kFullDoors);
+    }
+    std::sort(readings.begin(), readings.end(),
+              [](const AxisReading& a, const AxisReading& b) { return a.score > b.score; });
+}
+
 PointCloud area_sample(const PointCloud& cloud) {
     PointCloud sample;
     if (cloud.size() > kMaxInput) {
@@ -325,13 +354,14 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
         readings[i] = read_axis(sample, directions[i], prior.z_axis_factor);
     std::sort(readings.begin(), readings.end(),
               [](const AxisReading& a, const AxisReading& b) { return a.score > b.score; });
+    weigh_doorways(sample, modes, readings);
     for (const auto& r : readings) {
         log::verbose(log::str(
             "  up candidate ", axis_name(r.direction), ": score ", fmt(r.score, "%.3f"),
             ", planes ",
             r.pair.found ? fmt(r.pair.low.strength + r.pair.high.strength, "%.3f") : "none",
             ", along ", fmt(r.along, "%.3f"), ", separation ", fmt(r.separation), " m, off-grid ",
-            fmt(r.off_grid, "%.3f")));
+            fmt(r.off_grid, "%.3f"), ", doorways ", fmt(r.doors_m, "%.1f"), " m"));
     }
     const AxisReading& best = readings.front();
     const double runner_up = readings.size() > 1 ? readings[1].score : 0.0;

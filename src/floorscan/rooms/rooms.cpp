@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 
 #include "floorscan/core/error.h"
+#include "floorscan/rooms/outline.h"
 
 namespace floorscan::rooms {
 
@@ -30,271 +32,430 @@ void RoomOptions::validate() const {
 
 namespace {
 
-struct Line {
-    Vec2d point = Vec2d::Zero();
-    Vec2d dir = Vec2d::UnitX();  // unit
-    int face = -1;               // the face it comes from, or -1 (outline edge)
-};
+// A face's end moves this far at most to close a doorway: along its line to the next face on the
+// same line (a wall with a doorway, an opening without a lintel), or across to a face it points
+// at (a doorway between a wall's end and the wall across). Farther gaps are open plan.
+constexpr double kMaxCollinearGap = 1.6;  // m
+constexpr double kMaxCrossingGap = 1.1;   // m
+constexpr double kSameLine = 0.13;        // m, offsets of one wall line (both faces of a wall)
+// Leftover floor smaller than this (m2, or this share of the room beside it) joins that room.
+constexpr double kMaxSliver = 1.5;
+constexpr double kMaxSliverShare = 0.15;
 
-bool intersect(const Line& a, const Line& b, Vec2d& out) {
-    double den = a.dir.x() * b.dir.y() - a.dir.y() * b.dir.x();
-    if (std::abs(den) < 1e-9) return false;
-    Vec2d w = b.point - a.point;
-    double t = (w.x() * b.dir.y() - w.y() * b.dir.x()) / den;
-    out = a.point + t * a.dir;
+// How far face `f` may be drawn past its end: into walls and outside (convex corners, faces
+// stopping short of the corner), but not on into open floor (reflex corners, open ends).
+double extension(const Face& f, double s_end, double sign, const Raster& free,
+                 const RoomOptions& options) {
+    auto is_free = [&](const Vec2d& p) {
+        const cv::Point px = free.pixel_of(p);
+        return free.contains(px.y, px.x) && free.image.at<std::uint8_t>(px.y, px.x) != 0;
+    };
+    const double probe = 1.5 * free.cell, step = 0.5 * free.cell;
+    double e = 0;
+    for (; e < options.wall_extension; e += step) {
+        const Vec2d q = f.at(s_end + sign * (e + step));
+        if (is_free(q + probe * f.normal) && is_free(q - probe * f.normal)) break;
+    }
+    return e;
+}
+
+// The faces drawn over their supported length and extensions (CV_8U, 255 on walls).
+cv::Mat draw_faces(const std::vector<Face>& faces, const Raster& free, const RoomOptions& options) {
+    cv::Mat walls = cv::Mat::zeros(free.rows(), free.cols(), CV_8U);
+    for (const auto& f : faces) {
+        const Vec2d a = f.at(f.s_min - extension(f, f.s_min, -1, free, options));
+        const Vec2d b = f.at(f.s_max + extension(f, f.s_max, 1, free, options));
+        cv::line(walls, free.pixel_of(a), free.pixel_of(b), cv::Scalar(255), options.wall_pixels,
+                 cv::LINE_8);
+    }
+    return walls;
+}
+
+// The nearest doorway-sized gap ahead of face f's end at `s_end` (outward `sign`): the point the
+// gap closes onto, or nothing.
+std::optional<Vec2d> doorway_from(const Face& f, double s_end, double sign,
+                                  const std::vector<Face>& faces) {
+    const Vec2d end = f.at(s_end), out = sign * f.tangent();
+    double best = std::numeric_limits<double>::infinity();
+    std::optional<Vec2d> target;
+    for (const Face& g : faces) {
+        if (&g == &f) continue;
+        const double along = std::abs(f.normal.dot(g.normal));
+        if (along > std::cos(5 * M_PI / 180)) {
+            // On the same wall line: the gap to g's nearer end.
+            if (std::abs(f.normal.dot(g.start()) - f.offset) > kSameLine) continue;
+            const double a = out.dot(g.start() - end), b = out.dot(g.end() - end);
+            const double gap = std::min(a, b);
+            if (gap > 0.05 && gap <= kMaxCollinearGap && gap < best) {
+                best = gap;
+                target = end + gap * out;
+            }
+        } else if (along < std::cos(30 * M_PI / 180)) {
+            // Across: where the line ahead of the end meets g within its extent.
+            const double den = g.normal.dot(out);
+            if (std::abs(den) < 1e-9) continue;
+            const double t = (g.offset - g.normal.dot(end)) / den;
+            const Vec2d hit = end + t * out;
+            const double s = g.s_of(hit);
+            if (t > 0.05 && t <= kMaxCrossingGap && t < best && s >= g.s_min - 0.1 &&
+                s <= g.s_max + 0.1) {
+                best = t;
+                target = hit;
+            }
+        }
+    }
+    return target;
+}
+
+// The free run (m) through `p` along `dir` until a wall on either side, counted up to `cap`.
+double free_run(const Vec2d& p, const Vec2d& dir, const cv::Mat& walls, const Raster& raster,
+                double cap) {
+    const double step = 0.5 * raster.cell;
+    double run = 0;
+    for (double sign : {-1.0, 1.0}) {
+        for (double t = step; run < cap; t += step) {
+            const cv::Point px = raster.pixel_of(p + sign * t * dir);
+            if (!raster.contains(px.y, px.x) || walls.at<std::uint8_t>(px.y, px.x)) break;
+            run += step;
+        }
+    }
+    return run;
+}
+
+// A doorway narrows the floor: beside it the space is wider than the gap on both sides. Where one
+// side is no wider (the arm of an L-shaped corridor past a wall's end), the gap is the passage
+// going on, not a doorway between two rooms.
+bool narrows(const Vec2d& a, const Vec2d& b, const cv::Mat& walls, const Raster& raster) {
+    constexpr double kBeside = 0.5, kWider = 0.15;  // m
+    const double gap = (b - a).norm();
+    if (!(gap > 0)) return false;
+    const Vec2d dir = (b - a) / gap, normal(-dir.y(), dir.x()), mid = 0.5 * (a + b);
+    for (double side : {-1.0, 1.0}) {
+        const double cap = gap + 2 * kWider;
+        if (free_run(mid + side * kBeside * normal, dir, walls, raster, cap) <= gap + kWider)
+            return false;
+    }
     return true;
 }
 
-Vec2d project(const Line& line, const Vec2d& p) {
-    return line.point + (p - line.point).dot(line.dir) * line.dir;
+// Doorway closures (CV_8U, 255): segments across the doorway-sized gaps ahead of the faces'
+// ends, so that rooms joined by a doorway without a seen lintel stay apart.
+cv::Mat draw_closures(const std::vector<Face>& faces, const cv::Mat& walls, const Raster& free,
+                      const RoomOptions& options) {
+    cv::Mat closures = cv::Mat::zeros(free.rows(), free.cols(), CV_8U);
+    for (const Face& f : faces) {
+        for (double sign : {-1.0, 1.0}) {
+            const double s_end = sign < 0 ? f.s_min : f.s_max;
+            const auto target = doorway_from(f, s_end, sign, faces);
+            if (!target || !narrows(f.at(s_end), *target, walls, free)) continue;
+            cv::line(closures, free.pixel_of(f.at(s_end)), free.pixel_of(*target), cv::Scalar(255),
+                     options.wall_pixels, cv::LINE_8);
+        }
+    }
+    return closures;
 }
 
-double cross2(const Vec2d& a, const Vec2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+// Cells near a 0.5 m neighbourhood that is nearly all free: real single-position scans also
+// see floor beyond the walls (through openings, at grazing angles) as sparse scan rings, and
+// open spaces keep only this solidly seen floor.
+cv::Mat solid_floor(const Raster& free) {
+    const int window = std::max(3, static_cast<int>(std::lround(0.5 / free.cell)) | 1);
+    cv::Mat share;
+    cv::boxFilter(free.image, share, CV_32F, cv::Size(window, window), cv::Point(-1, -1), true,
+                  cv::BORDER_CONSTANT);
+    cv::Mat solid = (share >= 0.9f * 255) & (free.image != 0);
+    // The window shrinks the solid floor near walls; grow it back over the free cells.
+    cv::dilate(solid, solid, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window)));
+    return solid & (free.image != 0);
+}
 
-std::vector<Vec2d> clean_polygon(std::vector<Vec2d> poly) {
-    bool changed = true;
-    while (changed && poly.size() >= 3) {
-        changed = false;
-        for (std::size_t i = 0; i < poly.size() && poly.size() >= 3; ++i) {
-            const Vec2d& prev = poly[(i + poly.size() - 1) % poly.size()];
-            const Vec2d& cur = poly[i];
-            const Vec2d& next = poly[(i + 1) % poly.size()];
-            double a = (cur - prev).norm(), b = (next - cur).norm();
-            bool duplicate = a < 0.01;
-            bool collinear = a > 0 && b > 0 &&
-                             std::abs(cross2(cur - prev, next - cur)) < 0.01 * a * b &&
-                             (cur - prev).dot(next - cur) > 0;
-            if (duplicate || collinear) {
-                poly.erase(poly.begin() + static_cast<long>(i));
-                changed = true;
+// The spaces the barriers divide the plan into: 255 where a space is enclosed and seen enough
+// to be a room whole, 128 on the solid floor of spaces open to the outside.
+cv::Mat candidate_space(const cv::Mat& barriers, const Raster& free, const RoomOptions& options) {
+    const cv::Mat solid = solid_floor(free);
+    cv::Mat enclosed;
+    const int n = cv::connectedComponents(barriers == 0, enclosed, 4, CV_32S);
+    std::vector<int> area(n, 0), seen(n, 0);
+    std::vector<bool> border(n, false);
+    for (int r = 0; r < enclosed.rows; ++r) {
+        for (int c = 0; c < enclosed.cols; ++c) {
+            const int k = enclosed.at<int>(r, c);
+            ++area[k];
+            seen[k] += free.image.at<std::uint8_t>(r, c) != 0;
+            if (r == 0 || c == 0 || r == enclosed.rows - 1 || c == enclosed.cols - 1)
+                border[k] = true;
+        }
+    }
+    cv::Mat space = cv::Mat::zeros(free.rows(), free.cols(), CV_8U);
+    for (int r = 0; r < enclosed.rows; ++r) {
+        for (int c = 0; c < enclosed.cols; ++c) {
+            if (barriers.at<std::uint8_t>(r, c)) continue;
+            const int k = enclosed.at<int>(r, c);
+            if (!border[k] && seen[k] >= options.min_free_share * area[k]) {
+                space.at<std::uint8_t>(r, c) = 255;
+            } else if (solid.at<std::uint8_t>(r, c)) {
+                space.at<std::uint8_t>(r, c) = 128;
             }
         }
     }
-    return poly;
+    return space;
 }
 
-// Snaps a raster outline (CCW) to the face lines; returns the regularised polygon.
-std::vector<Vec2d> regularise(const std::vector<Vec2d>& outline, const std::vector<Face>& faces,
+// The share of a contour's points within two cells of a wall.
+double wall_contact(const std::vector<cv::Point>& contour, const cv::Mat& walls) {
+    int touching = 0;
+    for (const auto& p : contour) {
+        bool near = false;
+        for (int dy = -2; dy <= 2 && !near; ++dy) {
+            for (int dx = -2; dx <= 2 && !near; ++dx) {
+                const int r = p.y + dy, c = p.x + dx;
+                near = r >= 0 && c >= 0 && r < walls.rows && c < walls.cols &&
+                       walls.at<std::uint8_t>(r, c) != 0;
+            }
+        }
+        touching += near;
+    }
+    return contour.empty() ? 0.0 : touching / static_cast<double>(contour.size());
+}
+
+std::vector<cv::Point> largest_contour(const cv::Mat& mask) {
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    if (contours.empty()) return {};
+    return *std::max_element(contours.begin(), contours.end(),
+                             [](const auto& a, const auto& b) { return a.size() < b.size(); });
+}
+
+// The raster outline of a mask, approximated to 1.5 cells, counter-clockwise in plan.
+std::vector<Vec2d> raster_outline(const cv::Mat& mask, const Raster& raster) {
+    std::vector<cv::Point> approx;
+    const auto contour = largest_contour(mask);
+    if (contour.empty()) return {};
+    cv::approxPolyDP(contour, approx, 1.5, true);
+    std::vector<Vec2d> outline;
+    for (const auto& p : approx) outline.push_back(raster.center_of(p.y, p.x));
+    if (outline.size() >= 3 && model::polygon_area(outline) < 0)
+        std::reverse(outline.begin(), outline.end());
+    return outline;
+}
+
+// The cells inside a polygon (CV_8U, 255), at the raster's cell centres.
+cv::Mat polygon_cells(const std::vector<Vec2d>& polygon, const Raster& raster) {
+    constexpr int kShift = 4;
+    std::vector<cv::Point> points;
+    for (const auto& p : polygon) {
+        const Vec2d u = (p - raster.origin) / raster.cell - Vec2d(0.5, 0.5);
+        points.emplace_back(static_cast<int>(std::lround(u.x() * (1 << kShift))),
+                            static_cast<int>(std::lround(u.y() * (1 << kShift))));
+    }
+    cv::Mat mask = cv::Mat::zeros(raster.rows(), raster.cols(), CV_8U);
+    std::vector<std::vector<cv::Point>> polys = {points};
+    cv::fillPoly(mask, polys, cv::Scalar(255), cv::LINE_8, kShift);
+    return mask;
+}
+
+// Whether a polygon holds at least `share` of a space's cells.
+bool covers(const std::vector<Vec2d>& polygon, const cv::Mat& mask, const Raster& raster,
+            double share) {
+    const int cells = cv::countNonZero(mask);
+    return cells == 0 || cv::countNonZero(polygon_cells(polygon, raster) & mask) >= share * cells;
+}
+
+// A candidate room: its polygon and the raster cells it claims.
+struct Candidate {
+    std::vector<Vec2d> polygon;
+    cv::Mat mask;  // CV_8U, 255 inside
+    bool open = false;
+    double raster_area = 0;  // m2 of the component it came from
+};
+
+// The polygon of one space: enclosed spaces follow their raster outline, open ones the
+// rectangle of their seen floor; both are then snapped to the faces (regularise), unless that
+// changes the area implausibly.
+std::vector<Vec2d> polygon_of(const cv::Mat& mask, bool open, double raster_area,
+                              const Raster& free, const std::vector<Face>& faces,
                               const std::vector<walls::Direction>& directions,
                               const RoomOptions& options) {
-    const std::size_t n = outline.size();
-    const double snap_sin = std::sin(options.snap_angle_deg * M_PI / 180);
-    std::vector<Line> lines;
-    for (std::size_t i = 0; i < n; ++i) {
-        Vec2d a = outline[i], b = outline[(i + 1) % n];
-        Vec2d dir = b - a;
-        double length = dir.norm();
-        if (length < 1e-9) continue;
-        dir /= length;
-        Vec2d left(-dir.y(), dir.x());
-        Vec2d mid = 0.5 * (a + b);
-        Line line;
-        line.point = mid;
-        line.dir = dir;
-        double best = options.snap_distance;
-        for (std::size_t f = 0; f < faces.size(); ++f) {
-            const Face& face = faces[f];
-            if (std::abs(dir.dot(face.normal)) > snap_sin || face.normal.dot(left) < 0.9) continue;
-            double dist = face.normal.dot(mid) - face.offset;  // > 0: ahead of the face, inside
-            if (dist < -0.05 || dist > best) continue;
-            double sa = face.s_of(a), sb = face.s_of(b);
-            double lo = std::min(sa, sb), hi = std::max(sa, sb);
-            double ov = std::min(hi, face.s_max + 0.3) - std::max(lo, face.s_min - 0.3);
-            if (ov < 0.5 * (hi - lo)) continue;
-            best = dist;
-            line.face = static_cast<int>(f);
+    std::vector<Vec2d> outline;
+    if (open) {
+        // Arms reaching through doorways into neighbouring space are narrower than a room.
+        const int side = static_cast<int>(std::lround(1.0 / free.cell)) | 1;
+        cv::Mat body;
+        cv::morphologyEx(mask, body, cv::MORPH_OPEN,
+                         cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
+        outline = observed_rectangle(cv::countNonZero(body) > 0 ? body : mask, free, directions,
+                                     faces, options);
+        if (outline.size() >= 3 && model::polygon_area(outline) < 0)
+            std::reverse(outline.begin(), outline.end());
+        // An open space's rectangle is that of its main body (arms and glimpses left out); one
+        // holding less than a third of its floor was snapped to another room's faces.
+        if (outline.size() < 3 || !covers(outline, mask, free, 1.0 / 3)) {
+            return polygon_of(mask, false, raster_area, free, faces, directions, options);
         }
-        if (line.face >= 0) {
-            const Face& face = faces[line.face];
-            line.point = face.offset * face.normal;
-            line.dir = face.tangent() * (face.tangent().dot(dir) >= 0 ? 1.0 : -1.0);
-        } else {
-            for (const auto& d : directions) {
-                Vec2d t(-std::sin(d.angle), std::cos(d.angle));
-                if (std::abs(cross2(t, dir)) < std::sin(5 * M_PI / 180)) {
-                    line.dir = t * (t.dot(dir) >= 0 ? 1.0 : -1.0);
-                    break;
-                }
-            }
-        }
-        lines.push_back(line);
+    } else {
+        outline = raster_outline(mask, free);
     }
-    // The raster vertex between line i and i+1 is outline[i+1] in the original order; keep it
-    // beside each line to resolve near-parallel neighbours.
-    struct Item {
-        Line line;
-        Vec2d start, end;  // outline span it covers
-    };
-    std::vector<Item> items;
-    for (std::size_t i = 0, k = 0; i < n; ++i) {
-        Vec2d a = outline[i], b = outline[(i + 1) % n];
-        if ((b - a).norm() < 1e-9) continue;
-        items.push_back({lines[k++], a, b});
-    }
-    bool changed = true;
-    while (changed && items.size() > 3) {
-        changed = false;
-        for (std::size_t i = 0; i < items.size() && items.size() > 3; ++i) {
-            Item& cur = items[i];
-            Item& next = items[(i + 1) % items.size()];
-            if (cur.line.face >= 0 && cur.line.face == next.line.face) {
-                cur.end = next.end;
-                items.erase(items.begin() + static_cast<long>((i + 1) % items.size()));
-                changed = true;
-                break;
-            }
-            // Corner chamfers of the raster: short unsnapped edges between two snapped lines
-            // that cross.
-            Item& prev = items[(i + items.size() - 1) % items.size()];
-            double length = (cur.end - cur.start).norm();
-            Vec2d corner;
-            if (cur.line.face < 0 && length < 0.7 && prev.line.face >= 0 && next.line.face >= 0 &&
-                std::abs(cross2(prev.line.dir, next.line.dir)) > std::sin(20 * M_PI / 180) &&
-                intersect(prev.line, next.line, corner) && (corner - cur.start).norm() < 0.5 &&
-                (corner - cur.end).norm() < 0.5) {
-                prev.end = cur.end;
-                items.erase(items.begin() + static_cast<long>(i));
-                changed = true;
-                break;
-            }
-            // Unsnapped short edges parallel to a neighbour on the same line: fold them in.
-            if (cur.line.face < 0 && length < 0.2 && next.line.face < 0 &&
-                std::abs(cross2(cur.line.dir, next.line.dir)) < 0.05) {
-                cur.end = next.end;
-                cur.line.point = 0.5 * (cur.start + cur.end);
-                items.erase(items.begin() + static_cast<long>((i + 1) % items.size()));
-                changed = true;
-                break;
-            }
-        }
-    }
-    std::vector<Vec2d> poly;
-    for (std::size_t i = 0; i < items.size(); ++i) {
-        const Item& cur = items[i];
-        const Item& next = items[(i + 1) % items.size()];
-        const Vec2d v = cur.end;  // raster vertex between them
-        Vec2d x;
-        if (std::abs(cross2(cur.line.dir, next.line.dir)) > std::sin(20 * M_PI / 180) &&
-            intersect(cur.line, next.line, x) && (x - v).norm() < 0.6) {
-            poly.push_back(x);
-        } else {
-            poly.push_back(project(cur.line, v));
-            poly.push_back(project(next.line, v));
-        }
-    }
-    return clean_polygon(poly);
+    if (outline.size() < 3) return {};
+    std::vector<Vec2d> polygon = regularise(outline, faces, directions, options);
+    const double area = polygon.size() >= 3 ? model::polygon_area(polygon) : 0;
+    if (!(area > 0.7 * raster_area && area < 1.6 * raster_area + 1.0) ||
+        !covers(polygon, mask, free, 0.6))
+        polygon = outline;
+    return polygon;
 }
 
-// The outline of a space the walls do not close: the rectangle along the first dominant direction
-// over the robust extent (1 to 99 %) of its observed cells, so that partial scans still give a
-// room whose open sides run along the edge of the seen floor; regularise() then moves the sides
-// that have walls onto them.
-// A face within this of the far face is that wall's other face (m); one this far inside the
-// seen floor's edge still bounds it (m).
-constexpr double kBlockMargin = 0.05;
-constexpr double kNearSide = 0.3;
+// A single-position scan sees open spaces other than its own only through openings: a glimpse of
+// floor whose far sides were never seen, not a room to measure (a half-space scan stands at the
+// edge of what it saw).
+bool glimpse(const std::vector<Vec2d>& polygon, const Vec2d& viewpoint) {
+    if (model::point_in_polygon(viewpoint, polygon)) return false;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
+        nearest = std::min(nearest, model::distance_to_segment(viewpoint, polygon[i],
+                                                               polygon[(i + 1) % polygon.size()]));
+    }
+    return nearest > 1.0;
+}
 
-std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,
-                                      const std::vector<walls::Direction>& directions,
-                                      const std::vector<Face>& faces, const RoomOptions& options) {
-    const Vec2d n(std::cos(directions[0].angle), std::sin(directions[0].angle));
-    const Vec2d t(-n.y(), n.x());
-    std::vector<double> us, vs;
-    for (int r = 0; r < mask.rows; ++r) {
-        for (int c = 0; c < mask.cols; ++c) {
-            if (!mask.at<std::uint8_t>(r, c)) continue;
-            Vec2d p = raster.center_of(r, c);
-            us.push_back(n.dot(p));
-            vs.push_back(t.dot(p));
+// The candidate rooms of the spaces: components large enough, inside the image, along walls.
+std::vector<Candidate> candidates_of(const cv::Mat& space, const cv::Mat& walls, const Raster& free,
+                                     const std::vector<Face>& faces,
+                                     const std::vector<walls::Direction>& directions,
+                                     const RoomOptions& options, const Vec2d* viewpoint) {
+    cv::Mat labels, stats, centroids;
+    const int count = cv::connectedComponentsWithStats(space, labels, stats, centroids, 4, CV_32S);
+    const double cell_area = free.cell * free.cell;
+    std::vector<Candidate> out;
+    for (int k = 1; k < count; ++k) {
+        const double area = stats.at<int>(k, cv::CC_STAT_AREA) * cell_area;
+        const int x = stats.at<int>(k, cv::CC_STAT_LEFT), y = stats.at<int>(k, cv::CC_STAT_TOP);
+        const int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
+        if (area < options.min_area || x == 0 || y == 0 || x + w >= labels.cols ||
+            y + h >= labels.rows)
+            continue;
+        Candidate c;
+        c.mask = labels == k;
+        c.raster_area = area;
+        // A partial scan's room is bounded by walls on some sides only; the rest is the edge
+        // of the seen floor.
+        c.open = !directions.empty() &&
+                 cv::countNonZero(c.mask & (space == 128)) > cv::countNonZero(c.mask) / 2;
+        const double contact = c.open ? 0.3 * options.min_wall_contact : options.min_wall_contact;
+        if (wall_contact(largest_contour(c.mask), walls) < contact) continue;
+        // With so little wall, small open pieces are mostly scraps of floor beside the room.
+        if (c.open && area < 2 * options.min_area) continue;
+        c.polygon = polygon_of(c.mask, c.open, area, free, faces, directions, options);
+        if (c.polygon.size() < 3) continue;
+        if (c.open && viewpoint && glimpse(c.polygon, *viewpoint)) continue;
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
+// One label image of the candidates' polygons, enclosed rooms first and larger first, so that
+// no cell belongs to two rooms; wall cells stay unlabelled. Sorts the candidates that way.
+cv::Mat claim_cells(std::vector<Candidate>& rooms, const Raster& free, const cv::Mat& walls) {
+    std::stable_sort(rooms.begin(), rooms.end(), [](const Candidate& a, const Candidate& b) {
+        if (a.open != b.open) return !a.open;
+        return a.raster_area > b.raster_area;
+    });
+    cv::Mat labels = cv::Mat::zeros(free.rows(), free.cols(), CV_32S);
+    for (std::size_t i = 0; i < rooms.size(); ++i) {
+        const cv::Mat cells = polygon_cells(rooms[i].polygon, free) & (walls == 0) & (labels == 0);
+        labels.setTo(static_cast<int>(i + 1), cells);
+    }
+    return labels;
+}
+
+// Seen floor that no room claims (slivers along walls, corners a rectangle cut off) joins the
+// room it touches most when it is small beside it; larger pieces stay out (a space glimpsed
+// past a wall's end is not part of the room).
+void complete_coverage(cv::Mat& labels, const cv::Mat& floor, std::size_t rooms, double cell_area) {
+    std::vector<double> room_area(rooms + 1, 0.0);
+    for (int r = 0; r < labels.rows; ++r) {
+        for (int c = 0; c < labels.cols; ++c) room_area[labels.at<int>(r, c)] += cell_area;
+    }
+    cv::Mat pieces;
+    const int n = cv::connectedComponents(floor & (labels == 0), pieces, 8, CV_32S);
+    std::vector<std::vector<int>> contact(n, std::vector<int>(rooms + 1, 0));
+    std::vector<double> area(n, 0.0);
+    for (int r = 1; r + 1 < labels.rows; ++r) {
+        for (int c = 1; c + 1 < labels.cols; ++c) {
+            const int k = pieces.at<int>(r, c);
+            if (k == 0) continue;
+            area[k] += cell_area;
+            for (const auto& d :
+                 {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)})
+                ++contact[k][labels.at<int>(r + d.y, c + d.x)];
         }
     }
-    if (us.size() < 3) return {};
-    auto quantile = [](std::vector<double> v, double q) {  // a copy: us[i], vs[i] stay paired
-        auto it = v.begin() + static_cast<long>(q * static_cast<double>(v.size() - 1));
-        std::nth_element(v.begin(), it, v.end());
-        return *it;
-    };
-    const double half = 0.5 * raster.cell;
-    double u0 = quantile(us, 0.01) - half, u1 = quantile(us, 0.99) + half;
-    double v0 = quantile(vs, 0.01) - half, v1 = quantile(vs, 0.99) + half;
-    // The seen floor of an open space may pass a wall through its gaps (the floor beyond a wall
-    // seen through its openings, or past its unseen end) or stop short of a far wall that was
-    // seen sparsely: each side moves onto the parallel face, free side in, that runs along half
-    // of it (or open_side_clip) inside the rectangle (the longest such), else onto one that runs
-    // along a quarter of it (or 1 m) a little outside.
-    struct Side {
-        double* at;
-        Vec2d inward;  // unit, into the rectangle
-    };
-    Side sides[4] = {{&u0, n}, {&u1, -n}, {&v0, t}, {&v1, -t}};
-    for (const Side& side : sides) {
-        const bool on_u = std::abs(side.inward.dot(n)) > 0.5;
-        const double lo = on_u ? v0 : u0, hi = on_u ? v1 : u1;
-        const double centre = on_u ? 0.5 * (u0 + u1) : 0.5 * (v0 + v1);
-        const double sign = side.inward.dot(on_u ? n : t);  // +1: the low side
-        double clip = std::numeric_limits<double>::quiet_NaN(), extend = clip, clip_overlap = 0;
-        for (const Face& f : faces) {
-            if (f.normal.dot(side.inward) < 0.99) continue;
-            const Vec2d axis = on_u ? t : n;
-            const double a = axis.dot(f.start()), b = axis.dot(f.end());
-            const double ov =
-                std::max(0.0, std::min(hi, std::max(a, b)) - std::max(lo, std::min(a, b)));
-            const double at = f.offset * sign;            // the face line in u (or v)
-            const double depth = sign * (at - *side.at);  // > 0: inside the rectangle
-            // Or a shorter face when the floor beyond it is a side lobe: it fills less than
-            // lobe_fill of the rectangle beyond the face (a hall glimpsed through a corridor's
-            // side opening, fans of floor through a gap).
-            auto lobe = [&] {
-                const std::vector<double>& across = on_u ? us : vs;
-                const std::vector<double>& along = on_u ? vs : us;
-                double beyond = 0;
-                for (std::size_t i = 0; i < across.size(); ++i) {
-                    if (sign * (across[i] - at) < 0 && along[i] >= lo && along[i] <= hi)
-                        beyond += 1;
-                }
-                const double cell_area = raster.cell * raster.cell;
-                return beyond * cell_area < options.lobe_fill * depth * (hi - lo);
-            };
-            if (depth > 0 && sign * (centre - at) > 0 &&
-                (ov >= std::min(options.open_side_clip, 0.5 * (hi - lo)) ||
-                 (ov >= options.min_lobe_face && lobe()))) {
-                if (std::isnan(clip) || ov > clip_overlap) {
-                    clip = at;
-                    clip_overlap = ov;
-                }
-            } else if (depth <= 0 && -depth < options.open_side_reach &&
-                       ov >= std::min(1.0, 0.25 * (hi - lo))) {
-                if (std::isnan(extend) || sign * (at - extend) > 0) extend = at;
-            }
+    std::vector<int> target(n, 0);
+    for (int k = 1; k < n; ++k) {
+        std::size_t best = 0;
+        for (std::size_t l = 1; l <= rooms; ++l) {
+            if (contact[k][l] > contact[k][best]) best = l;
         }
-        // Never out through a wall: a long face (either way round) between the side, or just
-        // inside it, and the far face means the floor stops at that wall, whose face was too
-        // short to clip to (a doorway in it, or one face seen only in part).
-        if (std::isnan(clip) && !std::isnan(extend)) {
-            for (const Face& f : faces) {
-                if (std::abs(f.normal.dot(side.inward)) < 0.99) continue;
-                const Vec2d axis = on_u ? t : n;
-                const double a = axis.dot(f.start()), b = axis.dot(f.end());
-                const double ov =
-                    std::max(0.0, std::min(hi, std::max(a, b)) - std::max(lo, std::min(a, b)));
-                const double at = f.offset * (f.normal.dot(side.inward) > 0 ? sign : -sign);
-                const bool between =
-                    sign * (at - extend) > kBlockMargin && sign * (at - *side.at) < kNearSide;
-                if (between && ov >= std::min(1.0, 0.25 * (hi - lo))) {
-                    extend = std::numeric_limits<double>::quiet_NaN();
-                    break;
-                }
-            }
-        }
-        if (!std::isnan(clip)) {
-            *side.at = clip;
-        } else if (!std::isnan(extend)) {
-            *side.at = extend;
+        if (best > 0 && area[k] <= std::max(kMaxSliver, kMaxSliverShare * room_area[best]))
+            target[k] = static_cast<int>(best);
+    }
+    for (int r = 0; r < labels.rows; ++r) {
+        for (int c = 0; c < labels.cols; ++c) {
+            const int k = pieces.at<int>(r, c);
+            if (k > 0 && target[k] > 0) labels.at<int>(r, c) = target[k];
         }
     }
-    std::vector<Vec2d> rect = {u0 * n + v0 * t, u1 * n + v0 * t, u1 * n + v1 * t, u0 * n + v1 * t};
-    if (model::polygon_area(rect) < 0) std::reverse(rect.begin(), rect.end());
-    return rect;
+}
+
+// Each room's polygon again from its claimed cells where they differ from it (a neighbour took
+// part of it, slivers joined it), then any polygon that still overlaps an earlier one by more
+// than a cell's width replaced by its cells' raster outline.
+void fit_polygons(std::vector<Candidate>& rooms, const cv::Mat& labels, const Raster& free,
+                  const std::vector<Face>& faces, const std::vector<walls::Direction>& directions,
+                  const RoomOptions& options) {
+    const double cell_area = free.cell * free.cell;
+    cv::Mat covered = cv::Mat::zeros(free.rows(), free.cols(), CV_8U);
+    for (std::size_t i = 0; i < rooms.size(); ++i) {
+        Candidate& room = rooms[i];
+        room.mask = labels == static_cast<int>(i + 1);
+        // Nothing left once the rooms before it claimed theirs: the same room seen twice.
+        if (cv::countNonZero(room.mask) * cell_area < options.min_area) {
+            room.polygon.clear();
+            continue;
+        }
+        const cv::Mat drawn = polygon_cells(room.polygon, free);
+        const double lost = cv::countNonZero(drawn & (labels != 0) & ~room.mask) * cell_area;
+        const double gained = cv::countNonZero(room.mask & ~drawn) * cell_area;
+        const double limit = std::max(0.3, 0.03 * cv::countNonZero(drawn) * cell_area);
+        // An open room keeps the rectangle of its seen floor unless a neighbour took part of it.
+        if (lost > limit || (!room.open && gained > limit)) {
+            const double cells = cv::countNonZero(room.mask) * cell_area;
+            std::vector<Vec2d> polygon =
+                polygon_of(room.mask, room.open, cells, free, faces, directions, options);
+            if (polygon.size() >= 3) room.polygon = polygon;
+        }
+        cv::Mat mine = polygon_cells(room.polygon, free);
+        cv::Mat shared = mine & covered;
+        cv::erode(shared, shared, cv::Mat());  // a cell's width of rounding is no overlap
+        if (cv::countNonZero(shared) > 0) {
+            std::vector<Vec2d> outline = raster_outline(room.mask, free);
+            if (outline.size() >= 3) room.polygon = outline;
+            mine = polygon_cells(room.polygon, free);
+        }
+        covered |= mine;
+    }
+}
+
+void name_rooms(std::vector<model::Room>& rooms, const RoomOptions& options) {
+    int room_number = 0, corridor_number = 0;
+    for (std::size_t i = 0; i < rooms.size(); ++i) {
+        model::Room& room = rooms[i];
+        room.id = "r" + std::to_string(i + 1);
+        const bool corridor = room.width_m < options.corridor_max_width &&
+                              room.length_m >= options.corridor_min_aspect * room.width_m;
+        room.name = corridor ? (corridor_number++ ? "Corridor " + std::to_string(corridor_number)
+                                                  : "Corridor")
+                             : "Room " + std::to_string(++room_number);
+    }
 }
 
 }  // namespace
@@ -307,168 +468,34 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
     RoomSegmentation out;
     out.free = free_space;
     out.walls = free_space.like(CV_8U);
-    auto is_free = [&](const Vec2d& p) {
-        cv::Point px = free_space.pixel_of(p);
-        return free_space.contains(px.y, px.x) &&
-               free_space.image.at<std::uint8_t>(px.y, px.x) != 0;
-    };
-    // How far a face may be drawn past its end: into walls and outside (convex corners, faces
-    // stopping short of the corner), but not on into open floor (reflex corners, open ends).
-    auto extension = [&](const Face& f, double s_end, double sign) {
-        const double probe = 1.5 * free_space.cell;
-        double step = 0.5 * free_space.cell, e = 0;
-        for (; e < options.wall_extension; e += step) {
-            Vec2d q = f.at(s_end + sign * (e + step));
-            if (is_free(q + probe * f.normal) && is_free(q - probe * f.normal)) break;
-        }
-        return e;
-    };
-    for (const auto& f : faces) {
-        Vec2d a = f.at(f.s_min - extension(f, f.s_min, -1)),
-              b = f.at(f.s_max + extension(f, f.s_max, 1));
-        cv::line(out.walls.image, out.walls.pixel_of(a), out.walls.pixel_of(b), cv::Scalar(255),
-                 options.wall_pixels, cv::LINE_8);
-    }
-    // Spaces the walls enclose are rooms when enough of them was seen as floor or ceiling (sparse
-    // scans see little floor far from the sensor); spaces open to the outside keep only their
-    // observed part.
-    cv::Mat rooms_mask = cv::Mat::zeros(free_space.rows(), free_space.cols(), CV_8U);
-    // Real single-position scans also see floor beyond the walls (through openings, at grazing
-    // angles), as sparse scan rings that join the room to the outside. Open spaces keep only the
-    // solidly observed floor: cells near a 0.5 m neighbourhood that is nearly all free.
-    cv::Mat solid;
-    {
-        const int window = std::max(3, static_cast<int>(std::lround(0.5 / free_space.cell)) | 1);
-        cv::Mat share;
-        cv::boxFilter(free_space.image, share, CV_32F, cv::Size(window, window), cv::Point(-1, -1),
-                      true, cv::BORDER_CONSTANT);
-        solid = (share >= 0.9f * 255) & (free_space.image != 0);
-        // The window shrinks the solid floor near walls; grow it back over the free cells.
-        cv::Mat square = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(window, window));
-        cv::dilate(solid, solid, square);
-        solid &= free_space.image != 0;
-    }
-    {
-        cv::Mat open = out.walls.image == 0;
-        cv::Mat enclosed;
-        int n = cv::connectedComponents(open, enclosed, 4, CV_32S);
-        std::vector<int> area(n, 0), seen(n, 0);
-        std::vector<bool> border(n, false);
-        for (int r = 0; r < enclosed.rows; ++r) {
-            for (int c = 0; c < enclosed.cols; ++c) {
-                int k = enclosed.at<int>(r, c);
-                ++area[k];
-                seen[k] += free_space.image.at<std::uint8_t>(r, c) != 0;
-                if (r == 0 || c == 0 || r == enclosed.rows - 1 || c == enclosed.cols - 1)
-                    border[k] = true;
-            }
-        }
-        for (int r = 0; r < enclosed.rows; ++r) {
-            for (int c = 0; c < enclosed.cols; ++c) {
-                int k = enclosed.at<int>(r, c);
-                if (out.walls.image.at<std::uint8_t>(r, c)) continue;
-                bool whole = !border[k] && seen[k] >= options.min_free_share * area[k];
-                if (whole) {
-                    rooms_mask.at<std::uint8_t>(r, c) = 255;
-                } else if (solid.at<std::uint8_t>(r, c)) {
-                    rooms_mask.at<std::uint8_t>(r, c) = 128;
-                }
-            }
-        }
-    }
-    cv::Mat labels, stats, centroids;
-    int count = cv::connectedComponentsWithStats(rooms_mask, labels, stats, centroids, 4, CV_32S);
-    out.labels = free_space.like(CV_32S);
+    const cv::Mat walls = draw_faces(faces, free_space, options);
+    const cv::Mat barriers = walls | draw_closures(faces, walls, free_space, options);
+    out.walls.image = barriers;
+    const cv::Mat space = candidate_space(barriers, free_space, options);
+    std::vector<Candidate> rooms =
+        candidates_of(space, walls, free_space, faces, directions, options, viewpoint);
+    cv::Mat labels = claim_cells(rooms, free_space, walls);
     const double cell_area = free_space.cell * free_space.cell;
-    struct Found {
+    complete_coverage(labels, (free_space.image != 0) & (walls == 0), rooms.size(), cell_area);
+    fit_polygons(rooms, labels, free_space, faces, directions, options);
+
+    std::vector<std::pair<model::Room, int>> found;
+    for (std::size_t i = 0; i < rooms.size(); ++i) {
+        if (rooms[i].polygon.size() < 3) continue;
         model::Room room;
-        int label;
-    };
-    std::vector<Found> found;
-    for (int k = 1; k < count; ++k) {
-        if (stats.at<int>(k, cv::CC_STAT_AREA) * cell_area < options.min_area) continue;
-        int x = stats.at<int>(k, cv::CC_STAT_LEFT), y = stats.at<int>(k, cv::CC_STAT_TOP);
-        int w = stats.at<int>(k, cv::CC_STAT_WIDTH), h = stats.at<int>(k, cv::CC_STAT_HEIGHT);
-        if (x == 0 || y == 0 || x + w >= labels.cols || y + h >= labels.rows) continue;
-        cv::Mat mask = (labels == k);
-        std::vector<std::vector<cv::Point>> contours;
-        cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-        if (contours.empty()) continue;
-        auto& contour =
-            *std::max_element(contours.begin(), contours.end(),
-                              [](const auto& a, const auto& b) { return a.size() < b.size(); });
-        // Outside spaces seen through openings are not bounded by walls.
-        int touching = 0;
-        for (const auto& p : contour) {
-            bool near = false;
-            for (int dy = -2; dy <= 2 && !near; ++dy) {
-                for (int dx = -2; dx <= 2 && !near; ++dx) {
-                    int r = p.y + dy, c = p.x + dx;
-                    near = out.walls.contains(r, c) && out.walls.image.at<std::uint8_t>(r, c) != 0;
-                }
-            }
-            touching += near;
-        }
-        // A partial scan's room is bounded by walls on some sides only; the rest is the edge of
-        // the seen floor.
-        const bool open = !directions.empty() &&
-                          cv::countNonZero(mask & (rooms_mask == 128)) > cv::countNonZero(mask) / 2;
-        const double contact = open ? 0.3 * options.min_wall_contact : options.min_wall_contact;
-        if (touching < contact * static_cast<double>(contour.size())) continue;
-        // With so little wall, small open pieces are mostly scraps of floor beside the room.
-        if (open && stats.at<int>(k, cv::CC_STAT_AREA) * cell_area < 2 * options.min_area) continue;
-        std::vector<Vec2d> outline;
-        if (open) {
-            // Arms reaching through doorways into neighbouring space are narrower than a room.
-            const int side = static_cast<int>(std::lround(1.0 / free_space.cell)) | 1;
-            cv::Mat body;
-            cv::morphologyEx(mask, body, cv::MORPH_OPEN,
-                             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
-            outline = observed_rectangle(cv::countNonZero(body) > 0 ? body : mask, free_space,
-                                         directions, faces, options);
-        } else {
-            std::vector<cv::Point> approx;
-            cv::approxPolyDP(contour, approx, 1.5, true);
-            for (const auto& p : approx) outline.push_back(free_space.center_of(p.y, p.x));
-        }
-        if (outline.size() < 3) continue;
-        if (model::polygon_area(outline) < 0) std::reverse(outline.begin(), outline.end());
-        double raster_area = stats.at<int>(k, cv::CC_STAT_AREA) * cell_area;
-        std::vector<Vec2d> polygon = regularise(outline, faces, directions, options);
-        double area = polygon.size() >= 3 ? model::polygon_area(polygon) : 0;
-        if (!(area > 0.7 * raster_area && area < 1.6 * raster_area + 1.0)) polygon = outline;
-        // A single-position scan sees open spaces other than its own only through openings: a
-        // glimpse of floor whose far sides were never seen, not a room to measure.
-        // (A half-space scan stands at the edge of what it saw.)
-        if (open && viewpoint && !model::point_in_polygon(*viewpoint, polygon)) {
-            double nearest = std::numeric_limits<double>::infinity();
-            for (std::size_t i = 0; i < polygon.size(); ++i) {
-                nearest = std::min(nearest,
-                                   model::distance_to_segment(*viewpoint, polygon[i],
-                                                              polygon[(i + 1) % polygon.size()]));
-            }
-            if (nearest > 1.0) continue;
-        }
-        Found f;
-        f.room.polygon = polygon;
-        f.label = k;
-        model::finish_room_geometry(f.room);
-        found.push_back(f);
+        room.polygon = rooms[i].polygon;
+        model::finish_room_geometry(room);
+        if (room.area_m2 >= options.min_area) found.emplace_back(room, static_cast<int>(i + 1));
     }
-    std::sort(found.begin(), found.end(),
-              [](const Found& a, const Found& b) { return a.room.area_m2 > b.room.area_m2; });
-    int room_number = 0, corridor_number = 0;
+    std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+        return a.first.area_m2 > b.first.area_m2;
+    });
+    out.labels = free_space.like(CV_32S);
     for (std::size_t i = 0; i < found.size(); ++i) {
-        model::Room& room = found[i].room;
-        room.id = "r" + std::to_string(i + 1);
-        bool corridor = room.width_m < options.corridor_max_width &&
-                        room.length_m >= options.corridor_min_aspect * room.width_m;
-        room.name = corridor ? (corridor_number++ ? "Corridor " + std::to_string(corridor_number)
-                                                  : "Corridor")
-                             : "Room " + std::to_string(++room_number);
-        out.labels.image.setTo(static_cast<int>(i + 1), labels == found[i].label);
-        out.rooms.push_back(room);
+        out.labels.image.setTo(static_cast<int>(i + 1), labels == found[i].second);
+        out.rooms.push_back(found[i].first);
     }
+    name_rooms(out.rooms, options);
     return out;
 }
 
