@@ -107,18 +107,53 @@ void fields(V& v, rooms::RoomOptions& o) {
 
 template <typename V>
 void fields(V& v, rooms::OpeningOptions& o) {
-    v("cell_m", o.cell);
-    v("face_distance_m", o.face_distance);
-    v("min_door_width_m", o.min_door_width);
-    v("max_door_width_m", o.max_door_width);
-    v("min_door_height_m", o.min_door_height);
-    v("max_door_height_m", o.max_door_height);
-    v("min_window_width_m", o.min_window_width);
-    v("min_sill_m", o.min_sill);
-    v("occluder_depth_m", o.occluder_depth);
-    v("recess_m", o.recess);
-    v("max_recess_m", o.max_recess);
+    v("cell_m", o.cell_m);
+    v("face_distance_m", o.face_distance_m);
+    v("behind_margin_m", o.behind_margin_m);
+    v("floor_clearance_m", o.floor_clearance_m);
+    v("occluder_depth_m", o.occluder_depth_m);
     v("min_fill", o.min_fill);
+    v("fill_window_m", o.fill_window_m);
+    v("min_face_fill", o.min_face_fill);
+    v("dense_cell_points", o.dense_cell_points);
+    v("fit_margin_m", o.fit_margin_m);
+    v("level_band_above_door_m", o.level_band_above_door_m);
+    v("min_level_band_m", o.min_level_band_m);
+    v("level_smoothing_m", o.level_smoothing_m);
+    v("min_door_width_m", o.min_door_width_m);
+    v("max_door_width_m", o.max_door_width_m);
+    v("min_door_height_m", o.min_door_height_m);
+    v("max_door_height_m", o.max_door_height_m);
+    v("door_band_bottom_m", o.door_band_bottom_m);
+    v("door_band_top_margin_m", o.door_band_top_margin_m);
+    v("door_gap_tolerance_m", o.door_gap_tolerance_m);
+    v("door_run_slack_m", o.door_run_slack_m);
+    v("min_lintel_m", o.min_lintel_m);
+    v("lintel_search_below_m", o.lintel_search_below_m);
+    v("recess_m", o.recess_m);
+    v("max_recess_m", o.max_recess_m);
+    v("leaf_column_share", o.leaf_column_share);
+    v("min_leaf_rows_share", o.min_leaf_rows_share);
+    v("flush_rows_share", o.flush_rows_share);
+    v("leaf_depth_tolerance_m", o.leaf_depth_tolerance_m);
+    v("leaf_depth_tolerance_share", o.leaf_depth_tolerance_share);
+    v("min_consistent_share", o.min_consistent_share);
+    v("step_search_out_m", o.step_search_out_m);
+    v("step_search_in_m", o.step_search_in_m);
+    v("flush_near_m", o.flush_near_m);
+    v("flush_far_m", o.flush_far_m);
+    v("leaf_foot_bottom_m", o.leaf_foot_bottom_m);
+    v("leaf_foot_top_m", o.leaf_foot_top_m);
+    v("head_search_below_m", o.head_search_below_m);
+    v("min_window_width_m", o.min_window_width_m);
+    v("min_sill_m", o.min_sill_m);
+    v("min_window_height_m", o.min_window_height_m);
+    v("window_step_m", o.window_step_m);
+    v("window_run_slack_m", o.window_run_slack_m);
+    v("edge_search_m", o.edge_search_m);
+    v("edge_inset_m", o.edge_inset_m);
+    v("reveal_depth_m", o.reveal_depth_m);
+    v("duplicate_share", o.duplicate_share);
 }
 
 template <typename V>

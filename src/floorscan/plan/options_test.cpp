@@ -26,7 +26,7 @@ PlanOptions every_option_changed() {
     o.walls.min_above_floor_m = 0.06;
     o.rooms.cell = 0.04;
     o.rooms.ceiling_search_above_m = 0.3;
-    o.openings.recess = 0.02;
+    o.openings.recess_m = 0.02;
     o.display_units = "cm";
     o.render = false;
     return o;
@@ -46,6 +46,12 @@ TEST(Options, KeysCarryTheirUnits) {
     EXPECT_TRUE(j.at("normals").contains("share_cube_m"));
     EXPECT_TRUE(j.at("walls").at("rays").contains("voxel_m"));
     EXPECT_DOUBLE_EQ(j.at("voxel_m").get<double>(), 0.015);
+}
+
+TEST(Options, EveryOpeningOptionHasAKey) {
+    // Every field of OpeningOptions is a double, so the struct's size counts them.
+    const nlohmann::json j = to_json(PlanOptions{});
+    EXPECT_EQ(j.at("openings").size(), sizeof(rooms::OpeningOptions) / sizeof(double));
 }
 
 TEST(Options, AbsentKeysKeepTheirDefaults) {

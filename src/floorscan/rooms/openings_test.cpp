@@ -281,7 +281,7 @@ TEST(Openings, StrayPointsInAWindowDoNotSplitIt) {
 TEST(Openings, OptionsAreValidated) {
     OpeningOptions options;
     EXPECT_NO_THROW(options.validate());
-    options.max_recess = options.recess / 2;
+    options.max_recess_m = options.recess_m / 2;
     EXPECT_THROW(options.validate(), UsageError);
     options = OpeningOptions{};
     options.min_fill = 0;
