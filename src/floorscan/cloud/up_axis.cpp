@@ -2,9 +2,11 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <unordered_set>
 #include <vector>
 
 #include "floorscan/cloud/normals.h"
@@ -40,6 +42,8 @@ constexpr double kOrientedWeight = 3;
 constexpr double kThinWeight = 2;
 constexpr double kClutterWeight = 1;
 constexpr double kDoorWeight = 2;
+constexpr double kHeadWeight = 1.5;
+constexpr double kHeadReach = 0.6;       // m, door and window heads stand 0.3-0.6 m below a ceiling
 constexpr double kFurnitureReach = 1.2;  // m, table tops and seats stand this high at most
 constexpr double kClutterGap = 0.15, kClutterDepth = 0.9;  // m
 constexpr double kMinSpace = 1.8;                          // m, a storey between two planes
@@ -164,23 +168,82 @@ std::vector<std::pair<double, double>> spaces_of(const AxisReading& r) {
 // Oriented normals (a mesh's winding, a file's normals): the horizontal surfaces between the
 // planes face the same way as the floor and the opposite way to the ceiling, whichever way
 // the file winds its faces.
+// The shape of the horizontal surface around each horizontal point (`t` along up, `x`, `y`
+// across it), in its own layer: broad when there is surface 0.2-0.3 m away on every side (four
+// directions a right angle apart), a strip when there is on two opposite sides and none on the
+// two across (along the grid or diagonally). Table tops, seats, beds and counters are broad; the
+// undersides of door and window heads, and sills, are strips a wall deep.
+enum class Patch { kBroad, kStrip, kOther };
+std::vector<Patch> surface_patches(const std::vector<Vec3d>& points_txy) {
+    constexpr double kCell = 0.1, kLayer = 0.05;  // m
+    constexpr int kReach = 2;                     // cells: 0.2-0.3 m
+    auto key = [](long long t, long long x, long long y) {
+        return (t * 73856093LL) ^ (x * 19349663LL) ^ (y * 83492791LL);
+    };
+    std::unordered_set<long long> occupied;
+    std::vector<std::array<long long, 3>> cells(points_txy.size());
+    for (std::size_t i = 0; i < points_txy.size(); ++i) {
+        const Vec3d& p = points_txy[i];
+        cells[i] = {std::llround(p.x() / kLayer), static_cast<long long>(std::floor(p.y() / kCell)),
+                    static_cast<long long>(std::floor(p.z() / kCell))};
+        occupied.insert(key(cells[i][0], cells[i][1], cells[i][2]));
+    }
+    auto seen = [&](const std::array<long long, 3>& c, long long dx, long long dy) {
+        for (long long dt = -1; dt <= 1; ++dt) {
+            for (long long r = kReach; r <= kReach + 1; ++r) {
+                if (occupied.count(key(c[0] + dt, c[1] + r * dx, c[2] + r * dy))) return true;
+            }
+        }
+        return false;
+    };
+    std::vector<Patch> out(points_txy.size(), Patch::kOther);
+    for (std::size_t i = 0; i < points_txy.size(); ++i) {
+        const auto& c = cells[i];
+        const bool e = seen(c, 1, 0), w = seen(c, -1, 0), n = seen(c, 0, 1), s = seen(c, 0, -1);
+        const bool ne = seen(c, 1, 1), sw = seen(c, -1, -1), nw = seen(c, -1, 1),
+                   se = seen(c, 1, -1);
+        if (e && w && n && s) {
+            out[i] = Patch::kBroad;
+        } else if ((e && w && !n && !s) || (n && s && !e && !w) || (ne && sw && !nw && !se) ||
+                   (nw && se && !ne && !sw)) {
+            out[i] = Patch::kStrip;
+        }
+    }
+    return out;
+}
+
+// Oriented normals (a mesh's winding, a file's normals): the broad horizontal surfaces between
+// the planes (furniture) face the same way as the floor and the opposite way to the ceiling,
+// whichever way the file winds its faces.
 Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, const Vec3d& u,
                  const std::vector<std::pair<double, double>>& spaces) {
     Cue cue;
     if (oriented.empty()) return cue;
+    const Vec3d e1 = u.unitOrthogonal(), e2 = u.cross(e1);
     double agree = 0, count = 0;
     for (const auto& [a, b] : spaces) {
-        double low = 0, high = 0, inside = 0, n_inside = 0;
+        double low = 0, high = 0;
+        std::vector<Vec3d> inside_txy;
+        std::vector<double> inside_sign;
         for (std::size_t i = 0; i < sample.size(); ++i) {
             const double len = oriented[i].norm();
             if (!(len > 0.3)) continue;
             const double c = oriented[i].cast<double>().dot(u) / len;
             if (std::abs(c) < 0.9) continue;
-            const double t = sample.positions[i].cast<double>().dot(u);
+            const Vec3d p = sample.positions[i].cast<double>();
+            const double t = p.dot(u);
             const double s = c > 0 ? 1.0 : -1.0;
             if (std::abs(t - a) < 0.06) low += s;
             if (std::abs(t - b) < 0.06) high += s;
-            if (t > a + 0.25 && t < b - 0.25) inside += s, n_inside += 1;
+            if (t > a + 0.25 && t < b - 0.25) {
+                inside_txy.emplace_back(t, p.dot(e1), p.dot(e2));
+                inside_sign.push_back(s);
+            }
+        }
+        const std::vector<Patch> patches = surface_patches(inside_txy);
+        double inside = 0, n_inside = 0;
+        for (std::size_t k = 0; k < patches.size(); ++k) {
+            if (patches[k] == Patch::kBroad) inside += inside_sign[k], n_inside += 1;
         }
         // Floor and ceiling must face each other (or away from each other) for the test to hold.
         if (low * high >= 0 || n_inside < 20) continue;
@@ -191,8 +254,41 @@ Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, c
     const double consistency = agree / count;  // +1: every surface faces as the lower plane
     cue.value = kOrientedWeight * consistency * std::min(1.0, count / 200.0);
     cue.why = "oriented normals: " + fmt(100 * std::abs(consistency), "%.0f") +
-              "% of the surfaces between the planes lean to face as the " +
+              "% of the broad surfaces between the planes lean to face as the " +
               (consistency > 0 ? "lower" : "upper") + " plane";
+    return cue;
+}
+
+// Narrow horizontal strips a wall deep (the undersides of door and window heads) stand within
+// kHeadReach of the ceiling; nothing that narrow lies that close above a floor (sills stand
+// 0.8 m or more above it, furniture is broad).
+Cue head_cue(const PointCloud& sample, const Vec3d& u,
+             const std::vector<std::pair<double, double>>& spaces) {
+    const Vec3d e1 = u.unitOrthogonal(), e2 = u.cross(e1);
+    double low = 0, high = 0;
+    for (const auto& [a, b] : spaces) {
+        std::vector<Vec3d> inside_txy;
+        for (std::size_t i = 0; i < sample.size(); ++i) {
+            const double len = sample.normals[i].norm();
+            if (!(len > 0.5) || std::abs(sample.normals[i].cast<double>().dot(u)) < 0.9 * len)
+                continue;
+            const Vec3d p = sample.positions[i].cast<double>();
+            const double t = p.dot(u);
+            if (t > a + 0.1 && t < b - 0.1) inside_txy.emplace_back(t, p.dot(e1), p.dot(e2));
+        }
+        const std::vector<Patch> patches = surface_patches(inside_txy);
+        for (std::size_t k = 0; k < patches.size(); ++k) {
+            if (patches[k] != Patch::kStrip) continue;
+            const double t = inside_txy[k].x();
+            if (t < a + kHeadReach) low += 1;
+            if (t > b - kHeadReach) high += 1;
+        }
+    }
+    Cue cue;
+    // Heads near the upper plane say the lower one is the floor.
+    cue.value = kHeadWeight * lean(high, low) * std::min(1.0, (low + high) / 50.0);
+    cue.why = "narrow horizontal strips (door and window heads) within " + fmt(kHeadReach, "%.1f") +
+              " m of the lower plane " + fmt(low, "%.0f") + ", of the upper " + fmt(high, "%.0f");
     return cue;
 }
 
@@ -369,8 +465,9 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
 
     const auto spaces = spaces_of(best);
     const Vec3d u = best.direction;
-    Cue cues[4] = {oriented_cue(sample, oriented, u, spaces), thin_cue(best, spaces),
-                   clutter_cue(best, spaces), door_cue(sample, u, modes, spaces)};
+    Cue cues[5] = {oriented_cue(sample, oriented, u, spaces), thin_cue(best, spaces),
+                   clutter_cue(best, spaces), door_cue(sample, u, modes, spaces),
+                   head_cue(sample, u, spaces)};
     Cue prior_cue{0.0, prior.why};
     if (std::abs(u.z()) > 0.9) prior_cue.value = prior.z_sign * (u.z() > 0 ? 1 : -1);
     if (std::abs(u.y()) > 0.9) prior_cue.value = prior.y_sign * (u.y() > 0 ? 1 : -1);

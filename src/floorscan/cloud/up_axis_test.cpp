@@ -120,6 +120,80 @@ TEST(UpAxis, OutwardFacingNormalsGiveTheSameSign) {
     EXPECT_EQ(detect_up_axis(transformed(c, z_down)).axis, "-z");
 }
 
+// An empty room (a flat before renovation): walls with three doorways whose heads, strips a wall
+// deep 2.05 m above the floor, are the only horizontal surfaces between floor and ceiling. The
+// heads face down, as the ceiling does; the floor is still found below.
+PointCloud empty_room_with_door_heads(double step) {
+    PointCloud c;
+    auto add = [&](double x, double y, double z, Vec3f n) {
+        c.positions.emplace_back(static_cast<float>(x), static_cast<float>(y),
+                                 static_cast<float>(z));
+        c.normals.push_back(n);
+    };
+    const double w = 5, d = 4, h = 2.5, head = 2.05, t = 0.15;  // t: the wall's depth
+    auto in_door = [](double s) { return (s > 0.6 && s < 1.5) || (s > 2.6 && s < 3.5); };
+    for (double x = 0; x <= w; x += step) {
+        for (double y = 0; y <= d; y += step) {
+            add(x, y, 0, Vec3f::UnitZ());
+            add(x, y, h, -Vec3f::UnitZ());
+        }
+    }
+    for (double z = 0; z <= h; z += step) {
+        for (double x = 0; x <= w; x += step) {
+            if (!in_door(x) || z > head) add(x, 0, z, Vec3f::UnitY());
+            add(x, d, z, -Vec3f::UnitY());
+        }
+        for (double y = 0; y <= d; y += step) {
+            add(0, y, z, Vec3f::UnitX());
+            if (!(y > 1.5 && y < 2.4) || z > head) add(w, y, z, -Vec3f::UnitX());
+        }
+    }
+    for (double s = 0; s <= w; s += step) {  // heads of the doorways in the walls y = 0, x = w
+        for (double e = 0; e <= t; e += step) {
+            if (in_door(s)) add(s, -e, head, -Vec3f::UnitZ());
+            if (s > 1.5 && s < 2.4) add(w + e, s, head, -Vec3f::UnitZ());
+        }
+    }
+    return c;
+}
+
+TEST(UpAxis, DoorHeadsInAnEmptyRoomDoNotTurnItUpsideDown) {
+    const PointCloud c = empty_room_with_door_heads(0.03);
+    UpGuess up = detect_up_axis(c);
+    EXPECT_EQ(up.axis, "+z") << up.evidence;
+    Eigen::Matrix3f z_down;
+    z_down << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+    UpGuess down = detect_up_axis(transformed(c, z_down));
+    EXPECT_EQ(down.axis, "-z") << down.evidence;
+}
+
+TEST(UpAxis, AnAtticsPitchedRoofKeepsZUp) {
+    // A 6 m long attic room 4 m wide: knee walls 1.2 m high, roof pitched at 40 degrees to a 2.9 m
+    // ridge along x, gable walls at both ends. Every surface but the gables contains the ridge
+    // direction, so x also reads as a tidy axis; the floor is what makes z up.
+    PointCloud c;
+    const double step = 0.04, len = 6, half = 2, knee = 1.2, pitch = 40 * M_PI / 180;
+    const double ridge = knee + half * std::tan(pitch);
+    auto add = [&](double x, double y, double z) {
+        c.positions.emplace_back(static_cast<float>(x), static_cast<float>(y),
+                                 static_cast<float>(z));
+    };
+    for (double x = 0; x <= len; x += step) {
+        for (double y = -half; y <= half; y += step) {
+            add(x, y, 0);
+            add(x, y, knee + (half - std::abs(y)) * std::tan(pitch));  // the roof's two slopes
+        }
+        for (double z = 0; z <= knee; z += step) add(x, -half, z), add(x, half, z);
+    }
+    for (double y = -half; y <= half; y += step) {
+        for (double z = 0; z <= knee + (half - std::abs(y)) * std::tan(pitch); z += step)
+            add(0, y, z), add(len, y, z);
+    }
+    UpGuess g = detect_up_axis(c);
+    EXPECT_EQ(g.axis, "+z") << g.evidence;
+    EXPECT_NEAR(g.ceiling_at - g.floor_at, ridge, 1.0) << g.evidence;
+}
+
 TEST(UpAxis, UpVectorsAreAccepted) {
     const Eigen::Matrix3d r = up_rotation("0,2,0");
     EXPECT_NEAR((r * Vec3d::UnitY() - Vec3d::UnitZ()).norm(), 0.0, 1e-12);
