@@ -300,6 +300,19 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
         out.up_axis = up.axis;
         out.up_rotation = up.rotation;
         out.up_evidence = up.evidence;
+        if (const std::string& declared = out.info.declared_up; !declared.empty()) {
+            // A format's own declaration (glTF: y up by its specification) outweighs the floor
+            // and ceiling peaks, which a corridor's long walls can outweigh; both are reported.
+            out.up_axis = declared;
+            out.up_rotation = up_rotation(declared);
+            out.up_evidence = "declared " + declared + " by the file (" +
+                              out.info.declared_up_evidence + "); detected " + up.axis + ": " +
+                              up.evidence;
+            if (up.axis != declared) {
+                log::warn(log::str(path, ": the file declares ", declared, " up, the scan looks ",
+                                   up.axis, " up; using ", declared, " (--up overrides)"));
+            }
+        }
     } else {
         out.up_axis = options.up;
         out.up_rotation = up_rotation(options.up);

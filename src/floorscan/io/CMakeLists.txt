@@ -1,1 +1,1 @@
-floorscan_stage(io DEPS core LIBS ZLIB::ZLIB liblzf::liblzf)
+floorscan_stage(io DEPS core LIBS ZLIB::ZLIB liblzf::liblzf assimp::assimp)

@@ -33,6 +33,18 @@ const char* format_name(Format format) {
             return "LAZ";
         case Format::kE57:
             return "E57";
+        case Format::kGltf:
+            return "glTF";
+        case Format::kGlb:
+            return "GLB";
+        case Format::kFbx:
+            return "FBX";
+        case Format::kStl:
+            return "STL";
+        case Format::kDae:
+            return "COLLADA";
+        case Format::k3ds:
+            return "3DS";
         case Format::kUnknown:
             break;
     }
@@ -88,9 +100,54 @@ bool looks_like_text(std::string_view head) {
     return bad * 100 <= head.size();
 }
 
+std::uint32_t le32(std::string_view s, std::size_t at) {
+    std::uint32_t v = 0;
+    for (int k = 3; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(s[at + k]);
+    return v;
+}
+
+// Binary mesh formats by their magic or structure; `size` is the content's size (0: unknown).
+Format detect_binary_mesh(std::string_view head, std::uint64_t size, const std::string& ext) {
+    // GLB: "glTF" and the container version (2; 1 is the KHR_binary_glTF form).
+    if (starts_with(head, "glTF") && head.size() >= 12 && le32(head, 4) <= 2) return Format::kGlb;
+    if (starts_with(head, std::string_view("Kaydara FBX Binary  \0", 21))) return Format::kFbx;
+    // Binary STL: an 80-byte header, a triangle count and 50 bytes per triangle, nothing else.
+    if (head.size() >= 84 && (size == 84 + 50ull * le32(head, 80) || (size == 0 && ext == "stl")))
+        return Format::kStl;
+    // 3DS: the main chunk 0x4D4D whose length is the file's, opening with its version (0x0002)
+    // or editor (0x3D3D) chunk.
+    if (head.size() >= 8 && static_cast<unsigned char>(head[0]) == 0x4D &&
+        static_cast<unsigned char>(head[1]) == 0x4D && (size == 0 || le32(head, 2) == size)) {
+        const unsigned first = static_cast<unsigned char>(head[6]) |
+                               (static_cast<unsigned>(static_cast<unsigned char>(head[7])) << 8);
+        if (first == 0x0002 || first == 0x3D3D) return Format::k3ds;
+    }
+    return Format::kUnknown;
+}
+
+// Text mesh formats by their opening: ASCII STL "solid ... facet", glTF JSON with its "asset"
+// object, COLLADA XML, ASCII FBX.
+Format detect_text_mesh(std::string_view head, const std::string& ext) {
+    std::size_t a = head.find_first_not_of(" \t\r\n");
+    if (a == std::string_view::npos) return Format::kUnknown;
+    if (head.compare(a, 3, "\xEF\xBB\xBF") == 0) a += 3;  // UTF-8 byte order mark
+    std::string_view body = head.substr(a);
+    if (starts_with(body, "solid") && (body.find("facet") != std::string_view::npos ||
+                                       (ext == "stl" && body.find('\n') == std::string_view::npos)))
+        return Format::kStl;
+    if (starts_with(body, "{") &&
+        (body.find("\"asset\"") != std::string_view::npos || ext == "gltf"))
+        return Format::kGltf;
+    if (starts_with(body, "<") && body.find("<COLLADA") != std::string_view::npos)
+        return Format::kDae;
+    if (starts_with(body, "; FBX") || body.find("FBXHeaderExtension:") != std::string_view::npos)
+        return Format::kFbx;
+    return Format::kUnknown;
+}
+
 // Decides the format from the first bytes of the (decompressed) content; `ext` is only used
-// to tell apart text formats with no magic.
-Format detect_content(std::string_view head, const std::string& ext) {
+// to tell apart text formats with no magic; `size` (0: unknown) checks binary STL and 3DS.
+Format detect_content(std::string_view head, const std::string& ext, std::uint64_t size) {
     if (starts_with(head, "ply\n") || starts_with(head, "ply\r\n") || starts_with(head, "ply ")) {
         return Format::kPly;
     }
@@ -104,9 +161,11 @@ Format detect_content(std::string_view head, const std::string& ext) {
     if (starts_with(head, "ASTM-E57")) return Format::kE57;
     // PCD headers are text even when the data after them is binary.
     if (starts_with(head, "# .PCD")) return Format::kPcd;
+    if (Format mesh = detect_binary_mesh(head, size, ext); mesh != Format::kUnknown) return mesh;
     if (!looks_like_text(head.substr(0, std::min<std::size_t>(head.size(), 256)))) {
         return Format::kUnknown;
     }
+    if (Format mesh = detect_text_mesh(head, ext); mesh != Format::kUnknown) return mesh;
     auto pcd_words = first_words(head.substr(0, 1024), '#', 1);
     static const char* const kPcdKeys[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH"};
     for (const char* key : kPcdKeys) {
@@ -182,6 +241,37 @@ private:
     std::string path_;
 };
 
+// The Assimp formats: a gzipped file is inflated first (Assimp reads only plain files).
+void read_mesh_file(const std::string& path, bool gzip, PointSink& sink, const ReadOptions& options,
+                    FileInfo& info) {
+    std::string head = detail::read_head(path, 96);
+    std::error_code ec;
+    const std::uint64_t size = gzip ? 0 : std::filesystem::file_size(path, ec);
+    const bool binary = detect_binary_mesh(head, ec ? 0 : size, lower_extension(path, gzip)) ==
+                        info.format;
+    switch (info.format) {
+        case Format::kGltf:
+            info.encoding = "JSON";
+            break;
+        case Format::kDae:
+            info.encoding = "XML";
+            break;
+        default:
+            info.encoding = binary ? "binary" : "ascii";
+    }
+    if (!gzip) {
+        detail::read_assimp(path, path, sink, options, info);
+        return;
+    }
+    TempInflated temp(path);
+    try {
+        detail::read_assimp(path, temp.path(), sink, options, info);
+    } catch (const InputError&) {
+        rethrow_for(path);
+    }
+    info.gzip = true;
+}
+
 }  // namespace
 
 Format detect_format(const std::string& path) {
@@ -191,7 +281,9 @@ Format detect_format(const std::string& path) {
         throw InputError("io", path, "",
                          gzip ? "the gzip file decompresses to nothing" : "the file is empty");
     }
-    Format f = detect_content(head, lower_extension(path, gzip));
+    std::error_code ec;
+    const std::uint64_t size = gzip ? 0 : std::filesystem::file_size(path, ec);
+    Format f = detect_content(head, lower_extension(path, gzip), ec ? 0 : size);
     if (f == Format::kUnknown && !gzip) {
         std::string ext = lower_extension(path, false);
         if (ext == "laz") return Format::kLaz;
@@ -243,14 +335,23 @@ FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions
         case Format::kXyz:
             detail::read_xyz(path, sink, options, info);
             break;
+        case Format::kGltf:
+        case Format::kGlb:
+        case Format::kFbx:
+        case Format::kStl:
+        case Format::kDae:
+        case Format::k3ds:
+            read_mesh_file(path, gzip, sink, options, info);
+            break;
         case Format::kLaz:
             detail::refuse_laz(path);
         case Format::kE57:
             detail::refuse_e57(path);
         case Format::kUnknown:
             throw FormatError("io", path, at_byte(0),
-                              "unrecognised file format (expected PLY, PCD, OBJ, LAS, E57, LAZ "
-                              "or a text point list, optionally gzipped)");
+                              "unrecognised file format (expected PLY, PCD, OBJ, LAS, E57, LAZ, "
+                              "glTF/GLB, FBX, STL, COLLADA, 3DS or a text point list, optionally "
+                              "gzipped)");
     }
     return info;
 }

@@ -9,7 +9,8 @@
 
 namespace floorscan::io {
 
-enum class Format { kUnknown, kPly, kPcd, kObj, kXyz, kLas, kLaz, kE57 };
+// Mesh formats after kE57 are read through Assimp (io/assimp_mesh.cpp).
+enum class Format { kUnknown, kPly, kPcd, kObj, kXyz, kLas, kLaz, kE57, kGltf, kGlb, kFbx, kStl, kDae, k3ds };
 const char* format_name(Format format);
 
 // What a reader learned from a file. Coordinates stay in the file's own units and axes here;
@@ -31,6 +32,10 @@ struct FileInfo {
     // The file's axes form a left-handed frame (3DTK .3d scans: x right, y up, z forward), so
     // cloud/ mirrors one axis before levelling to keep plans unmirrored.
     bool left_handed = false;
+    // The up axis the file declares ("+y"), empty when it declares none: glTF is y up by its
+    // specification, FBX names its up axis in GlobalSettings. cloud/ uses it as a strong prior.
+    std::string declared_up;
+    std::string declared_up_evidence;  // why declared_up was set
 };
 
 struct ReadOptions {
