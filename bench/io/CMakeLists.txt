@@ -1,3 +1,6 @@
+# Mesh readers, own against Assimp (no PCL needed).
+floorscan_benchmark(bench_io_meshes SOURCES meshes_bench.cpp LIBS floorscan_io)
+
 # Scan readers against PCL. PCL is installed for this benchmark only (scripts/bench.sh).
 # Debian 12's VTK config (pulled in by PCL's) names MPI::MPI_C without finding MPI itself.
 enable_language(C)

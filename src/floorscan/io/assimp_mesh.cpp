@@ -39,6 +39,8 @@ const char* virtual_extension(Format format) {
             return "dae";
         case Format::k3ds:
             return "3ds";
+        case Format::kObj:
+            return "obj";
         default:
             return "ply";
     }

@@ -13,7 +13,8 @@ void read_pcd(const std::string& path, PointSink& sink, const ReadOptions& optio
 void read_obj(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 void read_las(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
-// glTF/GLB, FBX, STL, COLLADA and 3DS through Assimp; info.format says which. `data_path` holds
+// glTF/GLB, FBX, STL, COLLADA and 3DS through Assimp; info.format says which (OBJ and PLY too,
+// for bench/io's comparison with the own readers). `data_path` holds
 // the bytes (a decompressed copy of a gzipped `path`); errors and external resources go by `path`.
 void read_assimp(const std::string& path, const std::string& data_path, PointSink& sink,
                  const ReadOptions& options, FileInfo& info);

@@ -10,6 +10,7 @@
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/timing.h"
+#include "floorscan/io/mesh_writers.h"
 #include "floorscan/io/text_writers.h"
 #include "floorscan/io/writers.h"
 #include "floorscan/sim/scene.h"
@@ -34,17 +35,74 @@ Eigen::Matrix3d up_matrix(const std::string& up) {
 Eigen::Matrix3d rotation_z(double deg) {
     return Eigen::AngleAxisd(deg * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
+
+void add_floor_polygon(const std::vector<Vec2>& polygon, double z, std::vector<Triangle>& out) {
+    for (const auto& t : triangulate_polygon(polygon)) {
+        Triangle tri;
+        tri.a = Vec3(polygon[t[0]].x(), polygon[t[0]].y(), z);
+        tri.b = Vec3(polygon[t[1]].x(), polygon[t[1]].y(), z);
+        tri.c = Vec3(polygon[t[2]].x(), polygon[t[2]].y(), z);
+        tri.kind = SurfaceKind::kFloor;
+        out.push_back(tri);
+    }
+}
+
+// The mesh outputs: the triangles some ray hit, but the floor only where a sensor walking the
+// rooms sees it, as a phone or headset mesh has it: each seen room's interior polygon and the
+// doorways between rooms. The scene's floor is one slab under the whole level, walls included,
+// and whole triangles of it would put floor under and beyond every wall.
+std::vector<Triangle> visible_triangles(const Scene& scene, const CaptureResult& capture) {
+    std::vector<Triangle> out;
+    std::vector<bool> room_seen(scene.rooms.size(), false);
+    auto on_floor = [&](const Vec3& p) {
+        return std::any_of(scene.level_floor_z.begin(), scene.level_floor_z.end(),
+                           [&](double z) { return std::abs(p.z() - z) < 1e-9; });
+    };
+    for (std::size_t t = 0; t < scene.triangles.size(); ++t) {
+        if (!capture.seen[t]) continue;
+        const Triangle& tri = scene.triangles[t];
+        if (tri.kind == SurfaceKind::kCeiling && tri.object < room_seen.size())
+            room_seen[tri.object] = true;
+        const bool slab_top = tri.kind == SurfaceKind::kSlab && on_floor(tri.a) &&
+                              on_floor(tri.b) && on_floor(tri.c);
+        if (tri.kind != SurfaceKind::kFloor && !slab_top) out.push_back(tri);
+    }
+    for (std::size_t r = 0; r < scene.rooms.size(); ++r) {
+        const SceneRoom& room = scene.rooms[r];
+        if (room_seen[r]) add_floor_polygon(room.polygon, scene.level_floor_z[room.level], out);
+    }
+    for (const SceneDoor& d : scene.doors) {
+        const Vec2 along(-d.normal.y(), d.normal.x());
+        const Vec2 w = along * (d.width / 2), t = d.normal * (d.thickness / 2);
+        add_floor_polygon({d.center - w - t, d.center + w - t, d.center + w + t, d.center - w + t},
+                          scene.level_floor_z[d.level], out);
+    }
+    return out;
+}
 }  // namespace
 
 std::vector<std::string> output_formats() {
-    return {"ply", "ply-ascii", "pcd", "pcd-ascii", "pcd-compressed",
-            "xyz", "csv",       "las", "obj-mesh"};
+    std::vector<std::string> formats = {"ply", "ply-ascii", "pcd", "pcd-ascii", "pcd-compressed",
+                                        "xyz", "csv",       "las", "obj-mesh"};
+    for (const auto& f : io::mesh_file_formats()) formats.push_back(f);
+    return formats;
+}
+
+bool is_mesh_format(const std::string& format) {
+    const auto meshes = io::mesh_file_formats();
+    return format == "obj-mesh" || std::find(meshes.begin(), meshes.end(), format) != meshes.end();
+}
+
+std::string effective_up(const OutputOptions& output) {
+    const std::string& f = output.format;
+    return f == "glb" || f == "gltf" || f == "dae" ? "+y" : output.up;
 }
 
 std::string format_extension(const std::string& format) {
     if (format.rfind("ply", 0) == 0) return "ply";
     if (format.rfind("pcd", 0) == 0) return "pcd";
     if (format == "obj-mesh") return "obj";
+    if (format == "ply-mesh") return "ply";
     return format;
 }
 
@@ -64,6 +122,8 @@ void OutputOptions::validate() const {
     if (!offset.allFinite() || offset.cwiseAbs().maxCoeff() > 1e7) {
         throw UsageError("sim", "", "--offset", "expected finite offsets within 1e7 m");
     }
+    if ((format == "glb" || format == "gltf") && units != "m")
+        throw UsageError("sim", "", "--units", "glTF is in metres by its specification");
 }
 
 void SimulateOptions::validate() const {
@@ -76,7 +136,7 @@ model::Frame file_to_world(const OutputOptions& output) {
     Eigen::Matrix3d rz = rotation_z(output.rotate_deg);
     model::Frame frame;
     frame.scale_to_m = unit_scale(output.units);
-    frame.rotation = rz.transpose() * up_matrix(output.up).transpose();
+    frame.rotation = rz.transpose() * up_matrix(effective_up(output)).transpose();
     frame.translation =
         -rz.transpose() * output.offset + Eigen::Vector3d::Zero();  // no -0 in gt.json
     return frame;
@@ -98,7 +158,12 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
     log::verbose(log::str("simulate: ", capture.stops.size(), " sensor stops in ", capture.segments,
                           " segments, ", capture.rays, " rays, ", clock.seconds(), " s"));
 
-    const OutputOptions& out = options.output;
+    // glTF and COLLADA are written y up, their convention, whatever --up says.
+    OutputOptions out = options.output;
+    if (effective_up(out) != out.up) {
+        log::info(log::str("simulate: ", out.format, " is written y up (its convention)"));
+        out.up = effective_up(out);
+    }
     double scale = unit_scale(out.units);
     Eigen::Matrix3d rz = rotation_z(out.rotate_deg);
     Eigen::Matrix3d u = up_matrix(out.up);
@@ -113,7 +178,7 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
     SimulateResult result;
     result.cloud_path =
         (std::filesystem::path(dir) / ("scan." + format_extension(out.format))).string();
-    if (out.format == "obj-mesh") {
+    if (is_mesh_format(out.format)) {
         TriangleMesh mesh;
         std::map<std::tuple<double, double, double>, std::uint32_t> index;
         auto vertex = [&](const Vec3& w) {
@@ -125,12 +190,14 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
             index.emplace(key, id);
             return id;
         };
-        for (std::size_t t = 0; t < scene.triangles.size(); ++t) {
-            if (!capture.seen[t]) continue;
-            const Triangle& tri = scene.triangles[t];
+        for (const Triangle& tri : visible_triangles(scene, capture)) {
             mesh.triangles.push_back({vertex(tri.a), vertex(tri.b), vertex(tri.c)});
         }
-        io::write_obj(result.cloud_path, mesh);
+        if (out.format == "obj-mesh") {
+            io::write_obj(result.cloud_path, mesh);
+        } else {
+            io::write_mesh(result.cloud_path, mesh, out.format, {out.up, scale});
+        }
         result.triangles = mesh.triangles.size();
         result.points = mesh.vertices.size();
     } else {

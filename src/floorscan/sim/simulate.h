@@ -30,6 +30,10 @@ struct SimulateOptions {
 };
 
 std::vector<std::string> output_formats();
+// Meshes of the triangles some ray hit: obj-mesh, glb, gltf, fbx, stl, dae, 3ds, ply-mesh.
+bool is_mesh_format(const std::string& format);
+// The up axis the file is written with: glTF and COLLADA are always y up (their convention).
+std::string effective_up(const OutputOptions& output);
 // "ply" -> "ply", "pcd-ascii" -> "pcd", "obj-mesh" -> "obj", ...
 std::string format_extension(const std::string& format);
 

@@ -204,7 +204,7 @@ TEST(Simulate, WritesEveryFormatTheReadersAccept) {
             if (std::string(e.what()).find("not built yet") == std::string::npos) throw;
             continue;
         }
-        if (format == "obj-mesh") {
+        if (is_mesh_format(format)) {
             ASSERT_TRUE(scan.mesh.has_value());
             EXPECT_GT(scan.mesh->triangles.size(), 10u);
         } else {
