@@ -99,6 +99,24 @@ TEST(MeshSampling, DeterministicAndRobust) {
     EXPECT_ANY_THROW(sample_mesh(m, bad));
 }
 
+TEST(MeshSampling, AHugeTriangleStaysWithinThePointBudget) {
+    // A 1e6 m triangle (5e15 samples at 1 cm) beside a 1 m square: the spacing is widened so that
+    // the total stays within the budget.
+    TriangleMesh m;
+    add_rect(m, 1.0f, 1.0f, 0.0f, true);
+    const auto base = static_cast<std::uint32_t>(m.vertices.size());
+    m.vertices.push_back(Vec3f(0, 0, -1));
+    m.vertices.push_back(Vec3f(1e6f, 0, -1));
+    m.vertices.push_back(Vec3f(0, 1e6f, -1));
+    m.triangles.push_back({base, base + 1, base + 2});
+    MeshSamplingOptions options;
+    options.max_samples = 50000;
+    PointCloud c = sample_mesh(m, options);
+    EXPECT_LE(c.size(), options.max_samples + 1);
+    EXPECT_GE(c.size(), options.max_samples - 1);
+    EXPECT_LE(MeshSamplingOptions().max_samples, 20'000'000u);
+}
+
 TEST(MeshSampling, ColoursAreInterpolated) {
     TriangleMesh m;
     add_rect(m, 1.0f, 1.0f, 0.0f, true);
