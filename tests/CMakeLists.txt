@@ -26,6 +26,13 @@ endif()
 add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77 LABELS "style")
 
+# plan.ifc through an independent reader (npm web-ifc, installed into build/npm; skipped without
+# npm). "slow": two full plans, left out of the sanitizer run.
+add_test(NAME ifc_web_ifc
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/ifc/run_web_ifc.sh $<TARGET_FILE:floorscan>
+                 ${PROJECT_BINARY_DIR})
+set_tests_properties(ifc_web_ifc PROPERTIES SKIP_RETURN_CODE 77 LABELS "slow;ifc" TIMEOUT 900)
+
 # The 3-scene subset of the accuracy benchmark (simulate -> plan -> eval) as a regression guard;
 # thresholds in bench/accuracy/thresholds.txt. "slow": left out of the sanitizer run.
 add_test(NAME accuracy_regression

@@ -54,7 +54,7 @@ void define_plan(CLI::App& sub, Action& run) {
         ->check(CLI::IsMember({"m", "cm"}))
         ->capture_default_str();
     sub.add_flag("--debug", o.debug, "Write intermediate clouds and images to OUTDIR/debug");
-    sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf and plan.dxf");
+    sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf, plan.dxf and plan.ifc");
     sub.add_option("--voxel", o.voxel, "Downsampling voxel (m)")->capture_default_str();
     sub.add_option("--wall-band", o.walls.band_height,
                    "Height of the wall band below the ceiling (m)")

@@ -17,6 +17,7 @@
 #include "floorscan/core/log.h"
 #include "floorscan/core/timing.h"
 #include "floorscan/export/dxf.h"
+#include "floorscan/export/ifc.h"
 #include "floorscan/io/writers.h"
 #include "floorscan/plan/png.h"
 #include "floorscan/render/render.h"
@@ -307,6 +308,7 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
             exporter::DxfOptions dxf_options;
             dxf_options.units = options.display_units;
             exporter::write_dxf(plan, staging + "/plan.dxf", dxf_options);
+            exporter::write_ifc(plan, staging + "/plan.ifc");
         }
         write_file_atomic(staging + "/options.json", to_json(options).dump(2) + "\n");
     });
