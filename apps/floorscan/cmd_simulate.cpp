@@ -73,8 +73,8 @@ int run_simulate(SimulateArgs& a, CLI::App& sub) {
     a.options.validate();
     sim::SimulateResult r = sim::simulate_to_folder(layout, a.options, a.out_dir, input);
     std::printf("simulate: %zu %s, %zu rooms, %zu levels, %zu sensor stops, %.2f s -> %s\n",
-                r.points, sim::is_mesh_format(a.options.output.format) ? "vertices" : "points", r.rooms,
-                r.levels, r.stops, r.seconds, r.cloud_path.c_str());
+                r.points, sim::is_mesh_format(a.options.output.format) ? "vertices" : "points",
+                r.rooms, r.levels, r.stops, r.seconds, r.cloud_path.c_str());
     return 0;
 }
 

@@ -1,11 +1,11 @@
 #include <assimp/DefaultIOSystem.h>
-#include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/metadata.h>
 #include <assimp/scene.h>
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -239,7 +239,8 @@ private:
         const Eigen::Matrix3d linear = world.topLeftCorner<3, 3>();
         const Eigen::Vector3d shift = world.topRightCorner<3, 1>();
         bool faces = false;
-        for (unsigned f = 0; f < m.mNumFaces && m.mFaces; ++f) faces |= m.mFaces[f].mNumIndices >= 3;
+        for (unsigned f = 0; f < m.mNumFaces && m.mFaces; ++f)
+            faces |= m.mFaces[f].mNumIndices >= 3;
         for (unsigned v = 0; v < m.mNumVertices; ++v) {
             const aiVector3D& p = m.mVertices[v];
             const Vec3f q = (linear * Eigen::Vector3d(p.x, p.y, p.z) + shift).cast<float>();
@@ -254,8 +255,9 @@ private:
             for (unsigned k = 0; k < face.mNumIndices; ++k) {
                 if (face.mIndices[k] >= m.mNumVertices) {
                     throw FormatError("io", path_, "",
-                                      "a face refers to vertex " + std::to_string(face.mIndices[k]) +
-                                          " of a mesh with " + std::to_string(m.mNumVertices));
+                                      "a face refers to vertex " +
+                                          std::to_string(face.mIndices[k]) + " of a mesh with " +
+                                          std::to_string(m.mNumVertices));
                 }
             }
             // A fan: exact for the convex polygons that scanners and modellers write.
@@ -309,8 +311,8 @@ std::unique_ptr<Assimp::Importer> import(const std::string& path, const std::str
                                          Format format) {
     auto importer = std::make_unique<Assimp::Importer>();
     const std::string dir = std::filesystem::path(path).parent_path().string();
-    const std::string name = (dir.empty() ? std::string(".") : dir) + "/floorscan-input." +
-                             virtual_extension(format);
+    const std::string name =
+        (dir.empty() ? std::string(".") : dir) + "/floorscan-input." + virtual_extension(format);
     importer->SetIOHandler(new ScanIOSystem(name, data_path));  // the importer owns it
     importer->SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
     const aiScene* scene = nullptr;
@@ -332,8 +334,9 @@ void read_assimp(const std::string& path, const std::string& data_path, PointSin
                  const ReadOptions& options, FileInfo& info) {
     std::unique_ptr<Assimp::Importer> importer = import(path, data_path, info.format);
     const aiScene& scene = *importer->GetScene();
-    const ColladaAsset collada =
-        info.format == Format::kDae ? collada_asset(read_head(data_path, 1u << 16)) : ColladaAsset{};
+    const ColladaAsset collada = info.format == Format::kDae
+                                     ? collada_asset(read_head(data_path, 1u << 16))
+                                     : ColladaAsset{};
     declarations(scene, collada, info);
     const std::string generator = metadata_text(scene, "SourceAsset_Generator");
     if (!generator.empty()) info.comments.push_back("generator: " + generator);
@@ -345,8 +348,8 @@ void read_assimp(const std::string& path, const std::string& data_path, PointSin
     info.faces = flat.polygons();
     info.fields = {"x", "y", "z"};
     if (flat.colors()) info.fields.insert(info.fields.end(), {"red", "green", "blue"});
-    info.encoding += (info.encoding.empty() ? "" : ", ") + std::to_string(flat.instances()) +
-                     " mesh instances";
+    info.encoding +=
+        (info.encoding.empty() ? "" : ", ") + std::to_string(flat.instances()) + " mesh instances";
     sink.begin(info);
     if (mesh.triangles.empty()) {
         if (flat.loose_points().empty()) {
@@ -358,9 +361,9 @@ void read_assimp(const std::string& path, const std::string& data_path, PointSin
         sink.mesh(std::move(mesh));
     }
     if (info.points == 0) {
-        throw InputError("io", path, "",
-                         "no valid vertices (" + std::to_string(info.dropped_invalid) +
-                             " dropped as NaN/Inf)");
+        throw InputError(
+            "io", path, "",
+            "no valid vertices (" + std::to_string(info.dropped_invalid) + " dropped as NaN/Inf)");
     }
     sink.end(info);
 }

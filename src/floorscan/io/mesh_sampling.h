@@ -7,8 +7,8 @@
 namespace floorscan::io {
 
 struct MeshSamplingOptions {
-    double spacing = 0.01;                  // mean distance between samples, mesh units (m)
-    std::uint64_t seed = 1;                 // same seed, same samples
+    double spacing = 0.01;   // mean distance between samples, mesh units (m)
+    std::uint64_t seed = 1;  // same seed, same samples
     // The point budget: beyond it the spacing is widened (with a warning), so a mesh of huge
     // triangles (a 1e6 m ground plane) cannot blow memory. 20 M samples with normals are 480 MB,
     // 2000 m² of surface at 1 cm.

@@ -1,10 +1,10 @@
 #include "floorscan/io/mesh_writers.h"
 
-#include <assimp/Exporter.hpp>
 #include <assimp/scene.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <assimp/Exporter.hpp>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -70,8 +70,8 @@ std::pair<nlohmann::json, std::string> gltf_document(const TriangleMesh& mesh) {
     if (mesh.vertices.empty()) lo = hi = Vec3f::Zero();
     json views = json::array(), accessors = json::array();
     auto n = static_cast<std::uint64_t>(mesh.vertices.size());
-    views.push_back({{"buffer", 0}, {"byteOffset", 0}, {"byteLength", buffer.size()},
-                     {"target", 34962}});
+    views.push_back(
+        {{"buffer", 0}, {"byteOffset", 0}, {"byteLength", buffer.size()}, {"target", 34962}});
     accessors.push_back({{"bufferView", 0},
                          {"componentType", 5126},
                          {"count", n},
@@ -113,10 +113,9 @@ std::pair<nlohmann::json, std::string> gltf_document(const TriangleMesh& mesh) {
         {"scene", 0},
         {"scenes", json::array({{{"nodes", {0}}}})},
         {"nodes", json::array({{{"mesh", 0}, {"name", "scan"}}})},
-        {"meshes",
-         json::array({{{"primitives", json::array({{{"attributes", attributes},
-                                                    {"indices", accessors.size() - 1},
-                                                    {"mode", 4}}})}}})},
+        {"meshes", json::array({{{"primitives", json::array({{{"attributes", attributes},
+                                                              {"indices", accessors.size() - 1},
+                                                              {"mode", 4}}})}}})},
         {"accessors", accessors},
         {"bufferViews", views},
         {"buffers", json::array({{{"byteLength", buffer.size()}}})}};
@@ -160,7 +159,7 @@ std::unique_ptr<aiScene> assimp_scene(const TriangleMesh& mesh, std::size_t max_
     scene->mMeshes = new aiMesh*[parts.size() + 1];
     std::copy(parts.begin(), parts.end(), scene->mMeshes);
     scene->mNumMaterials = 1;
-    scene->mMaterials = new aiMaterial*[1]{new aiMaterial()};
+    scene->mMaterials = new aiMaterial* [1] { new aiMaterial() };
     scene->mRootNode = new aiNode("scan");
     scene->mRootNode->mNumMeshes = scene->mNumMeshes;
     scene->mRootNode->mMeshes = new unsigned[parts.size() + 1];

@@ -247,8 +247,8 @@ void read_mesh_file(const std::string& path, bool gzip, PointSink& sink, const R
     std::string head = detail::read_head(path, 96);
     std::error_code ec;
     const std::uint64_t size = gzip ? 0 : std::filesystem::file_size(path, ec);
-    const bool binary = detect_binary_mesh(head, ec ? 0 : size, lower_extension(path, gzip)) ==
-                        info.format;
+    const bool binary =
+        detect_binary_mesh(head, ec ? 0 : size, lower_extension(path, gzip)) == info.format;
     switch (info.format) {
         case Format::kGltf:
             info.encoding = "JSON";

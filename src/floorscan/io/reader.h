@@ -10,7 +10,22 @@
 namespace floorscan::io {
 
 // Mesh formats after kE57 are read through Assimp (io/assimp_mesh.cpp).
-enum class Format { kUnknown, kPly, kPcd, kObj, kXyz, kLas, kLaz, kE57, kGltf, kGlb, kFbx, kStl, kDae, k3ds };
+enum class Format {
+    kUnknown,
+    kPly,
+    kPcd,
+    kObj,
+    kXyz,
+    kLas,
+    kLaz,
+    kE57,
+    kGltf,
+    kGlb,
+    kFbx,
+    kStl,
+    kDae,
+    k3ds
+};
 const char* format_name(Format format);
 
 // What a reader learned from a file. Coordinates stay in the file's own units and axes here;

@@ -63,8 +63,8 @@ std::vector<Triangle> visible_triangles(const Scene& scene, const CaptureResult&
         const Triangle& tri = scene.triangles[t];
         if (tri.kind == SurfaceKind::kCeiling && tri.object < room_seen.size())
             room_seen[tri.object] = true;
-        const bool slab_top = tri.kind == SurfaceKind::kSlab && on_floor(tri.a) &&
-                              on_floor(tri.b) && on_floor(tri.c);
+        const bool slab_top =
+            tri.kind == SurfaceKind::kSlab && on_floor(tri.a) && on_floor(tri.b) && on_floor(tri.c);
         if (tri.kind != SurfaceKind::kFloor && !slab_top) out.push_back(tri);
     }
     for (std::size_t r = 0; r < scene.rooms.size(); ++r) {
