@@ -6,6 +6,7 @@
 #include "floorscan/core/log.h"
 #include "floorscan/eval/evaluate.h"
 #include "floorscan/model/floor_plan.h"
+#include "floorscan/sim/roomplan.h"
 
 namespace floorscan::app {
 
@@ -85,7 +86,10 @@ void define_eval(CLI::App& sub, Action& run) {
     };
     auto args = std::make_shared<Args>();
     sub.add_option("PLAN", args->plan, "plan.json to score")->required();
-    sub.add_option("GT", args->gt, "Ground truth (gt.json from floorscan simulate)")->required();
+    sub.add_option(
+           "GT", args->gt,
+           "Ground truth: gt.json from floorscan simulate, or an Apple RoomPlan capture (JSON)")
+        ->required();
     sub.add_option("-o,--output", args->output, "Write the scores as JSON to this file");
     sub.add_option("--align", args->align,
                    "auto (frames when both files name the same input, else fit), frames, fit, none")
@@ -100,7 +104,10 @@ void define_eval(CLI::App& sub, Action& run) {
         args->options.align = eval::align_mode_from_name(args->align);
         args->options.validate();
         const model::FloorPlan plan = model::load_plan(args->plan);
-        const model::FloorPlan gt = model::load_plan(args->gt);
+        // An Apple RoomPlan capture is ground truth as its simulated layout has it.
+        const model::FloorPlan gt = sim::is_roomplan_file(args->gt)
+                                        ? sim::roomplan_ground_truth(args->gt)
+                                        : model::load_plan(args->gt);
         const eval::EvalResult result = eval::evaluate(plan, gt, args->options);
         nlohmann::json j = eval::to_json(result);
         j["plan"] = args->plan;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "floorscan/core/error.h"
+#include "floorscan/sim/roomplan.h"
 
 namespace floorscan::sim {
 
@@ -472,6 +473,7 @@ Layout load_layout(const std::string& path) {
     } catch (const json::parse_error& e) {
         throw FormatError("sim", path, at_byte(e.byte), "invalid JSON");
     }
+    if (is_roomplan(j)) return roomplan_layout(j, path);  // an Apple RoomPlan capture
     return parse_layout(j, path);
 }
 
