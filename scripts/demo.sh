@@ -15,5 +15,5 @@ fi
 "$bin" plan "$sample/scan.ply" -o "$plan"
 "$bin" eval "$plan/plan.json" "$sample/gt.json" -o "$out/eval.json"
 echo
-echo "demo: floor plan in $plan/ (plan.png, plan.svg, plan.pdf, plan.dxf, plan.json, options.json)"
+echo "demo: floor plan in $plan/ (plan.png, plan.svg, plan.pdf, plan.dxf, plan.ifc, plan.json, options.json)"
 echo "demo: the sample scan and its ground truth in $sample/, the score in $out/eval.json"

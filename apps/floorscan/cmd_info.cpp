@@ -122,7 +122,9 @@ void print_text(const cloud::LoadedScan& s) {
 
 void define_info(CLI::App& sub, Action& run) {
     auto opts = std::make_shared<InfoOptions>();
-    sub.add_option("files", opts->files, "Scan files (PLY, PCD, OBJ, LAS, XYZ/TXT/CSV/PTS, .gz)")
+    sub.add_option(
+           "files", opts->files,
+           "Scan files (PLY, PCD, OBJ, LAS, XYZ/TXT/CSV/PTS, glTF/GLB, FBX, STL, DAE, 3DS, .gz)")
         ->required();
     sub.add_flag("--json", opts->json, "Print JSON: one object per file, a list when several");
     sub.add_option("--units", opts->units, "Input units: m|cm|mm|in|ft|auto")

@@ -3,7 +3,7 @@
 // of FLOORSCAN_BENCH_MESH_TRIANGLES triangles (default 2 M): a wavy room-sized surface, as a
 // headset or phone writes, with shared vertices. Files are written once into
 // FLOORSCAN_BENCH_DATA (default: bench-data beside the binary). Decides whether OBJ and PLY
-// meshes keep their own readers (docs/outputs.md, "Mesh formats").
+// meshes keep their own readers (docs/inputs.md, "Mesh formats through Assimp").
 #include <benchmark/benchmark.h>
 
 #include <cmath>

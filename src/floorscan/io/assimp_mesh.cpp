@@ -20,7 +20,7 @@
 // every mesh of every node, placed by the node transforms (composed in double precision), its
 // polygons fanned into triangles; points and lines are kept as points when the file has no faces
 // at all (glTF point clouds). Units and the up axis are taken from the file where its format
-// declares them (docs/outputs.md, "Mesh formats").
+// declares them (docs/inputs.md, "Mesh formats through Assimp").
 namespace floorscan::io::detail {
 
 namespace {
