@@ -88,6 +88,10 @@ Surface read_surface(const json& j, const std::string& source, const std::string
     }
     if (s.axis(0).norm() < 1e-6 || s.axis(1).norm() < 1e-6)
         fail(source, where + ".transform", "the pose has no axes");
+    if (j.contains("curve") && !j["curve"].is_null()) {
+        log::warn(log::str(source, ": ", where,
+                           ": a curved wall, taken as straight (its width along its x axis)"));
+    }
     return s;
 }
 
