@@ -10,7 +10,23 @@
 
 namespace floorscan::io {
 
-enum class Format { kUnknown, kPly, kPcd, kObj, kXyz, kLas, kLaz, kE57 };
+// Mesh formats after kE57 are read through Assimp (io/assimp_mesh.cpp).
+enum class Format {
+    kUnknown,
+    kPly,
+    kPcd,
+    kObj,
+    kXyz,
+    kLas,
+    kLaz,
+    kE57,
+    kGltf,
+    kGlb,
+    kFbx,
+    kStl,
+    kDae,
+    k3ds
+};
 const char* format_name(Format format);
 
 // One scan of a file that holds several (E57 data3D), with the pose that maps its points into the
@@ -47,6 +63,10 @@ struct FileInfo {
     // cloud/ mirrors one axis before levelling to keep plans unmirrored.
     bool left_handed = false;
     std::vector<ScanPart> scans;  // the scans of a multi-scan format (E57), even a single one
+    // The up axis the file declares ("+y"), empty when it declares none: glTF is y up by its
+    // specification, FBX names its up axis in GlobalSettings. cloud/ uses it as a strong prior.
+    std::string declared_up;
+    std::string declared_up_evidence;  // why declared_up was set
 };
 
 struct ReadOptions {

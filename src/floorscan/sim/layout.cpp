@@ -9,6 +9,7 @@
 
 #include "floorscan/core/error.h"
 #include "floorscan/sim/layout_reader.h"
+#include "floorscan/sim/roomplan.h"
 
 namespace floorscan::sim {
 
@@ -408,6 +409,7 @@ Layout load_layout(const std::string& path) {
     } catch (const json::parse_error& e) {
         throw FormatError("sim", path, at_byte(e.byte), "invalid JSON");
     }
+    if (is_roomplan(j)) return roomplan_layout(j, path);  // an Apple RoomPlan capture
     return parse_layout(j, path);
 }
 

@@ -12,6 +12,7 @@
 #include "floorscan/core/log.h"
 #include "floorscan/core/timing.h"
 #include "floorscan/io/e57_writer.h"
+#include "floorscan/io/mesh_writers.h"
 #include "floorscan/io/text_writers.h"
 #include "floorscan/io/writers.h"
 #include "floorscan/sim/coarse.h"
@@ -54,16 +55,25 @@ bool parse_up(const std::string& up, Eigen::Vector3d* v) {
 }
 
 bool is_axis_name(const std::string& up) { return up.size() == 2; }
-
-bool mesh_format(const std::string& f) {
-    return f == "obj-mesh" || f == "coarse-mesh" || f == "coarse-mesh-obj";
-}
 }  // namespace
 
 std::vector<std::string> output_formats() {
-    return {
+    std::vector<std::string> formats = {
         "ply", "ply-ascii",  "pcd",    "pcd-ascii",   "pcd-compressed",  "xyz",     "csv", "las",
         "e57", "e57-scaled", "voxels", "coarse-mesh", "coarse-mesh-obj", "obj-mesh"};
+    for (const auto& f : io::mesh_file_formats()) formats.push_back(f);
+    return formats;
+}
+
+bool is_mesh_format(const std::string& format) {
+    const auto meshes = io::mesh_file_formats();
+    return format == "obj-mesh" || format == "coarse-mesh" || format == "coarse-mesh-obj" ||
+           std::find(meshes.begin(), meshes.end(), format) != meshes.end();
+}
+
+std::string effective_up(const OutputOptions& output) {
+    const std::string& f = output.format;
+    return f == "glb" || f == "gltf" || f == "dae" ? "+y" : output.up;
 }
 
 std::string format_extension(const std::string& format) {
@@ -99,6 +109,11 @@ void OutputOptions::validate() const {
     }
     if (!(voxel_m >= 0.01 && voxel_m <= 1.0))
         throw UsageError("sim", "", "--voxel-size", "expected 0.01 to 1 m");
+    if ((format == "glb" || format == "gltf") && units != "m")
+        throw UsageError("sim", "", "--units", "glTF is in metres by its specification");
+    // FBX records its up axis in GlobalSettings as +y or +z only.
+    if (format == "fbx" && up != "+y" && up != "+z")
+        throw UsageError("sim", "", "--up", "FBX is written +y or +z up");
 }
 
 void SimulateOptions::validate() const {
@@ -113,20 +128,21 @@ double default_up_spin_deg(std::uint64_t seed) {
 }
 
 Eigen::Matrix3d up_matrix(const OutputOptions& output) {
+    const std::string name = effective_up(output);
     Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
-    parse_up(output.up, &up);
+    parse_up(name, &up);
     Eigen::Matrix3d u = Eigen::Matrix3d::Identity();
-    if (output.up == "+y") {
+    if (name == "+y") {
         u << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // (x, y, z) -> (x, z, -y)
-    } else if (output.up == "-y") {
+    } else if (name == "-y") {
         u << 1, 0, 0, 0, 0, -1, 0, 1, 0;  // (x, y, z) -> (x, -z, y)
-    } else if (output.up == "+x") {
+    } else if (name == "+x") {
         u << 0, 0, 1, 1, 0, 0, 0, 1, 0;  // (x, y, z) -> (z, x, y)
-    } else if (output.up == "-x") {
+    } else if (name == "-x") {
         u << 0, 0, -1, 0, 1, 0, 1, 0, 0;  // (x, y, z) -> (-z, y, x)
-    } else if (output.up == "-z") {
+    } else if (name == "-z") {
         u << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // half a turn about x
-    } else if (!is_axis_name(output.up)) {
+    } else if (!is_axis_name(name)) {
         u = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), up).toRotationMatrix();
     }
     double spin = output.up_spin_deg.value_or(0.0);
@@ -166,7 +182,51 @@ struct FileTransform {
     Eigen::Vector3d origin = Eigen::Vector3d::Zero();
 };
 
-// The scene triangles that at least one ray hit, whole.
+void add_floor_polygon(const std::vector<Vec2>& polygon, double z, std::vector<Triangle>& out) {
+    for (const auto& t : triangulate_polygon(polygon)) {
+        Triangle tri;
+        tri.a = Vec3(polygon[t[0]].x(), polygon[t[0]].y(), z);
+        tri.b = Vec3(polygon[t[1]].x(), polygon[t[1]].y(), z);
+        tri.c = Vec3(polygon[t[2]].x(), polygon[t[2]].y(), z);
+        tri.kind = SurfaceKind::kFloor;
+        out.push_back(tri);
+    }
+}
+
+// The triangles some ray hit, but the floor only where a sensor walking the rooms sees it, as a
+// phone or headset mesh has it: each seen room's interior polygon and the doorways between
+// rooms. The scene's floor is one slab under the whole level, walls included, and whole
+// triangles of it would put floor under and beyond every wall.
+std::vector<Triangle> visible_triangles(const Scene& scene, const CaptureResult& capture) {
+    std::vector<Triangle> out;
+    std::vector<bool> room_seen(scene.rooms.size(), false);
+    auto on_floor = [&](const Vec3& p) {
+        return std::any_of(scene.level_floor_z.begin(), scene.level_floor_z.end(),
+                           [&](double z) { return std::abs(p.z() - z) < 1e-9; });
+    };
+    for (std::size_t t = 0; t < scene.triangles.size(); ++t) {
+        if (!capture.seen[t]) continue;
+        const Triangle& tri = scene.triangles[t];
+        if (tri.kind == SurfaceKind::kCeiling && tri.object < room_seen.size())
+            room_seen[tri.object] = true;
+        const bool slab_top =
+            tri.kind == SurfaceKind::kSlab && on_floor(tri.a) && on_floor(tri.b) && on_floor(tri.c);
+        if (tri.kind != SurfaceKind::kFloor && !slab_top) out.push_back(tri);
+    }
+    for (std::size_t r = 0; r < scene.rooms.size(); ++r) {
+        const SceneRoom& room = scene.rooms[r];
+        if (room_seen[r]) add_floor_polygon(room.polygon, scene.level_floor_z[room.level], out);
+    }
+    for (const SceneDoor& d : scene.doors) {
+        const Vec2 along(-d.normal.y(), d.normal.x());
+        const Vec2 w = along * (d.width / 2), t = d.normal * (d.thickness / 2);
+        add_floor_polygon({d.center - w - t, d.center + w - t, d.center + w + t, d.center - w + t},
+                          scene.level_floor_z[d.level], out);
+    }
+    return out;
+}
+
+// The visible surfaces (visible_triangles) as one mesh in the file's frame.
 TriangleMesh seen_triangles(const Scene& scene, const CaptureResult& capture,
                             const FileTransform& tf) {
     TriangleMesh mesh;
@@ -180,11 +240,8 @@ TriangleMesh seen_triangles(const Scene& scene, const CaptureResult& capture,
         index.emplace(key, id);
         return id;
     };
-    for (std::size_t t = 0; t < scene.triangles.size(); ++t) {
-        if (!capture.seen[t]) continue;
-        const Triangle& tri = scene.triangles[t];
+    for (const Triangle& tri : visible_triangles(scene, capture))
         mesh.triangles.push_back({vertex(tri.a), vertex(tri.b), vertex(tri.c)});
-    }
     return mesh;
 }
 
@@ -228,13 +285,18 @@ void write_scan(const Scene& scene, CaptureResult& capture, const OutputOptions&
                 SimulateResult& result) {
     FileTransform tf(out);
     const std::string& f = out.format;
-    if (mesh_format(f)) {
-        TriangleMesh mesh = f == "obj-mesh" ? seen_triangles(scene, capture, tf)
-                                            : coarse_mesh(capture, tf, out.voxel_m);
+    if (is_mesh_format(f)) {
+        TriangleMesh mesh = f.rfind("coarse-mesh", 0) == 0 ? coarse_mesh(capture, tf, out.voxel_m)
+                                                           : seen_triangles(scene, capture, tf);
         if (f == "coarse-mesh") {
             io::write_ply_mesh(result.cloud_path, mesh);
-        } else {
+        } else if (f == "obj-mesh" || f == "coarse-mesh-obj") {
             io::write_obj(result.cloud_path, mesh);
+        } else {
+            // The up axis is recorded where the format has a place for it (FBX, COLLADA); the
+            // others (STL, 3DS, PLY) record none.
+            const std::string up = out.up == "+y" ? "+y" : "+z";
+            io::write_mesh(result.cloud_path, mesh, f, {up, tf.scale});
         }
         result.triangles = mesh.triangles.size();
         result.points = mesh.vertices.size();
@@ -284,6 +346,11 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
     options_in.validate();
     SimulateOptions options = options_in;
     OutputOptions& out = options.output;
+    // glTF and COLLADA are written y up, their convention, whatever --up says.
+    if (effective_up(out) != out.up) {
+        log::info(log::str("simulate: ", out.format, " is written y up (its convention)"));
+        out.up = effective_up(out);
+    }
     if (!out.up_spin_deg && !is_axis_name(out.up))
         out.up_spin_deg = default_up_spin_deg(options.capture.seed);
     options.capture.record_origins = out.format.rfind("coarse-mesh", 0) == 0;
