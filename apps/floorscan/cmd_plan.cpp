@@ -83,6 +83,13 @@ void define_plan(CLI::App& sub, Action& run) {
             ->capture_default_str(),
         [](const P& a, P& b) { b.display_units = a.display_units; });
     given.emplace_back(
+        sub.add_option("--orientation", o.orientation,
+                       "Drawings turned square to the walls (building) or in the scan's frame "
+                       "(scan)")
+            ->check(CLI::IsMember({"building", "scan"}))
+            ->capture_default_str(),
+        [](const P& a, P& b) { b.orientation = a.orientation; });
+    given.emplace_back(
         sub.add_flag("--debug", o.debug, "Write intermediate clouds and images to OUTDIR/debug"),
         [](const P& a, P& b) { b.debug = a.debug; });
     given.emplace_back(sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf and plan.dxf"),

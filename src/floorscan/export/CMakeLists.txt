@@ -1,1 +1,1 @@
-floorscan_stage(export DEPS core model TEST_LIBS ZLIB::ZLIB)
+floorscan_stage(export DEPS core model render TEST_LIBS ZLIB::ZLIB)

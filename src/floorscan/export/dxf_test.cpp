@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "floorscan/core/error.h"
+#include "floorscan/model/drawing_frame.h"
 #include "support/sample_plans.h"
 #include "support/test_support.h"
 
@@ -255,48 +256,51 @@ TEST(Dxf, RectangularRoom) {
     EXPECT_EQ(count(labels, "h 2.60 m"), 1u);
     EXPECT_EQ(count(labels, "Ground floor"), 1u);
 
-    // Each wall's length plus the overall width and depth.
-    auto values = dxf.texts("DIMENSIONS");
-    EXPECT_EQ(values.size(), 6u);
-    EXPECT_EQ(count(values, "4.20"), 3u);
-    EXPECT_EQ(count(values, "3.40"), 3u);
+    // The drawing's dimensions as DIMENSION entities on their layer, each with its block: the
+    // overall 4.40 × 3.60 once each and the two chains past the door and the window.
+    auto dims = dxf.of("DIMENSION", "DIMENSIONS");
+    std::vector<std::string> values;
+    for (const auto* d : dims) values.push_back(d->get(1));
+    std::sort(values.begin(), values.end());
+    EXPECT_EQ(values, (std::vector<std::string>{"0.65", "0.90", "1.10", "1.40", "1.90", "2.85",
+                                                "3.60", "4.40"}));
+    for (const auto* d : dims) {
+        // Aligned, text where the drawing put it; the measured points 13/14 as far apart as the
+        // value says, the line (10) parallel to them.
+        EXPECT_EQ(d->get(70), "129");
+        Vec2 a = d->point(13), b = d->point(14);
+        EXPECT_NEAR((b - a).norm(), std::stod(d->get(1)), 0.005);
+        EXPECT_NEAR(std::abs((d->point(10) - b).dot((b - a).normalized())), 0, 1e-6);
+        EXPECT_EQ(d->get(3), "STANDARD");
+        bool block = false;
+        for (const auto& r : dxf.sections.at("BLOCKS")) block = block || r.get(2) == d->get(2);
+        EXPECT_TRUE(block) << "no block " << d->get(2);
+    }
+    EXPECT_EQ(dxf.header("$DIMTIH", 70), "0");
+    EXPECT_GT(std::stod(dxf.header("$DIMTSZ", 40)), 0);
 }
 
-TEST(Dxf, DimensionLinesHaveTheWallLengths) {
+// plan.dxf is the drawing of plan.pdf: the level turned square to the page, in metres.
+TEST(Dxf, TurnedLikeTheDrawing) {
     auto plan = test_plans::apartment(30);
-    Dxf dxf = write_and_parse(plan, "dims");
+    model::set_drawing_rotations(plan, "building");
+    Dxf dxf = write_and_parse(plan, "turned");
     expect_structure(dxf);
-    auto values = dxf.texts("DIMENSIONS");
-    auto lines = dxf.of("LINE", "DIMENSIONS");
-    for (const auto& wall : plan.levels[0].walls) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.2f", wall.length_m());
-        EXPECT_GE(count(values, buf), 1u) << wall.id;
-        // A dimension line parallel to the wall, as long as the wall plus its two overshoots.
-        Vec2 u = (wall.end - wall.start).normalized();
-        bool found = false;
-        for (const auto* line : lines) {
-            Vec2 d = line->point(11) - line->point(10);
-            if (std::abs(d.normalized().dot(u)) > 1 - 1e-9 &&
-                std::abs(d.norm() - wall.length_m() - 0.16) < 1e-6) {
-                found = true;
+    for (const auto& w : dxf.polylines_on("WALLS")) {
+        for (std::size_t i = 0; i < w.vertices.size(); ++i) {
+            Vec2 e = w.vertices[(i + 1) % w.vertices.size()] - w.vertices[i];
+            if (e.norm() > 0.5) {
+                EXPECT_LT(std::min(std::abs(e.x()), std::abs(e.y())), 1e-5);
             }
         }
-        EXPECT_TRUE(found) << wall.id;
     }
-    // Values keep clear of the room labels (the apartment's interior walls run past them).
-    for (const auto* value : dxf.of("TEXT", "DIMENSIONS")) {
-        for (const auto* label : dxf.of("TEXT", "TEXT")) {
-            // Label lines are horizontal; about 0.6 of the height per character.
-            Vec2 d = (value->point(11) - label->point(11)).cwiseAbs();
-            double half_width = 0.3 * label->num(40) * label->get(1).size();
-            double half_height = 0.5 * (label->num(40) + value->num(40));
-            EXPECT_TRUE(d.x() > half_width || d.y() > half_height)
-                << value->get(1) << " on " << label->get(1);
-        }
-    }
+    double rooms = 0;
+    for (const auto& r : dxf.polylines_on("ROOMS")) rooms += area(r.vertices);
+    double expected = 0;
+    for (const auto& r : plan.levels[0].rooms) expected += r.area_m2;
+    EXPECT_NEAR(rooms, expected, 1e-4);
     // Text reads left to right or bottom to top.
-    for (const auto* text : dxf.of("TEXT", "DIMENSIONS")) {
+    for (const auto* text : dxf.of("TEXT", "TEXT")) {
         double angle = text->get(50).empty() ? 0 : text->num(50);
         EXPECT_GT(angle, -90 - 1e-9);
         EXPECT_LE(angle, 90 + 1e-9);
@@ -371,7 +375,10 @@ TEST(Dxf, CentimetreTexts) {
     DxfOptions options;
     options.units = "cm";
     Dxf dxf = write_and_parse(test_plans::rectangular_room(), "cm", options);
-    EXPECT_EQ(count(dxf.texts("DIMENSIONS"), "420"), 3u);
+    std::vector<std::string> values;
+    for (const auto* d : dxf.of("DIMENSION", "DIMENSIONS")) values.push_back(d->get(1));
+    EXPECT_EQ(count(values, "440"), 1u);
+    EXPECT_EQ(count(values, "360"), 1u);
     EXPECT_EQ(count(dxf.texts("TEXT"), "320 \\U+00D7 400 cm"), 1u);
     // Geometry stays in metres.
     EXPECT_NEAR(area(dxf.polylines_on("ROOMS")[0].vertices), 12.8, 1e-9);
@@ -421,7 +428,7 @@ TEST(Dxf, BadOptions) {
     options.units = "in";
     EXPECT_THROW(options.validate(), UsageError);
     options = {};
-    options.text_height_m = 0;
+    options.default_wall_thickness_m = 0;
     EXPECT_THROW(options.validate(), UsageError);
     options = {};
     options.level = 2;

@@ -207,6 +207,7 @@ json to_json(const FloorPlan& plan) {
         levels.push_back({{"name", level.name},
                           {"floor_z", level.floor_z},
                           {"ceiling_z", level.ceiling_z},
+                          {"drawing_rotation_deg", level.drawing_rotation_deg},
                           {"rooms", rooms},
                           {"walls", walls},
                           {"openings", openings}});
@@ -264,6 +265,9 @@ FloorPlan plan_from_json(const json& j, const std::string& source) {
         level.name = text(lj, "name", "Level " + std::to_string(li));
         level.floor_z = lj.contains("floor_z") ? number(lj, "floor_z", source, where) : 0.0;
         level.ceiling_z = lj.contains("ceiling_z") ? number(lj, "ceiling_z", source, where) : 0.0;
+        if (lj.contains("drawing_rotation_deg")) {
+            level.drawing_rotation_deg = number(lj, "drawing_rotation_deg", source, where);
+        }
         if (lj.contains("rooms")) {
             const json& rooms = lj.at("rooms");
             for (std::size_t ri = 0; ri < rooms.size(); ++ri) {

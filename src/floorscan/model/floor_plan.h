@@ -60,6 +60,10 @@ struct Level {
     std::vector<Room> rooms;
     std::vector<Wall> walls;
     std::vector<Opening> openings;
+    // Drawings of the level are turned by this angle (counter-clockwise, degrees) about the plan
+    // origin, so that its dominant wall direction runs along the page. Coordinates here stay in
+    // the plan frame; only the drawings (and plan.dxf) are in the turned frame.
+    double drawing_rotation_deg = 0;
 };
 
 // point_in_plan = rotation * (scale_to_m * point_in_input) + translation.

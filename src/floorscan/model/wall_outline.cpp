@@ -36,6 +36,48 @@ void extend_to_junctions(std::vector<WallOutline>& walls) {
     }
 }
 
+Vec2 intersect_lines(const Vec2& p, const Vec2& d, const Vec2& q, const Vec2& e) {
+    double det = cross(d, e);
+    double t = cross(q - p, e) / det;
+    return p + t * d;
+}
+
+// The mitre of `w`'s end (start when `at_start`): where exactly one other wall ends at the same
+// point and turns by a clear angle, the faces meet inner with inner and outer with outer.
+std::optional<std::pair<Vec2, Vec2>> mitre(const std::vector<WallOutline>& walls,
+                                           const WallOutline& w, bool at_start) {
+    Vec2 end = at_start ? w.a : w.b;
+    Vec2 into = at_start ? w.u : Vec2(-w.u);
+    const WallOutline* partner = nullptr;
+    Vec2 partner_into = Vec2::Zero();
+    for (const auto& other : walls) {
+        if (&other == &w) continue;
+        double reach = other.thickness / 2 + kWallJunctionToleranceM;
+        if (distance_to_segment(end, other.a, other.b) > reach) continue;
+        bool starts = (other.a - end).norm() <= kWallJunctionToleranceM;
+        bool ends = (other.b - end).norm() <= kWallJunctionToleranceM;
+        if (partner || (!starts && !ends)) return std::nullopt;  // a tee or a crossing
+        partner = &other;
+        partner_into = starts ? other.u : Vec2(-other.u);
+    }
+    if (!partner || std::abs(cross(into, partner_into)) < kStraightOnSine) {
+        return std::nullopt;  // a free end, or nearly straight on (under 15°)
+    }
+    // The inner face of each wall is the one on the side of the other wall.
+    double partner_inner = partner->n.dot(into) > 0 ? 1 : -1;
+    auto corner = [&](double sign) {
+        bool inner = (w.n * sign).dot(partner_into) > 0;
+        double other_sign = inner ? partner_inner : -partner_inner;
+        return intersect_lines(end + w.n * (sign * w.thickness / 2), into,
+                               end + partner->n * (other_sign * partner->thickness / 2),
+                               partner_into);
+    };
+    Vec2 minus = corner(-1), plus = corner(1);
+    double limit = 3 * std::max(w.thickness, partner->thickness);
+    if ((minus - end).norm() > limit || (plus - end).norm() > limit) return std::nullopt;
+    return std::make_pair(minus, plus);
+}
+
 }  // namespace
 
 LevelOutlines wall_outlines(const Level& level, double default_thickness_m) {
@@ -61,6 +103,10 @@ LevelOutlines wall_outlines(const Level& level, double default_thickness_m) {
         out.walls.push_back(w);
     }
     extend_to_junctions(out.walls);
+    for (auto& w : out.walls) {
+        w.mitre_a = mitre(out.walls, w, true);
+        w.mitre_b = mitre(out.walls, w, false);
+    }
 
     for (std::size_t k = 0; k < level.openings.size(); ++k) {
         const Opening& opening = level.openings[k];
@@ -95,6 +141,28 @@ LevelOutlines wall_outlines(const Level& level, double default_thickness_m) {
     }
     for (auto& w : out.walls) std::sort(w.gaps.begin(), w.gaps.end());
     return out;
+}
+
+std::vector<WallPiece> wall_pieces(const LevelOutlines& outlines) {
+    std::vector<WallPiece> pieces;
+    for (std::size_t k = 0; k < outlines.walls.size(); ++k) {
+        const WallOutline& w = outlines.walls[k];
+        auto emit = [&](double s0, double s1) {
+            if (s1 - s0 < 1e-4) return;
+            Vec2 p0 = w.a + w.u * s0, p1 = w.a + w.u * s1, h = w.n * (w.thickness / 2);
+            std::pair<Vec2, Vec2> start{p0 - h, p0 + h}, end{p1 - h, p1 + h};
+            if (w.mitre_a && s0 <= -w.extend_a + 1e-9) start = *w.mitre_a;
+            if (w.mitre_b && s1 >= w.length + w.extend_b - 1e-9) end = *w.mitre_b;
+            pieces.push_back({k, {start.first, end.first, end.second, start.second}, w.assumed});
+        };
+        double cursor = -w.extend_a;
+        for (const auto& gap : w.gaps) {
+            emit(cursor, gap.first);
+            cursor = std::max(cursor, gap.second);
+        }
+        emit(cursor, w.length + w.extend_b);
+    }
+    return pieces;
 }
 
 bool wall_side_faces(const WallOutline& wall, int side,

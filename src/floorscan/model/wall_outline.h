@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -38,6 +39,17 @@ struct WallOutline {
     double extend_a = 0;
     double extend_b = 0;
     std::vector<std::pair<double, double>> gaps;  // openings, m along u from a, sorted
+    // Where exactly two walls end at one point and turn by a clear angle, the outlines meet on
+    // the mitre line instead: the corners of this end on the -n and the +n face.
+    std::optional<std::pair<Vec2, Vec2>> mitre_a, mitre_b;
+};
+
+// One solid piece of a wall between openings, as drawn: a convex quadrilateral in the level's
+// frame, corners start -n, end -n, end +n, start +n.
+struct WallPiece {
+    std::size_t outline = 0;  // index into LevelOutlines::walls
+    std::vector<Vec2> polygon;
+    bool assumed = false;
 };
 
 struct OpeningOnWall {
@@ -58,6 +70,10 @@ struct LevelOutlines {
 // Outlines of a level's walls with their junction extensions, and each opening on its wall (by
 // the opening's wall id, else the nearest wall within 0.5 m), clamped to the wall's length.
 LevelOutlines wall_outlines(const Level& level, double default_thickness_m);
+
+// The solid pieces of every wall between its openings, mitred at L corners and lengthened at
+// tees, so that outlines meet without overlapping (the drawings and plan.dxf share them).
+std::vector<WallPiece> wall_pieces(const LevelOutlines& outlines);
 
 // Whether the wall's left (side = +1) or right (-1) side faces `inside` along most of its length,
 // probed 0.25 m beyond its face at five points: one probe hitting a cross wall in the middle

@@ -91,5 +91,32 @@ TEST(WallOutlines, SideFacingNeedsMostProbes) {
     EXPECT_FALSE(wall_side_faces(w1, 1, middle));
 }
 
+// Pieces: gaps at openings, mitres at the L corner, flush ends at the tee; the pieces of an L
+// corner meet on the mitre line and do not overlap.
+TEST(WallPieces, MitredAtCornersSplitAtOpenings) {
+    Level level;
+    level.walls = {wall("w1", {0, 0}, {4, 0}), wall("w2", {4, 0}, {4, 3}),
+                   wall("w3", {2, 0}, {2, 2}, 0.1)};
+    level.openings = {door("w1", {1, 0}, 0.8)};
+    auto outlines = wall_outlines(level, 0.12);
+    ASSERT_TRUE(outlines.walls[0].mitre_b.has_value());
+    EXPECT_FALSE(outlines.walls[0].mitre_a.has_value());  // a free end
+    EXPECT_FALSE(outlines.walls[2].mitre_a.has_value());  // a tee
+    auto pieces = wall_pieces(outlines);
+    ASSERT_EQ(pieces.size(), 4u);  // w1 in two, w2, w3
+    EXPECT_EQ(pieces[0].outline, 0u);
+    EXPECT_NEAR(pieces[0].polygon[1].x(), 0.6, 1e-12);  // up to the door's jamb
+    EXPECT_NEAR(pieces[1].polygon[0].x(), 1.4, 1e-12);
+    // w1's outer (-n) face ends at the corner's outer point, its inner face at the inner one.
+    EXPECT_NEAR(pieces[1].polygon[1].x(), 4.1, 1e-12);
+    EXPECT_NEAR(pieces[1].polygon[1].y(), -0.1, 1e-12);
+    EXPECT_NEAR(pieces[1].polygon[2].x(), 3.9, 1e-12);
+    EXPECT_NEAR(pieces[1].polygon[2].y(), 0.1, 1e-12);
+    double area = 0;
+    for (const auto& p : pieces) area += std::abs(polygon_area(p.polygon));
+    // w1 4.0 less the door, w2 3.0 (from the corner), w3 2.0 and on to w1's far face.
+    EXPECT_NEAR(area, 0.2 * (4.0 - 0.8) + 0.2 * 3.0 + 0.1 * 2.1, 1e-9);
+}
+
 }  // namespace
 }  // namespace floorscan::model

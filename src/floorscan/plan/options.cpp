@@ -132,6 +132,7 @@ void fields(V& v, PlanOptions& o) {
     v("rooms", o.rooms);
     v("openings", o.openings);
     v("display_units", o.display_units);
+    v("orientation", o.orientation);
     v("render", o.render);
     v("debug", o.debug);
 }
@@ -209,6 +210,9 @@ void PlanOptions::validate() const {
     openings.validate();
     if (display_units != "m" && display_units != "cm") {
         throw UsageError("plan", "", "", "display units must be m or cm");
+    }
+    if (orientation != "building" && orientation != "scan") {
+        throw UsageError("plan", "", "", "orientation must be building or scan");
     }
 }
 

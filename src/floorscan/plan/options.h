@@ -24,9 +24,10 @@ struct PlanOptions {
     walls::WallOptions walls;
     rooms::RoomOptions rooms;
     rooms::OpeningOptions openings;
-    std::string display_units = "m";  // m|cm, lengths in the drawings
-    bool render = true;               // plan.svg/png/pdf and plan.dxf
-    bool debug = false;               // intermediate clouds and images in OUTDIR/debug
+    std::string display_units = "m";       // m|cm, lengths in the drawings
+    std::string orientation = "building";  // building|scan: drawings square to the walls, or not
+    bool render = true;                    // plan.svg/png/pdf and plan.dxf
+    bool debug = false;                    // intermediate clouds and images in OUTDIR/debug
     void validate() const;
 };
 

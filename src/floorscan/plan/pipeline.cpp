@@ -17,8 +17,11 @@
 #include "floorscan/core/timing.h"
 #include "floorscan/export/dxf.h"
 #include "floorscan/io/writers.h"
+#include "floorscan/model/drawing_frame.h"
 #include "floorscan/plan/debug.h"
+#include "floorscan/render/layout.h"
 #include "floorscan/render/render.h"
+#include "floorscan/render/underlay.h"
 #include "floorscan/rooms/openings.h"
 #include "floorscan/rooms/storey_rooms.h"
 #include "floorscan/walls/storey_walls.h"
@@ -249,13 +252,17 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
                   {"up_evidence", scan.up_evidence}};
 
     run_step(steps, kOutputs, [&] {
+        model::set_drawing_rotations(plan, options.orientation);
         if (options.render) {
             render::RenderOptions render_options;
             render_options.units = options.display_units;
-            render::render_plan(plan, staging, render_options);
+            const render::PlanDrawing drawing = render::lay_out_plan(plan, render_options);
+            const render::ScanUnderlay underlay =
+                render::scan_underlay(cloud, render::storey_heights(plan));
+            render::write_drawings(drawing, plan, staging, render_options, &underlay);
             exporter::DxfOptions dxf_options;
             dxf_options.units = options.display_units;
-            exporter::write_dxf(plan, staging + "/plan.dxf", dxf_options);
+            exporter::write_dxf(drawing, staging + "/plan.dxf", dxf_options);
         }
         write_file_atomic(staging + "/options.json", to_json(options).dump(2) + "\n");
     });

@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <memory>
+
+#include "floorscan/render/underlay.h"
 
 namespace floorscan::render {
 
 namespace {
-
-struct Rgb {
-    double r, g, b;
-};
 
 constexpr Rgb kInk{0.10, 0.10, 0.11};
 constexpr Rgb kWall{0.15, 0.15, 0.16};
@@ -25,100 +22,64 @@ constexpr Rgb kMuted{0.35, 0.35, 0.38};
 constexpr Rgb kRoomFills[] = {{0.91, 0.95, 0.99}, {0.99, 0.95, 0.89}, {0.92, 0.97, 0.92},
                               {0.97, 0.92, 0.97}, {1.00, 0.98, 0.88}, {0.93, 0.94, 0.96}};
 
-void set(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
-
-void path(cairo_t* cr, const Polygon& polygon, bool close) {
-    if (polygon.empty()) return;
-    cairo_move_to(cr, polygon[0].x(), polygon[0].y());
-    for (std::size_t i = 1; i < polygon.size(); ++i)
-        cairo_line_to(cr, polygon[i].x(), polygon[i].y());
-    if (close) cairo_close_path(cr);
+Paint stroke(const Rgb& colour, double width, std::vector<double> dashes = {}) {
+    Paint p;
+    p.stroke = true;
+    p.stroke_colour = colour;
+    p.width = width;
+    p.dashes = std::move(dashes);
+    return p;
 }
 
-void line(cairo_t* cr, const Vec2& a, const Vec2& b, double width) {
-    cairo_set_line_width(cr, width);
-    cairo_move_to(cr, a.x(), a.y());
-    cairo_line_to(cr, b.x(), b.y());
-    cairo_stroke(cr);
+Paint fill(const Rgb& colour) {
+    Paint p;
+    p.fill = true;
+    p.fill_colour = colour;
+    return p;
 }
 
-void text_block(cairo_t* cr, const TextBlock& block, const Vec2& origin, const Rgb& first,
-                const Rgb& rest, std::vector<DrawnText>* texts, bool left_aligned = false) {
-    cairo_save(cr);
-    cairo_translate(cr, block.center.x(), block.center.y());
-    cairo_rotate(cr, block.angle);
-    double y = -block.height / 2;
-    bool is_first = true;
-    for (const auto& line : block.lines) {
-        select_font(cr, line.size_pt, line.bold);
-        cairo_font_extents_t fe;
-        cairo_font_extents(cr, &fe);
-        cairo_text_extents_t te;
-        cairo_text_extents(cr, line.text.c_str(), &te);
-        double x = left_aligned ? -block.width / 2 : -te.x_advance / 2;
-        set(cr, is_first ? first : rest);
-        cairo_move_to(cr, x, y + fe.ascent);
-        cairo_show_text(cr, line.text.c_str());
-        if (texts) {
-            double cx = x + te.x_advance / 2, cy = y + fe.height / 2;
-            double c = std::cos(block.angle), s = std::sin(block.angle);
-            Vec2 center = origin + block.center + Vec2(c * cx - s * cy, s * cx + c * cy);
-            texts->push_back({line.text, center, block.angle, line.size_pt, line.bold});
-        }
-        y += fe.ascent + fe.descent;
-        is_first = false;
+void line(Canvas& c, const Vec2& a, const Vec2& b, const Paint& paint) {
+    c.path({a, b}, false, paint);
+}
+
+const TextMeasure& measure() {
+    static const TextMeasure m = cairo_text_measure();
+    return m;
+}
+
+void text_block(Canvas& c, const TextBlock& block, const Rgb& first, const Rgb& rest,
+                bool left_aligned = false) {
+    Vec2 along(std::cos(block.angle), std::sin(block.angle));
+    for (std::size_t i = 0; i < block.lines.size(); ++i) {
+        const TextLine& l = block.lines[i];
+        Vec2 at = block.line_center(i);
+        if (left_aligned) at -= along * (block.width / 2);
+        c.text(l.text, at, block.angle, l.size_pt, l.bold, i == 0 ? first : rest,
+               left_aligned ? Align::kStart : Align::kCentre);
     }
-    cairo_restore(cr);
 }
 
-void draw_dimension(cairo_t* cr, const DimensionShape& d) {
-    Vec2 along = d.line_to - d.line_from;
-    double length = along.norm();
-    if (!(length > 0)) return;
-    along /= length;
-    Vec2 out = d.line_from - d.from;
-    double reach = out.norm();
-    out = reach > 0 ? Vec2(out / reach) : Vec2(-along.y(), along.x());
-    set(cr, kDimension);
-    line(cr, d.from, d.line_from + out * 3, 0.35);
-    line(cr, d.to, d.line_to + out * 3, 0.35);
-    line(cr, d.line_from - along * 3, d.line_to + along * 3, 0.4);
-    // Architectural ticks: short 45° strokes through the ends of the dimension line.
-    Vec2 tick = (along + out).normalized() * 3;
-    line(cr, d.line_from - tick, d.line_from + tick, 0.9);
-    line(cr, d.line_to - tick, d.line_to + tick, 0.9);
+void draw_dimension(Canvas& c, const DimensionShape& d) {
+    if (!((d.line_to - d.line_from).norm() > 0)) return;
+    for (const auto& e : extension_lines(d)) line(c, e.a, e.b, stroke(kDimension, 0.35));
+    Segment s = dimension_line(d);
+    line(c, s.a, s.b, stroke(kDimension, 0.4));
+    for (const auto& t : tick_marks(d)) line(c, t.a, t.b, stroke(kDimension, 0.9));
+    text_block(c, d.text, kDimension, kDimension);
 }
 
-void draw_scale_bar(cairo_t* cr, const LevelLayout& l, std::vector<DrawnText>* texts) {
-    double ppm = l.points_per_metre;
-    double total = l.scale_bar_metres * ppm;
+void draw_scale_bar(Canvas& c, const LevelLayout& l) {
+    double total = l.scale_bar_metres * l.points_per_metre;
     int n = std::max(1, l.scale_bar_segments);
     double seg = total / n;
     Vec2 o = l.scale_bar_origin;
-    cairo_set_line_width(cr, 0.5);
     for (int i = 0; i < n; ++i) {
-        cairo_rectangle(cr, o.x() + i * seg, o.y(), seg, 4);
-        if (i % 2 == 0) {
-            set(cr, kInk);
-            cairo_fill_preserve(cr);
-        }
-        set(cr, kInk);
-        cairo_stroke(cr);
+        Paint p = stroke(kInk, 0.5);
+        p.fill = i % 2 == 0;
+        p.fill_colour = kInk;
+        double x = o.x() + i * seg;
+        c.path({{x, o.y()}, {x + seg, o.y()}, {x + seg, o.y() + 4}, {x, o.y() + 4}}, true, p);
     }
-    auto label = [&](const std::string& text, const Vec2& center) {
-        TextBlock block;
-        block.lines = {{text, l.text_pt, false}};
-        select_font(cr, l.text_pt, false);
-        cairo_text_extents_t te;
-        cairo_text_extents(cr, text.c_str(), &te);
-        cairo_font_extents_t fe;
-        cairo_font_extents(cr, &fe);
-        block.width = te.x_advance;
-        block.height = fe.ascent + fe.descent;
-        block.center = center + Vec2(0, block.height / 2);
-        text_block(cr, block, Vec2::Zero(), kInk, kInk, texts);
-        return block.width;
-    };
     // Numbers under the ticks, every tick when they fit, and the unit once after the bar.
     auto number = [&](int i) {
         double metres = l.scale_bar_metres * i / n;
@@ -126,154 +87,182 @@ void draw_scale_bar(cairo_t* cr, const LevelLayout& l, std::vector<DrawnText>* t
         std::snprintf(buf, sizeof buf, "%g", l.units == "cm" ? metres * 100 : metres);
         return std::string(buf);
     };
-    select_font(cr, l.text_pt, false);
-    cairo_text_extents_t widest;
-    cairo_text_extents(cr, number(n).c_str(), &widest);
-    bool every = seg >= widest.x_advance + 6;
+    TextSize widest = measure()({number(n), l.text_pt});
+    bool every = seg >= widest.width + 6;
+    const double y = o.y() + 6 + widest.height / 2;
     for (int i = 0; i <= n; ++i) {
-        if (i == 0 || i == n || every) label(number(i), Vec2(o.x() + i * seg, o.y() + 6));
+        if (i == 0 || i == n || every) {
+            c.text(number(i), Vec2(o.x() + i * seg, y), 0, l.text_pt, false, kInk, Align::kCentre);
+        }
     }
-    std::string unit = l.units == "cm" ? "cm" : "m";
-    select_font(cr, l.text_pt, false);
-    cairo_text_extents_t te;
-    cairo_text_extents(cr, unit.c_str(), &te);
-    label(unit, Vec2(o.x() + total + widest.x_advance / 2 + 4 + te.x_advance / 2, o.y() + 6));
+    c.text(l.units == "cm" ? "cm" : "m", Vec2(o.x() + total + widest.width / 2 + 4, y), 0,
+           l.text_pt, false, kInk, Align::kStart);
 }
 
-void draw_title_block(cairo_t* cr, const LevelLayout& l, std::vector<DrawnText>* texts) {
+void draw_title_block(Canvas& c, const LevelLayout& l) {
     TextBlock block;
     block.lines = l.title_lines;
     block.width = l.title_block_width - 16;
-    for (const auto& tl : l.title_lines) {
-        select_font(cr, tl.size_pt, tl.bold);
-        cairo_font_extents_t fe;
-        cairo_font_extents(cr, &fe);
-        block.height += fe.ascent + fe.descent;
-    }
+    for (const auto& tl : l.title_lines) block.height += tl.height;
     Vec2 o = l.title_block_origin;
     double h = block.height + 12;
-    set(cr, kInk);
-    cairo_set_line_width(cr, 0.8);
-    cairo_rectangle(cr, o.x(), o.y(), l.title_block_width, h);
-    cairo_stroke(cr);
-    block.center = o + Vec2(l.title_block_width / 2, h / 2);
-    text_block(cr, block, Vec2::Zero(), kInk, kMuted, texts, true);
+    double w = l.title_block_width;
+    c.path({o, o + Vec2(w, 0), o + Vec2(w, h), o + Vec2(0, h)}, true, stroke(kInk, 0.8));
+    block.center = o + Vec2(w / 2, h / 2);
+    text_block(c, block, kInk, kMuted, true);
+}
+
+// The observed-fraction colours, under the scale bar.
+void draw_legend(Canvas& c, const LevelLayout& l) {
+    Vec2 o = l.scale_bar_origin + Vec2(0, 28);
+    double room = std::max(60.0, l.title_block_origin.x() - o.x() - 12);
+    double width = std::min(120.0, room);
+    const int steps = 10;
+    for (int i = 0; i < steps; ++i) {
+        double x = o.x() + width * i / steps;
+        c.path({{x, o.y()},
+                {x + width / steps, o.y()},
+                {x + width / steps, o.y() + 5},
+                {x, o.y() + 5}},
+               true, fill(observed_colour((i + 0.5) / steps)));
+    }
+    double size = l.text_pt;
+    TextSize h = measure()({"0 %", size});
+    c.text("Walls: share seen in the scan", Vec2(o.x(), o.y() - 2 - h.height / 2), 0, size, false,
+           kInk, Align::kStart);
+    c.text("0 %", Vec2(o.x(), o.y() + 7 + h.height / 2), 0, size, false, kInk, Align::kStart);
+    TextSize w = measure()({"100 %", size});
+    c.text("100 %", Vec2(o.x() + width - w.width, o.y() + 7 + h.height / 2), 0, size, false, kInk,
+           Align::kStart);
+}
+
+void draw_rooms(Canvas& c, const LevelLayout& l, bool fills) {
+    for (std::size_t i = 0; i < l.rooms.size(); ++i) {
+        const auto& room = l.rooms[i];
+        Paint p = stroke(kRoomEdge, 0.3);
+        p.fill = fills;
+        p.fill_colour = kRoomFills[room.colour % (sizeof kRoomFills / sizeof kRoomFills[0])];
+        c.begin_group("", "", false, {{"class", "room"}, {"data-room", std::to_string(room.room)}});
+        c.path(room.polygon, true, p);
+        c.end_group();
+    }
+}
+
+void draw_walls(Canvas& c, const LevelLayout& l, bool observed) {
+    for (const auto& wall : l.walls) {
+        c.begin_group("", "", false, {{"class", "wall"}, {"data-wall", std::to_string(wall.wall)}});
+        Rgb colour = observed ? observed_colour(wall.observed_fraction)
+                              : (wall.assumed_thickness ? kAssumedWall : kWall);
+        // A hairline of the fill's colour closes the seam where mitred pieces meet.
+        Paint p = stroke(colour, 0.3);
+        p.fill = true;
+        p.fill_colour = colour;
+        c.path(wall.outline, true, p);
+        c.end_group();
+    }
+    // Outlines after all fills, so a dashed edge is not hidden under its neighbour.
+    for (const auto& wall : l.walls) {
+        if (wall.assumed_thickness && !observed) {
+            c.path(wall.outline, true, stroke(kAssumedEdge, 0.4, {2.5, 1.5}));
+        }
+    }
+}
+
+void draw_openings(Canvas& c, const LevelLayout& l) {
+    for (const auto& o : l.openings) {
+        line(c, o.jamb_a_in, o.jamb_a_out, stroke(kInk, 0.5));
+        line(c, o.jamb_b_in, o.jamb_b_out, stroke(kInk, 0.5));
+        switch (o.type) {
+            case model::OpeningType::kWindow:
+                line(c, o.jamb_a_in, o.jamb_b_in, stroke(kInk, 0.45));
+                line(c, o.jamb_a_out, o.jamb_b_out, stroke(kInk, 0.45));
+                line(c, 0.5 * (o.jamb_a_in + o.jamb_a_out), 0.5 * (o.jamb_b_in + o.jamb_b_out),
+                     stroke(kGlass, 0.9));
+                break;
+            case model::OpeningType::kDoor:
+                line(c, o.hinge, o.leaf_end, stroke(kInk, 1.3));
+                c.path(o.swing_arc, false, stroke(kMuted, 0.4));
+                break;
+            case model::OpeningType::kOpening:
+                line(c, o.jamb_a_in, o.jamb_b_in, stroke(kMuted, 0.4, {3, 2}));
+                line(c, o.jamb_a_out, o.jamb_b_out, stroke(kMuted, 0.4, {3, 2}));
+                break;
+        }
+    }
+}
+
+// The density raster's cells mapped onto the level's page.
+void draw_underlay(Canvas& c, const LevelLayout& l, const DensityRaster& raster) {
+    Vec2 origin = l.plan_to_page(raster.origin);
+    Vec2 columns = l.plan_to_page(raster.origin + Vec2(raster.cell_m, 0)) - origin;
+    Vec2 rows = l.plan_to_page(raster.origin + Vec2(0, raster.cell_m)) - origin;
+    c.density(raster, origin, columns, rows);
 }
 
 }  // namespace
 
-TextMeasure cairo_text_measure() {
-    // One scratch context serves every measurement; the metrics are unhinted, so they do not
-    // depend on the surface a text is later drawn on.
-    std::shared_ptr<cairo_surface_t> surface(cairo_image_surface_create(CAIRO_FORMAT_A8, 4, 4),
-                                             cairo_surface_destroy);
-    std::shared_ptr<cairo_t> cr(cairo_create(surface.get()), cairo_destroy);
-    return [surface, cr](const TextLine& line) {
-        select_font(cr.get(), line.size_pt, line.bold);
-        cairo_font_extents_t fe;
-        cairo_font_extents(cr.get(), &fe);
-        cairo_text_extents_t te;
-        cairo_text_extents(cr.get(), line.text.c_str(), &te);
-        return TextSize{te.x_advance, fe.ascent + fe.descent};
+DrawLayers plan_layers() { return {}; }
+
+DrawLayers plan_over_scan_layers() {
+    DrawLayers layers;
+    layers.room_fills = false;
+    layers.underlay = true;
+    layers.observed = true;
+    layers.dimensions = false;
+    return layers;
+}
+
+DrawLayers svg_layers() {
+    DrawLayers layers;
+    layers.all_layers = true;
+    return layers;
+}
+
+Rgb observed_colour(double fraction) {
+    double f = std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 0.0;
+    const Rgb lo{0.80, 0.16, 0.12}, mid{0.93, 0.60, 0.10}, hi{0.13, 0.55, 0.28};
+    auto mix = [](const Rgb& a, const Rgb& b, double t) {
+        return Rgb{a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
     };
+    return f < 0.5 ? mix(lo, mid, f / 0.5) : mix(mid, hi, (f - 0.5) / 0.5);
 }
 
-void select_font(cairo_t* cr, double size_pt, bool bold) {
-    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
-                           bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr, size_pt);
-    std::unique_ptr<cairo_font_options_t, decltype(&cairo_font_options_destroy)> fo(
-        cairo_font_options_create(), cairo_font_options_destroy);
-    cairo_font_options_set_hint_metrics(fo.get(), CAIRO_HINT_METRICS_OFF);
-    cairo_font_options_set_hint_style(fo.get(), CAIRO_HINT_STYLE_NONE);
-    cairo_set_font_options(cr, fo.get());
-}
+void draw_level(Canvas& c, const LevelLayout& l, const Vec2& origin, const DrawLayers& layers,
+                const DensityRaster* density) {
+    const bool all = layers.all_layers;
+    c.push_offset(origin);
+    c.begin_group("", "Page", false, {{"class", "page"}});
+    text_block(c, l.heading, kInk, kInk);
+    draw_title_block(c, l);
+    draw_scale_bar(c, l);
+    if (layers.observed && !all) draw_legend(c, l);
+    c.end_group();
 
-void draw_level(cairo_t* cr, const LevelLayout& l, const Vec2& origin,
-                std::vector<DrawnText>* texts) {
-    cairo_save(cr);
-    cairo_translate(cr, origin.x(), origin.y());
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-
-    text_block(cr, l.heading, origin, kInk, kInk, texts);
-    draw_title_block(cr, l, texts);
-    draw_scale_bar(cr, l, texts);
-
-    cairo_save(cr);
-    cairo_translate(cr, l.offset.x(), l.offset.y());
-    Vec2 drawing_origin = origin + l.offset;
-
-    for (const auto& room : l.rooms) {
-        const Rgb& fill = kRoomFills[room.colour % (sizeof kRoomFills / sizeof kRoomFills[0])];
-        path(cr, room.polygon, true);
-        set(cr, fill);
-        cairo_fill_preserve(cr);
-        set(cr, kRoomEdge);
-        cairo_set_line_width(cr, 0.3);
-        cairo_stroke(cr);
-    }
-
-    for (const auto& wall : l.walls) {
-        path(cr, wall.outline, true);
-        set(cr, wall.assumed_thickness ? kAssumedWall : kWall);
-        cairo_fill(cr);
-    }
-    // Outlines after all fills, so a dashed edge is not hidden under its neighbour.
-    const double dashes[] = {2.5, 1.5};
-    for (const auto& wall : l.walls) {
-        if (!wall.assumed_thickness) continue;
-        path(cr, wall.outline, true);
-        set(cr, kAssumedEdge);
-        cairo_set_line_width(cr, 0.4);
-        cairo_set_dash(cr, dashes, 2, 0);
-        cairo_stroke(cr);
-        cairo_set_dash(cr, nullptr, 0, 0);
-    }
-
-    for (const auto& o : l.openings) {
-        set(cr, kInk);
-        line(cr, o.jamb_a_in, o.jamb_a_out, 0.5);
-        line(cr, o.jamb_b_in, o.jamb_b_out, 0.5);
-        switch (o.type) {
-            case model::OpeningType::kWindow: {
-                line(cr, o.jamb_a_in, o.jamb_b_in, 0.45);
-                line(cr, o.jamb_a_out, o.jamb_b_out, 0.45);
-                set(cr, kGlass);
-                line(cr, 0.5 * (o.jamb_a_in + o.jamb_a_out), 0.5 * (o.jamb_b_in + o.jamb_b_out),
-                     0.9);
-                break;
-            }
-            case model::OpeningType::kDoor: {
-                line(cr, o.hinge, o.leaf_end, 1.3);
-                set(cr, kMuted);
-                cairo_set_line_width(cr, 0.4);
-                path(cr, o.swing_arc, false);
-                cairo_stroke(cr);
-                break;
-            }
-            case model::OpeningType::kOpening: {
-                const double lintel[] = {3, 2};
-                set(cr, kMuted);
-                cairo_set_dash(cr, lintel, 2, 0);
-                line(cr, o.jamb_a_in, o.jamb_b_in, 0.4);
-                line(cr, o.jamb_a_out, o.jamb_b_out, 0.4);
-                cairo_set_dash(cr, nullptr, 0, 0);
-                break;
-            }
-        }
-    }
-
-    for (const auto& d : l.dimensions) {
-        draw_dimension(cr, d);
-        text_block(cr, d.text, drawing_origin, kDimension, kDimension, texts);
-    }
-    for (const auto& label : l.room_labels) {
-        text_block(cr, label, drawing_origin, kInk, kMuted, texts);
-    }
-    if (!l.note.lines.empty()) text_block(cr, l.note, drawing_origin, kMuted, kMuted, texts);
-    cairo_restore(cr);
-    cairo_restore(cr);
+    c.push_offset(l.offset);
+    auto layer = [&](const char* id, const char* label, bool shown, auto&& body) {
+        if (!shown && !all) return;
+        c.begin_group("", label, !shown,
+                      {{"class", std::string("layer ") + id}, {"data-layer", id}});
+        body();
+        c.end_group();
+    };
+    bool has_density = density && !density->empty();
+    layer("underlay", "Scan underlay", layers.underlay && has_density, [&] {
+        if (has_density) draw_underlay(c, l, *density);
+    });
+    layer("rooms", "Rooms", true, [&] { draw_rooms(c, l, layers.room_fills); });
+    layer("walls", "Walls", !layers.observed, [&] { draw_walls(c, l, false); });
+    layer("observed", "Walls by share seen", layers.observed, [&] { draw_walls(c, l, true); });
+    layer("openings", "Doors and windows", true, [&] { draw_openings(c, l); });
+    layer("dimensions", "Dimensions", layers.dimensions, [&] {
+        for (const auto& d : l.dimensions) draw_dimension(c, d);
+    });
+    layer("labels", "Room labels", layers.labels, [&] {
+        for (const auto& label : l.room_labels) text_block(c, label, kInk, kMuted);
+        if (!l.note.lines.empty()) text_block(c, l.note, kMuted, kMuted);
+    });
+    c.pop_offset();
+    c.pop_offset();
 }
 
 }  // namespace floorscan::render

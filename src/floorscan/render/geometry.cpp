@@ -37,6 +37,23 @@ bool separated_by_edges_of(const Polygon& a, const Polygon& b) {
     return false;
 }
 
+// The smallest overlap of the projections of a and b on the edge normals of `edges`.
+double min_overlap_on_edges_of(const Polygon& edges, const Polygon& a, const Polygon& b) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0, n = edges.size(); i < n; ++i) {
+        Vec2 edge = edges[(i + 1) % n] - edges[i];
+        Vec2 axis(-edge.y(), edge.x());
+        double len = axis.norm();
+        if (len == 0) continue;
+        axis /= len;
+        double a_lo, a_hi, b_lo, b_hi;
+        project(a, axis, a_lo, a_hi);
+        project(b, axis, b_lo, b_hi);
+        best = std::min(best, std::min(a_hi, b_hi) - std::max(a_lo, b_lo));
+    }
+    return best;
+}
+
 }  // namespace
 
 Box bounds(const Polygon& polygon) {
@@ -62,6 +79,12 @@ bool convex_overlap(const Polygon& a, const Polygon& b) {
     if (a.size() < 2 || b.size() < 2) return false;
     if (!bounds(a).overlaps(bounds(b))) return false;
     return !separated_by_edges_of(a, b) && !separated_by_edges_of(b, a);
+}
+
+double convex_overlap_depth(const Polygon& a, const Polygon& b) {
+    if (a.size() < 2 || b.size() < 2) return 0;
+    if (!bounds(a).overlaps(bounds(b))) return 0;
+    return std::min(min_overlap_on_edges_of(a, a, b), min_overlap_on_edges_of(b, a, b));
 }
 
 double distance_to_boundary(const Vec2& p, const Polygon& polygon) {

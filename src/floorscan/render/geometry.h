@@ -35,6 +35,9 @@ Polygon segment_rect(const Vec2& a, const Vec2& b, double half_width);
 
 // Separating-axis test of two convex polygons; touching edges do not count as overlap.
 bool convex_overlap(const Polygon& a, const Polygon& b);
+// How deep two convex polygons overlap: the smallest overlap of their projections over the
+// edge normals of both (<= 0 when they are apart or only touch).
+double convex_overlap_depth(const Polygon& a, const Polygon& b);
 using model::distance_to_segment;
 using model::point_in_polygon;
 double distance_to_boundary(const Vec2& p, const Polygon& polygon);

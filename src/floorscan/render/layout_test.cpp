@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
+#include "floorscan/model/drawing_frame.h"
+#include "floorscan/render/drawing_check.h"
 #include "support/sample_plans.h"
 
 namespace floorscan::render {
@@ -25,43 +29,53 @@ std::string joined(const TextBlock& block) {
     return out;
 }
 
-// Labels (room labels and dimension values) are disjoint from each other and from the walls.
-void expect_no_collisions(const LevelLayout& l) {
-    std::vector<Polygon> labels;
-    for (const auto& label : l.room_labels) labels.push_back(label.box());
-    for (const auto& d : l.dimensions) labels.push_back(d.text.box());
-    for (std::size_t i = 0; i < labels.size(); ++i) {
-        for (std::size_t j = i + 1; j < labels.size(); ++j) {
-            EXPECT_FALSE(convex_overlap(labels[i], labels[j])) << "labels " << i << " and " << j;
-        }
-        for (std::size_t w = 0; w < l.walls.size(); ++w) {
-            EXPECT_FALSE(convex_overlap(labels[i], l.walls[w].outline))
-                << "label " << i << " on wall piece " << w;
+// The drawing check finds nothing, and no two dimensions measure the same span.
+void expect_clean(const LevelLayout& l) {
+    DrawingCheck check = check_drawing(l);
+    EXPECT_EQ(check.count(), 0u);
+    for (const auto& c : check.collisions) ADD_FAILURE() << c;
+    for (std::size_t i = 0; i < l.dimensions.size(); ++i) {
+        for (std::size_t j = i + 1; j < l.dimensions.size(); ++j) {
+            const auto &a = l.dimensions[i], &b = l.dimensions[j];
+            Vec2 ua = (a.line_to - a.line_from).normalized();
+            Vec2 ub = (b.line_to - b.line_from).normalized();
+            if (std::abs(ua.dot(ub)) < 0.99) continue;
+            // Ends compared along the shared direction, in metres.
+            auto ends = [&](const DimensionShape& d) {
+                double s0 = d.measured_from.dot(ua) / l.points_per_metre;
+                double s1 = d.measured_to.dot(ua) / l.points_per_metre;
+                return std::make_pair(std::min(s0, s1), std::max(s0, s1));
+            };
+            auto [a0, a1] = ends(a);
+            auto [b0, b1] = ends(b);
+            EXPECT_FALSE(std::abs(a0 - b0) <= 0.05 && std::abs(a1 - b1) <= 0.05)
+                << "two dimensions of " << a.text.lines[0].text << " and " << b.text.lines[0].text;
         }
     }
 }
 
-// Each wall's length is shown once, to the displayed precision.
-void expect_wall_dimensions(const model::Level& level, const LevelLayout& l,
-                            const std::string& units = "m") {
-    std::vector<bool> used(l.dimensions.size(), false);
-    for (const auto& wall : level.walls) {
-        bool found = false;
-        for (std::size_t i = 0; i < l.dimensions.size() && !found; ++i) {
-            const auto& d = l.dimensions[i];
-            if (used[i] || d.overall || std::abs(d.value_m - wall.length_m()) > 1e-9) continue;
-            ASSERT_EQ(d.text.lines.size(), 1u);
-            EXPECT_EQ(d.text.lines[0].text, format_length(wall.length_m(), units));
-            // The drawn dimension line has the wall's length at the drawing scale.
-            EXPECT_NEAR((d.line_to - d.line_from).norm(), wall.length_m() * l.points_per_metre,
-                        1e-6);
-            used[i] = found = true;
-        }
-        EXPECT_TRUE(found) << "no dimension for wall " << wall.id;
+std::vector<const DimensionShape*> of_kind(const LevelLayout& l, DimensionKind kind) {
+    std::vector<const DimensionShape*> out;
+    for (const auto& d : l.dimensions) {
+        if (d.kind == kind) out.push_back(&d);
+    }
+    return out;
+}
+
+// Chains run along the side they measure; their spans add up to the side's overall extent.
+void expect_chains_add_up(const LevelLayout& l) {
+    std::map<int, double> sums;
+    for (const auto* d : of_kind(l, DimensionKind::kChain)) sums[d->chain] += d->value_m;
+    std::vector<double> overall;
+    for (const auto* d : of_kind(l, DimensionKind::kOverall)) overall.push_back(d->value_m);
+    for (const auto& [chain, sum] : sums) {
+        bool matches = false;
+        for (double o : overall) matches = matches || std::abs(o - sum) < 1e-6;
+        EXPECT_TRUE(matches) << "chain " << chain << " adds up to " << sum;
     }
 }
 
-TEST(Layout, RectangularRoom) {
+TEST(Layout, RectangularRoomIsDimensionedAsDrafted) {
     auto plan = test_plans::rectangular_room();
     LevelLayout l = layout(plan);
     EXPECT_TRUE(l.dropped.empty());
@@ -77,19 +91,42 @@ TEST(Layout, RectangularRoom) {
     EXPECT_LT(l.openings[0].leaf_end.y(), l.openings[0].hinge.y());
     ASSERT_EQ(l.room_labels.size(), 1u);
     EXPECT_EQ(joined(l.room_labels[0]), "Living room|12.80 m\u00b2|3.20 \u00d7 4.00 m|h 2.60 m|");
-    EXPECT_TRUE(convex_inside(l.room_labels[0].box(), l.rooms[0].polygon));
-    // Near the middle of the room, not wherever the clearance first peaks.
     Box room = bounds(l.rooms[0].polygon);
     Vec2 middle = 0.5 * (room.min + room.max);
     EXPECT_LT((l.room_labels[0].center - middle).norm(), 0.3 * l.points_per_metre);
-    expect_wall_dimensions(plan.levels[0], l);
-    int overall = 0;
-    for (const auto& d : l.dimensions) overall += d.overall;
-    EXPECT_EQ(overall, 2);
-    expect_no_collisions(l);
+    // Outside: the overall 4.40 (outer faces) once and 3.60 once; the south chain corner, door,
+    // corner (0.65 + 0.90 + 2.85) and the north one past the window (1.90 + 1.40 + 1.10). The
+    // east and west sides have nothing the overall depth does not say.
+    std::vector<std::string> overall, chain;
+    for (const auto* d : of_kind(l, DimensionKind::kOverall))
+        overall.push_back(d->text.lines[0].text);
+    for (const auto* d : of_kind(l, DimensionKind::kChain)) chain.push_back(d->text.lines[0].text);
+    std::sort(overall.begin(), overall.end());
+    std::sort(chain.begin(), chain.end());
+    EXPECT_EQ(overall, (std::vector<std::string>{"3.60", "4.40"}));
+    EXPECT_EQ(chain, (std::vector<std::string>{"0.65", "0.90", "1.10", "1.40", "1.90", "2.85"}));
+    EXPECT_TRUE(of_kind(l, DimensionKind::kInterior).empty());  // the label gives 3.20 × 4.00
+    expect_chains_add_up(l);
+    expect_clean(l);
 }
 
-TEST(Layout, LShapedLabelSitsInTheWidePart) {
+TEST(Layout, DimensionsSitOutsideTheWalls) {
+    auto plan = test_plans::apartment(0);
+    LevelLayout l = layout(plan);
+    Box walls;
+    for (const auto& w : l.walls) walls.add(w.outline);
+    for (const auto& d : l.dimensions) {
+        if (d.kind == DimensionKind::kInterior) continue;
+        Box line;
+        line.add(d.line_from);
+        line.add(d.line_to);
+        EXPECT_FALSE(line.overlaps(walls)) << d.text.lines[0].text;
+    }
+    expect_chains_add_up(l);
+    expect_clean(l);
+}
+
+TEST(Layout, LShapedRoomGetsItsArmsInside) {
     auto plan = test_plans::l_shaped_room();
     LevelLayout l = layout(plan);
     ASSERT_EQ(l.room_labels.size(), 1u);
@@ -98,29 +135,71 @@ TEST(Layout, LShapedLabelSitsInTheWidePart) {
     // The L's centroid lies close to the inner corner; the visual centre keeps well clear of
     // every wall (the arms are 2.35 and 2.85 m wide inside).
     EXPECT_GT(distance_to_boundary(l.room_labels[0].center, room), 1.0 * l.points_per_metre);
-    expect_wall_dimensions(plan.levels[0], l);
-    expect_no_collisions(l);
+    // The sides the label's 4.85 × 5.85 does not give are dimensioned inside, where they fit.
+    EXPECT_FALSE(of_kind(l, DimensionKind::kInterior).empty());
+    for (const auto* d : of_kind(l, DimensionKind::kInterior)) {
+        EXPECT_GT(std::abs(d->value_m - 4.85), 0.05);
+        EXPECT_GT(std::abs(d->value_m - 5.85), 0.05);
+    }
+    expect_chains_add_up(l);
+    expect_clean(l);
 }
 
-TEST(Layout, RotatedApartment) {
-    for (double degrees : {0.0, 30.0, 45.0, 117.0}) {
+TEST(Layout, TurnedSquareToThePage) {
+    for (double degrees : {0.0, 30.0, 45.0, 117.0, -20.0}) {
         SCOPED_TRACE(degrees);
         auto plan = test_plans::apartment(degrees, degrees != 0);
+        model::set_drawing_rotations(plan, "building");
         LevelLayout l = layout(plan);
+        // Every wall piece's faces run along the page's axes (the short edges are its ends,
+        // mitred at the corners).
+        for (const auto& w : l.walls) {
+            for (std::size_t i = 0; i < w.outline.size(); ++i) {
+                Vec2 e = w.outline[(i + 1) % w.outline.size()] - w.outline[i];
+                if (e.norm() < 0.5 * l.points_per_metre) continue;
+                EXPECT_LT(std::min(std::abs(e.x()), std::abs(e.y())), 1e-6 * e.norm());
+            }
+        }
         ASSERT_EQ(l.room_labels.size(), 3u);
         for (std::size_t i = 0; i < 3; ++i) {
-            EXPECT_TRUE(convex_inside(l.room_labels[i].box(), l.rooms[i].polygon));
+            EXPECT_TRUE(convex_inside(l.room_labels[i].box(), l.rooms[l.label_room[i]].polygon));
         }
-        expect_no_collisions(l);
-        // Dimensions that found no place are reported, never drawn over something.
-        std::size_t walls = plan.levels[0].walls.size(), shown = 0;
-        for (const auto& d : l.dimensions) shown += !d.overall;
-        EXPECT_EQ(shown + l.dropped.size(), walls);
-        EXPECT_LE(l.dropped.size(), 1u);
-        for (const auto& d : l.dimensions) {
-            EXPECT_GT(std::cos(d.text.angle), -1e-9) << "text upside down";
+        // The same drawing whatever the scan's angle: the 8.20 × 4.20 outside once each.
+        std::vector<std::string> overall;
+        for (const auto* d : of_kind(l, DimensionKind::kOverall)) {
+            overall.push_back(d->text.lines[0].text);
         }
+        std::sort(overall.begin(), overall.end());
+        EXPECT_EQ(overall, (std::vector<std::string>{"4.20", "8.20"}));
+        for (const auto& d : l.dimensions) EXPECT_GT(std::cos(d.text.angle), -1e-9);
+        expect_clean(l);
+        // "scan" keeps the frame: the walls are drawn at the scan's angle.
+        RenderOptions scan;
+        scan.orientation = "scan";
+        LevelLayout raw = layout(plan, 0, scan);
+        EXPECT_EQ(raw.drawing_rotation_deg, 0);
+        expect_clean(raw);
     }
+}
+
+TEST(Layout, DoorSwingsKeepOffEachOtherAndTheWalls) {
+    // Two doors side by side in one wall and one in the cross wall beside them.
+    model::FloorPlan plan;
+    model::Level level;
+    test_plans::walls_around(level, {{0, 0}, {4, 0}, {4, 3}, {0, 3}}, 0.1);
+    level.walls.push_back(test_plans::wall("x", {2, 0}, {2, 3}, 0.1));
+    level.rooms.push_back(test_plans::room("a", "A", test_plans::inset_rect({0, 0}, {2, 3}, 0.05)));
+    level.rooms.push_back(test_plans::room("b", "B", test_plans::inset_rect({2, 0}, {4, 3}, 0.05)));
+    level.openings.push_back(
+        test_plans::opening("d1", model::OpeningType::kDoor, "x", {2, 0.6}, 0.8));
+    level.openings.push_back(
+        test_plans::opening("d2", model::OpeningType::kDoor, "x", {2, 1.5}, 0.8));
+    level.openings.push_back(
+        test_plans::opening("d3", model::OpeningType::kDoor, "w1", {1.2, 0}, 0.8));
+    plan.levels.push_back(level);
+    LevelLayout l = layout(plan);
+    ASSERT_EQ(l.openings.size(), 3u);
+    expect_clean(l);
 }
 
 TEST(Layout, AssumedThicknessIsFlagged) {
@@ -143,7 +222,7 @@ TEST(Layout, LabelThatDoesNotFitIsDroppedAndReported) {
     EXPECT_EQ(l.room_labels.size(), 1u);
     ASSERT_EQ(l.dropped.size(), 1u);
     EXPECT_EQ(l.dropped[0], "room Closet");
-    expect_no_collisions(l);
+    expect_clean(l);
 }
 
 TEST(Layout, NarrowRoomGetsAShorterLabel) {
@@ -159,7 +238,7 @@ TEST(Layout, NarrowRoomGetsAShorterLabel) {
     EXPECT_LT(l.room_labels[0].lines.size(), 4u);
     EXPECT_EQ(l.room_labels[0].lines[0].text, "Corridor");
     for (const auto& line : l.room_labels[0].lines) EXPECT_GE(line.size_pt, 9);
-    expect_no_collisions(l);
+    expect_clean(l);
 }
 
 TEST(Layout, CentimetresAndScale) {
@@ -169,7 +248,11 @@ TEST(Layout, CentimetresAndScale) {
     options.scale_denominator = 100;
     LevelLayout l = layout(plan, 0, options);
     EXPECT_NEAR(l.points_per_metre, 72 / 0.0254 / 100, 1e-9);
-    expect_wall_dimensions(plan.levels[0], l, "cm");
+    for (const auto& d : l.dimensions) {
+        EXPECT_EQ(d.text.lines[0].text, format_length(d.value_m, "cm"));
+        EXPECT_NEAR((d.line_to - d.line_from).norm(), d.value_m * l.points_per_metre, 1e-6);
+    }
+    expect_clean(l);
 }
 
 TEST(Layout, LargePlanPicksACoarserScale) {
@@ -208,10 +291,10 @@ TEST(Layout, ManyRoomsStayClear) {
             "d" + std::to_string(i), model::OpeningType::kDoor, "h1", r({i * w + 1.0, h}), 0.8));
     }
     plan.levels.push_back(level);
+    model::set_drawing_rotations(plan, "building");
     LevelLayout l = layout(plan);
     EXPECT_EQ(l.room_labels.size(), static_cast<std::size_t>(n * n));
-    expect_no_collisions(l);
-    expect_wall_dimensions(plan.levels[0], l);
+    expect_clean(l);
 }
 
 TEST(Layout, RoomsWithoutWallsStillGetTheirExtent) {
@@ -221,13 +304,12 @@ TEST(Layout, RoomsWithoutWallsStillGetTheirExtent) {
     LevelLayout l = layout(plan);
     ASSERT_EQ(l.room_labels.size(), 1u);
     std::vector<double> overall;
-    for (const auto& d : l.dimensions) {
-        if (d.overall) overall.push_back(d.value_m);
-    }
+    for (const auto* d : of_kind(l, DimensionKind::kOverall)) overall.push_back(d->value_m);
+    std::sort(overall.begin(), overall.end());
     ASSERT_EQ(overall.size(), 2u);
-    EXPECT_NEAR(overall[0], 6 - 0.15, 1e-9);  // the interior polygon, inset by half a wall
-    EXPECT_NEAR(overall[1], 5 - 0.15, 1e-9);
-    expect_no_collisions(l);
+    EXPECT_NEAR(overall[1], 6 - 0.15, 1e-9);  // the interior polygon, inset by half a wall
+    EXPECT_NEAR(overall[0], 5 - 0.15, 1e-9);
+    expect_clean(l);
 }
 
 TEST(Layout, FiniteLevelDropsNonFinite) {
@@ -235,9 +317,11 @@ TEST(Layout, FiniteLevelDropsNonFinite) {
     double nan = std::nan("");
     plan.levels[0].walls.push_back(test_plans::wall("x", {0, nan}, {1, 1}));
     plan.levels[0].walls[1].thickness_m = std::numeric_limits<double>::infinity();
+    plan.levels[0].drawing_rotation_deg = nan;
     model::Level level = finite_level(plan.levels[0]);
     EXPECT_EQ(level.walls.size(), 4u);
     EXPECT_FALSE(level.walls[1].thickness_m.has_value());
+    EXPECT_EQ(level.drawing_rotation_deg, 0);
 }
 
 TEST(Format, LengthsAndAreas) {
@@ -245,6 +329,7 @@ TEST(Format, LengthsAndAreas) {
     EXPECT_EQ(format_length(3.456, "cm"), "346");
     EXPECT_EQ(format_length(-0.001, "m"), "0.00");
     EXPECT_EQ(format_length(std::nan(""), "m"), "?");
+    EXPECT_EQ(format_length(std::numeric_limits<double>::infinity(), "cm"), "?");
     EXPECT_EQ(format_area(12.345), "12.35 m\u00b2");
 }
 
@@ -254,9 +339,12 @@ TEST(Geometry, OverlapAndContainment) {
     Polygon c = oriented_rect({3.0, 0}, {1, 0}, 2, 2);  // touches b, clear of a
     Polygon turned = oriented_rect({2.3, 2.3}, Vec2(1, 1).normalized(), 2, 0.5);
     EXPECT_TRUE(convex_overlap(a, b));
+    EXPECT_NEAR(convex_overlap_depth(a, b), 0.5, 1e-12);
     EXPECT_FALSE(convex_overlap(a, c));
+    EXPECT_LE(convex_overlap_depth(a, c), 0);
     EXPECT_FALSE(convex_overlap(b, oriented_rect({3.5, 0}, {1, 0}, 1, 1)));
     EXPECT_FALSE(convex_overlap(a, turned));  // bounding boxes overlap, the shapes do not
+    EXPECT_LE(convex_overlap_depth(a, turned), 0);
     Polygon l{{0, 0}, {6, 0}, {6, 2}, {2, 2}, {2, 6}, {0, 6}};
     EXPECT_TRUE(point_in_polygon({1, 5}, l));
     EXPECT_FALSE(point_in_polygon({4, 4}, l));

@@ -1,21 +1,22 @@
 #include "floorscan/render/render.h"
 
 #include <cairo-pdf.h>
-#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 
 #include "floorscan/core/atomic_file.h"
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/version.h"
+#include "floorscan/model/drawing_frame.h"
 #include "floorscan/render/draw.h"
 #include "floorscan/render/layout.h"
+#include "floorscan/render/svg.h"
+#include "floorscan/render/underlay.h"
+#include "floorscan/render/viewer.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define FLOORSCAN_RENDER_LSAN 1
@@ -37,9 +38,6 @@ namespace floorscan::render {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kLevelGapPt = 24;
-
 void require(bool ok, const std::string& field, const std::string& what) {
     if (!ok) throw UsageError("render", "", "", "option " + field + " " + what);
 }
@@ -50,141 +48,56 @@ void check_cairo(cairo_status_t status, const std::string& path) {
     }
 }
 
-struct Sheet {
-    std::vector<Vec2> origins;  // of each level on the combined SVG/PNG page
-    double width = 0;
-    double height = 0;
-};
-
-// Levels side by side, in rows of up to three, each row as tall as its tallest level.
-Sheet arrange(const std::vector<LevelLayout>& layouts) {
-    Sheet sheet;
-    std::size_t columns = std::min<std::size_t>(3, layouts.size());
-    double y = 0;
-    for (std::size_t row_start = 0; row_start < layouts.size(); row_start += columns) {
-        double x = 0, row_height = 0;
-        for (std::size_t i = row_start; i < std::min(layouts.size(), row_start + columns); ++i) {
-            sheet.origins.push_back(Vec2(x, y));
-            x += layouts[i].width + kLevelGapPt;
-            row_height = std::max(row_height, layouts[i].height);
-        }
-        sheet.width = std::max(sheet.width, x - kLevelGapPt);
-        y += row_height + kLevelGapPt;
-    }
-    sheet.height = y - kLevelGapPt;
-    return sheet;
+const DensityRaster* density_of(const LevelLayout& l, const ScanUnderlay* underlay) {
+    if (!underlay || l.level >= underlay->levels.size()) return nullptr;
+    return underlay->levels[l.level].empty() ? nullptr : &underlay->levels[l.level];
 }
 
-void draw_sheet(cairo_t* cr, const std::vector<LevelLayout>& layouts, const Sheet& sheet,
-                std::vector<DrawnText>* texts) {
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    for (std::size_t i = 0; i < layouts.size(); ++i) {
-        draw_level(cr, layouts[i], sheet.origins[i], texts);
-    }
-}
-
-std::string xml_escape(const std::string& text) {
-    std::string out;
-    for (char c : text) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            default:
-                out += c;
-        }
-    }
-    return out;
-}
-
-// cairo draws SVG text as glyph outlines; transparent <text> over them keeps the drawing
-// searchable and selectable, the way the PDF's text is.
-std::string text_layer(const std::vector<DrawnText>& texts) {
-    std::string out =
-        "<g id=\"floorscan-text\" fill=\"#000\" fill-opacity=\"0\" "
-        "font-family=\"DejaVu Sans\" text-anchor=\"middle\" "
-        "dominant-baseline=\"central\">\n";
-    for (const auto& t : texts) {
-        out +=
-            log::str("<text transform=\"translate(", t.center.x(), " ", t.center.y(), ") rotate(",
-                     t.angle * 180 / kPi, ")\" font-size=\"", t.size_pt, "\"",
-                     t.bold ? " font-weight=\"bold\"" : "", ">", xml_escape(t.text), "</text>\n");
-    }
-    return out + "</g>\n";
-}
-
-void write_svg(const std::vector<LevelLayout>& layouts, const std::string& path) {
-    Sheet sheet = arrange(layouts);
-    AtomicPath file(path);
-    std::vector<DrawnText> texts;
-    cairo_surface_t* surface =
-        cairo_svg_surface_create(file.temp_path().c_str(), sheet.width, sheet.height);
-    cairo_t* cr = cairo_create(surface);
-    draw_sheet(cr, layouts, sheet, &texts);
-    cairo_status_t status = cairo_status(cr);
-    cairo_destroy(cr);
-    cairo_surface_finish(surface);
-    if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_status(surface);
-    cairo_surface_destroy(surface);
-    check_cairo(status, path);
-
-    std::string svg;
-    {
-        std::ifstream in(file.temp_path(), std::ios::binary);
-        svg.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
-    auto end = svg.rfind("</svg>");
-    if (end == std::string::npos) throw OutputError("render", path, "", "cairo wrote no SVG");
-    std::string title = "<title>floorscan plan";
-    for (const auto& l : layouts) title += " \u2013 " + xml_escape(l.title);
-    title += "</title>\n";
-    svg.insert(end, text_layer(texts));
-    auto root = svg.find("<svg");
-    auto root_end = root == std::string::npos ? root : svg.find('>', root);
-    if (root_end != std::string::npos) svg.insert(root_end + 1, "\n" + title);
-    {
-        std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
-        out << svg;
-        if (!out.flush()) throw OutputError("render", path, "", "cannot write");
-    }
-    file.commit();
-}
-
-void write_png(const std::vector<LevelLayout>& layouts, const std::string& path,
-               const RenderOptions& options) {
-    Sheet sheet = arrange(layouts);
+// The PNG resolution: png_pixels_per_metre or 1 px per point, whichever is finer, lowered (with
+// a warning) to keep within the size limits.
+double png_scale(const std::vector<const LevelLayout*>& layouts, const Sheet& sheet,
+                 const RenderOptions& options, const std::string& path) {
     double scale = 1;
-    for (const auto& l : layouts) {
-        if (l.points_per_metre > 0) {
-            scale = std::max(scale, options.png_pixels_per_metre / l.points_per_metre);
+    for (const auto* l : layouts) {
+        if (l->points_per_metre > 0) {
+            scale = std::max(scale, options.png_pixels_per_metre / l->points_per_metre);
         }
     }
     double capped = std::min(
         {scale, options.png_max_side_px / sheet.width, options.png_max_side_px / sheet.height,
          std::sqrt(options.png_max_megapixels * 1e6 / (sheet.width * sheet.height))});
     if (capped < scale) {
-        log::warn(log::str(
-            "render: plan.png at ", std::lround(options.png_pixels_per_metre * capped / scale),
-            " px per metre instead of ", options.png_pixels_per_metre, " to stay within ",
-            options.png_max_side_px, " px a side and ", options.png_max_megapixels, " Mpx"));
+        log::warn(log::str("render: ", std::filesystem::path(path).filename().string(), " at ",
+                           std::lround(options.png_pixels_per_metre * capped / scale),
+                           " px per metre instead of ", options.png_pixels_per_metre,
+                           " to stay within ", options.png_max_side_px, " px a side and ",
+                           options.png_max_megapixels, " Mpx"));
     }
-    int width = std::max(1, static_cast<int>(sheet.width * capped));
-    int height = std::max(1, static_cast<int>(sheet.height * capped));
+    return capped;
+}
+
+// A PNG of the given levels side by side, drawn with `layers`.
+void write_png(const std::vector<const LevelLayout*>& layouts, const std::string& path,
+               const RenderOptions& options, const DrawLayers& layers,
+               const ScanUnderlay* underlay) {
+    std::vector<LevelLayout> copies;
+    for (const auto* l : layouts) copies.push_back(*l);
+    Sheet sheet = arrange(copies);
+    double scale = png_scale(layouts, sheet, options, path);
+    int width = std::max(1, static_cast<int>(sheet.width * scale));
+    int height = std::max(1, static_cast<int>(sheet.height * scale));
     AtomicPath file(path);
     cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height);
     cairo_t* cr = cairo_create(surface);
-    cairo_scale(cr, capped, capped);
-    draw_sheet(cr, layouts, sheet, nullptr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_scale(cr, scale, scale);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_MITER);
+    CairoCanvas canvas(cr);
+    for (std::size_t i = 0; i < layouts.size(); ++i) {
+        draw_level(canvas, *layouts[i], sheet.origins[i], layers,
+                   density_of(*layouts[i], underlay));
+    }
     cairo_status_t status = cairo_status(cr);
     cairo_destroy(cr);
     if (status == CAIRO_STATUS_SUCCESS) {
@@ -203,11 +116,12 @@ void write_pdf(const std::vector<LevelLayout>& layouts, const std::string& path)
     cairo_pdf_surface_set_metadata(surface, CAIRO_PDF_METADATA_CREATOR,
                                    (std::string("floorscan ") + kVersion).c_str());
     cairo_t* cr = cairo_create(surface);
+    CairoCanvas canvas(cr);
     for (const auto& l : layouts) {
         cairo_pdf_surface_set_size(surface, l.width, l.height);
         cairo_set_source_rgb(cr, 1, 1, 1);
         cairo_paint(cr);
-        draw_level(cr, l, Vec2::Zero(), nullptr);
+        draw_level(canvas, l, Vec2::Zero(), plan_layers());
         cairo_show_page(cr);
     }
     cairo_status_t status = cairo_status(cr);
@@ -225,6 +139,8 @@ void RenderOptions::validate() const {
     require(units == "m" || units == "cm", "units",
             "must be \"m\" or \"cm\", not \"" + units + "\"");
     require(level >= -1, "level", "must be a level index or -1 for all");
+    require(orientation == "plan" || model::valid_orientation(orientation), "orientation",
+            "must be \"plan\", \"building\" or \"scan\", not \"" + orientation + "\"");
     require(std::isfinite(scale_denominator) && scale_denominator >= 0, "scale_denominator",
             "must be 0 (automatic) or a positive 1:N scale");
     require(std::isfinite(max_drawing_mm) && max_drawing_mm >= 50, "max_drawing_mm",
@@ -246,43 +162,43 @@ void RenderOptions::validate() const {
     require(std::isfinite(png_max_megapixels) && png_max_megapixels >= 0.01 &&
                 png_max_megapixels <= 500,
             "png_max_megapixels", "must be within 0.01-500");
+    require(viewer_max_points >= 0 && viewer_max_points <= 2000000, "viewer_max_points",
+            "must be within 0-2000000");
 }
 
-void render_plan(const model::FloorPlan& plan, const std::string& out_dir,
-                 const RenderOptions& options) {
+void write_drawings(const PlanDrawing& drawing, const model::FloorPlan& plan,
+                    const std::string& out_dir, const RenderOptions& options,
+                    const ScanUnderlay* underlay) {
     options.validate();
-    if (options.level >= static_cast<int>(plan.levels.size()) && !plan.levels.empty()) {
-        throw UsageError(
-            "render", "", "",
-            log::str("level ", options.level, " asked for, the plan has ", plan.levels.size()));
-    }
-    std::vector<model::Level> levels;
-    std::string empty_note = "Nothing to draw: no walls or rooms were found on this level.";
-    if (plan.levels.empty()) {
-        empty_note = "Nothing to draw: the plan has no levels.";
-        model::Level empty;
-        empty.name = "Empty plan";
-        levels.push_back(empty);
-        log::warn("render: the plan has no levels; drawing an empty page");
-    } else if (options.level >= 0) {
-        levels.push_back(finite_level(plan.levels[options.level]));
-    } else {
-        for (const auto& level : plan.levels) levels.push_back(finite_level(level));
-    }
-    TextMeasure measure = cairo_text_measure();
-    std::vector<LevelLayout> layouts;
-    for (const auto& level : levels) {
-        layouts.push_back(layout_level(level, options, measure, empty_note));
-    }
-
     std::error_code ec;
     std::filesystem::create_directories(out_dir, ec);
     if (ec) throw OutputError("render", out_dir, "", "cannot create the folder: " + ec.message());
-    std::string base = (std::filesystem::path(out_dir) / "plan").string();
-    if (options.write_svg) write_svg(layouts, base + ".svg");
-    if (options.write_png) write_png(layouts, base + ".png", options);
-    if (options.write_pdf) write_pdf(layouts, base + ".pdf");
-    log::verbose(log::str("render: wrote ", base, ".svg/.png/.pdf, ", layouts.size(), " level(s)"));
+    const std::string base = (std::filesystem::path(out_dir) / "plan").string();
+    const auto& levels = drawing.levels;
+    std::vector<const LevelLayout*> all;
+    for (const auto& l : levels) all.push_back(&l);
+    if (options.write_svg) write_file_atomic(base + ".svg", svg_document(drawing, underlay));
+    if (options.write_png) {
+        write_png(all, base + ".png", options, plan_layers(), nullptr);
+        for (std::size_t i = 0; levels.size() > 1 && i < levels.size(); ++i) {
+            write_png({&levels[i]}, log::str(base, "-level", levels[i].level + 1, ".png"), options,
+                      plan_layers(), nullptr);
+        }
+    }
+    if (options.write_pdf) write_pdf(levels, base + ".pdf");
+    if (options.write_plan_over_scan && underlay) {
+        write_png(all, base + "-over-scan.png", options, plan_over_scan_layers(), underlay);
+    }
+    if (options.write_viewer) {
+        write_file_atomic(base + ".html", viewer_html(drawing, plan, underlay, options));
+    }
+    log::verbose(
+        log::str("render: wrote the drawings of ", levels.size(), " level(s) to ", out_dir));
+}
+
+void render_plan(const model::FloorPlan& plan, const std::string& out_dir,
+                 const RenderOptions& options, const ScanUnderlay* underlay) {
+    write_drawings(lay_out_plan(plan, options), plan, out_dir, options, underlay);
 }
 
 }  // namespace floorscan::render

@@ -23,22 +23,38 @@ struct RenderOptions {
     double png_pixels_per_metre = 100;  // PNG resolution at the plan's scale (px per plan metre)
     int png_max_side_px = 8000;         // the PNG resolution is lowered to keep within this
     double png_max_megapixels = 40;     // ... and within this many pixels
+    // "plan": each level turned by its drawing_rotation_deg (plan.json); "building": turned so
+    // its dominant wall direction is horizontal; "scan": the scan's frame.
+    std::string orientation = "plan";
     bool write_svg = true;
-    bool write_png = true;
+    bool write_png = true;  // plan.png, and plan-level<N>.png per level when there are several
     bool write_pdf = true;
+    bool write_plan_over_scan = true;  // plan-over-scan.png, when a scan underlay is given
+    bool write_viewer = true;          // plan.html
+    int viewer_max_points = 60000;     // scan points in the viewer's 3D view (thinned)
 
     // Throws UsageError (stage "render") naming the bad field.
     void validate() const;
 };
 
-// Writes out_dir/plan.svg, plan.png and plan.pdf (those enabled) through one cairo drawing
-// function, each atomically. The PDF has one page per level; the SVG and PNG put the levels side by
-// side, each with its title block. A plan with no levels, or a level without walls and rooms,
-// is drawn as a page carrying a note rather than refused: the pipeline decides whether that is an
-// error. Non-finite coordinates (and any beyond 10 000 km) are dropped with a warning. Throws
-// UsageError for bad options or a level index out of range and OutputError when a file cannot be
-// written.
+struct PlanDrawing;
+struct ScanUnderlay;
+
+// Writes the drawings of a laid-out plan (layout.h: lay_out_plan) into out_dir, each atomically:
+// plan.svg (with layers, the scan underlay among them when given), plan.png (all levels side by
+// side) and plan-level<N>.png per level when there are several, plan.pdf (one page per level),
+// plan-over-scan.png (the scan's wall-height slice under the plan, walls coloured by the share
+// seen; only with an underlay) and plan.html (the viewer). A plan with no levels, or a level
+// without walls and rooms, is drawn as a page carrying a note rather than refused: the pipeline
+// decides whether that is an error. Throws OutputError when a file cannot be written.
+void write_drawings(const PlanDrawing& drawing, const model::FloorPlan& plan,
+                    const std::string& out_dir, const RenderOptions& options = {},
+                    const ScanUnderlay* underlay = nullptr);
+
+// lay_out_plan and write_drawings in one call. Non-finite coordinates (and any beyond 10 000
+// km) are dropped with a warning. Throws UsageError for bad options or a level index out of
+// range.
 void render_plan(const model::FloorPlan& plan, const std::string& out_dir,
-                 const RenderOptions& options = {});
+                 const RenderOptions& options = {}, const ScanUnderlay* underlay = nullptr);
 
 }  // namespace floorscan::render

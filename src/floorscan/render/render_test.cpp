@@ -9,6 +9,7 @@
 #include <regex>
 
 #include "floorscan/core/error.h"
+#include "floorscan/render/underlay.h"
 #include "support/sample_plans.h"
 #include "support/test_support.h"
 
@@ -77,7 +78,10 @@ void expect_outputs(const std::string& dir) {
     EXPECT_NE(pdf.find("DejaVuSans"), std::string::npos);
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         std::string name = entry.path().filename().string();
-        EXPECT_TRUE(name == "plan.svg" || name == "plan.png" || name == "plan.pdf")
+        bool level_png = name.rfind("plan-level", 0) == 0 && name.size() > 14 &&
+                         name.compare(name.size() - 4, 4, ".png") == 0;
+        EXPECT_TRUE(name == "plan.svg" || name == "plan.png" || name == "plan.pdf" ||
+                    name == "plan.html" || name == "plan-over-scan.png" || level_png)
             << "stray file " << name;
     }
 }
@@ -98,9 +102,60 @@ TEST(RenderPlan, RectangularRoomWritesThreeAgreeingFiles) {
     EXPECT_NE(svg.find(">12.80 m\u00b2</text>"), std::string::npos);
     EXPECT_NE(svg.find(">3.20 \u00d7 4.00 m</text>"), std::string::npos);
     EXPECT_NE(svg.find(">Ground floor</text>"), std::string::npos);
-    // Every wall gets its length: two 4.20 and two 3.40, plus the overall extent once each.
-    EXPECT_EQ(count(svg, ">4.20</text>"), 3u);
-    EXPECT_EQ(count(svg, ">3.40</text>"), 3u);
+    // The overall extent (outer faces) once each way, never repeated.
+    EXPECT_EQ(count(svg, ">4.40</text>"), 1u);
+    EXPECT_EQ(count(svg, ">3.60</text>"), 1u);
+    // Layers a viewer can switch; the scan's are there but off, and empty without a scan.
+    for (const char* layer : {"rooms", "walls", "observed", "openings", "dimensions", "labels"}) {
+        EXPECT_NE(svg.find(std::string("data-layer=\"") + layer + "\""), std::string::npos)
+            << layer;
+    }
+    EXPECT_NE(svg.find("data-room=\"0\""), std::string::npos);
+    EXPECT_NE(svg.find("data-wall=\"3\""), std::string::npos);
+    EXPECT_EQ(svg.find("<image"), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(dir + "/plan-over-scan.png"));
+    std::string html = read_text(dir + "/plan.html");
+    EXPECT_NE(html.find("<svg"), std::string::npos);
+    EXPECT_NE(html.find("REVISION"), std::string::npos);  // three.js, inlined
+    EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+}
+
+// A scan under the plan: a ring of points along the walls at wall height.
+ScanUnderlay ring_underlay(const model::FloorPlan& plan) {
+    PointCloud cloud;
+    for (int i = 0; i < 4000; ++i) {
+        double t = i / 4000.0 * 4;
+        Vec3f p = t < 1   ? Vec3f(4.2f * t, 0, 1.5f)
+                  : t < 2 ? Vec3f(4.2f, 3.4f * (t - 1), 1.5f)
+                  : t < 3 ? Vec3f(4.2f * (3 - t), 3.4f, 1.5f)
+                          : Vec3f(0, 3.4f * (4 - t), 1.5f);
+        cloud.positions.push_back(p);
+        cloud.positions.push_back(p + Vec3f(0, 0, 1.0f));  // above the slice
+    }
+    return scan_underlay(cloud, storey_heights(plan));
+}
+
+TEST(RenderPlan, ScanUnderlayGivesPlanOverScanAndAnSvgLayer) {
+    auto plan = test_plans::rectangular_room();
+    ScanUnderlay underlay = ring_underlay(plan);
+    ASSERT_EQ(underlay.levels.size(), 1u);
+    const DensityRaster& r = underlay.levels[0];
+    EXPECT_NEAR(r.cell_m, 0.02, 1e-12);
+    EXPECT_NEAR(r.origin.x(), 0, 0.03);
+    EXPECT_NEAR(r.width * r.cell_m, 4.2, 0.05);
+    double total = 0;
+    for (float c : r.count) total += c;
+    EXPECT_EQ(total, 4000);  // the points above the slice are left out
+    EXPECT_EQ(underlay.points.size(), 8000u);
+    std::string dir = temp_dir("underlay");
+    render_plan(plan, dir, {}, &underlay);
+    expect_outputs(dir);
+    EXPECT_TRUE(png_signature(read_text(dir + "/plan-over-scan.png")));
+    std::string svg = read_text(dir + "/plan.svg");
+    auto layer = svg.find("data-layer=\"underlay\"");
+    ASSERT_NE(layer, std::string::npos);
+    EXPECT_NE(svg.find("data:image/png;base64,", layer), std::string::npos);
+    EXPECT_NE(svg.rfind("display:none", svg.find('>', layer)), std::string::npos);
 }
 
 double attribute(const std::string& text, const std::string& name) {
@@ -133,7 +188,7 @@ TEST(RenderPlan, CentimetresShowInLabelsAndDimensions) {
     options.units = "cm";
     render_plan(test_plans::rectangular_room(), dir, options);
     std::string svg = read_text(dir + "/plan.svg");
-    EXPECT_NE(svg.find(">420</text>"), std::string::npos);
+    EXPECT_NE(svg.find(">440</text>"), std::string::npos);
     EXPECT_NE(svg.find(">320 \u00d7 400 cm</text>"), std::string::npos);
     EXPECT_NE(svg.find(">12.80 m\u00b2</text>"), std::string::npos);
 }
@@ -148,6 +203,11 @@ TEST(RenderPlan, TwoLevelsGiveTwoPdfPagesAndOneSheet) {
     EXPECT_NE(svg.find(">Ground floor</text>"), std::string::npos);
     EXPECT_NE(svg.find(">First floor</text>"), std::string::npos);
     EXPECT_NE(svg.find(">Studio</text>"), std::string::npos);
+    // One PNG per level besides the sheet.
+    EXPECT_TRUE(png_signature(read_text(dir + "/plan-level1.png")));
+    EXPECT_TRUE(png_signature(read_text(dir + "/plan-level2.png")));
+    EXPECT_LT(png_size(read_text(dir + "/plan-level1.png")).width,
+              png_size(read_text(dir + "/plan.png")).width);
 
     std::string one = temp_dir("one");
     RenderOptions options;
