@@ -19,6 +19,7 @@ struct Rgb {
 struct Paint {
     bool fill = false;
     Rgb fill_colour;
+    double fill_opacity = 1;
     bool stroke = false;
     Rgb stroke_colour;
     double width = 0.5;          // pt

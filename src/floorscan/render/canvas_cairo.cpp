@@ -34,7 +34,8 @@ void CairoCanvas::path(const Polygon& points, bool closed, const Paint& paint) {
         cairo_line_to(cr_, points[i].x(), points[i].y());
     if (closed) cairo_close_path(cr_);
     if (paint.fill) {
-        set(cr_, paint.fill_colour);
+        const Rgb& c = paint.fill_colour;
+        cairo_set_source_rgba(cr_, c.r, c.g, c.b, paint.fill_opacity);
         if (paint.stroke) {
             cairo_fill_preserve(cr_);
         } else {

@@ -90,26 +90,33 @@ std::vector<ChainPoint> LevelLayouter::chain_points(const SideAxes& side) const 
     }
     // Faces in line (within kSameLineM of depth) form runs; a gap next to a fragment shorter
     // than kFragmentM is a part of the wall not seen, not a span of its own.
-    std::sort(faces.begin(), faces.end(), [](const Face& a, const Face& b) {
-        return std::abs(a.depth - b.depth) > kSameLineM ? a.depth > b.depth : a.lo < b.lo;
-    });
-    std::vector<Run> runs;
+    std::sort(faces.begin(), faces.end(),
+              [](const Face& a, const Face& b) { return a.depth > b.depth; });
+    std::vector<std::vector<const Face*>> lines;
     for (const auto& f : faces) {
-        Run* run = nullptr;
-        for (auto& r : runs) {
-            if (std::abs(r.depth - f.depth) > kSameLineM) continue;
-            double gap = f.lo - r.hi;
-            bool fragment = r.last_length < kFragmentM || f.hi - f.lo < kFragmentM;
-            if (gap <= kSameSpanM || fragment) run = &r;
+        if (lines.empty() || lines.back().front()->depth - f.depth > kSameLineM)
+            lines.emplace_back();
+        lines.back().push_back(&f);
+    }
+    std::vector<Run> runs;
+    for (auto& line : lines) {
+        std::sort(line.begin(), line.end(),
+                  [](const Face* a, const Face* b) { return a->lo < b->lo; });
+        for (std::size_t i = 0; i < line.size(); ++i) {
+            const Face& f = *line[i];
+            bool joins = false;
+            if (i > 0) {
+                const Run& r = runs.back();
+                bool fragment = r.last_length < kFragmentM || f.hi - f.lo < kFragmentM;
+                joins = f.lo - r.hi <= kSameSpanM || fragment;
+            }
+            if (!joins) runs.push_back({f.lo, f.hi, f.depth, f.lo_point, f.hi_point, {}, 0});
+            Run& run = runs.back();
+            if (f.lo < run.lo) run.lo = f.lo, run.lo_point = f.lo_point;
+            if (f.hi > run.hi) run.hi = f.hi, run.hi_point = f.hi_point;
+            run.faces.push_back(&f);
+            run.last_length = f.hi - f.lo;
         }
-        if (!run) {
-            runs.push_back({f.lo, f.hi, f.depth, f.lo_point, f.hi_point, {}, 0});
-            run = &runs.back();
-        }
-        if (f.lo < run->lo) run->lo = f.lo, run->lo_point = f.lo_point;
-        if (f.hi > run->hi) run->hi = f.hi, run->hi_point = f.hi_point;
-        run->faces.push_back(&f);
-        run->last_length = f.hi - f.lo;
     }
     std::vector<ChainPoint> points;
     for (const auto& run : runs) {

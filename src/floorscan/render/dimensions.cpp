@@ -82,10 +82,14 @@ std::vector<TextBlock> LevelLayouter::text_candidates(const DimensionRequest& r,
     Vec2 side = page(r.line_from + r.text_side) - page(r.line_from);
     side.normalize();
     Vec2 lift = side * (kTextLiftPt + d.text.height / 2);
-    std::vector<Vec2> centres{0.5 * (d.line_from + d.line_to) + lift};
+    Vec2 middle = 0.5 * (d.line_from + d.line_to);
+    std::vector<Vec2> centres{middle + lift};
     double beyond = d.text.width / 2 + kTextBeyondPt + kDimensionOvershootPt;
     if (r.text_beyond_from) centres.push_back(d.line_from - along * beyond + lift);
     if (r.text_beyond_to) centres.push_back(d.line_to + along * beyond + lift);
+    // A span too short for its value may have it one text line further out, when free.
+    if (r.kind == DimensionKind::kChain)
+        centres.push_back(middle + lift + side * (d.text.height + 1));
     std::vector<TextBlock> out;
     for (const auto& c : centres) {
         TextBlock t = d.text;

@@ -114,7 +114,7 @@ void draw_title_block(Canvas& c, const LevelLayout& l) {
 
 // The observed-fraction colours, under the scale bar.
 void draw_legend(Canvas& c, const LevelLayout& l) {
-    Vec2 o = l.scale_bar_origin + Vec2(0, 28);
+    Vec2 o = l.scale_bar_origin + Vec2(0, 34);
     double room = std::max(60.0, l.title_block_origin.x() - o.x() - 12);
     double width = std::min(120.0, room);
     const int steps = 10;
@@ -153,10 +153,12 @@ void draw_walls(Canvas& c, const LevelLayout& l, bool observed) {
         c.begin_group("", "", false, {{"class", "wall"}, {"data-wall", std::to_string(wall.wall)}});
         Rgb colour = observed ? observed_colour(wall.observed_fraction)
                               : (wall.assumed_thickness ? kAssumedWall : kWall);
-        // A hairline of the fill's colour closes the seam where mitred pieces meet.
-        Paint p = stroke(colour, 0.3);
+        // A hairline of the fill's colour closes the seam where mitred pieces meet; coloured by
+        // the share seen, the wall is see-through so the scan under it shows.
+        Paint p = stroke(colour, observed ? 0.8 : 0.3);
         p.fill = true;
         p.fill_colour = colour;
+        p.fill_opacity = observed ? 0.4 : 1;
         c.path(wall.outline, true, p);
         c.end_group();
     }

@@ -7,6 +7,7 @@
 #include "floorscan/core/log.h"
 #include "floorscan/core/version.h"
 #include "floorscan/model/drawing_frame.h"
+#include "floorscan/render/drawing_check.h"
 #include "floorscan/render/layouter.h"
 
 namespace floorscan::render {
@@ -34,6 +35,18 @@ double rotation_for(const model::Level& level, const RenderOptions& options) {
     if (options.orientation == "scan") return 0;
     if (options.orientation == "building") return model::building_rotation_deg(level);
     return std::isfinite(level.drawing_rotation_deg) ? level.drawing_rotation_deg : 0.0;
+}
+
+// The drawing check of every laid-out level, in the log: a collision is a defect of the layout.
+void report_check(const LevelLayout& layout) {
+    DrawingCheck check = check_drawing(layout);
+    log::verbose(log::str("render: ", layout.title, ": drawing check: ", check.count(),
+                          " collisions among ", check.texts, " texts, ", check.dimensions,
+                          " dimensions, ", check.swings, " door swings and ", check.walls,
+                          " wall pieces; ", layout.dropped.size(), " left out"));
+    for (std::size_t i = 0; i < check.collisions.size() && i < 5; ++i) {
+        log::warn("render: " + layout.title + ": drawing check: " + check.collisions[i]);
+    }
 }
 
 }  // namespace
@@ -214,7 +227,7 @@ void LevelLayouter::finish_page() {
     double below = top + size.y() + 14;
     out_.title_block_origin = Vec2(out_.width - margin - out_.title_block_width, below);
     out_.scale_bar_origin = Vec2(margin + 4, below + 16);
-    out_.height = below + std::max(title_height, 40.0) + margin;
+    out_.height = below + std::max(title_height, 80.0) + margin;  // room for a legend
 }
 
 LevelLayout LevelLayouter::run() {
@@ -284,6 +297,7 @@ PlanDrawing lay_out_plan(const model::FloorPlan& plan, const RenderOptions& opti
         if (options.level >= 0 && static_cast<int>(i) != options.level) continue;
         LevelLayout layout = layout_level(finite_level(plan.levels[i]), options, measure);
         layout.level = i;
+        report_check(layout);
         drawing.levels.push_back(std::move(layout));
     }
     return drawing;

@@ -105,6 +105,8 @@ public:
         }
         if (closed) out += "Z";
         out += "\" fill=\"" + (paint.fill ? colour(paint.fill_colour) : std::string("none")) + "\"";
+        if (paint.fill && paint.fill_opacity < 1)
+            out += " fill-opacity=\"" + num(paint.fill_opacity) + "\"";
         if (paint.stroke) {
             out += " stroke=\"" + colour(paint.stroke_colour) + "\" stroke-width=\"" +
                    num(paint.width) + "\"";
