@@ -33,3 +33,17 @@ set_tests_properties(format PROPERTIES SKIP_RETURN_CODE 77 LABELS "style")
 add_test(NAME accuracy_regression
          COMMAND ${PROJECT_SOURCE_DIR}/bench/accuracy/regression.sh $<TARGET_FILE:floorscan>)
 set_tests_properties(accuracy_regression PROPERTIES LABELS "slow;accuracy" TIMEOUT 900)
+
+# plan.html of the demo and of a two-storey scene in headless Chromium (tests/viewer/); skipped
+# without node or chromium (scripts/setup-deps.sh --test installs them).
+add_test(NAME viewer_chromium
+         COMMAND ${PROJECT_SOURCE_DIR}/tests/viewer/run.sh $<TARGET_FILE:floorscan>)
+set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 LABELS "slow;viewer"
+                     TIMEOUT 900)
+
+# The drawing check on plans made from scans: the demo, every preset, random apartments and the
+# README's real scans when ../shared/data is there (bench/drawing/run.sh, BENCHMARKS.md).
+add_test(NAME drawing_check
+         COMMAND ${PROJECT_SOURCE_DIR}/bench/drawing/run.sh $<TARGET_FILE:floorscan>)
+set_tests_properties(drawing_check PROPERTIES LABELS "slow;drawing" TIMEOUT 2400
+                     ENVIRONMENT "OUT=${CMAKE_BINARY_DIR}/drawing-check;FRESH=1")

@@ -8,12 +8,14 @@
 #   bench/drawing/run.sh [path/to/floorscan]     default build/release/bin/floorscan
 #   OUT=dir bench/drawing/run.sh                 outputs (default build/drawing-check)
 #   SCENES="demo apartment-4" bench/drawing/run.sh   a subset (names as in the table)
+#   FRESH=1 bench/drawing/run.sh                 simulate again (else OUT's scans are reused)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 floorscan=${1:-$root/build/release/bin/floorscan}
 out=${OUT:-$root/build/drawing-check}
 shared=$root/../shared/data
 [ -x "$floorscan" ] || { echo "drawing check: $floorscan not found" >&2; exit 1; }
+[ "${FRESH:-0}" = 1 ] && rm -rf "$out"
 mkdir -p "$out"
 
 # name|how: "preset NAME [SIMULATE OPTIONS]", "random ROOMS SEED" or "scan PATH"

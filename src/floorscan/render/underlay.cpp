@@ -62,6 +62,14 @@ ScanUnderlay scan_underlay(const PointCloud& cloud, const std::vector<StoreyHeig
             r.max_count = std::max(r.max_count, cell);
         }
     }
+    // The 3D view looks down into the rooms: ceiling points (within 0.15 m of a storey's
+    // ceiling) would hide them.
+    auto under_a_ceiling = [&](const Vec3f& p) {
+        for (const auto& s : storeys) {
+            if (p.z() > s.ceiling_z - 0.15 && p.z() < s.ceiling_z + 0.3) return true;
+        }
+        return false;
+    };
     const std::size_t n = cloud.size();
     const std::size_t stride =
         options.max_points == 0
@@ -69,7 +77,8 @@ ScanUnderlay scan_underlay(const PointCloud& cloud, const std::vector<StoreyHeig
             : std::max<std::size_t>(1, (n + options.max_points - 1) / options.max_points);
     out.points.reserve(n / stride + 1);
     for (std::size_t i = 0; i < n; i += stride) {
-        if (cloud.positions[i].allFinite()) out.points.push_back(cloud.positions[i]);
+        const Vec3f& p = cloud.positions[i];
+        if (p.allFinite() && !under_a_ceiling(p)) out.points.push_back(p);
     }
     return out;
 }

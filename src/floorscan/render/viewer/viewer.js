@@ -257,7 +257,17 @@
     const positions = decodePoints(data.points);
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
-    const points = new THREE.Points(geometry, new THREE.PointsMaterial({ color: 0x3a4a5e, size: 0.03 }));
+    // Points coloured by height, slate at the floor to amber at the top.
+    let zlo = Infinity, zhi = -Infinity;
+    for (let i = 2; i < positions.length; i += 3) { zlo = Math.min(zlo, positions[i]); zhi = Math.max(zhi, positions[i]); }
+    const colours = new Float32Array(positions.length);
+    for (let i = 0; i < positions.length; i += 3) {
+      const t = zhi > zlo ? (positions[i + 2] - zlo) / (zhi - zlo) : 0;
+      colours[i] = 0.23 + 0.6 * t; colours[i + 1] = 0.29 + 0.3 * t; colours[i + 2] = 0.37 - 0.05 * t;
+    }
+    geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+    const vertexColors = THREE.VertexColors !== undefined ? THREE.VertexColors : true;
+    const points = new THREE.Points(geometry, new THREE.PointsMaterial({ size: 0.03, vertexColors }));
     turn.add(points);
     if (positions.length) {
       geometry.computeBoundingBox();
@@ -334,6 +344,7 @@
       }
       const pre = document.createElement('pre');
       pre.id = 'selfcheck';
+      pre.hidden = true;
       pre.textContent = JSON.stringify(result);
       document.body.append(pre);
     });
