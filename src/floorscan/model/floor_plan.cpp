@@ -230,100 +230,109 @@ json to_json(const FloorPlan& plan) {
     return out;
 }
 
+namespace {
+
+void read_frame(const json& f, const std::string& source, Frame& frame) {
+    if (f.contains("rotation")) {
+        const json& r = f.at("rotation");
+        if (!r.is_array() || r.size() != 3)
+            missing(source, "frame.rotation", "expected a 3x3 matrix");
+        for (int row = 0; row < 3; ++row) {
+            if (!r[row].is_array() || r[row].size() != 3)
+                missing(source, "frame.rotation", "expected a 3x3 matrix");
+            for (int col = 0; col < 3; ++col) frame.rotation(row, col) = r[row][col].get<double>();
+        }
+    }
+    if (f.contains("scale_to_m")) frame.scale_to_m = number(f, "scale_to_m", source, "frame");
+    if (f.contains("translation") && f.at("translation").is_array() &&
+        f.at("translation").size() == 3) {
+        for (int i = 0; i < 3; ++i) frame.translation[i] = f.at("translation")[i].get<double>();
+    }
+}
+
+Room read_room(const json& rj, std::size_t ri, const std::string& source, const std::string& rw) {
+    Room room;
+    room.id = text(rj, "id", "r" + std::to_string(ri));
+    room.name = text(rj, "name", room.id);
+    const json& poly = field(rj, "polygon", source, rw);
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+        room.polygon.push_back(
+            read_point(poly[k], source, rw + ".polygon[" + std::to_string(k) + "]"));
+    }
+    if (room.polygon.size() < 3) missing(source, rw, "a room polygon needs at least 3 points");
+    finish_room_geometry(room);
+    room.ceiling_height_m = rj.value("ceiling_height_m", 0.0);
+    room.ceiling_min_m = rj.value("ceiling_min_m", room.ceiling_height_m);
+    room.ceiling_max_m = rj.value("ceiling_max_m", room.ceiling_height_m);
+    return room;
+}
+
+Wall read_wall(const json& wj, std::size_t wi, const std::string& source, const std::string& ww) {
+    Wall wall;
+    wall.id = text(wj, "id", "w" + std::to_string(wi));
+    wall.start = read_point(field(wj, "start", source, ww), source, ww + ".start");
+    wall.end = read_point(field(wj, "end", source, ww), source, ww + ".end");
+    if (wj.contains("thickness_m") && wj.at("thickness_m").is_number()) {
+        wall.thickness_m = wj.at("thickness_m").get<double>();
+    }
+    wall.height_m = wj.value("height_m", 0.0);
+    wall.observed_fraction = wj.value("observed_fraction", 1.0);
+    return wall;
+}
+
+Opening read_opening(const json& oj, std::size_t oi, const std::string& source,
+                     const std::string& ow) {
+    Opening o;
+    o.id = text(oj, "id", "o" + std::to_string(oi));
+    o.type = opening_type_from_name(text(oj, "type", "opening"));
+    o.wall = text(oj, "wall");
+    o.center = read_point(field(oj, "center", source, ow), source, ow + ".center");
+    o.width_m = number(oj, "width_m", source, ow);
+    o.bottom_m = oj.value("bottom_m", 0.0);
+    o.top_m = oj.value("top_m", 0.0);
+    return o;
+}
+
+Level read_level(const json& lj, std::size_t li, const std::string& source) {
+    std::string where = "levels[" + std::to_string(li) + "]";
+    Level level;
+    level.name = text(lj, "name", "Level " + std::to_string(li));
+    level.floor_z = lj.contains("floor_z") ? number(lj, "floor_z", source, where) : 0.0;
+    level.ceiling_z = lj.contains("ceiling_z") ? number(lj, "ceiling_z", source, where) : 0.0;
+    if (lj.contains("drawing_rotation_deg")) {
+        level.drawing_rotation_deg = number(lj, "drawing_rotation_deg", source, where);
+    }
+    auto each = [&](const char* key, auto&& read) {
+        if (!lj.contains(key)) return;
+        const json& items = lj.at(key);
+        for (std::size_t i = 0; i < items.size(); ++i) {
+            read(items[i], i, where + "." + key + "[" + std::to_string(i) + "]");
+        }
+    };
+    each("rooms", [&](const json& j, std::size_t i, const std::string& w) {
+        level.rooms.push_back(read_room(j, i, source, w));
+    });
+    each("walls", [&](const json& j, std::size_t i, const std::string& w) {
+        level.walls.push_back(read_wall(j, i, source, w));
+    });
+    each("openings", [&](const json& j, std::size_t i, const std::string& w) {
+        level.openings.push_back(read_opening(j, i, source, w));
+    });
+    return level;
+}
+
+}  // namespace
+
 FloorPlan plan_from_json(const json& j, const std::string& source) {
     FloorPlan plan;
     if (!j.is_object()) missing(source, "", "expected a JSON object");
     plan.schema = text(j, "schema", "floorscan.plan/1");
     if (j.contains("input")) plan.input = j.at("input");
-    if (j.contains("frame")) {
-        const json& f = j.at("frame");
-        if (f.contains("rotation")) {
-            const json& r = f.at("rotation");
-            if (!r.is_array() || r.size() != 3)
-                missing(source, "frame.rotation", "expected a 3x3 matrix");
-            for (int row = 0; row < 3; ++row) {
-                if (!r[row].is_array() || r[row].size() != 3)
-                    missing(source, "frame.rotation", "expected a 3x3 matrix");
-                for (int col = 0; col < 3; ++col)
-                    plan.frame.rotation(row, col) = r[row][col].get<double>();
-            }
-        }
-        if (f.contains("scale_to_m"))
-            plan.frame.scale_to_m = number(f, "scale_to_m", source, "frame");
-        if (f.contains("translation") && f.at("translation").is_array() &&
-            f.at("translation").size() == 3) {
-            for (int i = 0; i < 3; ++i)
-                plan.frame.translation[i] = f.at("translation")[i].get<double>();
-        }
-    }
+    if (j.contains("frame")) read_frame(j.at("frame"), source, plan.frame);
     const json& levels = field(j, "levels", source, "");
     if (!levels.is_array()) missing(source, "levels", "expected an array");
     for (std::size_t li = 0; li < levels.size(); ++li) {
-        const json& lj = levels[li];
-        std::string where = "levels[" + std::to_string(li) + "]";
-        Level level;
-        level.name = text(lj, "name", "Level " + std::to_string(li));
-        level.floor_z = lj.contains("floor_z") ? number(lj, "floor_z", source, where) : 0.0;
-        level.ceiling_z = lj.contains("ceiling_z") ? number(lj, "ceiling_z", source, where) : 0.0;
-        if (lj.contains("drawing_rotation_deg")) {
-            level.drawing_rotation_deg = number(lj, "drawing_rotation_deg", source, where);
-        }
-        if (lj.contains("rooms")) {
-            const json& rooms = lj.at("rooms");
-            for (std::size_t ri = 0; ri < rooms.size(); ++ri) {
-                std::string rw = where + ".rooms[" + std::to_string(ri) + "]";
-                const json& rj = rooms[ri];
-                Room room;
-                room.id = text(rj, "id", "r" + std::to_string(ri));
-                room.name = text(rj, "name", room.id);
-                const json& poly = field(rj, "polygon", source, rw);
-                for (std::size_t k = 0; k < poly.size(); ++k) {
-                    room.polygon.push_back(
-                        read_point(poly[k], source, rw + ".polygon[" + std::to_string(k) + "]"));
-                }
-                if (room.polygon.size() < 3)
-                    missing(source, rw, "a room polygon needs at least 3 points");
-                finish_room_geometry(room);
-                room.ceiling_height_m = rj.value("ceiling_height_m", 0.0);
-                room.ceiling_min_m = rj.value("ceiling_min_m", room.ceiling_height_m);
-                room.ceiling_max_m = rj.value("ceiling_max_m", room.ceiling_height_m);
-                level.rooms.push_back(std::move(room));
-            }
-        }
-        if (lj.contains("walls")) {
-            const json& walls = lj.at("walls");
-            for (std::size_t wi = 0; wi < walls.size(); ++wi) {
-                std::string ww = where + ".walls[" + std::to_string(wi) + "]";
-                const json& wj = walls[wi];
-                Wall wall;
-                wall.id = text(wj, "id", "w" + std::to_string(wi));
-                wall.start = read_point(field(wj, "start", source, ww), source, ww + ".start");
-                wall.end = read_point(field(wj, "end", source, ww), source, ww + ".end");
-                if (wj.contains("thickness_m") && wj.at("thickness_m").is_number()) {
-                    wall.thickness_m = wj.at("thickness_m").get<double>();
-                }
-                wall.height_m = wj.value("height_m", 0.0);
-                wall.observed_fraction = wj.value("observed_fraction", 1.0);
-                level.walls.push_back(std::move(wall));
-            }
-        }
-        if (lj.contains("openings")) {
-            const json& openings = lj.at("openings");
-            for (std::size_t oi = 0; oi < openings.size(); ++oi) {
-                std::string ow = where + ".openings[" + std::to_string(oi) + "]";
-                const json& oj = openings[oi];
-                Opening o;
-                o.id = text(oj, "id", "o" + std::to_string(oi));
-                o.type = opening_type_from_name(text(oj, "type", "opening"));
-                o.wall = text(oj, "wall");
-                o.center = read_point(field(oj, "center", source, ow), source, ow + ".center");
-                o.width_m = number(oj, "width_m", source, ow);
-                o.bottom_m = oj.value("bottom_m", 0.0);
-                o.top_m = oj.value("top_m", 0.0);
-                level.openings.push_back(std::move(o));
-            }
-        }
-        plan.levels.push_back(std::move(level));
+        plan.levels.push_back(read_level(levels[li], li, source));
     }
     if (j.contains("stats")) {
         const json& s = j.at("stats");

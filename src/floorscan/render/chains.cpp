@@ -31,6 +31,56 @@ struct Run {
     double last_length;
 };
 
+// Faces in line (within kSameLineM of depth) form runs; a gap next to a fragment shorter than
+// kFragmentM is a part of the wall not seen, not a span of its own.
+std::vector<Run> runs_of(std::vector<Face>& faces) {
+    std::sort(faces.begin(), faces.end(),
+              [](const Face& a, const Face& b) { return a.depth > b.depth; });
+    std::vector<std::vector<const Face*>> lines;
+    for (const auto& f : faces) {
+        if (lines.empty() || lines.back().front()->depth - f.depth > kSameLineM) {
+            lines.emplace_back();
+        }
+        lines.back().push_back(&f);
+    }
+    std::vector<Run> runs;
+    for (auto& line : lines) {
+        std::sort(line.begin(), line.end(),
+                  [](const Face* a, const Face* b) { return a->lo < b->lo; });
+        for (std::size_t i = 0; i < line.size(); ++i) {
+            const Face& f = *line[i];
+            bool joins = false;
+            if (i > 0) {
+                const Run& r = runs.back();
+                bool fragment = r.last_length < kFragmentM || f.hi - f.lo < kFragmentM;
+                joins = f.lo - r.hi <= kSameSpanM || fragment;
+            }
+            if (!joins) runs.push_back({f.lo, f.hi, f.depth, f.lo_point, f.hi_point, {}, 0});
+            Run& run = runs.back();
+            if (f.lo < run.lo) run.lo = f.lo, run.lo_point = f.lo_point;
+            if (f.hi > run.hi) run.hi = f.hi, run.hi_point = f.hi_point;
+            run.faces.push_back(&f);
+            run.last_length = f.hi - f.lo;
+        }
+    }
+    return runs;
+}
+
+// Points closer than kSameSpanM are one (a corner rather than a jamb), in order along the side.
+std::vector<ChainPoint> merged_points(std::vector<ChainPoint> points) {
+    std::sort(points.begin(), points.end(),
+              [](const ChainPoint& a, const ChainPoint& b) { return a.along < b.along; });
+    std::vector<ChainPoint> merged;
+    for (const auto& p : points) {
+        if (!merged.empty() && p.along - merged.back().along <= kSameSpanM) {
+            if (p.corner && !merged.back().corner) merged.back() = p;
+            continue;
+        }
+        merged.push_back(p);
+    }
+    return merged;
+}
+
 }  // namespace
 
 // A face is on the outside when a ray from it, straight out, crosses no room and no other wall
@@ -88,36 +138,7 @@ std::vector<ChainPoint> LevelLayouter::chain_points(const SideAxes& side) const 
                              ChainPoint{fb.dot(side.along), fb, true}});
         }
     }
-    // Faces in line (within kSameLineM of depth) form runs; a gap next to a fragment shorter
-    // than kFragmentM is a part of the wall not seen, not a span of its own.
-    std::sort(faces.begin(), faces.end(),
-              [](const Face& a, const Face& b) { return a.depth > b.depth; });
-    std::vector<std::vector<const Face*>> lines;
-    for (const auto& f : faces) {
-        if (lines.empty() || lines.back().front()->depth - f.depth > kSameLineM)
-            lines.emplace_back();
-        lines.back().push_back(&f);
-    }
-    std::vector<Run> runs;
-    for (auto& line : lines) {
-        std::sort(line.begin(), line.end(),
-                  [](const Face* a, const Face* b) { return a->lo < b->lo; });
-        for (std::size_t i = 0; i < line.size(); ++i) {
-            const Face& f = *line[i];
-            bool joins = false;
-            if (i > 0) {
-                const Run& r = runs.back();
-                bool fragment = r.last_length < kFragmentM || f.hi - f.lo < kFragmentM;
-                joins = f.lo - r.hi <= kSameSpanM || fragment;
-            }
-            if (!joins) runs.push_back({f.lo, f.hi, f.depth, f.lo_point, f.hi_point, {}, 0});
-            Run& run = runs.back();
-            if (f.lo < run.lo) run.lo = f.lo, run.lo_point = f.lo_point;
-            if (f.hi > run.hi) run.hi = f.hi, run.hi_point = f.hi_point;
-            run.faces.push_back(&f);
-            run.last_length = f.hi - f.lo;
-        }
-    }
+    std::vector<Run> runs = runs_of(faces);
     std::vector<ChainPoint> points;
     for (const auto& run : runs) {
         bool joined = false;
@@ -140,43 +161,52 @@ std::vector<ChainPoint> LevelLayouter::chain_points(const SideAxes& side) const 
             }
         }
     }
-    std::sort(points.begin(), points.end(),
-              [](const ChainPoint& a, const ChainPoint& b) { return a.along < b.along; });
-    std::vector<ChainPoint> merged;
+    // A point whose extension line would cross another wall on its way out is not measured
+    // from this side.
+    const double out = outermost_depth(side) + 0.05;
+    const auto pieces = model::wall_pieces(outlines_);
+    std::vector<ChainPoint> clear;
     for (const auto& p : points) {
-        if (!merged.empty() && p.along - merged.back().along <= kSameSpanM) {
-            if (p.corner && !merged.back().corner) merged.back() = p;
-            continue;
+        Vec2 a = p.at + side.outward * 0.01;
+        Vec2 b = p.at + side.outward * (out - p.at.dot(side.outward));
+        bool blocked = false;
+        for (const auto& piece : pieces) {
+            blocked = blocked || segment_enters(a, b, piece.polygon, 1e-4);
         }
-        merged.push_back(p);
+        if (!blocked) clear.push_back(p);
     }
-    return merged;
+    return merged_points(std::move(clear));
 }
 
-std::vector<std::pair<ChainPoint, ChainPoint>> LevelLayouter::overall_span(
-    const SideAxes& side) const {
-    ChainPoint lo{1e300, Vec2::Zero(), true}, hi{-1e300, Vec2::Zero(), true};
-    // The extreme points along the side; of those level with them, the outermost, so that the
-    // extension lines start at the corner nearest the dimension line.
-    auto add = [&](const Vec2& p) {
-        double a = p.dot(side.along), out = p.dot(side.outward);
-        if (a < lo.along - 1e-6 || (a < lo.along + 1e-6 && out > lo.at.dot(side.outward))) {
-            lo = {a, p, true};
-        }
-        if (a > hi.along + 1e-6 || (a > hi.along - 1e-6 && out > hi.at.dot(side.outward))) {
-            hi = {a, p, true};
-        }
-    };
+ChainSpans LevelLayouter::overall_span(const SideAxes& side) const {
+    std::vector<Vec2> points;
     for (const auto& piece : model::wall_pieces(outlines_)) {
-        for (const auto& p : piece.polygon) add(p);
+        points.insert(points.end(), piece.polygon.begin(), piece.polygon.end());
     }
     if (outlines_.walls.empty()) {
         for (const auto& room : level_.rooms) {
-            for (const auto& p : room.polygon) add(p);
+            points.insert(points.end(), room.polygon.begin(), room.polygon.end());
         }
     }
-    if (!(hi.along - lo.along > 1e-3)) return {};
-    return {{lo, hi}};
+    if (points.empty()) return {};
+    double lo = 1e300, hi = -1e300;
+    for (const auto& p : points) {
+        lo = std::min(lo, p.dot(side.along));
+        hi = std::max(hi, p.dot(side.along));
+    }
+    if (!(hi - lo > 1e-3)) return {};
+    // Each extension line starts at the outermost point within kSameSpanM of the extreme, so it
+    // runs clear of the walls: a corner a few centimetres short of the extreme stands in for it.
+    auto end_at = [&](double extreme) {
+        double depth = -1e300;
+        for (const auto& p : points) {
+            if (std::abs(p.dot(side.along) - extreme) <= kSameSpanM) {
+                depth = std::max(depth, p.dot(side.outward));
+            }
+        }
+        return ChainPoint{extreme, side.along * extreme + side.outward * depth, true};
+    };
+    return {{end_at(lo), end_at(hi)}};
 }
 
 double LevelLayouter::outermost_depth(const SideAxes& side) const {

@@ -35,8 +35,6 @@ int axis_of(const Vec2& direction) {
     return -1;
 }
 
-using SpanList = std::vector<std::pair<ChainPoint, ChainPoint>>;
-
 }  // namespace
 
 bool LevelLayouter::span_is_new(int axis, double lo, double hi) const {
@@ -112,7 +110,7 @@ bool LevelLayouter::line_is_free(const DimensionShape& d, const Polygon* inside)
     }
     // An extension line may run along a wall's face (it continues the face), not into it.
     for (const auto& e : extension_lines(d)) {
-        if (solid_.hits(line_rect(e.a, e.b, 0.01)) || text_.hits(line_rect(e.a, e.b, 0.3))) {
+        if (solid_.entered_by(e.a, e.b) || text_.hits(line_rect(e.a, e.b, 0.3))) {
             return false;
         }
     }
@@ -145,90 +143,101 @@ bool LevelLayouter::place_single(const std::vector<DimensionRequest>& rows) {
     return false;
 }
 
-int LevelLayouter::place_chain(const SideAxes& side, SpanList spans, DimensionKind kind,
+// Span i of a chain on the line at `depth`: its text may go past an end of the chain.
+DimensionRequest LevelLayouter::chain_request(const SideAxes& side, double depth,
+                                              const ChainSpans& spans, std::size_t i,
+                                              DimensionKind kind) const {
+    const auto& s = spans[i];
+    DimensionRequest r;
+    r.from = s.first.at;
+    r.to = s.second.at;
+    r.line_from = side.along * s.first.along + side.outward * depth;
+    r.line_to = side.along * s.second.along + side.outward * depth;
+    r.text_side = side.outward;
+    r.value_m = s.second.along - s.first.along;
+    r.kind = kind;
+    r.text_beyond_from = i == 0 || spans[i - 1].second.along != s.first.along;
+    r.text_beyond_to = i + 1 == spans.size() || spans[i + 1].first.along != s.second.along;
+    return r;
+}
+
+// Span i is too short for its value: it merges with its shorter neighbour in the chain (or,
+// alone, is left out).
+void LevelLayouter::merge_span(ChainSpans& spans, std::size_t i) {
+    bool left = i > 0 && spans[i - 1].second.along == spans[i].first.along;
+    bool right = i + 1 < spans.size() && spans[i + 1].first.along == spans[i].second.along;
+    auto length = [&](std::size_t k) { return spans[k].second.along - spans[k].first.along; };
+    if (left && (!right || length(i - 1) <= length(i + 1))) {
+        spans[i - 1].second = spans[i].second;
+    } else if (right) {
+        spans[i + 1].first = spans[i].first;
+    } else {
+        out_.dropped.push_back("dimension " + format_length(length(i), "m") + " m");
+    }
+    spans.erase(spans.begin() + static_cast<long>(i));
+}
+
+// The chain's shapes on the line at `depth` with their texts placed, keeping off the chain's
+// extension lines and each other (not off its own line); false, with one span merged, when a
+// text found no place.
+bool LevelLayouter::chain_shapes(const SideAxes& side, double depth, ChainSpans& spans,
+                                 DimensionKind kind, std::vector<DimensionShape>& shapes) {
+    Occupancy local;
+    shapes.clear();
+    for (std::size_t i = 0; i < spans.size(); ++i) {
+        shapes.push_back(shape_of(chain_request(side, depth, spans, i, kind)));
+        for (const auto& e : extension_lines(shapes.back())) local.add(line_rect(e.a, e.b, 1.5));
+    }
+    for (std::size_t i = 0; i < spans.size(); ++i) {
+        bool placed = false;
+        auto candidates = text_candidates(chain_request(side, depth, spans, i, kind), shapes[i]);
+        for (const auto& t : candidates) {
+            Polygon box = padded_box(t);
+            if (solid_.hits(box) || text_.hits(box) || lines_.hits(box) || local.hits(box)) {
+                continue;
+            }
+            shapes[i].text = t;
+            local.add(box);
+            placed = true;
+            break;
+        }
+        if (!placed) {
+            merge_span(spans, i);
+            return false;
+        }
+    }
+    return true;
+}
+
+int LevelLayouter::place_chain(const SideAxes& side, ChainSpans spans, DimensionKind kind,
                                int first_row, int rows) {
     const double base = outermost_depth(side);
     for (int row = first_row; row < first_row + rows && !spans.empty(); ++row) {
         const double depth = base + pt_to_m(kFirstRowPt + row * kRowPt);
-        auto request = [&](const std::pair<ChainPoint, ChainPoint>& s, std::size_t i) {
-            DimensionRequest r;
-            r.from = s.first.at;
-            r.to = s.second.at;
-            r.line_from = side.along * s.first.along + side.outward * depth;
-            r.line_to = side.along * s.second.along + side.outward * depth;
-            r.text_side = side.outward;
-            r.value_m = s.second.along - s.first.along;
-            r.kind = kind;
-            r.text_beyond_from = i == 0 || spans[i - 1].second.along != s.first.along;
-            r.text_beyond_to = i + 1 == spans.size() || spans[i + 1].first.along != s.second.along;
-            return r;
-        };
         bool free = true;
         for (std::size_t i = 0; i < spans.size() && free; ++i) {
-            free = line_is_free(shape_of(request(spans[i], i)), nullptr);
+            free = line_is_free(shape_of(chain_request(side, depth, spans, i, kind)), nullptr);
         }
         if (!free) continue;
-        // Texts keep off the chain's extension lines and each other, not off its own line.
-        for (bool retry = true; retry && !spans.empty();) {
-            retry = false;
-            Occupancy local;
-            std::vector<DimensionShape> shapes;
-            for (std::size_t i = 0; i < spans.size(); ++i) {
-                shapes.push_back(shape_of(request(spans[i], i)));
-                for (const auto& e : extension_lines(shapes.back())) {
-                    local.add(line_rect(e.a, e.b, 1.5));
-                }
-            }
-            for (std::size_t i = 0; i < spans.size() && !retry; ++i) {
-                bool placed = false;
-                for (const auto& t : text_candidates(request(spans[i], i), shapes[i])) {
-                    Polygon box = padded_box(t);
-                    if (solid_.hits(box) || text_.hits(box) || lines_.hits(box) ||
-                        local.hits(box)) {
-                        continue;
-                    }
-                    shapes[i].text = t;
-                    local.add(box);
-                    placed = true;
-                    break;
-                }
-                if (placed) continue;
-                // Too short for its value: merge it with its shorter neighbour in the chain.
-                bool left = i > 0 && spans[i - 1].second.along == spans[i].first.along;
-                bool right =
-                    i + 1 < spans.size() && spans[i + 1].first.along == spans[i].second.along;
-                auto length = [&](std::size_t k) {
-                    return spans[k].second.along - spans[k].first.along;
-                };
-                if (left && (!right || length(i - 1) <= length(i + 1))) {
-                    spans[i - 1].second = spans[i].second;
-                    spans.erase(spans.begin() + static_cast<long>(i));
-                } else if (right) {
-                    spans[i + 1].first = spans[i].first;
-                    spans.erase(spans.begin() + static_cast<long>(i));
-                } else {
-                    out_.dropped.push_back("dimension " + format_length(length(i), "m") + " m");
-                    spans.erase(spans.begin() + static_cast<long>(i));
-                }
-                retry = true;
-            }
-            if (retry) continue;
-            const int chain = next_chain_++;
-            for (std::size_t i = 0; i < shapes.size(); ++i) {
-                add_span(side.axis, spans[i].first.along, spans[i].second.along);
-                commit(std::move(shapes[i]), chain);
-            }
-            return row;
+        std::vector<DimensionShape> shapes;
+        while (!spans.empty() && !chain_shapes(side, depth, spans, kind, shapes)) {
         }
+        if (spans.empty()) return -1;
+        const int chain = next_chain_++;
+        for (std::size_t i = 0; i < shapes.size(); ++i) {
+            add_span(side.axis, spans[i].first.along, spans[i].second.along);
+            commit(std::move(shapes[i]), chain);
+        }
+        return row;
     }
     return -1;
 }
 
 void LevelLayouter::place_exterior_dimensions() {
     for (const SideAxes& side : kSides) {
-        SpanList overall = overall_span(side);
+        ChainSpans overall = overall_span(side);
         std::vector<ChainPoint> points = chain_points(side);
-        SpanList chain;
+        ChainSpans chain;
         for (std::size_t i = 0; i + 1 < points.size(); ++i) {
             if (span_is_new(side.axis, points[i].along, points[i + 1].along)) {
                 chain.push_back({points[i], points[i + 1]});

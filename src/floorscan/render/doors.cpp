@@ -63,7 +63,12 @@ double LevelLayouter::door_cost(const model::OpeningOnWall& o, const OpeningShap
     Vec2 open = transform_.to_drawing(shape.leaf_end) - hinge;
     Vec2 closed = transform_.to_drawing(shape.closed_end) - hinge;
     Vec2 n = open.normalized();
-    if (!inside_any_room(hinge + n * 0.3)) cost += kOutside;
+    Vec2 back = hinge - n * (w.thickness + 0.3);
+    if (!inside_any_room(hinge + n * 0.3)) {
+        // Out of every room; where neither side is a room, into the building, not out of it.
+        bool other_side_room = inside_any_room(back);
+        cost += other_side_room || n.dot(centroid_ - hinge) < 0 ? kOutside : kOffRoomPoint;
+    }
     for (double r : {0.5, 0.9}) {
         for (double phi : {0.2, 0.8, 1.4}) {
             Vec2 p = hinge + r * (std::cos(phi) * open + std::sin(phi) * closed);

@@ -48,6 +48,19 @@ bool enters(const Segment& s, const Polygon& room) {
     return point_in_polygon(0.5 * (s.a + s.b), room);
 }
 
+// Extension lines may run along a wall's face (continuing it) but not into a wall or swing.
+void check_extensions(const LevelLayout& l, const std::vector<Item>& solids, DrawingCheck& out) {
+    for (const auto& d : l.dimensions) {
+        for (const auto& e : extension_lines(d)) {
+            for (const auto& s : solids) {
+                if (segment_enters(e.a, e.b, s.shape, kCheckTolerancePt)) {
+                    out.collisions.push_back("extension line " + text_of(d.text) + " / " + s.name);
+                }
+            }
+        }
+    }
+}
+
 void check_rooms(const LevelLayout& l, DrawingCheck& out) {
     for (std::size_t i = 0; i < l.room_labels.size(); ++i) {
         const Polygon& room = l.rooms[l.label_room[i]].polygon;
@@ -108,8 +121,9 @@ DrawingCheck check_drawing(const LevelLayout& l) {
     pairwise(lines, out);
     across(lines, walls, out);
     across(lines, swings, out);
-    across(extensions, walls, out);
-    across(extensions, swings, out);
+    std::vector<Item> solids = walls;
+    solids.insert(solids.end(), swings.begin(), swings.end());
+    check_extensions(l, solids, out);
     pairwise(swings, out);
     across(swings, walls, out);
     check_rooms(l, out);

@@ -104,6 +104,17 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
            d4 != 0;
 }
 
+bool segment_enters(const Vec2& a, const Vec2& b, const Polygon& polygon, double margin) {
+    for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
+        if (segments_cross(a, b, polygon[i], polygon[(i + 1) % n])) return true;
+    }
+    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+        Vec2 p = a + (b - a) * t;
+        if (point_in_polygon(p, polygon) && distance_to_boundary(p, polygon) > margin) return true;
+    }
+    return false;
+}
+
 bool convex_inside(const Polygon& convex, const Polygon& polygon) {
     for (const auto& p : convex) {
         if (!point_in_polygon(p, polygon)) return false;

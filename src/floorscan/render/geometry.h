@@ -42,6 +42,10 @@ using model::distance_to_segment;
 using model::point_in_polygon;
 double distance_to_boundary(const Vec2& p, const Polygon& polygon);
 bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d);
+// True when the segment a-b enters the polygon: crosses an edge, or runs inside it farther than
+// `margin` from its boundary. A segment along an edge (an extension line continuing a wall's
+// face) does not.
+bool segment_enters(const Vec2& a, const Vec2& b, const Polygon& polygon, double margin);
 // True when the convex polygon lies inside `polygon` (which may be concave).
 bool convex_inside(const Polygon& convex, const Polygon& polygon);
 

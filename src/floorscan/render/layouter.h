@@ -40,6 +40,8 @@ struct ChainPoint {
     bool corner = true;  // a corner of the outline; else an opening's jamb
 };
 
+using ChainSpans = std::vector<std::pair<ChainPoint, ChainPoint>>;
+
 // One side of the building in the drawing frame: bottom, left, top or right.
 struct SideAxes {
     Vec2 outward;
@@ -79,14 +81,19 @@ private:
     void place_oblique_wall_dimensions();
     void place_interior_dimensions();
     std::vector<ChainPoint> chain_points(const SideAxes& side) const;
-    std::vector<std::pair<ChainPoint, ChainPoint>> overall_span(const SideAxes& side) const;
+    ChainSpans overall_span(const SideAxes& side) const;
     double outermost_depth(const SideAxes& side) const;
     bool visible_from_outside(const model::WallOutline& w, int side) const;
     // Places the spans on the first of `rows` rows (from `first_row`) where their lines are
     // free; a span whose text finds no place merges with its shorter neighbour. Returns the
     // row used, or -1.
-    int place_chain(const SideAxes& side, std::vector<std::pair<ChainPoint, ChainPoint>> spans,
-                    DimensionKind kind, int first_row, int rows);
+    int place_chain(const SideAxes& side, ChainSpans spans, DimensionKind kind, int first_row,
+                    int rows);
+    DimensionRequest chain_request(const SideAxes& side, double depth, const ChainSpans& spans,
+                                   std::size_t i, DimensionKind kind) const;
+    bool chain_shapes(const SideAxes& side, double depth, ChainSpans& spans, DimensionKind kind,
+                      std::vector<DimensionShape>& shapes);
+    void merge_span(ChainSpans& spans, std::size_t i);
     bool place_single(const std::vector<DimensionRequest>& rows);
     DimensionShape shape_of(const DimensionRequest& request) const;
     std::vector<TextBlock> text_candidates(const DimensionRequest& request,

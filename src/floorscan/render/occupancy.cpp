@@ -30,6 +30,18 @@ bool Occupancy::hits_one(std::size_t i, const Polygon& polygon) const {
     return boxes_[i].overlaps(bounds(polygon)) && overlap(polygons_[i], polygon);
 }
 
+bool Occupancy::entered_by(const Vec2& a, const Vec2& b) const {
+    Box box;
+    box.add(a);
+    box.add(b);
+    box.min -= Vec2::Constant(kTouchPt);
+    box.max += Vec2::Constant(kTouchPt);
+    for (std::size_t i = 0; i < polygons_.size(); ++i) {
+        if (boxes_[i].overlaps(box) && segment_enters(a, b, polygons_[i], kTouchPt)) return true;
+    }
+    return false;
+}
+
 void LineOccupancy::add(const Vec2& a, const Vec2& b) {
     Vec2 d = b - a;
     directions_.push_back(d.norm() > 0 ? Vec2(d.normalized()) : Vec2(1, 0));

@@ -13,6 +13,8 @@ public:
     void add(Polygon polygon);
     bool hits(const Polygon& polygon) const;
     bool hits_one(std::size_t i, const Polygon& polygon) const;
+    // Whether the segment enters one of the polygons (geometry.h: segment_enters).
+    bool entered_by(const Vec2& a, const Vec2& b) const;
     std::size_t size() const { return polygons_.size(); }
 
 private:

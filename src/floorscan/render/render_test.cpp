@@ -145,7 +145,7 @@ TEST(RenderPlan, ScanUnderlayGivesPlanOverScanAndAnSvgLayer) {
     EXPECT_NEAR(r.width * r.cell_m, 4.2, 0.05);
     double total = 0;
     for (float c : r.count) total += c;
-    EXPECT_EQ(total, 4000);  // the points above the slice are left out
+    EXPECT_EQ(total, 4000);                    // the points above the slice are left out
     EXPECT_EQ(underlay.points.size(), 4000u);  // the ceiling-high half is left out of the 3D view
     std::string dir = temp_dir("underlay");
     render_plan(plan, dir, {}, &underlay);
