@@ -183,10 +183,9 @@ ChainSpans LevelLayouter::overall_span(const SideAxes& side) const {
     for (const auto& piece : model::wall_pieces(outlines_)) {
         points.insert(points.end(), piece.polygon.begin(), piece.polygon.end());
     }
-    if (outlines_.walls.empty()) {
-        for (const auto& room : level_.rooms) {
-            points.insert(points.end(), room.polygon.begin(), room.polygon.end());
-        }
+    // Rooms count too: a partly seen room runs on past its walls.
+    for (const auto& room : level_.rooms) {
+        points.insert(points.end(), room.polygon.begin(), room.polygon.end());
     }
     if (points.empty()) return {};
     double lo = 1e300, hi = -1e300;

@@ -177,7 +177,9 @@ void write_drawings(const PlanDrawing& drawing, const model::FloorPlan& plan,
     const auto& levels = drawing.levels;
     std::vector<const LevelLayout*> all;
     for (const auto& l : levels) all.push_back(&l);
-    if (options.write_svg) write_file_atomic(base + ".svg", svg_document(drawing, underlay));
+    const std::string svg =
+        options.write_svg || options.write_viewer ? svg_document(drawing, underlay) : "";
+    if (options.write_svg) write_file_atomic(base + ".svg", svg);
     if (options.write_png) {
         write_png(all, base + ".png", options, plan_layers(), nullptr);
         for (std::size_t i = 0; levels.size() > 1 && i < levels.size(); ++i) {
@@ -190,7 +192,7 @@ void write_drawings(const PlanDrawing& drawing, const model::FloorPlan& plan,
         write_png(all, base + "-over-scan.png", options, plan_over_scan_layers(), underlay);
     }
     if (options.write_viewer) {
-        write_file_atomic(base + ".html", viewer_html(drawing, plan, underlay, options));
+        write_file_atomic(base + ".html", viewer_html(drawing, plan, underlay, options, svg));
     }
     log::verbose(
         log::str("render: wrote the drawings of ", levels.size(), " level(s) to ", out_dir));

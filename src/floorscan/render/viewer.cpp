@@ -103,10 +103,10 @@ std::string page_data(const PlanDrawing& drawing, const model::FloorPlan& plan,
 }  // namespace
 
 std::string viewer_html(const PlanDrawing& drawing, const model::FloorPlan& plan,
-                        const ScanUnderlay* underlay, const RenderOptions& options) {
+                        const ScanUnderlay* underlay, const RenderOptions& options,
+                        const std::string& svg) {
     std::string title = "floorscan plan";
     for (const auto& l : drawing.levels) title += " \u2013 " + l.title;
-    const std::string svg = svg_document(drawing, underlay);
     const std::string data = page_data(drawing, plan, underlay, options);
     std::string_view page = resource(resources::kViewerHtml, resources::kViewerHtml_size);
     std::string out;

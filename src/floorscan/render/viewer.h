@@ -14,7 +14,9 @@ struct ScanUnderlay;
 // layers and levels to switch, the numbers of a clicked room or wall, a list of the rooms, and a
 // 3D view (three.js from Debian's libjs-three, inlined at build time) of the walls extruded with
 // their openings over the scan's points thinned to options.viewer_max_points.
+// `svg` is svg_document(drawing, underlay), made once for plan.svg and the page.
 std::string viewer_html(const PlanDrawing& drawing, const model::FloorPlan& plan,
-                        const ScanUnderlay* underlay, const RenderOptions& options);
+                        const ScanUnderlay* underlay, const RenderOptions& options,
+                        const std::string& svg);
 
 }  // namespace floorscan::render
