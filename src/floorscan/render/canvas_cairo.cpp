@@ -12,15 +12,15 @@ namespace {
 
 void set(cairo_t* cr, const Rgb& c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
 
-// The density at which a cell is drawn fully dark: the 80th percentile of the occupied cells,
-// so that a few cells of dense clutter do not wash out the walls.
+// The density at which a cell is drawn fully dark: the 95th percentile of the occupied cells,
+// so that a few cells of dense clutter do not wash out the walls, and scattered points stay pale.
 float reference_count(const DensityRaster& raster) {
     std::vector<float> occupied;
     for (float c : raster.count) {
         if (c > 0) occupied.push_back(c);
     }
     if (occupied.empty()) return 1;
-    auto nth = occupied.begin() + static_cast<long>(occupied.size() * 8 / 10);
+    auto nth = occupied.begin() + static_cast<long>(occupied.size() * 95 / 100);
     std::nth_element(occupied.begin(), nth, occupied.end());
     return std::max(1.0f, *nth);
 }
@@ -82,7 +82,9 @@ cairo_surface_t* density_image(const DensityRaster& raster) {
         auto* px = reinterpret_cast<std::uint32_t*>(data + static_cast<std::size_t>(row) * stride);
         for (int c = 0; c < raster.width; ++c) {
             float count = raster.count[static_cast<std::size_t>(row) * raster.width + c];
-            double v = std::min(1.0, std::sqrt(static_cast<double>(count / reference))) * 0.85;
+            // 16 levels: as legible, and the PNG compresses (and is written) several times faster.
+            double v = std::min(1.0, std::sqrt(static_cast<double>(count / reference)));
+            v = std::ceil(v * 15) / 15 * 0.85;
             auto channel = [&](double colour) {
                 return static_cast<std::uint32_t>(std::lround(colour * v * 255));
             };
@@ -104,7 +106,7 @@ void CairoCanvas::density(const DensityRaster& raster, const Vec2& origin,
                       origin.x(), origin.y());
     cairo_transform(cr_, &m);
     cairo_set_source_surface(cr_, image, 0, 0);
-    cairo_pattern_set_filter(cairo_get_source(cr_), CAIRO_FILTER_GOOD);
+    cairo_pattern_set_filter(cairo_get_source(cr_), CAIRO_FILTER_NEAREST);
     cairo_rectangle(cr_, 0, 0, raster.width, raster.height);
     cairo_fill(cr_);
     cairo_restore(cr_);

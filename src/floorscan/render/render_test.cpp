@@ -141,11 +141,22 @@ TEST(RenderPlan, ScanUnderlayGivesPlanOverScanAndAnSvgLayer) {
     ASSERT_EQ(underlay.levels.size(), 1u);
     const DensityRaster& r = underlay.levels[0];
     EXPECT_NEAR(r.cell_m, 0.02, 1e-12);
-    EXPECT_NEAR(r.origin.x(), 0, 0.03);
-    EXPECT_NEAR(r.width * r.cell_m, 4.2, 0.05);
+    // The walls' extent and 0.5 m around it.
+    EXPECT_NEAR(r.origin.x(), -0.5, 1e-9);
+    EXPECT_NEAR(r.origin.y(), -0.5, 1e-9);
+    EXPECT_NEAR(r.width * r.cell_m, 5.2, 0.03);
+    EXPECT_NEAR(r.height * r.cell_m, 4.4, 0.03);
     double total = 0;
     for (float c : r.count) total += c;
-    EXPECT_EQ(total, 4000);                    // the points above the slice are left out
+    EXPECT_EQ(total, 4000);  // the points above the slice are left out
+    // Without a box, the slice's own extent.
+    std::vector<StoreyHeights> bare{{0, 2.6}};
+    PointCloud few;
+    few.positions = {Vec3f(1, 2, 1.5f), Vec3f(3, 1, 1.2f), Vec3f(9, 9, 0.2f)};
+    ScanUnderlay bare_underlay = scan_underlay(few, bare);
+    const DensityRaster& b = bare_underlay.levels[0];
+    EXPECT_NEAR(b.origin.x(), 1, 1e-6);
+    EXPECT_NEAR(b.width * b.cell_m, 2, 0.03);
     EXPECT_EQ(underlay.points.size(), 4000u);  // the ceiling-high half is left out of the 3D view
     std::string dir = temp_dir("underlay");
     render_plan(plan, dir, {}, &underlay);

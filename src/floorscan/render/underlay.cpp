@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "floorscan/model/wall_outline.h"
+
 namespace floorscan::render {
 
 namespace {
@@ -21,47 +23,83 @@ std::pair<float, float> slice_of(const StoreyHeights& s, const UnderlayOptions& 
 
 }  // namespace
 
-std::vector<StoreyHeights> storey_heights(const model::FloorPlan& plan) {
+std::vector<StoreyHeights> storey_heights(const model::FloorPlan& plan, double margin_m) {
     std::vector<StoreyHeights> out;
-    for (const auto& level : plan.levels) out.push_back({level.floor_z, level.ceiling_z});
+    for (const auto& level : plan.levels) {
+        StoreyHeights s;
+        s.floor_z = level.floor_z;
+        s.ceiling_z = level.ceiling_z;
+        auto add = [&](const model::Vec2& p) {
+            if (!model::drawable(p)) return;
+            s.min = s.min.cwiseMin(p - model::Vec2::Constant(margin_m));
+            s.max = s.max.cwiseMax(p + model::Vec2::Constant(margin_m));
+        };
+        for (const auto& w : level.walls) add(w.start), add(w.end);
+        for (const auto& r : level.rooms) {
+            for (const auto& p : r.polygon) add(p);
+        }
+        out.push_back(s);
+    }
     return out;
 }
+
+namespace {
+
+// The raster's extent: the storey's box, or the slice's points when it has none.
+bool raster_box(const PointCloud& cloud, const StoreyHeights& s, float z0, float z1,
+                Eigen::Vector2d& lo, Eigen::Vector2d& hi) {
+    if (s.min.x() <= s.max.x()) {
+        lo = s.min;
+        hi = s.max;
+        return true;
+    }
+    Eigen::Vector2f flo(1e30f, 1e30f), fhi(-1e30f, -1e30f);
+    for (const auto& p : cloud.positions) {
+        if (p.z() < z0 || p.z() > z1 || !p.allFinite()) continue;
+        flo = flo.cwiseMin(p.head<2>());
+        fhi = fhi.cwiseMax(p.head<2>());
+    }
+    lo = flo.cast<double>();
+    hi = fhi.cast<double>();
+    return flo.x() <= fhi.x();
+}
+
+DensityRaster density_of(const PointCloud& cloud, const StoreyHeights& s,
+                         const UnderlayOptions& options) {
+    DensityRaster r;
+    auto [z0, z1] = slice_of(s, options);
+    Eigen::Vector2d lo, hi;
+    if (!(z1 > z0) || !raster_box(cloud, s, z0, z1, lo, hi)) return r;
+    r.cell_m = options.cell_m;
+    Eigen::Vector2d size = hi - lo;
+    while ((size.x() / r.cell_m + 1) * (size.y() / r.cell_m + 1) >
+           static_cast<double>(options.max_cells)) {
+        r.cell_m *= 2;
+    }
+    r.origin = lo;
+    r.width = static_cast<int>(size.x() / r.cell_m) + 1;
+    r.height = static_cast<int>(size.y() / r.cell_m) + 1;
+    r.count.assign(static_cast<std::size_t>(r.width) * r.height, 0.0f);
+    const float inv = static_cast<float>(1 / r.cell_m);
+    const Eigen::Vector2f origin = lo.cast<float>();
+    for (const auto& p : cloud.positions) {
+        if (!(p.z() >= z0 && p.z() <= z1)) continue;
+        float fx = (p.x() - origin.x()) * inv, fy = (p.y() - origin.y()) * inv;
+        if (!(fx >= 0 && fy >= 0 && fx < r.width && fy < r.height)) continue;
+        float& cell =
+            r.count[static_cast<std::size_t>(fy) * r.width + static_cast<std::size_t>(fx)];
+        cell += 1;
+        r.max_count = std::max(r.max_count, cell);
+    }
+    return r;
+}
+
+}  // namespace
 
 ScanUnderlay scan_underlay(const PointCloud& cloud, const std::vector<StoreyHeights>& storeys,
                            const UnderlayOptions& options) {
     ScanUnderlay out;
-    out.levels.resize(storeys.size());
-    for (std::size_t k = 0; k < storeys.size(); ++k) {
-        auto [z0, z1] = slice_of(storeys[k], options);
-        if (!(z1 > z0)) continue;
-        Eigen::Vector2f lo(1e30f, 1e30f), hi(-1e30f, -1e30f);
-        for (const auto& p : cloud.positions) {
-            if (p.z() < z0 || p.z() > z1 || !p.allFinite()) continue;
-            lo = lo.cwiseMin(p.head<2>());
-            hi = hi.cwiseMax(p.head<2>());
-        }
-        if (!(lo.x() <= hi.x())) continue;
-        DensityRaster& r = out.levels[k];
-        r.cell_m = options.cell_m;
-        Eigen::Vector2d size = (hi - lo).cast<double>();
-        while ((size.x() / r.cell_m + 1) * (size.y() / r.cell_m + 1) >
-               static_cast<double>(options.max_cells)) {
-            r.cell_m *= 2;
-        }
-        r.origin = lo.cast<double>();
-        r.width = static_cast<int>(size.x() / r.cell_m) + 1;
-        r.height = static_cast<int>(size.y() / r.cell_m) + 1;
-        r.count.assign(static_cast<std::size_t>(r.width) * r.height, 0.0f);
-        const float inv = static_cast<float>(1 / r.cell_m);
-        for (const auto& p : cloud.positions) {
-            if (p.z() < z0 || p.z() > z1 || !p.allFinite()) continue;
-            int c = std::min(r.width - 1, static_cast<int>((p.x() - lo.x()) * inv));
-            int row = std::min(r.height - 1, static_cast<int>((p.y() - lo.y()) * inv));
-            float& cell = r.count[static_cast<std::size_t>(row) * r.width + c];
-            cell += 1;
-            r.max_count = std::max(r.max_count, cell);
-        }
-    }
+    for (const auto& s : storeys) out.levels.push_back(density_of(cloud, s, options));
     // The 3D view looks down into the rooms: ceiling points (within 0.15 m of a storey's
     // ceiling) would hide them.
     auto under_a_ceiling = [&](const Vec3f& p) {

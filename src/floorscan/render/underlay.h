@@ -29,6 +29,10 @@ struct ScanUnderlay {
 struct StoreyHeights {
     double floor_z = 0;    // m, plan frame
     double ceiling_z = 0;  // m
+    // The part of the plane the raster covers (plan frame, m); an empty box (min > max) takes
+    // the slice's points' extent.
+    model::Vec2 min = model::Vec2::Constant(1e300);
+    model::Vec2 max = model::Vec2::Constant(-1e300);
 };
 
 struct UnderlayOptions {
@@ -45,7 +49,8 @@ ScanUnderlay scan_underlay(const PointCloud& cloud_in_plan,
                            const std::vector<StoreyHeights>& storeys,
                            const UnderlayOptions& options = {});
 
-// Storey heights of the plan's levels, in order.
-std::vector<StoreyHeights> storey_heights(const model::FloorPlan& plan);
+// The plan's levels' floor and ceiling heights, in order, each with the extent of its walls and
+// rooms grown by `margin_m` (scattered points beyond the building are not drawn).
+std::vector<StoreyHeights> storey_heights(const model::FloorPlan& plan, double margin_m = 0.5);
 
 }  // namespace floorscan::render
