@@ -8,7 +8,7 @@ build=(cmake g++ make pkg-config libeigen3-dev libnanoflann-dev libopencv-core-d
        libopencv-imgproc-dev libcairo2-dev fonts-dejavu-core nlohmann-json3-dev libcli11-dev
        liblzf-dev liblz4-dev zlib1g-dev libpng-dev libfreenect-dev libpugixml-dev libjs-three)
 test=(python3 librecad libgtest-dev libbenchmark-dev clang libclang-rt-14-dev libomp-dev
-      clang-format-14 libfreenect-bin chromium nodejs)
+      clang-format-14 libfreenect-bin chromium)
 
 want=("${build[@]}")
 [ "${1:-}" = "--test" ] && want+=("${test[@]}")
