@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -26,10 +27,21 @@ TEST(PlanCli, RotatedSimulatedRoomScoresPerfectly) {
     ASSERT_EQ(sim.exit_code, 0) << sim.output;
     auto plan = run_floorscan("-q plan '" + dir + "/scan.ply' -o '" + dir + "/out'");
     ASSERT_EQ(plan.exit_code, 0) << plan.output;
-    for (const char* name :
-         {"plan.json", "plan.svg", "plan.png", "plan.pdf", "plan.dxf", "options.json"}) {
+    for (const char* name : {"plan.json", "plan.svg", "plan.png", "plan.pdf", "plan.dxf",
+                             "plan-over-scan.png", "plan.html", "options.json"}) {
         EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + name)) << name;
     }
+    // Drawn square to the walls: the turn is stored, the plan's coordinates keep the scan's 37°.
+    model::FloorPlan drawn = model::load_plan(dir + "/out/plan.json");
+    ASSERT_EQ(drawn.levels.size(), 1u);
+    EXPECT_NEAR(std::remainder(drawn.levels[0].drawing_rotation_deg + 37, 90.0), 0, 0.5);
+    const auto& wall = drawn.levels[0].walls.at(0);
+    double angle = std::atan2(wall.end.y() - wall.start.y(), wall.end.x() - wall.start.x());
+    EXPECT_NEAR(std::remainder(angle * 180 / M_PI - 37, 90.0), 0, 0.5);
+    auto scan_frame = run_floorscan("-q plan '" + dir + "/scan.ply' -o '" + dir +
+                                    "/scan-frame' --orientation scan --no-render");
+    ASSERT_EQ(scan_frame.exit_code, 0) << scan_frame.output;
+    EXPECT_EQ(model::load_plan(dir + "/scan-frame/plan.json").levels[0].drawing_rotation_deg, 0);
     nlohmann::json scores = eval_json(dir);
     const auto& overall = scores["overall"];
     EXPECT_DOUBLE_EQ(overall["rooms"]["f1"].get<double>(), 1.0);

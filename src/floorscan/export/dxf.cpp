@@ -104,8 +104,11 @@ void LevelWriter::dimensions() {
         for (const auto& t : render::tick_marks(d)) lines.push_back({at(t.a), at(t.b)});
         const std::string value = d.text.lines.empty() ? "" : d.text.lines[0].text;
         double size = d.text.lines.empty() ? l_.text_pt : d.text.lines[0].size_pt;
+        Vec2 along = at(d.line_to) - at(d.line_from);
+        double line_degrees = std::atan2(along.y(), along.x()) * 180 / kPi;
         out_.dimension("DIMENSIONS", at(d.measured_from), at(d.measured_to), at(d.line_to),
-                       at(d.text.center), height(size), degrees(d.text.angle), value, lines);
+                       line_degrees, at(d.text.center), height(size), degrees(d.text.angle), value,
+                       lines);
     }
 }
 

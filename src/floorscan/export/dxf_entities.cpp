@@ -231,8 +231,8 @@ void DxfEntities::text(const char* layer, const Vec2& at, double height, const s
 }
 
 void DxfEntities::dimension(const char* layer, const Vec2& from, const Vec2& to,
-                            const Vec2& line_to, const Vec2& text_at, double text_height,
-                            double text_degrees, const std::string& value,
+                            const Vec2& line_to, double line_degrees, const Vec2& text_at,
+                            double text_height, double text_degrees, const std::string& value,
                             const std::vector<std::pair<Vec2, Vec2>>& lines) {
     const std::string block = "*D" + std::to_string(++dimensions_);
     sink_ = &blocks_;
@@ -254,10 +254,11 @@ void DxfEntities::dimension(const char* layer, const Vec2& from, const Vec2& to,
     pair(3, "STANDARD");
     point(10, line_to);
     point(11, text_at);
-    pair(70, "129");  // 1 aligned + 128 text where given
+    pair(70, "128");  // 0 rotated (linear along 50) + 128 text where given
     pair(1, dxf_text(value));
     point(13, from);
     point(14, to);
+    pair(50, dxf_number(line_degrees));
 }
 
 std::string dxf_document(const DxfEntities& entities, const DimensionStyle& style) {

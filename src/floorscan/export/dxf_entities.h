@@ -33,13 +33,14 @@ public:
     // Centred on `at` both ways (72 = 1 centre, 73 = 2 middle; the alignment point is 11/21).
     void text(const char* layer, const Vec2& at, double height, const std::string& text,
               double degrees = 0);
-    // An aligned DIMENSION (type 1, text at a given place: 70 = 1 + 128) between the measured
-    // points `from` and `to` with its line through `line_to` and its text `value` centred at
-    // `text_at`; its anonymous block *D<n> holds `lines` and the text, so that a program that
-    // does not rebuild dimensions draws the same.
+    // A linear DIMENSION (type 0 with its line at `line_degrees`, text at a given place: 70 =
+    // 128) of the measured points `from` and `to` projected on its line through `line_to`, its
+    // text `value` centred at `text_at`; its anonymous block *D<n> holds `lines` and the text,
+    // so that a program that does not rebuild dimensions draws the same.
     void dimension(const char* layer, const Vec2& from, const Vec2& to, const Vec2& line_to,
-                   const Vec2& text_at, double text_height, double text_degrees,
-                   const std::string& value, const std::vector<std::pair<Vec2, Vec2>>& lines);
+                   double line_degrees, const Vec2& text_at, double text_height,
+                   double text_degrees, const std::string& value,
+                   const std::vector<std::pair<Vec2, Vec2>>& lines);
 
     const std::string& entities() const { return out_; }
     const std::string& blocks() const { return blocks_; }

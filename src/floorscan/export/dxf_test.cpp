@@ -265,12 +265,14 @@ TEST(Dxf, RectangularRoom) {
     EXPECT_EQ(values, (std::vector<std::string>{"0.65", "0.90", "1.10", "1.40", "1.90", "2.85",
                                                 "3.60", "4.40"}));
     for (const auto* d : dims) {
-        // Aligned, text where the drawing put it; the measured points 13/14 as far apart as the
-        // value says, the line (10) parallel to them.
-        EXPECT_EQ(d->get(70), "129");
+        // Linear along its line (50), text where the drawing put it; the measured points 13/14
+        // as far apart along the line as the value says, the line through 10 across from 14.
+        EXPECT_EQ(d->get(70), "128");
+        double rad = d->num(50) * 3.14159265358979323846 / 180;
+        Vec2 u(std::cos(rad), std::sin(rad));
         Vec2 a = d->point(13), b = d->point(14);
-        EXPECT_NEAR((b - a).norm(), std::stod(d->get(1)), 0.005);
-        EXPECT_NEAR(std::abs((d->point(10) - b).dot((b - a).normalized())), 0, 1e-6);
+        EXPECT_NEAR(std::abs((b - a).dot(u)), std::stod(d->get(1)), 0.005);
+        EXPECT_NEAR((d->point(10) - b).dot(u), 0, 1e-6);
         EXPECT_EQ(d->get(3), "STANDARD");
         bool block = false;
         for (const auto& r : dxf.sections.at("BLOCKS")) block = block || r.get(2) == d->get(2);

@@ -100,6 +100,16 @@ TEST(LibreCad, ConvertsPlanDxfToPdf) {
     std::string bare_content = pdf_content(convert(bare_dir));
     // LibreCAD strokes its text, so the labels and dimension values add many segments.
     EXPECT_GT(count(content, " l\n"), count(bare_content, " l\n") + 500);
+
+    // The DIMENSION entities alone: LibreCAD rebuilds them (lines, ticks, values) from their
+    // definition points.
+    std::string dims_dir = temp_dir("dims");
+    DxfOptions dims = bare;
+    dims.dimensions = true;
+    write_dxf(test_plans::apartment(30, false), dims_dir + "/plan.dxf", dims);
+    ASSERT_NE(read_text(dims_dir + "/plan.dxf").find("DIMENSION"), std::string::npos);
+    std::string dims_content = pdf_content(convert(dims_dir));
+    EXPECT_GT(count(dims_content, " l\n"), count(bare_content, " l\n") + 200);
 }
 
 }  // namespace

@@ -24,18 +24,28 @@ constexpr double kMinInteriorM = 0.5;    // shorter room sides are not dimension
 constexpr double kAxisCos = 0.94;        // within 20° of x or y
 constexpr double kAlongWallSine = 0.17;  // a room side within 10° of a wall runs along it
 
-const SideAxes kSides[] = {{Vec2(0, -1), Vec2(1, 0), 0},  // bottom
-                           {Vec2(-1, 0), Vec2(0, 1), 1},  // left
-                           {Vec2(0, 1), Vec2(1, 0), 0},   // top
-                           {Vec2(1, 0), Vec2(0, 1), 1}};  // right
+}  // namespace
 
-int axis_of(const Vec2& direction) {
-    if (std::abs(direction.x()) >= kAxisCos) return 0;
-    if (std::abs(direction.y()) >= kAxisCos) return 1;
+// The building's sides: bottom, left, top and right along its own axes (the page's, once the
+// level is turned square to it).
+std::vector<SideAxes> LevelLayouter::sides() const {
+    Vec2 x(std::cos(axes_rad_), std::sin(axes_rad_)), y(-x.y(), x.x());
+    return {{-y, x, 0}, {-x, y, 1}, {y, x, 0}, {x, y, 1}};
+}
+
+int LevelLayouter::axis_of(const Vec2& direction) const {
+    Vec2 x(std::cos(axes_rad_), std::sin(axes_rad_)), y(-x.y(), x.x());
+    if (std::abs(direction.dot(x)) >= kAxisCos) return 0;
+    if (std::abs(direction.dot(y)) >= kAxisCos) return 1;
     return -1;
 }
 
-}  // namespace
+// A span's ends along the axis (of sides()) it runs along.
+std::pair<double, double> LevelLayouter::along_axis(int axis, const Vec2& a, const Vec2& b) const {
+    Vec2 x(std::cos(axes_rad_), std::sin(axes_rad_)), y(-x.y(), x.x());
+    const Vec2& u = axis == 1 ? y : x;
+    return {a.dot(u), b.dot(u)};
+}
 
 bool LevelLayouter::span_is_new(int axis, double lo, double hi) const {
     if (lo > hi) std::swap(lo, hi);
@@ -234,7 +244,7 @@ int LevelLayouter::place_chain(const SideAxes& side, ChainSpans spans, Dimension
 }
 
 void LevelLayouter::place_exterior_dimensions() {
-    for (const SideAxes& side : kSides) {
+    for (const SideAxes& side : sides()) {
         ChainSpans overall = overall_span(side);
         std::vector<ChainPoint> points = chain_points(side);
         ChainSpans chain;
@@ -317,7 +327,7 @@ void LevelLayouter::place_interior_dimensions() {
                      distance_to_segment(0.5 * (a + b), w.a, w.b) <= w.thickness / 2 + 0.1);
             }
             if (!along_wall) continue;
-            double lo = axis == 1 ? a.y() : a.x(), hi = axis == 1 ? b.y() : b.x();
+            auto [lo, hi] = along_axis(axis, a, b);
             if (axis >= 0 && !span_is_new(axis, lo, hi)) continue;
             Vec2 inward(-u.y(), u.x());  // the polygon is counter-clockwise
             std::vector<DimensionRequest> rows;

@@ -248,6 +248,7 @@ LevelLayout LevelLayouter::run() {
     }
     centroid_ = 0.5 * (plan.min + plan.max);
     extent_m_ = extent.norm();
+    axes_rad_ = model::dominant_wall_direction_deg(level_) * kPi / 180;
     transform_.drawing_min = plan.min;
     transform_.drawing_max = plan.max;
     out_.transform = transform_;

@@ -77,6 +77,9 @@ private:
     void place_other_openings();
 
     // dimensions.cpp (placement) and chains.cpp (what the exterior chains measure)
+    std::vector<SideAxes> sides() const;
+    int axis_of(const Vec2& direction) const;  // 0, 1 (the axes of sides()) or -1: oblique
+    std::pair<double, double> along_axis(int axis, const Vec2& a, const Vec2& b) const;
     void place_exterior_dimensions();
     void place_oblique_wall_dimensions();
     void place_interior_dimensions();
@@ -118,6 +121,7 @@ private:
     LineOccupancy lines_;  // dimension and extension lines
     Vec2 centroid_ = Vec2::Zero();
     double extent_m_ = 0;  // diagonal of the level's bounding box
+    double axes_rad_ = 0;  // the building's axes in the drawing frame (0 when turned square)
     struct Span {
         int axis;  // 0: along x, 1: along y, 2+: an oblique direction
         double lo, hi;
