@@ -255,9 +255,12 @@ TEST(Dxf, RectangularRoom) {
     EXPECT_EQ(count(labels, "3.20 \\U+00D7 4.00 m"), 1u);
     EXPECT_EQ(count(labels, "h 2.60 m"), 1u);
     EXPECT_EQ(count(labels, "Ground floor"), 1u);
+}
 
-    // The drawing's dimensions as DIMENSION entities on their layer, each with its block: the
-    // overall 4.40 × 3.60 once each and the two chains past the door and the window.
+// The drawing's dimensions as DIMENSION entities on their layer, each with its block: the overall
+// 4.40 × 3.60 once each and the two chains past the door and the window.
+TEST(Dxf, RectangularRoomDimensions) {
+    Dxf dxf = write_and_parse(test_plans::rectangular_room(), "rect_dims");
     auto dims = dxf.of("DIMENSION", "DIMENSIONS");
     std::vector<std::string> values;
     for (const auto* d : dims) values.push_back(d->get(1));
