@@ -103,14 +103,36 @@ async function main() {
   const panels = await evaluate(`[...['#plan-view', '#model-canvas', '#rooms-list', 'header']].map((s) => {
       const r = document.querySelector(s).getBoundingClientRect();
       return { s, x: r.x, y: r.y, w: r.width, h: r.height }; })`);
+  // A click on a room shows its numbers: a point inside the first room's outline, on screen.
+  const target = await evaluate(`(() => {
+      const path = document.querySelector('g.level [data-room] path');
+      if (!path) return null;
+      const b = path.getBBox(), m = path.getScreenCTM();
+      for (let i = 1; i < 20; ++i) for (let j = 1; j < 20; ++j) {
+        const p = new DOMPoint(b.x + b.width * i / 20, b.y + b.height * j / 20);
+        if (!path.isPointInFill(p)) continue;
+        const s = p.matrixTransform(m);
+        const hit = document.elementFromPoint(s.x, s.y);
+        if (hit && hit.closest('[data-room]') === path.parentNode)
+          return { x: s.x, y: s.y, room: Number(path.parentNode.dataset.room) };
+      }
+      return null; })()`);
+  let clicked = null;
+  if (target) {
+    for (const type of ['mousePressed', 'mouseReleased']) {
+      await send('Input.dispatchMouseEvent', { type, x: target.x, y: target.y, button: 'left', clickCount: 1 }, sessionId);
+    }
+    await sleep(200);
+    clicked = { room: target.room, shown: await evaluate("(document.querySelector('#selection h2') || {}).textContent || ''") };
+  }
   if (screenshot) {
     const shot = await send('Page.captureScreenshot', { format: 'png' }, sessionId);
     fs.writeFileSync(screenshot, Buffer.from(shot.data, 'base64'));
   }
-  return { check, panels };
+  return { check, panels, clicked };
 }
 
-function compare({ check, panels }) {
+function compare({ check, panels, clicked }) {
   const levels = plan.levels.length;
   const rooms = plan.levels.reduce((n, l) => n + l.rooms.length, 0);
   const walls = plan.levels.reduce((n, l) => n + l.walls.length, 0);
@@ -128,6 +150,11 @@ function compare({ check, panels }) {
   const pixels = check.canvas_width * check.canvas_height;
   expect(pixels > 0 && check.canvas_nonblank > 0.02 * pixels,
     `3D view: ${check.canvas_nonblank} of ${pixels} pixels drawn`);
+  if (rooms > 0) {
+    const room = clicked && plan.levels[0].rooms[clicked.room];
+    expect(clicked && room && clicked.shown === (room.name || room.id),
+      `a click on a room shows ${clicked ? JSON.stringify(clicked.shown) : 'nothing'}`);
+  }
   const box = Object.fromEntries(panels.map((p) => [p.s, p]));
   for (const p of panels) expect(p.w > 50 && p.h > 20, `${p.s} is ${p.w} x ${p.h} px`);
   const plan2d = box['#plan-view'], model = box['#model-canvas'];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
@@ -177,11 +178,11 @@ void LevelLayouter::set_title_lines() {
                                         units_suffix(units),
                                     options_.text_pt});
     }
-    if (out_.drawing_rotation_deg != 0) {
-        out_.title_lines.push_back(
-            {log::str("Drawn turned by ", format_length(out_.drawing_rotation_deg, "m"),
-                      "\u00b0 from the scan"),
-             options_.text_pt});
+    if (std::abs(out_.drawing_rotation_deg) >= 0.05) {
+        char turn[64];
+        std::snprintf(turn, sizeof turn, "Turned %.1f\u00b0 from the plan frame",
+                      out_.drawing_rotation_deg);
+        out_.title_lines.push_back({turn, options_.text_pt});
     }
     out_.title_lines.push_back({std::string("floorscan ") + kVersion, options_.text_pt});
 }
@@ -272,9 +273,7 @@ LevelLayout layout_level(const model::Level& level, const RenderOptions& options
     model::Level turned = level;
     turned.drawing_rotation_deg = rotation_for(level, options);
     model::Level drawn = model::level_in_drawing_frame(turned);
-    LevelLayout out = LevelLayouter(drawn, options, measure, empty_note).run();
-    out.drawing_rotation_deg = turned.drawing_rotation_deg;
-    return out;
+    return LevelLayouter(drawn, turned.drawing_rotation_deg, options, measure, empty_note).run();
 }
 
 PlanDrawing lay_out_plan(const model::FloorPlan& plan, const RenderOptions& options) {

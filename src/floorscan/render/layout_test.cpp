@@ -172,6 +172,9 @@ TEST(Layout, TurnedSquareToThePage) {
         std::sort(overall.begin(), overall.end());
         EXPECT_EQ(overall, (std::vector<std::string>{"4.20", "8.20"}));
         for (const auto& d : l.dimensions) EXPECT_GT(std::cos(d.text.angle), -1e-9);
+        bool noted = false;
+        for (const auto& line : l.title_lines) noted |= line.text.rfind("Turned ", 0) == 0;
+        EXPECT_EQ(noted, std::abs(std::remainder(degrees, 90.0)) > 0.05);
         expect_clean(l);
         // "scan" keeps the frame: the walls are drawn at the scan's angle.
         RenderOptions scan;

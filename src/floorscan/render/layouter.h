@@ -51,9 +51,12 @@ struct SideAxes {
 
 class LevelLayouter {
 public:
-    LevelLayouter(const model::Level& level, const RenderOptions& options,
+    // `level` in its drawing frame, turned by `rotation_deg` from the plan's.
+    LevelLayouter(const model::Level& level, double rotation_deg, const RenderOptions& options,
                   const TextMeasure& measure, std::string empty_note)
-        : level_(level), options_(options), measure_(measure), empty_note_(std::move(empty_note)) {}
+        : level_(level), options_(options), measure_(measure), empty_note_(std::move(empty_note)) {
+        out_.drawing_rotation_deg = rotation_deg;
+    }
 
     LevelLayout run();
 
