@@ -100,7 +100,9 @@ void define_eval(CLI::App& sub, Action& run) {
         args->options.align = eval::align_mode_from_name(args->align);
         args->options.validate();
         const model::FloorPlan plan = model::load_plan(args->plan);
+        eval::check_sizes(plan, args->plan, args->options);
         const model::FloorPlan gt = model::load_plan(args->gt);
+        eval::check_sizes(gt, args->gt, args->options);
         const eval::EvalResult result = eval::evaluate(plan, gt, args->options);
         nlohmann::json j = eval::to_json(result);
         j["plan"] = args->plan;

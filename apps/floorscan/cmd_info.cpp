@@ -1,6 +1,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -136,6 +137,10 @@ void define_info(CLI::App& sub, Action& run) {
         load.units = opts->units;
         load.up = opts->up;
         load.mesh_spacing_m = opts->mesh_spacing;
+        // A description needs a sample of the surface for units and up, never a dense one:
+        // a huge mesh is sampled sparser rather than refused or held whole.
+        load.mesh_max_samples = 2'000'000;
+        load.mesh_max_widening = std::numeric_limits<double>::infinity();
         load.validate();
         std::vector<std::string> objects;
         for (const auto& file : opts->files) {

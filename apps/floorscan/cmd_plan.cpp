@@ -16,6 +16,8 @@ struct PlanArgs {
 };
 
 void print_summary(const model::FloorPlan& plan, const std::string& out_dir) {
+    // Heights as the input has them: a georeferenced scan's floor at its true elevation.
+    const double site_z = model::site_offset_m(plan.frame).z();
     for (const auto& level : plan.levels) {
         int doors = 0, windows = 0;
         for (const auto& o : level.openings) {
@@ -23,8 +25,8 @@ void print_summary(const model::FloorPlan& plan, const std::string& out_dir) {
             windows += o.type == model::OpeningType::kWindow;
         }
         std::printf("%s: floor %.2f m, %zu rooms, %zu walls, %d doors, %d windows\n",
-                    level.name.c_str(), level.floor_z, level.rooms.size(), level.walls.size(),
-                    doors, windows);
+                    level.name.c_str(), level.floor_z + site_z, level.rooms.size(),
+                    level.walls.size(), doors, windows);
         for (const auto& room : level.rooms) {
             std::printf("  %-10s %6.2f m2  %5.2f x %5.2f m  ceiling %.2f m\n", room.name.c_str(),
                         room.area_m2, room.width_m, room.length_m, room.ceiling_height_m);
@@ -42,9 +44,8 @@ void print_summary(const model::FloorPlan& plan, const std::string& out_dir) {
 void define_plan(CLI::App& sub, Action& run) {
     auto args = std::make_shared<PlanArgs>();
     auto& o = args->options;
-    sub.add_option("scan", args->input, "Scan file (PLY, PCD, OBJ, XYZ/CSV/PTS, LAS)")
-        ->required()
-        ->check(CLI::ExistingFile);
+    // A missing or unreadable scan is bad input (exit 1, from the reader), not a usage error.
+    sub.add_option("scan", args->input, "Scan file (PLY, PCD, OBJ, XYZ/CSV/PTS, LAS)")->required();
     sub.add_option("-o,--output", args->out_dir, "Output folder")->required();
     sub.add_option("--units", o.load.units, "Input units: auto, m, cm, mm, in, ft")
         ->capture_default_str();
@@ -55,6 +56,9 @@ void define_plan(CLI::App& sub, Action& run) {
         ->capture_default_str();
     sub.add_flag("--debug", o.debug, "Write intermediate clouds and images to OUTDIR/debug");
     sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf and plan.dxf");
+    sub.add_flag("--local", o.local,
+                 "plan.dxf around the plan's origin instead of the input's (georeferenced) "
+                 "coordinates");
     sub.add_option("--voxel", o.voxel, "Downsampling voxel (m)")->capture_default_str();
     sub.add_option("--wall-band", o.walls.band_height,
                    "Height of the wall band below the ceiling (m)")

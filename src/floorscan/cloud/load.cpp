@@ -201,6 +201,9 @@ void LoadOptions::validate() const {
     if (!(mesh_spacing_m > 0) || !std::isfinite(mesh_spacing_m) || mesh_spacing_m > 10) {
         throw UsageError("cloud", "", "", "mesh spacing must be in (0, 10] m");
     }
+    if (mesh_max_samples == 0 || !(mesh_max_widening >= 1)) {
+        throw UsageError("cloud", "", "", "the mesh sampling budget must be positive");
+    }
     if (!(voxel_m >= 0) || !std::isfinite(voxel_m) || voxel_m > 10) {
         throw UsageError("cloud", "", "", "voxel size must be in [0, 10] m (0 = off)");
     }
@@ -243,7 +246,13 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
         }
         io::MeshSamplingOptions sampling;
         sampling.spacing = options.mesh_spacing_m / known;
-        cloud = io::sample_mesh(*mesh, sampling);
+        sampling.max_samples = options.mesh_max_samples;
+        sampling.max_widening = options.mesh_max_widening;
+        try {
+            cloud = io::sample_mesh(*mesh, sampling);
+        } catch (const InputError& e) {
+            throw InputError("cloud", path, "", e.detail());
+        }
         if (cloud.empty()) {
             // A mesh smaller than one sample keeps its vertices.
             log::warn(log::str(path, ": the mesh area is below one sample at ",
@@ -289,6 +298,7 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
     out.scale_to_m = known;
     out.units_evidence = units_evidence;
 
+    out.origin_in_input = cloud.origin;
     if (out.info.left_handed) out.handedness.diagonal() << 1, 1, -1;
     Eigen::Matrix3f pre = (out.handedness * known).cast<float>();
     for (auto& p : cloud.positions) p = pre * p;

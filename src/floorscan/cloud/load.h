@@ -9,15 +9,18 @@
 namespace floorscan::cloud {
 
 struct LoadOptions {
-    std::string units = "auto";    // m|cm|mm|in|ft|auto
-    std::string up = "auto";       // auto|+x|-x|+y|-y|+z|-z
-    double mesh_spacing_m = 0.01;  // surface sampling spacing for meshes (m)
-    double voxel_m = 0;            // > 0: downsample while reading (m), bounded memory
+    std::string units = "auto";                 // m|cm|mm|in|ft|auto
+    std::string up = "auto";                    // auto|+x|-x|+y|-y|+z|-z
+    double mesh_spacing_m = 0.01;               // surface sampling spacing for meshes (m)
+    std::size_t mesh_max_samples = 30'000'000;  // the sampling budget (io::MeshSamplingOptions)
+    double mesh_max_widening = 4;               // beyond: refused; infinity: never refused
+    double voxel_m = 0;                         // > 0: downsample while reading (m), bounded memory
     bool estimate_spacing = true;  // fill LoadedScan::spacing_m (a KD-tree over <= 1 M points)
     void validate() const;
 };
 
-// A scan in metres with z up: point = up_rotation * (scale_to_m * handedness * point_in_input),
+// A scan in metres with z up:
+// point = up_rotation * (scale_to_m * handedness * (point_in_input - origin_in_input)),
 // where handedness is the identity, or diag(1, 1, -1) for files whose frame is left-handed
 // (3DTK): a left-handed frame cannot be levelled by a rotation alone without mirroring the plan,
 // so its third axis is negated first and up_rotation stays a proper rotation.
@@ -34,6 +37,9 @@ struct LoadedScan {
     double read_seconds = 0;
     Eigen::Matrix3d handedness = Eigen::Matrix3d::Identity();
     Eigen::Matrix3d plan_from_input = Eigen::Matrix3d::Identity();
+    // The reader's origin in file units (a georeferenced scan's offset, exact): the float
+    // positions of `cloud` are relative to it; cloud.origin is the same point in metres, z up.
+    Eigen::Vector3d origin_in_input = Eigen::Vector3d::Zero();
     double spacing_m = 0;    // median nearest-neighbour distance of `cloud` (m); 0: not estimated
     bool from_mesh = false;  // `cloud` was sampled from the file's faces
 };

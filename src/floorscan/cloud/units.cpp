@@ -140,3 +140,21 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
 }
 
 }  // namespace floorscan::cloud
+
+namespace floorscan::cloud {
+
+std::string units_hint(const PointCloud& cloud_in_m, const std::string& units) {
+    const Bounds3 b = robust_bounds(cloud_in_m);
+    if (!b.valid()) return "";
+    const Vec3d e = b.extent();
+    std::string hint = "; the scan spans " + fmt(e.x()) + " x " + fmt(e.y()) + " x " + fmt(e.z()) +
+                       " m read as " + units;
+    const UnitsGuess guess = detect_units(cloud_in_m, 0.0);
+    if (guess.scale_to_m != 1.0) {
+        hint += ", a building if its numbers were " + std::string(guess.units) +
+                " of that: check --units (auto detects them)";
+    }
+    return hint;
+}
+
+}  // namespace floorscan::cloud

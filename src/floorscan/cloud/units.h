@@ -22,6 +22,11 @@ struct UnitsGuess {
 // units need a clearly better fit than metric ones to win, since they are rare in scan files.
 UnitsGuess detect_units(const PointCloud& cloud, double spacing);
 
+// For a scan that left (almost) no points: "; the scan spans X x Y x Z m read as <units>", and
+// when that is no building, the unit that would make it one (a mm scan read as m spans
+// kilometres, and voxels of 1.5 cm leave isolated points that outlier removal drops).
+std::string units_hint(const PointCloud& cloud_in_m, const std::string& units);
+
 // The 1st and 99th percentile of each coordinate (origin included), from up to 200k points.
 Bounds3 robust_bounds(const PointCloud& cloud, double low_fraction = 0.01,
                       double high_fraction = 0.99);

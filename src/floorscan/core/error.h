@@ -54,6 +54,10 @@ public:
     using Error::Error;
 };
 
+// `text` with control characters (tab and newline included) and bytes that are not valid UTF-8
+// written as \xNN: every Error message goes through it.
+std::string printable(const std::string& text);
+
 // Positions for error messages.
 std::string at_byte(unsigned long long offset);
 std::string at_line(unsigned long long line);

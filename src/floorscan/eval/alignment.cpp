@@ -7,6 +7,7 @@
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
 #include "floorscan/eval/hungarian.h"
+#include "floorscan/eval/point_grid.h"
 #include "floorscan/eval/polygon_overlap.h"
 
 namespace floorscan::eval {
@@ -21,7 +22,8 @@ constexpr double kQuarter = kPi / 2;
 // direction estimate only when they disagree by more than this (then the directions were wrong).
 constexpr double kDirectionTrust = 5.0 * kPi / 180.0;
 constexpr int kFitIterations = 20;
-constexpr double kMinGate = 0.75;  // m, final centroid gate of the room matching
+constexpr double kMinGate = 0.75;           // m, final centroid gate of the room matching
+constexpr std::size_t kFitCandidates = 32;  // GT centroids each plan centroid may match
 
 Eigen::Matrix2d rotation(double angle) {
     Eigen::Matrix2d r;
@@ -139,20 +141,22 @@ std::vector<Vec2> moved(const std::vector<Vec2>& polygon, const Rigid2& t) {
 // Summed IoU of the rooms matched one-to-one at IoU >= 0.5 under transform t.
 double iou_score(const std::vector<FitRoom>& plan, const std::vector<FitRoom>& gt,
                  const Rigid2& t) {
-    Eigen::MatrixXd cost = Eigen::MatrixXd::Ones(plan.size(), gt.size());
-    Eigen::MatrixXd iou = Eigen::MatrixXd::Zero(plan.size(), gt.size());
-    for (std::size_t i = 0; i < plan.size(); ++i) {
-        const auto polygon = moved(plan[i].room->polygon, t);
-        for (std::size_t j = 0; j < gt.size(); ++j) {
-            if (plan[i].level != gt[j].level) continue;
-            iou(i, j) = polygon_iou(polygon, gt[j].room->polygon);
-            cost(i, j) = 1.0 - iou(i, j);
-        }
+    std::vector<std::vector<Vec2>> moved_plan;
+    moved_plan.reserve(plan.size());
+    std::vector<const std::vector<Vec2>*> a, b;
+    std::vector<int> level_a, level_b;
+    for (const auto& r : plan) {
+        moved_plan.push_back(moved(r.room->polygon, t));
+        level_a.push_back(r.level);
     }
-    const auto assignment = assign_min_cost(cost);
+    for (const auto& p : moved_plan) a.push_back(&p);
+    for (const auto& r : gt) {
+        b.push_back(&r.room->polygon);
+        level_b.push_back(r.level);
+    }
     double score = 0;
-    for (std::size_t i = 0; i < assignment.size(); ++i) {
-        if (assignment[i] >= 0 && iou(i, assignment[i]) >= 0.5) score += iou(i, assignment[i]);
+    for (const auto& m : match_polygons(a, b, &level_a, &level_b)) {
+        if (m.iou >= 0.5) score += m.iou;
     }
     return score;
 }
@@ -165,16 +169,18 @@ constexpr double kOpeningBonus = 0.05;
 int matched_openings(const std::vector<LevelPair>& levels, const Rigid2& t) {
     int count = 0;
     for (const auto& pair : levels) {
-        const auto& p = pair.plan->openings;
-        const auto& g = pair.gt->openings;
-        Eigen::MatrixXd d(p.size(), g.size());
-        for (std::size_t i = 0; i < p.size(); ++i) {
-            const Vec2 c = t.apply(p[i].center);
-            for (std::size_t j = 0; j < g.size(); ++j) {
-                d(i, j) = p[i].type == g[j].type ? (c - g[j].center).norm() : 1e9;
-            }
+        std::vector<Vec2> p, g;
+        std::vector<int> type_p, type_g;
+        for (const auto& o : pair.plan->openings) {
+            p.push_back(t.apply(o.center));
+            type_p.push_back(static_cast<int>(o.type));
         }
-        count += static_cast<int>(match_within(d, kOpeningMatch).size());
+        for (const auto& o : pair.gt->openings) {
+            g.push_back(o.center);
+            type_g.push_back(static_cast<int>(o.type));
+        }
+        count +=
+            static_cast<int>(match_points_within(p, g, kOpeningMatch, &type_p, &type_g).size());
     }
     return count;
 }
@@ -216,16 +222,13 @@ Rigid2 refine_translation(const std::vector<LevelPair>& levels, Rigid2 t) {
         for (std::size_t l = 0; l < levels.size(); ++l) {
             std::vector<Vec2> moved_plan;
             for (const auto& p : plan_points[l]) moved_plan.push_back(r.apply(p));
+            const double reach = std::max(gate, kClose);
+            const PointGrid grid(moved_plan, reach);
             for (const auto& g : gt_points[l]) {
-                double best = std::numeric_limits<double>::infinity();
-                Vec2 offset = Vec2::Zero();
-                for (const auto& p : moved_plan) {
-                    const double d = (g - p).norm();
-                    if (d < best) {
-                        best = d;
-                        offset = g - p;
-                    }
-                }
+                const auto nearest = grid.within(g, reach, 1);
+                if (nearest.empty()) continue;
+                const double best = nearest.front().second;
+                const Vec2 offset = g - moved_plan[static_cast<std::size_t>(nearest.front().first)];
                 if (best <= kClose) ++close;
                 if (dx && best <= gate) {
                     dx->push_back(offset.x());
@@ -296,8 +299,8 @@ bool frames_refer_to_same_input(const model::FloorPlan& plan, const model::Floor
 
 Rigid2 gt_from_plan_by_frames(const model::FloorPlan& plan, const model::FloorPlan& gt,
                               std::vector<std::string>* warnings) {
-    // point_in_plan = Rp (sp p) + tp and point_in_gt = Rg (sg p) + tg, so with sp = sg
-    // point_in_gt = Rg Rp^T (point_in_plan - tp) + tg.
+    // point_in_plan = Rp (sp (p - op)) + tp and point_in_gt = Rg (sg (p - og)) + tg, so with
+    // sp = sg point_in_gt = Rg Rp^T (point_in_plan - tp) + tg + Rg sg (op - og).
     const model::Mat3 gt_from_plan = gt.frame.rotation * plan.frame.rotation.transpose();
     const Eigen::Vector3d up_in_gt = gt_from_plan * Eigen::Vector3d::UnitZ();
     const double tilt = std::acos(std::clamp(up_in_gt.z() / up_in_gt.norm(), -1.0, 1.0));
@@ -315,7 +318,11 @@ Rigid2 gt_from_plan_by_frames(const model::FloorPlan& plan, const model::FloorPl
     // The rotation about z closest (least squares) to the horizontal block.
     t.angle_rad = std::atan2(gt_from_plan(1, 0) - gt_from_plan(0, 1),
                              gt_from_plan(0, 0) + gt_from_plan(1, 1));
-    const Eigen::Vector3d offset = gt.frame.translation - gt_from_plan * plan.frame.translation;
+    // The large offsets of a georeferenced scan (op in the plan, folded into tg by a GT that
+    // keeps file coordinates) cancel here, in double: centimetre scores stay exact at 1e7 m.
+    const Eigen::Vector3d offset =
+        gt.frame.translation - gt_from_plan * plan.frame.translation +
+        gt.frame.rotation * (sg * (plan.frame.origin_in_input - gt.frame.origin_in_input));
     t.translation = offset.head<2>();
     t.z_offset = offset.z();
     return t;
@@ -362,6 +369,10 @@ Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
     for (const auto& r : gt) extent = std::max(extent, (r.centroid - gt_centre).norm());
     const double base_angle =
         dominant_direction_of(gt_segments) - dominant_direction_of(plan_segments);
+    std::vector<Vec2> gt_centroids;
+    std::vector<int> plan_levels, gt_levels;
+    for (const auto& r : gt) gt_centroids.push_back(r.centroid), gt_levels.push_back(r.level);
+    for (const auto& r : plan) plan_levels.push_back(r.level);
 
     for (int turn = 0; turn < 4; ++turn) {
         Rigid2 t;
@@ -371,15 +382,11 @@ Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
         const double direction_angle = t.angle_rad;
         double gate = 2.0 * extent + 2.0;
         for (int iteration = 0; iteration < kFitIterations; ++iteration) {
-            Eigen::MatrixXd distance(plan.size(), gt.size());
-            for (std::size_t i = 0; i < plan.size(); ++i) {
-                const Vec2 c = t.apply(plan[i].centroid);
-                for (std::size_t j = 0; j < gt.size(); ++j) {
-                    distance(i, j) =
-                        plan[i].level == gt[j].level ? (c - gt[j].centroid).norm() : 1e9;
-                }
-            }
-            const auto pairs = match_within(distance, gate);
+            std::vector<Vec2> plan_centroids;
+            for (const auto& r : plan) plan_centroids.push_back(t.apply(r.centroid));
+            // The nearest few are enough while the gate is wide; it shrinks to 0.75 m.
+            const auto pairs = match_points_within(plan_centroids, gt_centroids, gate, &plan_levels,
+                                                   &gt_levels, kFitCandidates);
             gate = std::max(kMinGate, 0.5 * gate);
             if (pairs.empty()) continue;
             Vec2 cp = Vec2::Zero(), cg = Vec2::Zero();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
@@ -25,22 +26,13 @@ double relative_error(double value, double truth) {
     return truth > 0 ? std::abs(value - truth) / truth : 0.0;
 }
 
-Eigen::MatrixXd distance_matrix(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-    Eigen::MatrixXd d(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        for (std::size_t j = 0; j < b.size(); ++j) d(i, j) = (a[i] - b[j]).norm();
-    }
-    return d;
-}
-
 std::vector<ToleranceScore> score_points(const std::vector<Vec2>& plan, const std::vector<Vec2>& gt,
                                          const std::vector<double>& tolerances) {
-    const Eigen::MatrixXd d = distance_matrix(plan, gt);
     std::vector<ToleranceScore> out;
     for (double tolerance : tolerances) {
         ToleranceScore s;
         s.tolerance_m = tolerance;
-        s.prf.tp = static_cast<int>(match_within(d, tolerance).size());
+        s.prf.tp = static_cast<int>(match_points_within(plan, gt, tolerance).size());
         s.prf.predicted = static_cast<int>(plan.size());
         s.prf.ground_truth = static_cast<int>(gt.size());
         out.push_back(s);
@@ -51,20 +43,17 @@ std::vector<ToleranceScore> score_points(const std::vector<Vec2>& plan, const st
 OpeningScore score_openings(const model::Level& plan, const model::Level& gt,
                             model::OpeningType type, double tolerance) {
     std::vector<const model::Opening*> p, g;
+    std::vector<Vec2> pc, gc;
     for (const auto& o : plan.openings) {
-        if (o.type == type) p.push_back(&o);
+        if (o.type == type) p.push_back(&o), pc.push_back(o.center);
     }
     for (const auto& o : gt.openings) {
-        if (o.type == type) g.push_back(&o);
-    }
-    Eigen::MatrixXd d(p.size(), g.size());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        for (std::size_t j = 0; j < g.size(); ++j) d(i, j) = (p[i]->center - g[j]->center).norm();
+        if (o.type == type) g.push_back(&o), gc.push_back(o.center);
     }
     OpeningScore s;
     s.prf.predicted = static_cast<int>(p.size());
     s.prf.ground_truth = static_cast<int>(g.size());
-    for (const auto& [i, j] : match_within(d, tolerance)) {
+    for (const auto& [i, j] : match_points_within(pc, gc, tolerance)) {
         ++s.prf.tp;
         s.width_error_m.add(std::abs(p[i]->width_m - g[j]->width_m));
     }
@@ -199,6 +188,37 @@ void EvalOptions::validate() const {
     if (!(opening_center_tolerance_m > 0)) fail("the opening centre tolerance must be positive");
     if (!(short_wall_m >= 0)) fail("the short-wall length must not be negative");
     if (!(collinear_tolerance_m >= 0)) fail("the collinear tolerance must not be negative");
+    if (max_polygon_vertices < 3 || max_rooms == 0 || max_items == 0)
+        fail("the size limits must be positive");
+}
+
+void check_sizes(const model::FloorPlan& plan, const std::string& source,
+                 const EvalOptions& options) {
+    std::size_t rooms = 0, items = 0;
+    for (std::size_t l = 0; l < plan.levels.size(); ++l) {
+        const auto& level = plan.levels[l];
+        const std::string where = "levels[" + std::to_string(l) + "]";
+        for (std::size_t r = 0; r < level.rooms.size(); ++r) {
+            const std::size_t n = level.rooms[r].polygon.size();
+            if (n > options.max_polygon_vertices) {
+                throw InputError("eval", source, where + ".rooms[" + std::to_string(r) + "]",
+                                 log::str("a room polygon of ", n, " vertices; eval scores up to ",
+                                          options.max_polygon_vertices));
+            }
+            items += n;
+        }
+        rooms += level.rooms.size();
+        items += level.walls.size() + level.openings.size();
+    }
+    if (rooms > options.max_rooms) {
+        throw InputError("eval", source, "levels",
+                         log::str(rooms, " rooms; eval scores up to ", options.max_rooms));
+    }
+    if (items > options.max_items) {
+        throw InputError("eval", source, "levels",
+                         log::str(items, " room vertices, walls and openings; eval scores up to ",
+                                  options.max_items));
+    }
 }
 
 double Prf::precision() const { return predicted ? static_cast<double>(tp) / predicted : 1.0; }
@@ -250,30 +270,48 @@ void Scores::add(const Scores& other) {
     spurious_short_walls += other.spurious_short_walls;
 }
 
+// Removes, one at a time, the first vertex (in polygon order) that lies within the tolerance of
+// its neighbours' line, until none does. Removing a vertex changes only its two neighbours, so
+// only they are tested again: the candidates are kept in order in a set, which gives the result
+// of rescanning from the start after every removal in O(n log n).
 std::vector<Vec2> room_corners(const std::vector<Vec2>& polygon, double collinear_tolerance_m) {
-    std::vector<Vec2> corners = polygon;
-    bool changed = true;
-    while (changed && corners.size() > 3) {
-        changed = false;
-        for (std::size_t i = 0; i < corners.size() && corners.size() > 3; ++i) {
-            const std::size_t n = corners.size();
-            const Vec2& prev = corners[(i + n - 1) % n];
-            const Vec2& here = corners[i];
-            const Vec2& next = corners[(i + 1) % n];
-            const Vec2 chord = next - prev;
-            const double length = chord.norm();
-            const Vec2 offset = here - prev;
-            const double deviation =
-                length > 0 ? std::abs(chord.x() * offset.y() - chord.y() * offset.x()) / length
-                           : offset.norm();
-            // A vertex on its neighbours' line (or on top of one) is not a corner; removing it
-            // one at a time keeps each decision local.
-            if (deviation <= collinear_tolerance_m) {
-                corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(i));
-                changed = true;
-                break;
-            }
-        }
+    const std::size_t n = polygon.size();
+    if (n <= 3) return polygon;
+    std::vector<std::size_t> prev(n), next(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        prev[i] = (i + n - 1) % n;
+        next[i] = (i + 1) % n;
+    }
+    auto removable = [&](std::size_t i) {
+        const Vec2& a = polygon[prev[i]];
+        const Vec2& here = polygon[i];
+        const Vec2 chord = polygon[next[i]] - a;
+        const double length = chord.norm();
+        const Vec2 offset = here - a;
+        const double deviation =
+            length > 0 ? std::abs(chord.x() * offset.y() - chord.y() * offset.x()) / length
+                       : offset.norm();
+        return deviation <= collinear_tolerance_m;
+    };
+    std::set<std::size_t> candidates;
+    for (std::size_t i = 0; i < n; ++i) candidates.insert(candidates.end(), i);
+    std::vector<char> gone(n, 0);
+    std::size_t left = n;
+    while (left > 3 && !candidates.empty()) {
+        const std::size_t i = *candidates.begin();
+        candidates.erase(candidates.begin());
+        if (!removable(i)) continue;
+        gone[i] = 1;
+        --left;
+        next[prev[i]] = next[i];
+        prev[next[i]] = prev[i];
+        candidates.insert(prev[i]);
+        candidates.insert(next[i]);
+    }
+    std::vector<Vec2> corners;
+    corners.reserve(left);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!gone[i]) corners.push_back(polygon[i]);
     }
     return corners;
 }
@@ -284,23 +322,17 @@ Scores score_level(const model::Level& plan, const model::Level& gt, const EvalO
     const std::size_t ng = gt.rooms.size();
     s.rooms.predicted = static_cast<int>(np);
     s.rooms.ground_truth = static_cast<int>(ng);
-    Eigen::MatrixXd iou = Eigen::MatrixXd::Zero(np, ng);
-    for (std::size_t i = 0; i < np; ++i) {
-        for (std::size_t j = 0; j < ng; ++j) {
-            iou(i, j) = polygon_iou(plan.rooms[i].polygon, gt.rooms[j].polygon);
-        }
-    }
-    const Eigen::MatrixXd cost = Eigen::MatrixXd::Ones(np, ng) - iou;
-    const auto assignment = assign_min_cost(cost);
-    for (std::size_t i = 0; i < assignment.size(); ++i) {
-        const int j = assignment[i];
-        if (j < 0 || iou(i, j) < options.room_iou_threshold) continue;
-        const auto& p = plan.rooms[i];
-        const auto& g = gt.rooms[j];
+    std::vector<const std::vector<Vec2>*> plan_polygons, gt_polygons;
+    for (const auto& r : plan.rooms) plan_polygons.push_back(&r.polygon);
+    for (const auto& r : gt.rooms) gt_polygons.push_back(&r.polygon);
+    for (const auto& match : match_polygons(plan_polygons, gt_polygons)) {
+        if (match.iou < options.room_iou_threshold) continue;
+        const auto& p = plan.rooms[static_cast<std::size_t>(match.a)];
+        const auto& g = gt.rooms[static_cast<std::size_t>(match.b)];
         RoomMatch m;
         m.plan_id = p.id;
         m.gt_id = g.id;
-        m.iou = iou(i, j);
+        m.iou = match.iou;
         m.width_error = relative_error(p.width_m, g.width_m);
         m.length_error = relative_error(p.length_m, g.length_m);
         m.area_error = relative_error(std::abs(p.area_m2), std::abs(g.area_m2));
@@ -353,6 +385,8 @@ Scores score_level(const model::Level& plan, const model::Level& gt, const EvalO
 EvalResult evaluate(const model::FloorPlan& plan, const model::FloorPlan& gt,
                     const EvalOptions& options) {
     options.validate();
+    check_sizes(plan, "plan", options);
+    check_sizes(gt, "ground truth", options);
     EvalResult result;
     result.plan_levels = static_cast<int>(plan.levels.size());
     result.gt_levels = static_cast<int>(gt.levels.size());

@@ -18,8 +18,18 @@ struct EvalOptions {
     double collinear_tolerance_m = 0.005;     // room vertices this close to their neighbours' line
                                               // are not corners
     AlignMode align = AlignMode::kAuto;
-    void validate() const;  // throws UsageError
+    // Input limits: beyond them a file is refused (check_sizes), not scored for minutes.
+    std::size_t max_polygon_vertices = 100'000;  // per room
+    std::size_t max_rooms = 20'000;              // per plan
+    std::size_t max_items = 200'000;             // walls, openings and room vertices per plan
+    void validate() const;                       // throws UsageError
 };
+
+// Throws InputError (stage "eval", naming `source` and the JSON path) when `plan` exceeds the
+// limits of `options`. evaluate() checks both plans; callers that know the file names check
+// first, so that the message names the file.
+void check_sizes(const model::FloorPlan& plan, const std::string& source,
+                 const EvalOptions& options);
 
 // Counts and their precision = tp / predicted, recall = tp / ground_truth, F1 = their harmonic
 // mean. An empty side is vacuously perfect: precision is 1 with no predictions and recall is 1 with

@@ -1,7 +1,14 @@
 #include "floorscan/eval/hungarian.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
 #include <limits>
+#include <queue>
+#include <unordered_map>
+
+#include "floorscan/eval/point_grid.h"
 
 namespace floorscan::eval {
 
@@ -84,6 +91,152 @@ std::vector<std::pair<int, int>> match_within(const Eigen::MatrixXd& distance, d
     for (int r = 0; r < static_cast<int>(assignment.size()); ++r) {
         const int c = assignment[r];
         if (c >= 0 && distance(r, c) <= tolerance) pairs.emplace_back(r, c);
+    }
+    return pairs;
+}
+
+}  // namespace floorscan::eval
+
+namespace floorscan::eval {
+
+namespace {
+
+// Shortest augmenting path from `root` over the listed pairs and the root's private "stay
+// unassigned" column (index cols + root). Potentials keep every reduced cost
+// c(i, j) - u[i] - v[j] >= 0 and the assigned pairs tight (Johnson), so Dijkstra applies.
+class SparseAssignment {
+public:
+    SparseAssignment(int cols, const std::vector<std::vector<SparseEdge>>& rows, double unassigned)
+        : rows_(rows),
+          unassigned_(unassigned),
+          n_(static_cast<int>(rows.size())),
+          total_cols_(cols + n_),
+          u_(n_, 0.0),
+          v_(total_cols_, 0.0),
+          row_of_(total_cols_, -1),
+          col_of_(n_, -1),
+          dist_(total_cols_, kInf),
+          pred_(total_cols_, -1),
+          done_(total_cols_, 0),
+          cols_(cols) {}
+
+    std::vector<int> solve() {
+        for (int r = 0; r < n_; ++r) augment(r);
+        std::vector<int> out(n_, -1);
+        for (int r = 0; r < n_; ++r) out[r] = col_of_[r] < cols_ ? col_of_[r] : -1;
+        return out;
+    }
+
+private:
+    static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+    template <typename F>
+    void for_edges(int row, F&& f) const {
+        for (const auto& e : rows_[row]) f(e.col, e.cost);
+        f(cols_ + row, unassigned_);
+    }
+
+    void augment(int root) {
+        using Item = std::pair<double, int>;
+        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+        std::vector<int> touched;
+        auto relax = [&](int row, double base) {
+            for_edges(row, [&](int col, double cost) {
+                if (done_[col]) return;
+                const double d = base + cost - u_[row] - v_[col];
+                if (d < dist_[col]) {
+                    if (dist_[col] == kInf) touched.push_back(col);
+                    dist_[col] = d;
+                    pred_[col] = row;
+                    heap.emplace(d, col);
+                }
+            });
+        };
+        relax(root, 0.0);
+        std::vector<int> scanned;
+        int sink = -1;
+        while (!heap.empty()) {
+            const auto [d, col] = heap.top();
+            heap.pop();
+            if (done_[col] || d > dist_[col]) continue;
+            done_[col] = 1;
+            if (row_of_[col] < 0) {
+                sink = col;
+                break;
+            }
+            scanned.push_back(col);
+            relax(row_of_[col], d);
+        }
+        // The root's own column is always reachable, so a sink exists.
+        const double ds = dist_[sink];
+        for (int col : scanned) {
+            const double delta = ds - dist_[col];
+            v_[col] -= delta;
+            u_[row_of_[col]] += delta;
+        }
+        u_[root] += ds;
+        for (int col = sink;;) {
+            const int row = pred_[col];
+            const int previous = col_of_[row];
+            row_of_[col] = row;
+            col_of_[row] = col;
+            if (row == root) break;
+            col = previous;
+        }
+        for (int col : touched) {
+            dist_[col] = kInf;
+            pred_[col] = -1;
+            done_[col] = 0;
+        }
+    }
+
+    const std::vector<std::vector<SparseEdge>>& rows_;
+    double unassigned_;
+    int n_;
+    int total_cols_;
+    std::vector<double> u_, v_;
+    std::vector<int> row_of_, col_of_;
+    std::vector<double> dist_;
+    std::vector<int> pred_;
+    std::vector<char> done_;
+    int cols_;
+};
+
+}  // namespace
+
+std::vector<int> assign_sparse(int cols, const std::vector<std::vector<SparseEdge>>& rows,
+                               double unassigned_cost) {
+    if (rows.empty()) return {};
+    return SparseAssignment(cols, rows, unassigned_cost).solve();
+}
+
+std::vector<std::pair<int, int>> match_points_within(
+    const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, double tolerance,
+    const std::vector<int>* group_a, const std::vector<int>* group_b, std::size_t max_candidates) {
+    std::vector<std::pair<int, int>> pairs;
+    if (a.empty() || b.empty() || !(tolerance >= 0)) return pairs;
+    // Cells of the tolerance, or of the points' spacing for wide gates with a candidate cap.
+    const double spacing = grid_cell_for(b, 1e-3);
+    const double cell = max_candidates > 0 ? std::min(std::max(tolerance, 1e-3), spacing)
+                                           : std::max(tolerance, 1e-3);
+    const PointGrid grid(b, cell);
+    std::vector<std::vector<SparseEdge>> rows(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const int ga = group_a ? (*group_a)[i] : 0;
+        // Other groups' points may fill the nearest slots: ask for more, then filter.
+        const std::size_t ask = max_candidates > 0 && group_b ? 4 * max_candidates : max_candidates;
+        for (const auto& [j, d] : grid.within(a[i], tolerance, ask)) {
+            if ((group_b ? (*group_b)[static_cast<std::size_t>(j)] : 0) != ga) continue;
+            if (max_candidates > 0 && rows[i].size() >= max_candidates) break;
+            rows[i].push_back({j, d});
+        }
+    }
+    // As in match_within: staying unassigned costs more than any set of admissible pairs.
+    const double k = static_cast<double>(std::min(a.size(), b.size()));
+    const double penalty = (k + 1.0) * tolerance + 1.0;
+    const auto assignment = assign_sparse(static_cast<int>(b.size()), rows, penalty);
+    for (int i = 0; i < static_cast<int>(assignment.size()); ++i) {
+        if (assignment[i] >= 0) pairs.emplace_back(i, assignment[i]);
     }
     return pairs;
 }

@@ -15,4 +15,29 @@ std::vector<int> assign_min_cost(const Eigen::MatrixXd& cost);
 // pairs, and among those the smallest total distance. Returns (row, column) pairs.
 std::vector<std::pair<int, int>> match_within(const Eigen::MatrixXd& distance, double tolerance);
 
+// A candidate pair of a sparse assignment problem.
+struct SparseEdge {
+    int col;
+    double cost;  // >= 0
+};
+
+// Minimum-cost assignment where row i may take one of the columns listed in rows[i] or stay
+// unassigned at `unassigned_cost` (>= 0): the same optimum as assign_min_cost over a matrix with
+// unassigned_cost in every unlisted cell, found by shortest augmenting paths (Dijkstra with
+// potentials) over the listed pairs only, so that a thousand rooms that each overlap a few
+// cost a few thousand steps, not 10^9. Returns, for each row, its column or -1.
+std::vector<int> assign_sparse(int cols, const std::vector<std::vector<SparseEdge>>& rows,
+                               double unassigned_cost);
+
+// match_within() for points: pairs within `tolerance` are found on a grid, then matched by
+// assign_sparse. `group_a` / `group_b` (optional, else all 0) keep points of different groups
+// (levels, opening types) apart. With `max_candidates` > 0 each point of `a` considers only its
+// nearest that many (for wide gates over many points, where the optimum is not the point).
+std::vector<std::pair<int, int>> match_points_within(const std::vector<Eigen::Vector2d>& a,
+                                                     const std::vector<Eigen::Vector2d>& b,
+                                                     double tolerance,
+                                                     const std::vector<int>* group_a = nullptr,
+                                                     const std::vector<int>* group_b = nullptr,
+                                                     std::size_t max_candidates = 0);
+
 }  // namespace floorscan::eval

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "floorscan/eval/hungarian.h"
+
 namespace floorscan::eval {
 
 using model::Vec2;
@@ -22,22 +24,6 @@ std::vector<Edge> edges_of(const std::vector<Vec2>& polygon) {
     edges.reserve(n);
     for (std::size_t i = 0; i < n; ++i) edges.push_back({polygon[i], polygon[(i + 1) % n]});
     return edges;
-}
-
-// The vertical line at x crosses the region in a sorted list of disjoint [y0, y1] intervals. The
-// half-open test counts a vertex once; callers never pass the x of a vertex.
-std::vector<std::pair<double, double>> cross_section(const std::vector<Edge>& edges, double x) {
-    std::vector<double> ys;
-    for (const auto& e : edges) {
-        const bool crosses = (e.p.x() <= x && x < e.q.x()) || (e.q.x() <= x && x < e.p.x());
-        if (!crosses) continue;
-        const double t = (x - e.p.x()) / (e.q.x() - e.p.x());
-        ys.push_back(e.p.y() + t * (e.q.y() - e.p.y()));
-    }
-    std::sort(ys.begin(), ys.end());
-    std::vector<std::pair<double, double>> intervals;
-    for (std::size_t i = 0; i + 1 < ys.size(); i += 2) intervals.emplace_back(ys[i], ys[i + 1]);
-    return intervals;
 }
 
 double overlap_length(const std::vector<std::pair<double, double>>& a,
@@ -72,51 +58,129 @@ bool crossing_x(const Edge& e, const Edge& f, double* x) {
     return true;
 }
 
-bool boxes_overlap(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-    auto box = [](const std::vector<Vec2>& poly) {
-        Vec2 lo = poly.front(), hi = poly.front();
-        for (const auto& p : poly) {
-            lo = lo.cwiseMin(p);
-            hi = hi.cwiseMax(p);
+struct Box {
+    Vec2 lo, hi;
+};
+
+Box box_of(const std::vector<Vec2>& poly) {
+    Box b{poly.front(), poly.front()};
+    for (const auto& p : poly) {
+        b.lo = b.lo.cwiseMin(p);
+        b.hi = b.hi.cwiseMax(p);
+    }
+    return b;
+}
+
+double min_x(const Edge& e) { return std::min(e.p.x(), e.q.x()); }
+double max_x(const Edge& e) { return std::max(e.p.x(), e.q.x()); }
+
+// Abscissae of the proper crossings among `edges` with x in (lo, hi): a sweep over x that tests
+// only pairs whose x and y ranges overlap, so a polygon of many short edges costs about
+// O(n log n) instead of O(n^2).
+void crossings(std::vector<Edge> edges, double lo, double hi, std::vector<double>* xs) {
+    std::sort(edges.begin(), edges.end(),
+              [](const Edge& a, const Edge& b) { return min_x(a) < min_x(b); });
+    std::vector<const Edge*> active;
+    for (const auto& e : edges) {
+        const double x0 = min_x(e);
+        if (x0 >= hi) break;
+        std::size_t keep = 0;
+        for (const Edge* f : active) {
+            if (max_x(*f) > x0) active[keep++] = f;
         }
-        return std::make_pair(lo, hi);
-    };
-    const auto [alo, ahi] = box(a);
-    const auto [blo, bhi] = box(b);
-    return alo.x() < bhi.x() && blo.x() < ahi.x() && alo.y() < bhi.y() && blo.y() < ahi.y();
+        active.resize(keep);
+        const double ylo = std::min(e.p.y(), e.q.y()), yhi = std::max(e.p.y(), e.q.y());
+        for (const Edge* f : active) {
+            if (std::max(f->p.y(), f->q.y()) < ylo || std::min(f->p.y(), f->q.y()) > yhi) continue;
+            double x;
+            if (crossing_x(e, *f, &x) && x > lo && x < hi) xs->push_back(x);
+        }
+        if (max_x(e) > lo) active.push_back(&e);
+    }
+}
+
+// The non-vertical edges sorted by their left end, walked slab by slab: `update(x0, x1)` leaves
+// in `active` exactly the edges spanning the slab (x0, x1).
+class SweepEdges {
+public:
+    explicit SweepEdges(const std::vector<Edge>& edges) {
+        for (const auto& e : edges) {
+            if (e.p.x() != e.q.x()) edges_.push_back(e);
+        }
+        std::sort(edges_.begin(), edges_.end(),
+                  [](const Edge& a, const Edge& b) { return min_x(a) < min_x(b); });
+    }
+    void update(double x0, double x1) {
+        std::size_t keep = 0;
+        for (const Edge* e : active) {
+            if (max_x(*e) >= x1) active[keep++] = e;
+        }
+        active.resize(keep);
+        while (next_ < edges_.size() && min_x(edges_[next_]) <= x0) {
+            if (max_x(edges_[next_]) >= x1) active.push_back(&edges_[next_]);
+            ++next_;
+        }
+    }
+    std::vector<const Edge*> active;
+
+private:
+    std::vector<Edge> edges_;
+    std::size_t next_ = 0;
+};
+
+std::vector<std::pair<double, double>> cross_section(const std::vector<const Edge*>& edges,
+                                                     double x) {
+    std::vector<double> ys;
+    ys.reserve(edges.size());
+    for (const Edge* e : edges) {
+        const double t = (x - e->p.x()) / (e->q.x() - e->p.x());
+        ys.push_back(e->p.y() + t * (e->q.y() - e->p.y()));
+    }
+    std::sort(ys.begin(), ys.end());
+    std::vector<std::pair<double, double>> intervals;
+    for (std::size_t i = 0; i + 1 < ys.size(); i += 2) intervals.emplace_back(ys[i], ys[i + 1]);
+    return intervals;
 }
 
 }  // namespace
 
 // Between two consecutive event abscissae (vertices and edge crossings) no edge starts, ends or
 // crosses another, so every interval end point of both cross-sections moves linearly with x and
-// the length of their overlap is linear too: the midpoint rule integrates each slab exactly.
+// the length of their overlap is linear too: the midpoint rule integrates each slab exactly. Only
+// the common x range of the two boxes can overlap; the slabs are swept with the edges spanning
+// them, so each costs its own edges, not all of them.
 double polygon_intersection_area(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
-    if (a.size() < 3 || b.size() < 3 || !boxes_overlap(a, b)) return 0.0;
+    if (a.size() < 3 || b.size() < 3) return 0.0;
+    const Box ba = box_of(a), bb = box_of(b);
+    const double lo = std::max(ba.lo.x(), bb.lo.x()), hi = std::min(ba.hi.x(), bb.hi.x());
+    if (!(lo < hi) || !(std::max(ba.lo.y(), bb.lo.y()) < std::min(ba.hi.y(), bb.hi.y())))
+        return 0.0;
     const auto edges_a = edges_of(a);
     const auto edges_b = edges_of(b);
-    std::vector<Edge> all = edges_a;
-    all.insert(all.end(), edges_b.begin(), edges_b.end());
-    std::vector<double> xs;
-    for (const auto& p : a) xs.push_back(p.x());
-    for (const auto& p : b) xs.push_back(p.x());
-    // Self-crossings matter only for non-simple input, but they are cheap to include and keep the
-    // slab property true for any polygon.
-    for (std::size_t i = 0; i < all.size(); ++i) {
-        for (std::size_t j = i + 1; j < all.size(); ++j) {
-            double x;
-            if (crossing_x(all[i], all[j], &x)) xs.push_back(x);
+    std::vector<double> xs = {lo, hi};
+    for (const auto* poly : {&a, &b}) {
+        for (const auto& p : *poly) {
+            if (p.x() > lo && p.x() < hi) xs.push_back(p.x());
         }
     }
+    // Self-crossings matter only for non-simple input, but the sweep finds them at little cost
+    // and keeps the slab property true for any polygon.
+    std::vector<Edge> all = edges_a;
+    all.insert(all.end(), edges_b.begin(), edges_b.end());
+    crossings(all, lo, hi, &xs);
     std::sort(xs.begin(), xs.end());
     xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+    SweepEdges sweep_a(edges_a), sweep_b(edges_b);
     double area = 0;
     for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
         const double width = xs[k + 1] - xs[k];
-        if (width <= 0) continue;
         const double mid = 0.5 * (xs[k] + xs[k + 1]);
-        if (mid <= xs[k] || mid >= xs[k + 1]) continue;
-        area += width * overlap_length(cross_section(edges_a, mid), cross_section(edges_b, mid));
+        if (!(width > 0) || mid <= xs[k] || mid >= xs[k + 1]) continue;
+        sweep_a.update(xs[k], xs[k + 1]);
+        sweep_b.update(xs[k], xs[k + 1]);
+        if (sweep_a.active.empty() || sweep_b.active.empty()) continue;
+        area += width * overlap_length(cross_section(sweep_a.active, mid),
+                                       cross_section(sweep_b.active, mid));
     }
     return area;
 }
@@ -129,6 +193,53 @@ double polygon_iou(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
     const double inter = polygon_intersection_area(a, b);
     const double uni = polygon_region_area(a) + polygon_region_area(b) - inter;
     return uni > 0 ? inter / uni : 0.0;
+}
+
+std::vector<PolygonMatch> match_polygons(const std::vector<const std::vector<Vec2>*>& a,
+                                         const std::vector<const std::vector<Vec2>*>& b,
+                                         const std::vector<int>* group_a,
+                                         const std::vector<int>* group_b) {
+    std::vector<PolygonMatch> out;
+    if (a.empty() || b.empty()) return out;
+    auto boxes = [](const std::vector<const std::vector<Vec2>*>& polys) {
+        std::vector<Box> bx;
+        for (const auto* p : polys) {
+            bx.push_back(p->size() >= 3 ? box_of(*p) : Box{Vec2::Constant(1), Vec2::Zero()});
+        }
+        return bx;
+    };
+    const auto box_a = boxes(a), box_b = boxes(b);
+    std::vector<double> area_b(b.size(), -1.0);
+    std::vector<std::vector<SparseEdge>> rows(a.size());
+    std::vector<std::vector<double>> ious(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        double area_a = -1;
+        for (std::size_t j = 0; j < b.size(); ++j) {
+            if ((group_a ? (*group_a)[i] : 0) != (group_b ? (*group_b)[j] : 0)) continue;
+            const Box &p = box_a[i], &q = box_b[j];
+            if (!(p.lo.x() < q.hi.x() && q.lo.x() < p.hi.x() && p.lo.y() < q.hi.y() &&
+                  q.lo.y() < p.hi.y()))
+                continue;
+            const double inter = polygon_intersection_area(*a[i], *b[j]);
+            if (!(inter > 0)) continue;
+            if (area_a < 0) area_a = polygon_region_area(*a[i]);
+            if (area_b[j] < 0) area_b[j] = polygon_region_area(*b[j]);
+            const double uni = area_a + area_b[j] - inter;
+            const double iou = uni > 0 ? inter / uni : 0.0;
+            rows[i].push_back({static_cast<int>(j), 1.0 - iou});
+            ious[i].push_back(iou);
+        }
+    }
+    // Unmatched costs 1, as a pair of IoU 0 does: the summed IoU is maximised, as with the
+    // full matrix.
+    const auto assignment = assign_sparse(static_cast<int>(b.size()), rows, 1.0);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        for (std::size_t k = 0; k < rows[i].size(); ++k) {
+            if (rows[i][k].col == assignment[i])
+                out.push_back({static_cast<int>(i), assignment[i], ious[i][k]});
+        }
+    }
+    return out;
 }
 
 }  // namespace floorscan::eval

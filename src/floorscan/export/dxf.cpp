@@ -582,11 +582,14 @@ void table_start(std::ostringstream& out, const char* name, int count) {
     out << "  0\nTABLE\n  2\n" << name << "\n 70\n" << count << "\n";
 }
 
-std::string document(const Entities& entities) {
+std::string document(const Entities& entities, const Vec2& site) {
     Vec2 lo = entities.has_extent() ? entities.lo() : Vec2(0, 0);
     Vec2 hi = entities.has_extent() ? entities.hi() : Vec2(1, 1);
     std::ostringstream out;
     out << "999\nfloorscan " << kVersion << " plan; drawing units are metres\n";
+    // The offset that takes plan.json coordinates to these (the input's own, for a
+    // georeferenced scan); 0 0 with --local or for a scan without one.
+    out << "999\nsite offset " << number(site.x()) << " " << number(site.y()) << "\n";
     out << "  0\nSECTION\n  2\nHEADER\n";
     header_var(out, "$ACADVER");
     out << "  1\nAC1009\n";
@@ -674,14 +677,15 @@ void write_dxf(const model::FloorPlan& plan, const std::string& path, const DxfO
             levels.push_back(&plan.levels[i]);
         }
     }
-    Entities entities(Vec2::Zero());
+    const Vec2 site = options.local ? Vec2::Zero() : model::site_offset_m(plan.frame).head<2>();
+    Entities entities(site);
     double next_x = 0;
     bool drew = false;
     for (const auto* level : levels) {
         Vec2 lo, hi;
         if (!level_extent(*level, lo, hi)) continue;
         // Levels side by side along x, each titled above its drawing.
-        Vec2 offset(drew ? next_x - lo.x() : 0, 0);
+        Vec2 offset = drew ? Vec2(next_x - lo.x(), site.y()) : site;
         entities.set_offset(offset);
         LevelWriter(*level, options, entities).run();
         double top = entities.has_extent() ? entities.hi().y() : hi.y();
@@ -691,13 +695,13 @@ void write_dxf(const model::FloorPlan& plan, const std::string& path, const DxfO
         drew = true;
     }
     if (!drew) {
-        entities.set_offset(Vec2::Zero());
+        entities.set_offset(site);
         entities.text("TEXT", Vec2(0, 0), options.text_height_m * 2,
                       "floorscan: no walls or rooms to draw");
         log::warn("dxf: the plan has no walls or rooms; plan.dxf holds only a note");
     }
     AtomicFile file(path);
-    file.stream() << document(entities);
+    file.stream() << document(entities, site);
     file.commit();
 }
 

@@ -6,7 +6,9 @@
 
 namespace floorscan::exporter {
 
-// How plan.dxf is written. Geometry is always in metres (plan frame, 1 drawing unit = 1 m).
+// How plan.dxf is written. Geometry is always in metres (1 drawing unit = 1 m), in site
+// coordinates (plan + model::site_offset_m(plan.frame): a georeferenced scan's own x, y), or in
+// the plan frame with `local`.
 struct DxfOptions {
     std::string units = "m";                 // of the dimension and label texts: "m" or "cm"
     int level = -1;                          // index of the level to write; -1 writes all
@@ -17,6 +19,7 @@ struct DxfOptions {
     double dimension_offset_m = 0.40;        // wall face to dimension line (m)
     bool dimensions = true;
     bool room_labels = true;
+    bool local = false;  // plan coordinates, around the plan's origin, instead of site coordinates
 
     // Throws UsageError (stage "dxf") naming the bad field.
     void validate() const;

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -136,6 +137,18 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
     Vec3d offset(get<double>(d, 155), get<double>(d, 163), get<double>(d, 171));
     if (!scale.allFinite() || !offset.allFinite() || (scale.array() == 0).any()) {
         throw FormatError("io", path, at_byte(131), "invalid scale or offset in the LAS header");
+    }
+    // Writers use 0.01 to 1e-7 (degrees); a scale far outside collapses every point onto the
+    // offset (or spreads them past any building) and is a broken header, not a scan.
+    for (int k = 0; k < 3; ++k) {
+        const double magnitude = std::abs(scale[k]);
+        if (magnitude < 1e-12 || magnitude > 1e6) {
+            char value[32];
+            std::snprintf(value, sizeof value, "%g", scale[k]);
+            throw FormatError("io", path, at_byte(131 + 8 * static_cast<std::size_t>(k)),
+                              std::string("implausible ") + "xyz"[k] + " scale factor " + value +
+                                  " (LAS scales are 1e-12 to 1e6)");
+        }
     }
 
     info.encoding = "LAS 1." + std::to_string(minor) + " point format " + std::to_string(format);

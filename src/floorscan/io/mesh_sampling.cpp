@@ -29,6 +29,7 @@ void MeshSamplingOptions::validate() const {
         throw UsageError("io", "", "", "mesh sampling spacing must be positive");
     }
     if (max_samples == 0) throw UsageError("io", "", "", "mesh max_samples must be positive");
+    if (!(max_widening >= 1)) throw UsageError("io", "", "", "mesh max_widening must be >= 1");
 }
 
 double mesh_area(const TriangleMesh& mesh) {
@@ -49,6 +50,14 @@ PointCloud sample_mesh(const TriangleMesh& mesh, const MeshSamplingOptions& opti
     double expected = area / cell;
     if (expected > static_cast<double>(options.max_samples)) {
         cell = area / static_cast<double>(options.max_samples);
+        if (std::sqrt(cell) > options.max_widening * options.spacing) {
+            throw InputError(
+                "io", "", "",
+                log::str("the mesh's surface (", area, " square units) would need ", expected,
+                         " samples at spacing ", options.spacing, ", more than ",
+                         options.max_widening * options.max_widening, " times the budget of ",
+                         options.max_samples, ": far too large for a building (wrong units?)"));
+        }
         log::warn(log::str("mesh sampling: ", static_cast<std::uint64_t>(expected),
                            " samples at spacing ", options.spacing,
                            " exceed the limit; using spacing ", std::sqrt(cell)));

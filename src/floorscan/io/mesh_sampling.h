@@ -7,9 +7,13 @@
 namespace floorscan::io {
 
 struct MeshSamplingOptions {
-    double spacing = 0.01;                  // mean distance between samples, mesh units (m)
-    std::uint64_t seed = 1;                 // same seed, same samples
-    std::size_t max_samples = 100'000'000;  // the spacing is widened (with a warning) beyond this
+    double spacing = 0.01;   // mean distance between samples, mesh units (m)
+    std::uint64_t seed = 1;  // same seed, same samples
+    // The point budget: beyond it the spacing is widened (with a warning) to fit, by at most
+    // max_widening times; a mesh that would need more (a 1000 km triangle, wrong units) is
+    // refused with an InputError before anything is sampled.
+    std::size_t max_samples = 30'000'000;
+    double max_widening = 4;  // >= 1; infinity never refuses
     void validate() const;
 };
 

@@ -1,6 +1,7 @@
 #include "floorscan/io/reader.h"
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -88,6 +89,32 @@ bool looks_like_text(std::string_view head) {
     return bad * 100 <= head.size();
 }
 
+// A PCD header may start with any of its keywords, with or without comment lines first (PCL
+// writes "# .PCD v0.7", other writers begin at VERSION or FIELDS): the first line that is not
+// blank or a comment is text and starts with a keyword.
+bool starts_like_pcd(std::string_view head) {
+    static const char* const kKeys[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE",      "TYPE",
+                                        "COUNT",   "WIDTH",  "HEIGHT",  "VIEWPOINT", "POINTS"};
+    std::size_t pos = 0;
+    const std::size_t limit = std::min<std::size_t>(head.size(), 4096);
+    while (pos < limit) {
+        std::size_t eol = head.find('\n', pos);
+        if (eol == std::string_view::npos || eol > limit) eol = limit;
+        std::string_view line = head.substr(pos, eol - pos);
+        pos = eol + 1;
+        const std::size_t a = line.find_first_not_of(" \t\r");
+        if (a == std::string_view::npos || line[a] == '#') continue;
+        if (!looks_like_text(line)) return false;
+        const std::size_t b = line.find_first_of(" \t\r", a);
+        const std::string_view word = line.substr(a, b == std::string_view::npos ? b : b - a);
+        for (const char* key : kKeys) {
+            if (word == key && b != std::string_view::npos) return true;
+        }
+        return false;
+    }
+    return false;
+}
+
 // Decides the format from the first bytes of the (decompressed) content; `ext` is only used
 // to tell apart text formats with no magic.
 Format detect_content(std::string_view head, const std::string& ext) {
@@ -102,15 +129,11 @@ Format detect_content(std::string_view head, const std::string& ext) {
         return Format::kLas;
     }
     if (starts_with(head, "ASTM-E57")) return Format::kE57;
-    // PCD headers are text even when the data after them is binary.
-    if (starts_with(head, "# .PCD")) return Format::kPcd;
+    // PCD headers are text even when the data after them is binary, which may start within a
+    // few hundred bytes: only the header's first line is looked at.
+    if (starts_with(head, "# .PCD") || starts_like_pcd(head)) return Format::kPcd;
     if (!looks_like_text(head.substr(0, std::min<std::size_t>(head.size(), 256)))) {
         return Format::kUnknown;
-    }
-    auto pcd_words = first_words(head.substr(0, 1024), '#', 1);
-    static const char* const kPcdKeys[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH"};
-    for (const char* key : kPcdKeys) {
-        if (!pcd_words.empty() && pcd_words[0] == key) return Format::kPcd;
     }
     if (!looks_like_text(head.substr(0, 4096))) return Format::kUnknown;
     static const char* const kObjKeys[] = {"v", "vn", "vt", "vp",     "f",     "o",
@@ -138,53 +161,100 @@ Format detect_content(std::string_view head, const std::string& ext) {
     }
 }
 
-// A gzip-compressed binary or header-driven file, inflated to a temporary file for the
-// format's own reader (which maps its input); removed on destruction.
+// A gzip-compressed PLY, PCD or LAS, inflated to a temporary file for the format's own reader,
+// which maps its input (LAS reads its tables at offsets, PLY and PCD check the declared sizes
+// against the whole body before parsing). The file has no name (O_TMPFILE, or unlinked at once
+// where the file system lacks it), so it is gone when the process ends, however it ends:
+// SIGKILL included. The reader opens it as /proc/self/fd/N. It may use at most the free space
+// of TMPDIR less a reserve: a small archive that inflates to terabytes is refused, not allowed to
+// fill the disk.
 class TempInflated {
 public:
     explicit TempInflated(const std::string& path) {
-        std::string dir = std::filesystem::temp_directory_path().string();
-        std::string templ = dir + "/floorscan-gz-XXXXXX";
-        std::vector<char> name(templ.begin(), templ.end());
-        name.push_back('\0');
-        int fd = ::mkstemp(name.data());
-        if (fd < 0) {
-            throw InputError(
-                "io", path, "",
-                std::string("cannot create a temporary file: ") + std::strerror(errno));
+        const std::string dir = std::filesystem::temp_directory_path().string();
+        fd_ = ::open(dir.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
+        if (fd_ < 0) {
+            std::string templ = dir + "/floorscan-gz-XXXXXX";
+            std::vector<char> name(templ.begin(), templ.end());
+            name.push_back('\0');
+            fd_ = ::mkstemp(name.data());
+            if (fd_ >= 0) ::unlink(name.data());
         }
-        path_ = name.data();
+        if (fd_ < 0) {
+            throw InputError("io", path, "",
+                             "cannot create a temporary file in " + dir +
+                                 " to decompress into: " + std::strerror(errno));
+        }
+        path_ = "/proc/self/fd/" + std::to_string(fd_);
         detail::ByteSource source(path);
+        std::uint64_t written = 0, allowed = 0;
         for (auto block = source.next(); !block.empty(); block = source.next()) {
-            std::size_t done = 0;
-            while (done < block.size()) {
-                ssize_t n = ::write(fd, block.data() + done, block.size() - done);
-                if (n <= 0) {
-                    int err = errno;
-                    ::close(fd);
-                    throw InputError(
-                        "io", path, "",
-                        std::string("cannot decompress to ") + dir + ": " + std::strerror(err));
-                }
-                done += static_cast<std::size_t>(n);
+            if (written + block.size() > allowed) {
+                allowed = written + room_in(dir);
+                if (written + block.size() > allowed) refuse(path, dir, written);
             }
+            write_all(path, dir, block);
+            written += block.size();
         }
-        ::close(fd);
     }
     ~TempInflated() {
-        if (!path_.empty()) std::remove(path_.c_str());
+        if (fd_ >= 0) ::close(fd_);
     }
     TempInflated(const TempInflated&) = delete;
     TempInflated& operator=(const TempInflated&) = delete;
     const std::string& path() const { return path_; }
 
 private:
+    // Free bytes a decompression may take: all but 5 % of the file system, and 256 MB.
+    static std::uint64_t room_in(const std::string& dir) {
+        struct statvfs st {};
+        if (::statvfs(dir.c_str(), &st) != 0) return 0;
+        const std::uint64_t free = static_cast<std::uint64_t>(st.f_bavail) * st.f_frsize;
+        const std::uint64_t total = static_cast<std::uint64_t>(st.f_blocks) * st.f_frsize;
+        const std::uint64_t reserve = std::max<std::uint64_t>(total / 20, 256ull << 20);
+        return free > reserve ? free - reserve : 0;
+    }
+    [[noreturn]] static void refuse(const std::string& path, const std::string& dir,
+                                    std::uint64_t written) {
+        throw InputError("io", path, "",
+                         "the decompressed data exceeds the free space of " + dir + " after " +
+                             std::to_string(written >> 20) +
+                             " MB (set TMPDIR to a larger folder, or decompress the file first)");
+    }
+    void write_all(const std::string& path, const std::string& dir, std::string_view block) {
+        std::size_t done = 0;
+        while (done < block.size()) {
+            ssize_t n = ::write(fd_, block.data() + done, block.size() - done);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) {
+                throw InputError(
+                    "io", path, "",
+                    std::string("cannot decompress to ") + dir + ": " + std::strerror(errno));
+            }
+            done += static_cast<std::size_t>(n);
+        }
+    }
+
+    int fd_ = -1;
     std::string path_;
 };
 
 }  // namespace
 
+void check_input_file(const std::string& path) {
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (status.type() == std::filesystem::file_type::not_found)
+        throw InputError("io", path, "", "no such file");
+    if (status.type() == std::filesystem::file_type::directory)
+        throw InputError("io", path, "", "is a folder, expected a scan file");
+    if (ec) throw InputError("io", path, "", "cannot read: " + ec.message());
+    if (::access(path.c_str(), R_OK) != 0)
+        throw InputError("io", path, "", std::string("cannot read: ") + std::strerror(errno));
+}
+
 Format detect_format(const std::string& path) {
+    check_input_file(path);
     bool gzip = false;
     std::string head = detail::read_head(path, kSniffBytes, &gzip);
     if (head.empty()) {

@@ -54,6 +54,10 @@ public:
     virtual void end(const FileInfo& /*info*/) {}
 };
 
+// Throws InputError naming the file unless `path` is a regular file this process may read
+// ("no such file", "is a folder, expected a scan file", "permission denied").
+void check_input_file(const std::string& path);
+
 // Chooses the format by content (magic bytes, header), falling back to the extension only for
 // headerless text. Throws InputError for unreadable files, FormatError for unknown content.
 Format detect_format(const std::string& path);

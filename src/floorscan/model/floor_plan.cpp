@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -127,8 +128,29 @@ void finish_room_geometry(Room& room) {
     std::tie(room.width_m, room.length_m) = min_area_rect_size(room.polygon);
 }
 
+Mat3 nearest_axes(const Mat3& rotation) {
+    Mat3 axes = Mat3::Zero();
+    bool used[3] = {false, false, false};
+    for (int row = 0; row < 3; ++row) {
+        int col = 0;
+        rotation.row(row).cwiseAbs().maxCoeff(&col);
+        // cos 45 degrees: beyond it the row is as close to another axis as to this one.
+        if (used[col] || std::abs(rotation(row, col)) <= std::sqrt(0.5)) return rotation;
+        used[col] = true;
+        axes(row, col) = rotation(row, col) > 0 ? 1.0 : -1.0;
+    }
+    return axes;
+}
+
+Eigen::Vector3d site_offset_m(const Frame& frame) {
+    if (frame.origin_in_input.isZero()) return Eigen::Vector3d::Zero();
+    return nearest_axes(frame.rotation) * (frame.scale_to_m * frame.origin_in_input) +
+           Eigen::Vector3d::Zero();  // no -0
+}
+
 namespace {
 json point(const Vec2& p) { return json::array({p.x(), p.y()}); }
+json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json matrix(const Mat3& m) {
     json rows = json::array();
@@ -141,17 +163,38 @@ json matrix(const Mat3& m) {
     throw FormatError("model", source, where, what);
 }
 
+std::string key_path(const std::string& where, const char* key) {
+    return where.empty() ? std::string(key) : where + "." + key;
+}
+
 const json& field(const json& j, const char* key, const std::string& source,
                   const std::string& where) {
-    if (!j.is_object() || !j.contains(key))
-        missing(source, where, std::string("missing field \"") + key + "\"");
+    if (!j.is_object()) missing(source, where, "expected an object");
+    if (!j.contains(key)) missing(source, where, std::string("missing field \"") + key + "\"");
     return j.at(key);
 }
 
 double number(const json& j, const char* key, const std::string& source, const std::string& where) {
     const json& v = field(j, key, source, where);
-    if (!v.is_number()) missing(source, where + "." + key, "expected a number");
+    if (!v.is_number()) missing(source, key_path(where, key), "expected a number");
     return v.get<double>();
+}
+
+// An optional number: `fallback` when absent or null.
+double number_or(const json& j, const char* key, double fallback, const std::string& source,
+                 const std::string& where) {
+    if (!j.contains(key) || j.at(key).is_null()) return fallback;
+    return number(j, key, source, where);
+}
+
+// An optional array: empty when absent or null.
+const json& array_or_empty(const json& j, const char* key, const std::string& source,
+                           const std::string& where) {
+    static const json kEmpty = json::array();
+    if (!j.contains(key) || j.at(key).is_null()) return kEmpty;
+    const json& v = j.at(key);
+    if (!v.is_array()) missing(source, key_path(where, key), "expected an array");
+    return v;
 }
 
 Vec2 read_point(const json& v, const std::string& source, const std::string& where) {
@@ -161,8 +204,111 @@ Vec2 read_point(const json& v, const std::string& source, const std::string& whe
     return {v[0].get<double>(), v[1].get<double>()};
 }
 
+Eigen::Vector3d read_vec3(const json& v, const std::string& source, const std::string& where) {
+    if (!v.is_array() || v.size() != 3) missing(source, where, "expected [x, y, z]");
+    Eigen::Vector3d out;
+    for (int i = 0; i < 3; ++i) {
+        if (!v[i].is_number()) missing(source, where, "expected [x, y, z] numbers");
+        out[i] = v[i].get<double>();
+    }
+    return out;
+}
+
 std::string text(const json& j, const char* key, const std::string& fallback = "") {
     return j.contains(key) && j.at(key).is_string() ? j.at(key).get<std::string>() : fallback;
+}
+
+Frame read_frame(const json& f, const std::string& source) {
+    Frame frame;
+    if (!f.is_object()) missing(source, "frame", "expected an object");
+    if (f.contains("rotation")) {
+        const json& r = f.at("rotation");
+        if (!r.is_array() || r.size() != 3)
+            missing(source, "frame.rotation", "expected a 3x3 matrix");
+        for (int row = 0; row < 3; ++row) {
+            frame.rotation.row(row) =
+                read_vec3(r[row], source, "frame.rotation[" + std::to_string(row) + "]");
+        }
+    }
+    frame.scale_to_m = number_or(f, "scale_to_m", 1.0, source, "frame");
+    if (!(frame.scale_to_m > 0)) missing(source, "frame.scale_to_m", "expected a positive scale");
+    if (f.contains("translation"))
+        frame.translation = read_vec3(f.at("translation"), source, "frame.translation");
+    if (f.contains("origin_in_input"))
+        frame.origin_in_input = read_vec3(f.at("origin_in_input"), source, "frame.origin_in_input");
+    return frame;
+}
+
+Room read_room(const json& rj, std::size_t ri, const std::string& source, const std::string& rw) {
+    Room room;
+    if (!rj.is_object()) missing(source, rw, "expected an object");
+    room.id = text(rj, "id", "r" + std::to_string(ri));
+    room.name = text(rj, "name", room.id);
+    const json& poly = field(rj, "polygon", source, rw);
+    if (!poly.is_array()) missing(source, rw + ".polygon", "expected an array of points");
+    room.polygon.reserve(poly.size());
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+        room.polygon.push_back(
+            read_point(poly[k], source, rw + ".polygon[" + std::to_string(k) + "]"));
+    }
+    if (room.polygon.size() < 3) missing(source, rw, "a room polygon needs at least 3 points");
+    finish_room_geometry(room);
+    room.ceiling_height_m = number_or(rj, "ceiling_height_m", 0.0, source, rw);
+    room.ceiling_min_m = number_or(rj, "ceiling_min_m", room.ceiling_height_m, source, rw);
+    room.ceiling_max_m = number_or(rj, "ceiling_max_m", room.ceiling_height_m, source, rw);
+    return room;
+}
+
+Wall read_wall(const json& wj, std::size_t wi, const std::string& source, const std::string& ww) {
+    Wall wall;
+    if (!wj.is_object()) missing(source, ww, "expected an object");
+    wall.id = text(wj, "id", "w" + std::to_string(wi));
+    wall.start = read_point(field(wj, "start", source, ww), source, ww + ".start");
+    wall.end = read_point(field(wj, "end", source, ww), source, ww + ".end");
+    if (wj.contains("thickness_m") && !wj.at("thickness_m").is_null())
+        wall.thickness_m = number(wj, "thickness_m", source, ww);
+    wall.height_m = number_or(wj, "height_m", 0.0, source, ww);
+    wall.observed_fraction = number_or(wj, "observed_fraction", 1.0, source, ww);
+    return wall;
+}
+
+Opening read_opening(const json& oj, std::size_t oi, const std::string& source,
+                     const std::string& ow) {
+    Opening o;
+    if (!oj.is_object()) missing(source, ow, "expected an object");
+    o.id = text(oj, "id", "o" + std::to_string(oi));
+    o.type = opening_type_from_name(text(oj, "type", "opening"));
+    o.wall = text(oj, "wall");
+    o.center = read_point(field(oj, "center", source, ow), source, ow + ".center");
+    o.width_m = number(oj, "width_m", source, ow);
+    o.bottom_m = number_or(oj, "bottom_m", 0.0, source, ow);
+    o.top_m = number_or(oj, "top_m", 0.0, source, ow);
+    return o;
+}
+
+Level read_level(const json& lj, std::size_t li, const std::string& source) {
+    const std::string where = "levels[" + std::to_string(li) + "]";
+    if (!lj.is_object()) missing(source, where, "expected an object");
+    Level level;
+    level.name = text(lj, "name", "Level " + std::to_string(li));
+    level.floor_z = number_or(lj, "floor_z", 0.0, source, where);
+    level.ceiling_z = number_or(lj, "ceiling_z", 0.0, source, where);
+    const json& rooms = array_or_empty(lj, "rooms", source, where);
+    for (std::size_t i = 0; i < rooms.size(); ++i) {
+        level.rooms.push_back(
+            read_room(rooms[i], i, source, where + ".rooms[" + std::to_string(i) + "]"));
+    }
+    const json& walls = array_or_empty(lj, "walls", source, where);
+    for (std::size_t i = 0; i < walls.size(); ++i) {
+        level.walls.push_back(
+            read_wall(walls[i], i, source, where + ".walls[" + std::to_string(i) + "]"));
+    }
+    const json& openings = array_or_empty(lj, "openings", source, where);
+    for (std::size_t i = 0; i < openings.size(); ++i) {
+        level.openings.push_back(
+            read_opening(openings[i], i, source, where + ".openings[" + std::to_string(i) + "]"));
+    }
+    return level;
 }
 }  // namespace
 
@@ -213,7 +359,6 @@ json to_json(const FloorPlan& plan) {
     }
     json seconds = json::object();
     for (const auto& [name, s] : plan.seconds) seconds[name] = s;
-    const auto& t = plan.frame.translation;
     json out = {
         {"schema", plan.schema},
         {"units", "m"},
@@ -221,7 +366,9 @@ json to_json(const FloorPlan& plan) {
         {"frame",
          {{"rotation", matrix(plan.frame.rotation)},
           {"scale_to_m", plan.frame.scale_to_m},
-          {"translation", {t.x(), t.y(), t.z()}}}},
+          {"translation", vec3(plan.frame.translation)},
+          {"origin_in_input", vec3(plan.frame.origin_in_input)},
+          {"site_offset_m", vec3(site_offset_m(plan.frame))}}},
         {"levels", levels},
         {"stats",
          {{"points_in", plan.points_in}, {"points_used", plan.points_used}, {"seconds", seconds}}}};
@@ -234,97 +381,20 @@ FloorPlan plan_from_json(const json& j, const std::string& source) {
     if (!j.is_object()) missing(source, "", "expected a JSON object");
     plan.schema = text(j, "schema", "floorscan.plan/1");
     if (j.contains("input")) plan.input = j.at("input");
-    if (j.contains("frame")) {
-        const json& f = j.at("frame");
-        if (f.contains("rotation")) {
-            const json& r = f.at("rotation");
-            if (!r.is_array() || r.size() != 3)
-                missing(source, "frame.rotation", "expected a 3x3 matrix");
-            for (int row = 0; row < 3; ++row) {
-                if (!r[row].is_array() || r[row].size() != 3)
-                    missing(source, "frame.rotation", "expected a 3x3 matrix");
-                for (int col = 0; col < 3; ++col)
-                    plan.frame.rotation(row, col) = r[row][col].get<double>();
-            }
-        }
-        if (f.contains("scale_to_m"))
-            plan.frame.scale_to_m = number(f, "scale_to_m", source, "frame");
-        if (f.contains("translation") && f.at("translation").is_array() &&
-            f.at("translation").size() == 3) {
-            for (int i = 0; i < 3; ++i)
-                plan.frame.translation[i] = f.at("translation")[i].get<double>();
-        }
-    }
+    if (j.contains("frame")) plan.frame = read_frame(j.at("frame"), source);
     const json& levels = field(j, "levels", source, "");
     if (!levels.is_array()) missing(source, "levels", "expected an array");
-    for (std::size_t li = 0; li < levels.size(); ++li) {
-        const json& lj = levels[li];
-        std::string where = "levels[" + std::to_string(li) + "]";
-        Level level;
-        level.name = text(lj, "name", "Level " + std::to_string(li));
-        level.floor_z = lj.contains("floor_z") ? number(lj, "floor_z", source, where) : 0.0;
-        level.ceiling_z = lj.contains("ceiling_z") ? number(lj, "ceiling_z", source, where) : 0.0;
-        if (lj.contains("rooms")) {
-            const json& rooms = lj.at("rooms");
-            for (std::size_t ri = 0; ri < rooms.size(); ++ri) {
-                std::string rw = where + ".rooms[" + std::to_string(ri) + "]";
-                const json& rj = rooms[ri];
-                Room room;
-                room.id = text(rj, "id", "r" + std::to_string(ri));
-                room.name = text(rj, "name", room.id);
-                const json& poly = field(rj, "polygon", source, rw);
-                for (std::size_t k = 0; k < poly.size(); ++k) {
-                    room.polygon.push_back(
-                        read_point(poly[k], source, rw + ".polygon[" + std::to_string(k) + "]"));
-                }
-                if (room.polygon.size() < 3)
-                    missing(source, rw, "a room polygon needs at least 3 points");
-                finish_room_geometry(room);
-                room.ceiling_height_m = rj.value("ceiling_height_m", 0.0);
-                room.ceiling_min_m = rj.value("ceiling_min_m", room.ceiling_height_m);
-                room.ceiling_max_m = rj.value("ceiling_max_m", room.ceiling_height_m);
-                level.rooms.push_back(std::move(room));
-            }
-        }
-        if (lj.contains("walls")) {
-            const json& walls = lj.at("walls");
-            for (std::size_t wi = 0; wi < walls.size(); ++wi) {
-                std::string ww = where + ".walls[" + std::to_string(wi) + "]";
-                const json& wj = walls[wi];
-                Wall wall;
-                wall.id = text(wj, "id", "w" + std::to_string(wi));
-                wall.start = read_point(field(wj, "start", source, ww), source, ww + ".start");
-                wall.end = read_point(field(wj, "end", source, ww), source, ww + ".end");
-                if (wj.contains("thickness_m") && wj.at("thickness_m").is_number()) {
-                    wall.thickness_m = wj.at("thickness_m").get<double>();
-                }
-                wall.height_m = wj.value("height_m", 0.0);
-                wall.observed_fraction = wj.value("observed_fraction", 1.0);
-                level.walls.push_back(std::move(wall));
-            }
-        }
-        if (lj.contains("openings")) {
-            const json& openings = lj.at("openings");
-            for (std::size_t oi = 0; oi < openings.size(); ++oi) {
-                std::string ow = where + ".openings[" + std::to_string(oi) + "]";
-                const json& oj = openings[oi];
-                Opening o;
-                o.id = text(oj, "id", "o" + std::to_string(oi));
-                o.type = opening_type_from_name(text(oj, "type", "opening"));
-                o.wall = text(oj, "wall");
-                o.center = read_point(field(oj, "center", source, ow), source, ow + ".center");
-                o.width_m = number(oj, "width_m", source, ow);
-                o.bottom_m = oj.value("bottom_m", 0.0);
-                o.top_m = oj.value("top_m", 0.0);
-                level.openings.push_back(std::move(o));
-            }
-        }
-        plan.levels.push_back(std::move(level));
-    }
-    if (j.contains("stats")) {
+    for (std::size_t li = 0; li < levels.size(); ++li)
+        plan.levels.push_back(read_level(levels[li], li, source));
+    if (j.contains("stats") && j.at("stats").is_object()) {
         const json& s = j.at("stats");
-        plan.points_in = s.value("points_in", std::uint64_t{0});
-        plan.points_used = s.value("points_used", std::uint64_t{0});
+        auto count = [&](const char* key) {
+            return s.contains(key) && s.at(key).is_number_unsigned()
+                       ? s.at(key).get<std::uint64_t>()
+                       : std::uint64_t{0};
+        };
+        plan.points_in = count("points_in");
+        plan.points_used = count("points_used");
         if (s.contains("seconds") && s.at("seconds").is_object()) {
             for (const auto& [k, v] : s.at("seconds").items()) {
                 if (v.is_number()) plan.seconds.emplace_back(k, v.get<double>());
@@ -340,6 +410,17 @@ FloorPlan plan_from_json(const json& j, const std::string& source) {
 }
 
 FloorPlan load_plan(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError("model", path, "", "is a folder, expected a JSON file");
+    // A plan of a building is a few MB; parsing JSON takes about ten times its size in memory.
+    constexpr std::uintmax_t kMaxBytes = 256u << 20;
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (!ec && bytes > kMaxBytes) {
+        throw InputError("model", path, "",
+                         std::to_string(bytes >> 20) + " MB: larger than any plan (limit " +
+                             std::to_string(kMaxBytes >> 20) + " MB)");
+    }
     std::ifstream in(path);
     if (!in) throw InputError("model", path, "", "cannot open file");
     json j;
@@ -347,7 +428,15 @@ FloorPlan load_plan(const std::string& path) {
         j = json::parse(in);
     } catch (const json::parse_error& e) {
         throw FormatError("model", path, at_byte(e.byte), "invalid JSON");
+    } catch (const json::exception& e) {
+        // A number beyond double (1e400) and the like: the library's message without its tag.
+        std::string what = e.what();
+        const auto tag = what.find("] ");
+        if (what.rfind("[json.exception.", 0) == 0 && tag != std::string::npos)
+            what = what.substr(tag + 2);
+        throw FormatError("model", path, "", "invalid JSON: " + what);
     }
+    if (in.bad()) throw InputError("model", path, "", "cannot read file");
     try {
         return plan_from_json(j, path);
     } catch (const json::exception& e) {

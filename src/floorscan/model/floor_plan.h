@@ -62,15 +62,35 @@ struct Level {
     std::vector<Opening> openings;
 };
 
-// point_in_plan = rotation * (scale_to_m * point_in_input) + translation.
+// point_in_plan = rotation * (scale_to_m * (point_in_input - origin_in_input)) + translation
+// point_in_input = origin_in_input + rotation^T * (point_in_plan - translation) / scale_to_m
+// origin_in_input (input units) holds the large offset of a georeferenced scan (UTM, a national
+// grid) exactly: it is subtracted in double before anything becomes float, so plan coordinates
+// stay small and precise, and site_offset_m() puts it back for drawings and exchange files.
 struct Frame {
     Mat3 rotation = Mat3::Identity();
     double scale_to_m = 1.0;
     Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    Eigen::Vector3d origin_in_input = Eigen::Vector3d::Zero();
     Eigen::Vector3d plan_from_input(const Eigen::Vector3d& point_in_input) const {
-        return rotation * (scale_to_m * point_in_input) + translation;
+        return rotation * (scale_to_m * (point_in_input - origin_in_input)) + translation;
+    }
+    Eigen::Vector3d input_from_plan(const Eigen::Vector3d& point_in_plan) const {
+        return origin_in_input + rotation.transpose() * (point_in_plan - translation) / scale_to_m;
     }
 };
+
+// The signed axis permutation nearest to `rotation` (the up-axis and handedness part of a plan
+// frame, without the levelling tilt); `rotation` itself when no permutation is within 45 degrees.
+Mat3 nearest_axes(const Mat3& rotation);
+
+// Site coordinates are plan coordinates with the input's offset put back, along the plan's axes:
+// point_in_site = point_in_plan + site_offset_m(frame), where
+// site_offset_m = nearest_axes(rotation) * scale_to_m * origin_in_input. For a scan whose up
+// axis is z (a survey scan), site x, y, z are the input's own coordinates in metres; the local
+// levelling of the plan is not applied to the offset, so a 0.01 degree tilt estimate does not move
+// a point 5000 km away by a kilometre. Zero when the input has no offset (and for gt.json).
+Eigen::Vector3d site_offset_m(const Frame& frame);
 
 struct FloorPlan {
     std::string schema = "floorscan.plan/1";

@@ -9,6 +9,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(NormalOptions, radius, min_neighbors, sparse_
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LevelOptions, horizontal_tolerance_deg, bin,
                                    significant_fraction, max_tilt_deg, min_storey_height,
                                    max_storey_height, max_slab_thickness, flat_ceiling_share)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ExtentOptions, cell_m, min_cell_points, bridge_cells,
+                                   min_cluster_share, margin_m, max_raster_cells)
 }  // namespace floorscan::cloud
 
 namespace floorscan::walls {
@@ -43,23 +45,20 @@ void PlanOptions::validate() const {
     walls.validate();
     rooms.validate();
     openings.validate();
+    extent.validate();
     if (display_units != "m" && display_units != "cm") {
         throw UsageError("plan", "", "", "display units must be m or cm");
     }
 }
 
 nlohmann::json to_json(const PlanOptions& options) {
-    return {{"load", options.load},
-            {"voxel_m", options.voxel},
-            {"outliers", options.outliers},
-            {"normals", options.normals},
-            {"level", options.level},
-            {"walls", options.walls},
-            {"rooms", options.rooms},
-            {"openings", options.openings},
-            {"display_units", options.display_units},
-            {"render", options.render},
-            {"debug", options.debug}};
+    return {{"load", options.load},         {"voxel_m", options.voxel},
+            {"outliers", options.outliers}, {"normals", options.normals},
+            {"level", options.level},       {"walls", options.walls},
+            {"rooms", options.rooms},       {"openings", options.openings},
+            {"extent", options.extent},     {"display_units", options.display_units},
+            {"render", options.render},     {"debug", options.debug},
+            {"local", options.local}};
 }
 
 }  // namespace floorscan::plan

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "floorscan/cloud/extent.h"
 #include "floorscan/cloud/level.h"
 #include "floorscan/cloud/load.h"
 #include "floorscan/cloud/normals.h"
@@ -23,9 +24,11 @@ struct PlanOptions {
     walls::WallOptions walls;
     rooms::RoomOptions rooms;
     rooms::OpeningOptions openings;
+    cloud::ExtentOptions extent;      // what the plan images cover, and their size limit
     std::string display_units = "m";  // m|cm, lengths in the drawings
     bool render = true;               // plan.svg/png/pdf and plan.dxf
     bool debug = false;               // intermediate clouds and images in OUTDIR/debug
+    bool local = false;  // plan.dxf in plan coordinates instead of the input's (site) coordinates
     void validate() const;
 };
 

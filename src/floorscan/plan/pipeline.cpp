@@ -7,17 +7,21 @@
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 
+#include "floorscan/cloud/extent.h"
 #include "floorscan/cloud/level.h"
 #include "floorscan/cloud/load.h"
 #include "floorscan/cloud/normals.h"
 #include "floorscan/cloud/outliers.h"
+#include "floorscan/cloud/units.h"
 #include "floorscan/cloud/voxel.h"
 #include "floorscan/core/atomic_file.h"
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/timing.h"
 #include "floorscan/export/dxf.h"
+#include "floorscan/io/reader.h"
 #include "floorscan/io/writers.h"
+#include "floorscan/plan/outputs.h"
 #include "floorscan/plan/png.h"
 #include "floorscan/render/render.h"
 #include "floorscan/rooms/openings.h"
@@ -111,9 +115,9 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
         walls::RayFreeSpace rays;
     };
     std::vector<StoreyWork> work(levelled.storeys.size());
-    Bounds3 bounds = bounds_of(cloud);
-    const Vec2d lo = bounds.min.head<2>() - cloud.origin.head<2>();
-    const Vec2d hi = bounds.max.head<2>() - cloud.origin.head<2>();
+    const cloud::Extent2 extent = cloud::raster_extent(
+        cloud, options.extent, std::min({options.walls.side_cell, options.rooms.cell, 0.05}));
+    const Vec2d lo = extent.min, hi = extent.max;
 
     // The input's origin in the levelled frame: where a single-position scanner stood.
     const Vec3d viewpoint = levelled.levelled_from_input * (-cloud.origin);
@@ -216,11 +220,6 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     return plan;
 }
 
-void remove_quietly(const std::string& dir) {
-    std::error_code ignored;
-    fs::remove_all(dir, ignored);
-}
-
 }  // namespace
 
 model::FloorPlan plan_from_cloud(PointCloud cloud, const PlanOptions& options) {
@@ -243,26 +242,10 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
                           const PlanOptions& options) {
     options.validate();
     Stopwatch total;
-    std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec || !fs::is_directory(out_dir)) {
-        throw OutputError("plan", out_dir, "", "cannot create the output folder");
-    }
-    const std::string staging =
-        (fs::path(out_dir) / (".plan-staging-" + std::to_string(getpid()))).string();
-    remove_quietly(staging);
-    fs::create_directories(staging);
-    struct Cleanup {
-        std::string dir;
-        ~Cleanup() {
-            if (!dir.empty()) remove_quietly(dir);
-        }
-    } cleanup{staging};
-    Debug debug;
-    if (options.debug) {
-        debug.dir = staging + "/debug";
-        fs::create_directories(debug.dir);
-    }
+    io::check_input_file(input);  // before OUTDIR is made: a bad input leaves nothing behind
+    OutputSet outputs(out_dir, options.debug);
+    const std::string& staging = outputs.staging();
+    Debug debug{outputs.debug_dir()};
 
     StepRunner steps(kSteps);
     cloud::LoadOptions load = options.load;
@@ -274,22 +257,26 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
     if (debug.on()) io::write_ply(debug.path("cloud_downsampled.ply"), cloud);
     auto keep =
         steps.run("outliers", [&] { return cloud::inlier_indices(cloud, options.outliers); });
+    if (keep.size() < 100) {
+        throw ProcessingError("plan", input, "",
+                              log::str("only ", keep.size(), " of ", cloud.size(),
+                                       " points left after downsampling and outlier removal: "
+                                       "nothing to plan",
+                                       cloud::units_hint(cloud, scan.units)));
+    }
     cloud = cloud.select(keep);
 
     model::FloorPlan plan;
     try {
         plan = plan_levelled(cloud, options, steps, debug);
     } catch (const ProcessingError& e) {
-        // The debug folder shows why no plan came out; the plan outputs stay absent.
-        if (debug.on()) {
-            fs::path target = fs::path(out_dir) / "debug";
-            fs::remove_all(target, ec);
-            fs::rename(debug.dir, target, ec);
-        }
+        // The debug files show why no plan came out; the earlier plan outputs stay.
+        outputs.publish_debug_only();
         throw ProcessingError(e.stage(), input, e.position(), e.detail());
     }
     plan.frame.rotation = plan.frame.rotation * scan.up_rotation * scan.handedness;
     plan.frame.scale_to_m = scan.scale_to_m;
+    plan.frame.origin_in_input = scan.origin_in_input;
     plan.points_in = scan.info.points;
     plan.input = {{"path", input},
                   {"format", io::format_name(scan.info.format)},
@@ -306,6 +293,7 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
             render::render_plan(plan, staging, render_options);
             exporter::DxfOptions dxf_options;
             dxf_options.units = options.display_units;
+            dxf_options.local = options.local;
             exporter::write_dxf(plan, staging + "/plan.dxf", dxf_options);
         }
         write_file_atomic(staging + "/options.json", to_json(options).dump(2) + "\n");
@@ -313,23 +301,7 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
     plan.seconds = steps.seconds();
     plan.seconds.emplace_back("total", total.seconds());
     model::save_plan(plan, staging + "/plan.json");
-
-    // Everything exists: move it into place (plan.json last, so its presence means complete).
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(staging))
-        names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) {
-        return (a == "plan.json") < (b == "plan.json") ||
-               ((a == "plan.json") == (b == "plan.json") && a < b);
-    });
-    for (const auto& name : names) {
-        fs::path target = fs::path(out_dir) / name;
-        if (fs::is_directory(target)) fs::remove_all(target);
-        fs::rename(fs::path(staging) / name, target, ec);
-        if (ec)
-            throw OutputError("plan", target.string(), "",
-                              "cannot move the output into place: " + ec.message());
-    }
+    outputs.publish();
     return plan;
 }
 

@@ -1,0 +1,236 @@
+// The command against what an adversarial user does: georeferenced scans, stray far points, huge
+// meshes, signals in the middle of a run, a user's files in the output folder, broken inputs.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "floorscan/model/floor_plan.h"
+#include "support/child_process.h"
+#include "support/test_support.h"
+
+namespace floorscan {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run_floorscan;
+
+nlohmann::json eval_json(const std::string& plan, const std::string& gt, const char* align) {
+    auto eval = run_floorscan("eval '" + plan + "' '" + gt + "' --json --align " + align);
+    EXPECT_EQ(eval.exit_code, 0) << eval.output;
+    auto start = eval.output.find('{');
+    return nlohmann::json::parse(eval.output.substr(start == std::string::npos ? 0 : start));
+}
+
+bool staging_left(const std::string& dir) {
+    if (!fs::exists(dir)) return false;
+    for (const auto& e : fs::directory_iterator(dir)) {
+        if (e.path().filename().string().rfind(".plan-staging-", 0) == 0) return true;
+    }
+    return false;
+}
+
+// The same room with and without a survey offset: the same scores, exactly aligned by frames,
+// the true floor height in the summary, and plan.dxf in the input's coordinates.
+TEST(Georeference, OffsetScenesScoreAsTheSceneWithoutOffset) {
+    const std::string dir = testing::temp_dir("geo");
+    struct Case {
+        const char* name;
+        const char* offset;
+        const char* format;
+        double floor;
+    };
+    const Case cases[] = {{"plain", "0,0,0", "ply", 0.0},
+                          {"utm", "500000,5000000,200", "ply", 200.0},
+                          {"far", "10000000,10000000,200", "ply", 200.0},
+                          {"xyz", "500000,5000000,200", "xyz", 200.0}};
+    nlohmann::json reference;
+    for (const auto& c : cases) {
+        const std::string d = dir + "/" + c.name;
+        auto sim =
+            run_floorscan(std::string("-q simulate --preset room-small --points 200000 ") +
+                          "--offset " + c.offset + " --format " + c.format + " -o '" + d + "'");
+        ASSERT_EQ(sim.exit_code, 0) << sim.output;
+        auto plan = run_floorscan("plan '" + d + "/scan." + c.format + "' -o '" + d + "/out'");
+        ASSERT_EQ(plan.exit_code, 0) << plan.output;
+        char floor[64];
+        std::snprintf(floor, sizeof floor, "floor %.2f m", c.floor);
+        EXPECT_NE(plan.output.find(floor), std::string::npos) << c.name << ": " << plan.output;
+        const nlohmann::json scores = eval_json(d + "/out/plan.json", d + "/gt.json", "frames");
+        const auto& overall = scores["overall"];
+        EXPECT_DOUBLE_EQ(overall["rooms"]["f1"].get<double>(), 1.0) << c.name;
+        EXPECT_GT(overall["rooms"]["mean_iou"].get<double>(), 0.98) << c.name;
+        EXPECT_DOUBLE_EQ(overall["corners"][1]["f1"].get<double>(), 1.0) << c.name;
+        if (reference.is_null()) {
+            reference = overall;
+        } else {
+            EXPECT_NEAR(overall["rooms"]["mean_iou"].get<double>(),
+                        reference["rooms"]["mean_iou"].get<double>(), 1e-3)
+                << c.name;
+        }
+        const model::FloorPlan result = model::load_plan(d + "/out/plan.json");
+        const Eigen::Vector3d site = model::site_offset_m(result.frame);
+        const std::string dxf = testing::read_text(d + "/out/plan.dxf");
+        char declared[96];
+        std::snprintf(declared, sizeof declared, "site offset %.6f %.6f", site.x(), site.y());
+        EXPECT_NE(dxf.find(declared), std::string::npos) << c.name;
+        if (std::string(c.name) == "utm") {
+            EXPECT_NEAR(site.x(), 500000, 100) << site.transpose();
+            EXPECT_NEAR(site.y(), 5000000, 100) << site.transpose();
+            EXPECT_NE(dxf.find("\n 10\n5000"), std::string::npos);  // easting-size coordinates
+        }
+    }
+    // --local draws around the plan's origin.
+    const std::string d = dir + "/utm";
+    auto local = run_floorscan("-q plan '" + d + "/scan.ply' -o '" + d + "/local' --local");
+    ASSERT_EQ(local.exit_code, 0) << local.output;
+    EXPECT_NE(testing::read_text(d + "/local/plan.dxf").find("site offset 0.000000 0.000000"),
+              std::string::npos);
+}
+
+// A room with 4 clusters of 30 points a kilometre away: the images cover the room, not the
+// square kilometre (which took 40 GB).
+TEST(BoundedMemory, FarOutlierClustersCostNeitherTimeNorMemory) {
+    const std::string dir = testing::temp_dir("far");
+    auto sim = run_floorscan("-q simulate --preset room-small --points 300000 --format xyz -o '" +
+                             dir + "'");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    {
+        std::ofstream out(dir + "/scan.xyz", std::ios::app);
+        const double at[4][2] = {{1000, 0}, {-1000, 2}, {3, 1000}, {700, -700}};
+        for (const auto& c : at) {
+            for (int i = 0; i < 30; ++i)
+                out << c[0] + 0.003 * i << " " << c[1] + 0.002 * i << " " << 1 + 0.01 * i << "\n";
+        }
+    }
+    const auto r = testing::run_measured(
+        {"plan", dir + "/scan.xyz", "-o", dir + "/out", "--no-render"}, dir + "/log.txt");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::printf("plan with far outliers: %.2f s, %.0f MB peak\n", r.seconds, r.peak_mb);
+    EXPECT_LE(r.peak_mb, 500.0);
+    EXPECT_LE(r.seconds, 10.0);  // about 1.5 s alone on 2 cores; loose for a busy machine
+    const nlohmann::json scores = eval_json(dir + "/out/plan.json", dir + "/gt.json", "frames");
+    EXPECT_DOUBLE_EQ(scores["overall"]["rooms"]["f1"].get<double>(), 1.0);
+}
+
+TEST(BoundedMemory, AHugeTriangleIsRefusedAtOnceAndInfoDescribesIt) {
+    const std::string dir = testing::temp_dir("triangle");
+    testing::write_text(dir + "/t.obj", "v 0 0 0\nv 1000000 0 0\nv 0 1000000 1000000\nf 1 2 3\n");
+    const auto plan =
+        testing::run_measured({"plan", dir + "/t.obj", "-o", dir + "/out"}, dir + "/plan.txt");
+    EXPECT_EQ(plan.exit_code, 1) << plan.output;
+    EXPECT_NE(plan.output.find(dir + "/t.obj"), std::string::npos) << plan.output;
+    EXPECT_EQ(plan.output.find("internal error"), std::string::npos) << plan.output;
+    std::printf("1e6 m triangle: plan %.2f s, %.0f MB\n", plan.seconds, plan.peak_mb);
+    EXPECT_LE(plan.seconds, 2.0);
+    const auto info = testing::run_measured({"info", dir + "/t.obj"}, dir + "/info.txt");
+    EXPECT_EQ(info.exit_code, 0) << info.output;
+    std::printf("1e6 m triangle: info %.2f s, %.0f MB\n", info.seconds, info.peak_mb);
+    EXPECT_LE(info.seconds, 2.0);
+    EXPECT_LE(info.peak_mb, 300.0);
+}
+
+// Ctrl-C and kill in the middle of a plan: no staging folder, no outputs, the signal's status.
+TEST(Signals, SigintAndSigtermLeaveNoStagingFolder) {
+    const std::string dir = testing::temp_dir("signals");
+    auto sim = run_floorscan("-q simulate --preset apartment-3 --points 2000000 -o '" + dir + "'");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    for (int sig : {SIGINT, SIGTERM, SIGKILL}) {
+        const std::string out = dir + "/out" + std::to_string(sig);
+        testing::Child child({"plan", dir + "/scan.ply", "-o", out, "--debug"},
+                             dir + "/log" + std::to_string(sig));
+        // Wait until the run has its staging folder (and is busy reading), then interrupt it.
+        for (int i = 0; i < 400 && !staging_left(out); ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        child.send(sig);
+        const auto r = child.wait();
+        EXPECT_EQ(r.signal, sig) << r.output;
+        EXPECT_FALSE(fs::exists(out + "/plan.json")) << sig;
+        if (sig != SIGKILL) {
+            EXPECT_FALSE(staging_left(out)) << "signal " << sig;
+            continue;
+        }
+        // SIGKILL cannot be caught: the next run into the folder removes what it left.
+        EXPECT_TRUE(staging_left(out));
+        auto next = run_floorscan("-q plan '" + dir + "/missing.ply' -o '" + out + "'");
+        EXPECT_EQ(next.exit_code, 1);
+        auto again = run_floorscan("-q plan '" + dir + "/scan.ply' -o '" + out + "' --no-render");
+        EXPECT_EQ(again.exit_code, 0) << again.output;
+        EXPECT_FALSE(staging_left(out));
+    }
+}
+
+TEST(OutputFolder, DebugKeepsTheUsersFilesAndFewerOutputsReplaceTheSet) {
+    const std::string dir = testing::temp_dir("debug");
+    auto sim = run_floorscan("-q simulate --preset room-small --points 150000 -o '" + dir + "'");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    const std::string out = dir + "/out";
+    fs::create_directories(out + "/debug");
+    testing::write_text(out + "/debug/mine.txt", "the user's notes");
+    testing::write_text(out + "/notes.md", "also the user's");
+    auto full = run_floorscan("-q plan '" + dir + "/scan.ply' -o '" + out + "' --debug");
+    ASSERT_EQ(full.exit_code, 0) << full.output;
+    EXPECT_TRUE(fs::exists(out + "/plan.svg"));
+    EXPECT_TRUE(fs::exists(out + "/debug/level1_rooms.png"));
+    EXPECT_EQ(testing::read_text(out + "/debug/mine.txt"), "the user's notes");
+    auto lean = run_floorscan("-q plan '" + dir + "/scan.ply' -o '" + out + "' --no-render");
+    ASSERT_EQ(lean.exit_code, 0) << lean.output;
+    for (const char* stale :
+         {"plan.svg", "plan.png", "plan.pdf", "plan.dxf", "debug/level1_rooms.png"}) {
+        EXPECT_FALSE(fs::exists(out + "/" + stale)) << stale;
+    }
+    EXPECT_TRUE(fs::exists(out + "/plan.json"));
+    EXPECT_EQ(testing::read_text(out + "/debug/mine.txt"), "the user's notes");
+    EXPECT_EQ(testing::read_text(out + "/notes.md"), "also the user's");
+}
+
+TEST(Messages, BadInputExitsOneNamingTheFileNeverInternalError) {
+    const std::string dir = testing::temp_dir("messages");
+    struct Case {
+        std::string args;
+        std::string names;
+    };
+    testing::write_text(dir + "/huge.json", R"({"levels": [{"floor_z": 1e400}]})");
+    testing::write_text(dir + "/rooms.json", R"({"levels": [{"rooms": "x"}]})");
+    testing::write_text(dir + "/levels.json", R"({"levels": ["a", "b"]})");
+    testing::write_text(dir + "/good.json", R"({"levels": []})");
+    testing::write_text(dir + "/a-file", "x");
+    testing::write_text(dir + "/room.xyz", "0 0 0\n1 0 0\n");
+    const Case cases[] = {
+        {"plan '" + dir + "/missing.ply' -o '" + dir + "/o1'", dir + "/missing.ply"},
+        {"plan '" + dir + "' -o '" + dir + "/o2'", "is a folder"},
+        {"plan '" + dir + "/room.xyz' -o '" + dir + "/a-file'", dir + "/a-file"},
+        {"plan '" + dir + "/room.xyz' -o '" + dir + "/a-file/below'", dir + "/a-file/below"},
+        {"eval '" + dir + "/huge.json' '" + dir + "/good.json'", dir + "/huge.json"},
+        {"eval '" + dir + "/rooms.json' '" + dir + "/good.json'", "levels[0].rooms"},
+        {"eval '" + dir + "/good.json' '" + dir + "/levels.json'", "levels[0]: expected an object"},
+        {"eval '" + dir + "/missing.json' '" + dir + "/good.json'", dir + "/missing.json"},
+        {"info '" + dir + "/missing.ply'", dir + "/missing.ply"},
+    };
+    for (const auto& c : cases) {
+        auto r = run_floorscan(c.args);
+        EXPECT_EQ(r.exit_code, 1) << c.args << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.names), std::string::npos) << c.args << "\n" << r.output;
+        EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+        EXPECT_FALSE(fs::exists(dir + "/o1")) << "a failed run made its output folder";
+    }
+    EXPECT_EQ(run_floorscan("plan").exit_code, 2);  // usage: no scan given
+}
+
+TEST(Messages, AMillimetreScanReadAsMetresSaysSo) {
+    const std::string dir = testing::temp_dir("units");
+    auto sim = run_floorscan("-q simulate --preset room-small --points 200000 --units mm -o '" +
+                             dir + "'");
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    auto plan = run_floorscan("plan '" + dir + "/scan.ply' -o '" + dir + "/out' --units m");
+    EXPECT_EQ(plan.exit_code, 1) << plan.output;
+    EXPECT_NE(plan.output.find("--units"), std::string::npos) << plan.output;
+    EXPECT_NE(plan.output.find("mm"), std::string::npos) << plan.output;
+}
+
+}  // namespace
+}  // namespace floorscan
