@@ -299,7 +299,13 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
     out.units_evidence = units_evidence;
 
     out.origin_in_input = cloud.origin;
-    if (out.info.left_handed) out.handedness.diagonal() << 1, 1, -1;
+    const auto& mirrored = out.info.mirrored_axes;
+    const bool mirror = mirrored[0] || mirrored[1] || mirrored[2];
+    if (mirror) {
+        for (int k = 0; k < 3; ++k) out.handedness(k, k) = mirrored[k] ? -1 : 1;
+    } else if (out.info.left_handed) {
+        out.handedness.diagonal() << 1, 1, -1;
+    }
     Eigen::Matrix3f pre = (out.handedness * known).cast<float>();
     for (auto& p : cloud.positions) p = pre * p;
     for (auto& n : cloud.normals) n = out.handedness.cast<float>() * n;
@@ -315,7 +321,11 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
         out.up_rotation = up_rotation(options.up);
         out.up_evidence = "set by the caller";
     }
-    if (out.info.left_handed) out.up_evidence += "; left-handed input: third axis negated first";
+    if (mirror) {
+        out.up_evidence += "; mirrored axes (negative scale factors) negated first";
+    } else if (out.info.left_handed) {
+        out.up_evidence += "; left-handed input: third axis negated first";
+    }
     Eigen::Matrix3f rot = out.up_rotation.cast<float>();
     for (auto& p : cloud.positions) p = rot * p;
     for (auto& n : cloud.normals) n = rot * n;

@@ -23,7 +23,8 @@ struct LoadOptions {
 // point = up_rotation * (scale_to_m * handedness * (point_in_input - origin_in_input)),
 // where handedness is the identity, or diag(1, 1, -1) for files whose frame is left-handed
 // (3DTK): a left-handed frame cannot be levelled by a rotation alone without mirroring the plan,
-// so its third axis is negated first and up_rotation stays a proper rotation.
+// so its third axis is negated first and up_rotation stays a proper rotation. Axes a file stores
+// mirrored (FileInfo::mirrored_axes: negative LAS scales) are negated instead.
 // plan_from_input is the whole linear map.
 struct LoadedScan {
     io::FileInfo info;

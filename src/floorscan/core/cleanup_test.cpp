@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "floorscan/core/error.h"
 #include "support/test_support.h"
 
 namespace floorscan {

@@ -677,7 +677,8 @@ void write_dxf(const model::FloorPlan& plan, const std::string& path, const DxfO
             levels.push_back(&plan.levels[i]);
         }
     }
-    const Vec2 site = options.local ? Vec2::Zero() : model::site_offset_m(plan.frame).head<2>();
+    const Vec2 site =
+        options.local ? Vec2(Vec2::Zero()) : Vec2(model::site_offset_m(plan.frame).head<2>());
     Entities entities(site);
     double next_x = 0;
     bool drew = false;

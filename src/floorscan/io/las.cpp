@@ -138,6 +138,9 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
     if (!scale.allFinite() || !offset.allFinite() || (scale.array() == 0).any()) {
         throw FormatError("io", path, at_byte(131), "invalid scale or offset in the LAS header");
     }
+    // A negative scale runs the coordinates against the integer grid: a mirrored axis (the
+    // plan is unmirrored in cloud/), read as the spec says, X * scale + offset.
+    for (int k = 0; k < 3; ++k) info.mirrored_axes[static_cast<std::size_t>(k)] = scale[k] < 0;
     // Writers use 0.01 to 1e-7 (degrees); a scale far outside collapses every point onto the
     // offset (or spreads them past any building) and is a broken header, not a scan.
     for (int k = 0; k < 3; ++k) {

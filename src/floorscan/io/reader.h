@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -31,6 +32,10 @@ struct FileInfo {
     // The file's axes form a left-handed frame (3DTK .3d scans: x right, y up, z forward), so
     // cloud/ mirrors one axis before levelling to keep plans unmirrored.
     bool left_handed = false;
+    // Axes the file stores mirrored (a negative LAS scale factor: x = X * scale + offset runs
+    // against the integer grid): cloud/ negates them before levelling, which gives the scene
+    // as recorded, the right way up. Takes the place of left_handed when any is set.
+    std::array<bool, 3> mirrored_axes{};
 };
 
 struct ReadOptions {

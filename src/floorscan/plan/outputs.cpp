@@ -269,6 +269,7 @@ void remove_empty_made_dirs(const fs::path& out_dir, Manifest* manifest,
         if (fs::is_directory(out_dir / dir, ec)) kept.push_back(dir);
     }
     std::sort(kept.begin(), kept.end());
+    kept.erase(std::unique(kept.begin(), kept.end()), kept.end());
     manifest->made_dirs = kept;
 }
 

@@ -8,6 +8,7 @@
 #include "floorscan/cloud/synthetic.h"
 #include "floorscan/core/error.h"
 #include "floorscan/io/writers.h"
+#include "floorscan/plan/outputs.h"
 #include "support/test_support.h"
 
 namespace floorscan::plan {
@@ -206,9 +207,11 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
         flat.positions.emplace_back((i % 200) * 0.03f, (i / 200) * 0.03f, 0.0f);
     io::write_ply(dir + "/flat.ply", flat);
     EXPECT_THROW(run_plan(dir + "/flat.ply", dir + "/bad", options), ProcessingError);
-    // Only the debug folder, which shows why, is left; no plan output at all.
+    // Only the debug folder, which shows why, is left (and the manifest that lists its files);
+    // no plan output at all.
     for (const auto& entry : std::filesystem::directory_iterator(dir + "/bad")) {
-        EXPECT_EQ(entry.path().filename(), "debug");
+        const std::string name = entry.path().filename().string();
+        if (name != OutputSet::manifest_name()) EXPECT_EQ(name, "debug");
     }
 }
 
