@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -219,6 +220,42 @@ TEST(Messages, BadInputExitsOneNamingTheFileNeverInternalError) {
         EXPECT_FALSE(fs::exists(dir + "/o1")) << "a failed run made its output folder";
     }
     EXPECT_EQ(run_floorscan("plan").exit_code, 2);  // usage: no scan given
+}
+
+// The two plans that took minutes and gigabytes: one room of 200 000 vertices, and 5000 rooms
+// scored against themselves (fitted: the files record no input). Timed in CPU seconds, which a
+// busy machine does not inflate much.
+TEST(EvalLimits, HugePlansAreScoredQuickly) {
+    const std::string dir = testing::temp_dir("evalbig");
+    {
+        std::ofstream out(dir + "/circle.json");
+        out << R"({"levels": [{"rooms": [{"polygon": [)";
+        for (int k = 0; k < 200000; ++k) {
+            const double a = 2 * M_PI * k / 200000;
+            out << (k ? "," : "") << "[" << 5 * std::cos(a) << "," << 5 * std::sin(a) << "]";
+        }
+        out << "]}]}]}";
+        std::ofstream rooms(dir + "/rooms.json");
+        rooms << R"({"levels": [{"rooms": [)";
+        for (int i = 0; i < 5000; ++i) {
+            const double x = 4.1 * (i % 71), y = 4.1 * (i / 71);
+            rooms << (i ? "," : "") << "{\"polygon\": [[" << x << "," << y << "],[" << x + 4 << ","
+                  << y << "],[" << x + 4 << "," << y + 4 << "],[" << x << "," << y + 4 << "]]}";
+        }
+        rooms << "]}]}";
+    }
+    for (const char* name : {"circle", "rooms"}) {
+        const std::string file = dir + "/" + name + ".json";
+        const auto r = testing::run_measured({"eval", file, file, "--json"}, dir + "/out.txt");
+        EXPECT_EQ(r.exit_code, 0) << r.output.substr(0, 500);
+        std::printf("eval %s against itself: %.2f s CPU, %.2f s wall, %.0f MB\n", name,
+                    r.cpu_seconds, r.seconds, r.peak_mb);
+        EXPECT_LE(r.cpu_seconds, 10.0);
+        EXPECT_LE(r.peak_mb, 1000.0);
+        const auto start = r.output.find('{');
+        const auto j = nlohmann::json::parse(r.output.substr(start));
+        EXPECT_DOUBLE_EQ(j["overall"]["rooms"]["f1"].get<double>(), 1.0) << name;
+    }
 }
 
 TEST(Messages, AMillimetreScanReadAsMetresSaysSo) {

@@ -1,5 +1,7 @@
 #include <cstdio>
+#include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "commands.h"
@@ -64,11 +66,23 @@ int main_impl(int argc, char** argv) {
             } catch (const Error& e) {
                 std::fprintf(stderr, "floorscan %s: %s\n", spec.name, e.what());
                 return 1;
+            } catch (const std::filesystem::filesystem_error& e) {
+                // A folder that cannot be made or written: bad input, named, not a crash.
+                std::string paths = e.path1().string();
+                if (!e.path2().empty()) paths += ", " + e.path2().string();
+                std::fprintf(stderr, "floorscan %s: output: %s: %s\n", spec.name,
+                             printable(paths).c_str(), printable(e.code().message()).c_str());
+                return 1;
+            } catch (const nlohmann::json::exception& e) {
+                std::fprintf(stderr, "floorscan %s: invalid JSON content: %s\n", spec.name,
+                             printable(e.what()).c_str());
+                return 1;
             } catch (const std::bad_alloc&) {
                 std::fprintf(stderr, "floorscan %s: out of memory\n", spec.name);
                 return 1;
             } catch (const std::exception& e) {
-                std::fprintf(stderr, "floorscan %s: internal error: %s\n", spec.name, e.what());
+                std::fprintf(stderr, "floorscan %s: internal error: %s\n", spec.name,
+                             printable(e.what()).c_str());
                 return 1;
             }
         }

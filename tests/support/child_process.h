@@ -59,6 +59,8 @@ public:
         r.seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
         r.peak_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;
+        auto secs = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+        r.cpu_seconds = secs(usage.ru_utime) + secs(usage.ru_stime);
         if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
         if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
         r.output = read_text(output_file_);

@@ -69,6 +69,62 @@ std::vector<Cell> dense_cells(const PointCloud& cloud, const ExtentOptions& opti
     return cells;
 }
 
+// Per dense cell, the number of points of its cluster (cells within bridge_cells + 1 of
+// each other join).
+std::vector<std::size_t> cluster_sizes(const std::vector<Cell>& cells, int bridge_cells) {
+    std::unordered_map<Key, std::size_t> index;
+    index.reserve(cells.size() * 2);
+    for (std::size_t i = 0; i < cells.size(); ++i) index[key_of(cells[i].ix, cells[i].iy)] = i;
+    Clusters clusters(cells.size());
+    const int r = bridge_cells + 1;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        for (int dx = -r; dx <= r; ++dx) {
+            for (int dy = -r; dy <= r; ++dy) {
+                auto it = index.find(key_of(cells[i].ix + dx, cells[i].iy + dy));
+                if (it != index.end() && it->second > i) clusters.join(i, it->second);
+            }
+        }
+    }
+    std::unordered_map<std::size_t, std::size_t> points;
+    for (std::size_t i = 0; i < cells.size(); ++i) points[clusters.find(i)] += cells[i].points;
+    std::vector<std::size_t> out(cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i) out[i] = points[clusters.find(i)];
+    return out;
+}
+
+// Which dense cells the images cover: those of clusters holding min_cluster_share of the points
+// (the core; the largest cluster always), and those of smaller clusters within near_m of the
+// core's box (a single-position scan's sparse far returns, which its rays need).
+std::unordered_map<Key, bool> kept_cells(const std::vector<Cell>& cells,
+                                         const ExtentOptions& options) {
+    const std::vector<std::size_t> size = cluster_sizes(cells, options.bridge_cells);
+    std::size_t total = 0, largest = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        total += cells[i].points;
+        largest = std::max(largest, size[i]);
+    }
+    const double core_at = std::min(static_cast<double>(largest),
+                                    options.min_cluster_share * static_cast<double>(total));
+    Vec2d lo = Vec2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        if (static_cast<double>(size[i]) < core_at) continue;
+        const Vec2d corner(cells[i].ix * options.cell_m, cells[i].iy * options.cell_m);
+        lo = lo.cwiseMin(corner);
+        hi = hi.cwiseMax(corner + Vec2d::Constant(options.cell_m));
+    }
+    lo -= Vec2d::Constant(options.near_m);
+    hi += Vec2d::Constant(options.near_m);
+    std::unordered_map<Key, bool> kept;
+    kept.reserve(cells.size() * 2);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        const Vec2d corner(cells[i].ix * options.cell_m, cells[i].iy * options.cell_m);
+        const bool near = (corner.array() + options.cell_m >= lo.array()).all() &&
+                          (corner.array() <= hi.array()).all();
+        kept[key_of(cells[i].ix, cells[i].iy)] = static_cast<double>(size[i]) >= core_at || near;
+    }
+    return kept;
+}
+
 }  // namespace
 
 void ExtentOptions::validate() const {
@@ -78,6 +134,7 @@ void ExtentOptions::validate() const {
     if (!(min_cluster_share >= 0 && min_cluster_share <= 1))
         bad("min_cluster_share must be in [0, 1]");
     if (!(margin_m >= 0 && margin_m <= 100)) bad("margin_m must be in [0, 100] m");
+    if (!(near_m >= 0 && near_m <= 1000)) bad("near_m must be in [0, 1000] m");
     if (!(max_raster_cells >= 1e4 && max_raster_cells <= 2e9))
         bad("max_raster_cells must be in [1e4, 2e9]");
 }
@@ -86,57 +143,30 @@ Extent2 dense_extent(const PointCloud& cloud, const ExtentOptions& options) {
     options.validate();
     Extent2 out;
     std::size_t finite = 0;
-    std::vector<Cell> cells = dense_cells(cloud, options, &finite);
-    if (cells.empty()) {
-        // Too sparse for any cell to count: every finite point matters.
-        Bounds3 b;
-        for (const auto& p : cloud.positions) {
-            if (p.allFinite()) b.extend(p.cast<double>());
-        }
-        if (!b.valid()) return out;
-        out.min = b.min.head<2>() - Vec2d::Constant(options.margin_m);
-        out.max = b.max.head<2>() + Vec2d::Constant(options.margin_m);
-        out.points_inside = finite;
-        return out;
-    }
-    std::unordered_map<Key, std::size_t> index;
-    index.reserve(cells.size() * 2);
-    for (std::size_t i = 0; i < cells.size(); ++i) index[key_of(cells[i].ix, cells[i].iy)] = i;
-    Clusters clusters(cells.size());
-    const int r = options.bridge_cells + 1;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-        for (int dx = -r; dx <= r; ++dx) {
-            for (int dy = -r; dy <= r; ++dy) {
-                auto it = index.find(key_of(cells[i].ix + dx, cells[i].iy + dy));
-                if (it != index.end() && it->second > i) clusters.join(i, it->second);
-            }
-        }
-    }
-    std::unordered_map<std::size_t, std::size_t> cluster_points;
-    std::size_t dense_points = 0, largest = 0;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-        std::size_t& n = cluster_points[clusters.find(i)];
-        n += cells[i].points;
-        dense_points += cells[i].points;
-        largest = std::max(largest, n);
-    }
-    const double keep_at = std::min(static_cast<double>(largest),
-                                    options.min_cluster_share * static_cast<double>(dense_points));
+    const std::vector<Cell> cells = dense_cells(cloud, options, &finite);
+    // Too sparse for any cell to count: every finite point matters.
+    const std::unordered_map<Key, bool> kept =
+        cells.empty() ? std::unordered_map<Key, bool>{} : kept_cells(cells, options);
+    // The bounds of the points in kept cells, to the point: a scan without stray parts keeps
+    // exactly the bounds it always had (its images, and so its plan, do not move by a cell).
     Vec2d lo = Vec2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-        if (static_cast<double>(cluster_points[clusters.find(i)]) < keep_at) continue;
-        const Vec2d corner(cells[i].ix * options.cell_m, cells[i].iy * options.cell_m);
-        lo = lo.cwiseMin(corner);
-        hi = hi.cwiseMax(corner + Vec2d::Constant(options.cell_m));
-    }
-    out.min = lo - Vec2d::Constant(options.margin_m);
-    out.max = hi + Vec2d::Constant(options.margin_m);
     for (const auto& p : cloud.positions) {
         if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
-        const bool in = p.x() >= out.min.x() && p.x() <= out.max.x() && p.y() >= out.min.y() &&
-                        p.y() <= out.max.y();
-        ++(in ? out.points_inside : out.points_outside);
+        if (!cells.empty()) {
+            auto it =
+                kept.find(key_of(index_of(p.x(), options.cell_m), index_of(p.y(), options.cell_m)));
+            if (it == kept.end() || !it->second) {
+                ++out.points_outside;
+                continue;
+            }
+        }
+        ++out.points_inside;
+        lo = lo.cwiseMin(p.head<2>().cast<double>());
+        hi = hi.cwiseMax(p.head<2>().cast<double>());
     }
+    if (out.points_inside == 0) return out;
+    out.min = lo - Vec2d::Constant(options.margin_m);
+    out.max = hi + Vec2d::Constant(options.margin_m);
     return out;
 }
 

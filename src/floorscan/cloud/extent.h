@@ -11,10 +11,11 @@ namespace floorscan::cloud {
 // the square of their distance.
 struct ExtentOptions {
     double cell_m = 0.5;              // m, coarse occupancy cell
-    std::size_t min_cell_points = 8;  // a cell with fewer points is noise
+    std::size_t min_cell_points = 1;  // a cell with fewer points is noise
     int bridge_cells = 2;             // occupied cells this close (in cells) belong together
-    double min_cluster_share = 0.01;  // clusters holding less of the points are left out
-    double margin_m = 1.0;            // m, added on every side
+    double min_cluster_share = 0.01;  // smaller clusters are left out, unless near the core
+    double near_m = 30;               // m, small clusters this close to the core stay in
+    double margin_m = 0;              // m, added on every side (images add their own)
     double max_raster_cells = 200e6;  // cells of the finest plan image; beyond it: an error
     void validate() const;
 };
@@ -29,8 +30,10 @@ struct Extent2 {
 
 // The dense core of the scan in x, y: points are counted per coarse cell; cells holding at least
 // min_cell_points are joined into clusters (cells within bridge_cells of each other); clusters
-// holding at least min_cluster_share of the points in such cells are kept (the largest always),
-// and the extent is their cells' bounds grown by margin_m. Runs in O(points).
+// holding at least min_cluster_share of the points in such cells form the core (the largest
+// always), smaller clusters within near_m of the core's box stay with it (the sparse far returns
+// of a single-position scan, which its rays use), and the extent is the bounds of their points
+// grown by margin_m: without stray parts, exactly the bounding box. Runs in O(points).
 Extent2 dense_extent(const PointCloud& cloud, const ExtentOptions& options = {});
 
 // dense_extent(), logged, and checked against the cap: throws ProcessingError (stage "walls")

@@ -25,15 +25,18 @@ TEST(DenseExtent, FarClustersOfAFewPointsAreLeftOut) {
     std::mt19937 rng(1);
     PointCloud c = room(rng);
     std::uniform_real_distribution<float> u(0.f, 0.1f);
-    for (const Vec2d at : {Vec2d(1000, 0), Vec2d(-1000, 3), Vec2d(2, 1000), Vec2d(700, -700)}) {
+    for (const Vec2d& at : {Vec2d(1000, 0), Vec2d(-1000, 3), Vec2d(2, 1000), Vec2d(700, -700)}) {
         for (int i = 0; i < 30; ++i)
             c.positions.emplace_back(at.x() + u(rng), at.y() + u(rng), 1.f + u(rng));
     }
+    // A few returns 10 m out (through a window, a single-position scan's far wall) stay in.
+    for (int i = 0; i < 30; ++i) c.positions.emplace_back(14.f + u(rng), 2.f + u(rng), 1.f);
     const Extent2 e = dense_extent(c);
-    EXPECT_NEAR(e.min.x(), -1.0, 0.51);
-    EXPECT_NEAR(e.max.x(), 5.0, 0.51);
-    EXPECT_NEAR(e.min.y(), -1.0, 0.51);
-    EXPECT_NEAR(e.max.y(), 6.0, 0.51);
+    // The bounds of the points that stay, to the point (images add their own margin).
+    EXPECT_NEAR(e.min.x(), 0.0, 1e-3);
+    EXPECT_NEAR(e.max.x(), 14.1, 1e-2);
+    EXPECT_NEAR(e.min.y(), 0.0, 1e-3);
+    EXPECT_NEAR(e.max.y(), 5.0, 1e-3);
     EXPECT_EQ(e.points_outside, 120u);
 }
 
@@ -44,7 +47,7 @@ TEST(DenseExtent, APartWithAShareOfThePointsStays) {
     for (auto& p : wing.positions) p.x() += 30;  // a second room 26 m away, as many points
     c.positions.insert(c.positions.end(), wing.positions.begin(), wing.positions.end());
     const Extent2 e = dense_extent(c);
-    EXPECT_NEAR(e.max.x(), 35.0, 0.51);
+    EXPECT_NEAR(e.max.x(), 34.0, 1e-3);
     EXPECT_EQ(e.points_outside, 0u);
 }
 
@@ -52,8 +55,8 @@ TEST(DenseExtent, SparseScansKeepAllTheirPoints) {
     PointCloud c;
     for (int i = 0; i < 50; ++i) c.positions.emplace_back(0.7f * i, 0.3f * i, 0.f);
     const Extent2 e = dense_extent(c);
-    EXPECT_NEAR(e.min.x(), -1.0, 1e-6);
-    EXPECT_NEAR(e.max.x(), 0.7 * 49 + 1.0, 1e-4);
+    EXPECT_NEAR(e.min.x(), 0.0, 1e-6);
+    EXPECT_NEAR(e.max.x(), 0.7 * 49, 1e-4);
     EXPECT_EQ(e.points_inside, 50u);
 }
 

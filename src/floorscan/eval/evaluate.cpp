@@ -19,6 +19,10 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLevelTolerance = 1.0;  // m between matched floor heights
+// Each point is matched among its nearest this many within the tolerance: all of them in any
+// plan (corners are centimetres apart at most where walls meet), a bound on the pairs where a
+// polygon of many thousand vertices packs hundreds within 20 cm.
+constexpr std::size_t kMaxCandidates = 16;
 // A short plan wall is genuine when a GT wall has both end points this close.
 constexpr double kShortWallMatch = 0.1;
 
@@ -32,7 +36,8 @@ std::vector<ToleranceScore> score_points(const std::vector<Vec2>& plan, const st
     for (double tolerance : tolerances) {
         ToleranceScore s;
         s.tolerance_m = tolerance;
-        s.prf.tp = static_cast<int>(match_points_within(plan, gt, tolerance).size());
+        s.prf.tp = static_cast<int>(
+            match_points_within(plan, gt, tolerance, nullptr, nullptr, kMaxCandidates).size());
         s.prf.predicted = static_cast<int>(plan.size());
         s.prf.ground_truth = static_cast<int>(gt.size());
         out.push_back(s);
@@ -53,7 +58,8 @@ OpeningScore score_openings(const model::Level& plan, const model::Level& gt,
     OpeningScore s;
     s.prf.predicted = static_cast<int>(p.size());
     s.prf.ground_truth = static_cast<int>(g.size());
-    for (const auto& [i, j] : match_points_within(pc, gc, tolerance)) {
+    for (const auto& [i, j] :
+         match_points_within(pc, gc, tolerance, nullptr, nullptr, kMaxCandidates)) {
         ++s.prf.tp;
         s.width_error_m.add(std::abs(p[i]->width_m - g[j]->width_m));
     }

@@ -93,9 +93,10 @@ double grid_cell_for(const std::vector<Eigen::Vector2d>& points, double min_cell
         lo = lo.cwiseMin(p), hi = hi.cwiseMax(p), ++n;
     }
     if (n == 0) return min_cell;
-    const Eigen::Vector2d size = hi - lo;
-    const double area = std::max(size.x(), 1e-9) * std::max(size.y(), 1e-9);
-    return std::max(min_cell, std::sqrt(4.0 * area / static_cast<double>(n)));
+    // The longer side shared out: a few points per cell over an area, and never cells so
+    // small that points in a line are thousands of rings apart.
+    const double side = (hi - lo).maxCoeff();
+    return std::max(min_cell, 2.0 * side / std::sqrt(static_cast<double>(n)));
 }
 
 }  // namespace floorscan::eval

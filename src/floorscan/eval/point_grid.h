@@ -30,7 +30,8 @@ private:
     std::int64_t lo_x_ = 0, hi_x_ = -1, lo_y_ = 0, hi_y_ = -1;  // occupied cell range
 };
 
-// A cell that keeps `points` a few per cell: their box's area shared out, at least `min_cell`.
+// A cell that keeps `points` a few per cell (their box's longer side over sqrt(n), twice), at
+// least `min_cell`.
 double grid_cell_for(const std::vector<Eigen::Vector2d>& points, double min_cell);
 
 }  // namespace floorscan::eval

@@ -46,7 +46,9 @@ TEST(AssignSparse, SameOptimumAsTheDenseHungarian) {
             << "trial " << trial;
         std::vector<int> used(static_cast<std::size_t>(cols), 0);
         for (int c : b) {
-            if (c >= 0) EXPECT_EQ(++used[static_cast<std::size_t>(c)], 1);
+            if (c >= 0) {
+                EXPECT_EQ(++used[static_cast<std::size_t>(c)], 1);
+            }
         }
     }
 }
@@ -160,7 +162,11 @@ model::FloorPlan grid_of_rooms(int side, double offset) {
             room.polygon = {{x, y}, {x + 4, y}, {x + 4, y + 4}, {x, y + 4}};
             model::finish_room_geometry(room);
             level.rooms.push_back(room);
-            level.walls.push_back({"w" + room.id, {x, y - 0.05}, {x + 4, y - 0.05}});
+            model::Wall wall;
+            wall.id = "w" + room.id;
+            wall.start = {x, y - 0.05};
+            wall.end = {x + 4, y - 0.05};
+            level.walls.push_back(wall);
         }
     }
     plan.levels.push_back(level);

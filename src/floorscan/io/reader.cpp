@@ -272,6 +272,7 @@ Format detect_format(const std::string& path) {
 
 FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions& options) {
     options.validate();
+    check_input_file(path);
     FileInfo info;
     info.path = path;
     bool gzip = false;

@@ -10,7 +10,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LevelOptions, horizontal_tolerance_deg, bin,
                                    significant_fraction, max_tilt_deg, min_storey_height,
                                    max_storey_height, max_slab_thickness, flat_ceiling_share)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ExtentOptions, cell_m, min_cell_points, bridge_cells,
-                                   min_cluster_share, margin_m, max_raster_cells)
+                                   min_cluster_share, near_m, margin_m, max_raster_cells)
 }  // namespace floorscan::cloud
 
 namespace floorscan::walls {

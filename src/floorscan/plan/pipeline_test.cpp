@@ -211,7 +211,9 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     // no plan output at all.
     for (const auto& entry : std::filesystem::directory_iterator(dir + "/bad")) {
         const std::string name = entry.path().filename().string();
-        if (name != OutputSet::manifest_name()) EXPECT_EQ(name, "debug");
+        if (name != OutputSet::manifest_name()) {
+            EXPECT_EQ(name, "debug");
+        }
     }
 }
 
