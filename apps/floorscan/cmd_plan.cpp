@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -24,9 +25,11 @@ void print_summary(const model::FloorPlan& plan, const std::string& out_dir) {
             doors += o.type == model::OpeningType::kDoor;
             windows += o.type == model::OpeningType::kWindow;
         }
+        double floor = level.floor_z + site_z;
+        if (std::abs(floor) < 0.005) floor = 0;  // no "-0.00"
         std::printf("%s: floor %.2f m, %zu rooms, %zu walls, %d doors, %d windows\n",
-                    level.name.c_str(), level.floor_z + site_z, level.rooms.size(),
-                    level.walls.size(), doors, windows);
+                    level.name.c_str(), floor, level.rooms.size(), level.walls.size(), doors,
+                    windows);
         for (const auto& room : level.rooms) {
             std::printf("  %-10s %6.2f m2  %5.2f x %5.2f m  ceiling %.2f m\n", room.name.c_str(),
                         room.area_m2, room.width_m, room.length_m, room.ceiling_height_m);

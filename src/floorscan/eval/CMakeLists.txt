@@ -1,1 +1,1 @@
-floorscan_stage(eval DEPS core model)
+floorscan_stage(eval DEPS core model LIBS nanoflann::nanoflann)

@@ -7,7 +7,7 @@
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
 #include "floorscan/eval/hungarian.h"
-#include "floorscan/eval/point_grid.h"
+#include "floorscan/eval/point_index.h"
 #include "floorscan/eval/polygon_overlap.h"
 
 namespace floorscan::eval {
@@ -24,6 +24,9 @@ constexpr double kDirectionTrust = 5.0 * kPi / 180.0;
 constexpr int kFitIterations = 20;
 constexpr double kMinGate = 0.75;           // m, final centroid gate of the room matching
 constexpr std::size_t kFitCandidates = 32;  // GT centroids each plan centroid may match
+// Dijkstra steps of one augmenting path in the fit's matching: plenty for any plan's rooms; a
+// wrong turn of a large regular grid makes every pair ambiguous, and its rough count is enough.
+constexpr std::size_t kFitSteps = 256;
 
 Eigen::Matrix2d rotation(double angle) {
     Eigen::Matrix2d r;
@@ -223,9 +226,9 @@ Rigid2 refine_translation(const std::vector<LevelPair>& levels, Rigid2 t) {
             std::vector<Vec2> moved_plan;
             for (const auto& p : plan_points[l]) moved_plan.push_back(r.apply(p));
             const double reach = std::max(gate, kClose);
-            const PointGrid grid(moved_plan, reach);
+            const PointIndex index(moved_plan);
             for (const auto& g : gt_points[l]) {
-                const auto nearest = grid.within(g, reach, 1);
+                const auto nearest = index.within(g, reach, 1);
                 if (nearest.empty()) continue;
                 const double best = nearest.front().second;
                 const Vec2 offset = g - moved_plan[static_cast<std::size_t>(nearest.front().first)];
@@ -386,7 +389,7 @@ Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
             for (const auto& r : plan) plan_centroids.push_back(t.apply(r.centroid));
             // The nearest few are enough while the gate is wide; it shrinks to 0.75 m.
             const auto pairs = match_points_within(plan_centroids, gt_centroids, gate, &plan_levels,
-                                                   &gt_levels, kFitCandidates);
+                                                   &gt_levels, kFitCandidates, kFitSteps);
             gate = std::max(kMinGate, 0.5 * gate);
             if (pairs.empty()) continue;
             Vec2 cp = Vec2::Zero(), cg = Vec2::Zero();

@@ -19,10 +19,10 @@ struct EvalOptions {
                                               // are not corners
     AlignMode align = AlignMode::kAuto;
     // Input limits: beyond them a file is refused (check_sizes), not scored for minutes.
-    std::size_t max_polygon_vertices = 100'000;  // per room
-    std::size_t max_rooms = 20'000;              // per plan
-    std::size_t max_items = 200'000;             // walls, openings and room vertices per plan
-    void validate() const;                       // throws UsageError
+    std::size_t max_polygon_vertices = 1'000'000;  // per room
+    std::size_t max_rooms = 20'000;                // per plan
+    std::size_t max_items = 2'000'000;             // walls, openings and room vertices per plan
+    void validate() const;                         // throws UsageError
 };
 
 // Throws InputError (stage "eval", naming `source` and the JSON path) when `plan` exceeds the

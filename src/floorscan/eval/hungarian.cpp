@@ -8,7 +8,7 @@
 #include <queue>
 #include <unordered_map>
 
-#include "floorscan/eval/point_grid.h"
+#include "floorscan/eval/point_index.h"
 
 namespace floorscan::eval {
 
@@ -106,8 +106,10 @@ namespace {
 // c(i, j) - u[i] - v[j] >= 0 and the assigned pairs tight (Johnson), so Dijkstra applies.
 class SparseAssignment {
 public:
-    SparseAssignment(int cols, const std::vector<std::vector<SparseEdge>>& rows, double unassigned)
-        : rows_(rows),
+    SparseAssignment(int cols, const std::vector<std::vector<SparseEdge>>& rows, double unassigned,
+                     std::size_t max_steps)
+        : max_steps_(max_steps),
+          rows_(rows),
           unassigned_(unassigned),
           n_(static_cast<int>(rows.size())),
           total_cols_(cols + n_),
@@ -137,9 +139,16 @@ private:
     }
 
     void augment(int root) {
-        using Item = std::pair<double, int>;
-        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
-        std::vector<int> touched;
+        auto& heap = heap_;
+        auto& touched = touched_;
+        auto& scanned = scanned_;
+        heap.clear();
+        touched.clear();
+        scanned.clear();
+        auto push = [&](double d, int col) {
+            heap.emplace_back(d, col);
+            std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+        };
         auto relax = [&](int row, double base) {
             for_edges(row, [&](int col, double cost) {
                 if (done_[col]) return;
@@ -148,16 +157,17 @@ private:
                     if (dist_[col] == kInf) touched.push_back(col);
                     dist_[col] = d;
                     pred_[col] = row;
-                    heap.emplace(d, col);
+                    push(d, col);
                 }
             });
         };
         relax(root, 0.0);
-        std::vector<int> scanned;
         int sink = -1;
-        while (!heap.empty()) {
-            const auto [d, col] = heap.top();
-            heap.pop();
+        std::size_t steps = 0;
+        while (!heap.empty() && (max_steps_ == 0 || ++steps <= max_steps_)) {
+            std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+            const auto [d, col] = heap.back();
+            heap.pop_back();
             if (done_[col] || d > dist_[col]) continue;
             done_[col] = 1;
             if (row_of_[col] < 0) {
@@ -167,7 +177,12 @@ private:
             scanned.push_back(col);
             relax(row_of_[col], d);
         }
-        // The root's own column is always reachable, so a sink exists.
+        // The root's own column is always reachable, so a sink exists, unless the search was
+        // cut short: then the root stays out and the potentials stay as they were.
+        if (sink < 0) {
+            reset(touched);
+            return;
+        }
         const double ds = dist_[sink];
         for (int col : scanned) {
             const double delta = ds - dist_[col];
@@ -183,6 +198,10 @@ private:
             if (row == root) break;
             col = previous;
         }
+        reset(touched);
+    }
+
+    void reset(const std::vector<int>& touched) {
         for (int col : touched) {
             dist_[col] = kInf;
             pred_[col] = -1;
@@ -190,6 +209,8 @@ private:
         }
     }
 
+    using Item = std::pair<double, int>;
+    std::size_t max_steps_;
     const std::vector<std::vector<SparseEdge>>& rows_;
     double unassigned_;
     int n_;
@@ -200,41 +221,35 @@ private:
     std::vector<int> pred_;
     std::vector<char> done_;
     int cols_;
+    std::vector<Item> heap_;  // buffers of augment(), kept between calls
+    std::vector<int> touched_, scanned_;
 };
 
 }  // namespace
 
 std::vector<int> assign_sparse(int cols, const std::vector<std::vector<SparseEdge>>& rows,
-                               double unassigned_cost) {
+                               double unassigned_cost, std::size_t max_steps) {
     if (rows.empty()) return {};
-    return SparseAssignment(cols, rows, unassigned_cost).solve();
+    return SparseAssignment(cols, rows, unassigned_cost, max_steps).solve();
 }
 
 std::vector<std::pair<int, int>> match_points_within(
     const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, double tolerance,
-    const std::vector<int>* group_a, const std::vector<int>* group_b, std::size_t max_candidates) {
+    const std::vector<int>* group_a, const std::vector<int>* group_b, std::size_t max_candidates,
+    std::size_t max_steps) {
     std::vector<std::pair<int, int>> pairs;
     if (a.empty() || b.empty() || !(tolerance >= 0)) return pairs;
-    // Cells of the tolerance, or of the points' spacing for wide gates with a candidate cap.
-    const double spacing = grid_cell_for(b, 1e-3);
-    const double cell = max_candidates > 0 ? std::min(std::max(tolerance, 1e-3), spacing)
-                                           : std::max(tolerance, 1e-3);
-    const PointGrid grid(b, cell);
+    const PointIndex index(b, group_b);
     std::vector<std::vector<SparseEdge>> rows(a.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
-        const int ga = group_a ? (*group_a)[i] : 0;
-        // Other groups' points may fill the nearest slots: ask for more, then filter.
-        const std::size_t ask = max_candidates > 0 && group_b ? 4 * max_candidates : max_candidates;
-        for (const auto& [j, d] : grid.within(a[i], tolerance, ask)) {
-            if ((group_b ? (*group_b)[static_cast<std::size_t>(j)] : 0) != ga) continue;
-            if (max_candidates > 0 && rows[i].size() >= max_candidates) break;
+        const int group = group_a ? (*group_a)[i] : 0;
+        for (const auto& [j, d] : index.within(a[i], tolerance, max_candidates, group))
             rows[i].push_back({j, d});
-        }
     }
     // As in match_within: staying unassigned costs more than any set of admissible pairs.
     const double k = static_cast<double>(std::min(a.size(), b.size()));
     const double penalty = (k + 1.0) * tolerance + 1.0;
-    const auto assignment = assign_sparse(static_cast<int>(b.size()), rows, penalty);
+    const auto assignment = assign_sparse(static_cast<int>(b.size()), rows, penalty, max_steps);
     for (int i = 0; i < static_cast<int>(assignment.size()); ++i) {
         if (assignment[i] >= 0) pairs.emplace_back(i, assignment[i]);
     }

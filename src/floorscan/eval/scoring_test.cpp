@@ -8,7 +8,7 @@
 #include "floorscan/core/error.h"
 #include "floorscan/eval/evaluate.h"
 #include "floorscan/eval/hungarian.h"
-#include "floorscan/eval/point_grid.h"
+#include "floorscan/eval/point_index.h"
 #include "floorscan/eval/polygon_overlap.h"
 
 namespace floorscan::eval {
@@ -78,9 +78,9 @@ TEST(MatchPointsWithin, SameCountAndTotalAsTheDenseMatching) {
     }
 }
 
-TEST(PointGrid, NearestFirstWithinTheRadius) {
+TEST(PointIndex, NearestFirstWithinTheRadius) {
     std::vector<Vec2> points = {{0, 0}, {1, 0}, {0.3, 0.1}, {5, 5}, {-0.2, 0}};
-    const PointGrid grid(points, 0.25);
+    const PointIndex grid(points);
     const auto near = grid.within(Vec2(0, 0), 0.5);
     ASSERT_EQ(near.size(), 3u);
     EXPECT_EQ(near[0].first, 0);
@@ -89,6 +89,13 @@ TEST(PointGrid, NearestFirstWithinTheRadius) {
     const auto one = grid.within(Vec2(4, 4), 100.0, 1);
     ASSERT_EQ(one.size(), 1u);
     EXPECT_EQ(one[0].first, 3);
+    EXPECT_TRUE(grid.within(Vec2(4, 4), 100.0, 1, 7).empty());  // no points in group 7
+    const std::vector<int> groups = {0, 1, 0, 1, 0};
+    const PointIndex by_group(points, &groups);
+    const auto in_one = by_group.within(Vec2(0, 0), 10.0, 0, 1);
+    ASSERT_EQ(in_one.size(), 2u);
+    EXPECT_EQ(in_one[0].first, 1);
+    EXPECT_EQ(in_one[1].first, 3);
 }
 
 // The definition of room_corners: rescan from the start after every removal.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "floorscan/core/atomic_file.h"
@@ -76,23 +77,37 @@ std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
 std::pair<double, double> min_area_rect_size(const std::vector<Vec2>& polygon) {
     auto hull = convex_hull(polygon);
     if (hull.size() < 3) return {0.0, 0.0};
+    const std::size_t n = hull.size();
     double best_area = std::numeric_limits<double>::infinity();
     std::pair<double, double> best{0.0, 0.0};
     // The minimum-area rectangle has one side collinear with a hull edge (Freeman & Shapira 1975).
-    for (std::size_t i = 0; i < hull.size(); ++i) {
-        Vec2 u = (hull[(i + 1) % hull.size()] - hull[i]);
-        double len = u.norm();
+    // Rotating calipers: as the edge turns, the points farthest along it, farthest from it and
+    // farthest against it only move forward round the hull, so all edges cost O(n), not O(n^2)
+    // (a room polygon of 200 000 vertices). The hull is counter-clockwise: every point lies on
+    // the left of each edge, whose own points are the nearest.
+    std::size_t right = 0, top = 0, left = 0;
+    bool first = true;
+    for (std::size_t i = 0; i < n; ++i) {
+        Vec2 u = hull[(i + 1) % n] - hull[i];
+        const double len = u.norm();
         if (len <= 0) continue;
         u /= len;
-        Vec2 v(-u.y(), u.x());
-        double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
-        for (const auto& p : hull) {
-            umin = std::min(umin, p.dot(u));
-            umax = std::max(umax, p.dot(u));
-            vmin = std::min(vmin, p.dot(v));
-            vmax = std::max(vmax, p.dot(v));
+        const Vec2 v(-u.y(), u.x());
+        auto along = [&](std::size_t k) { return hull[k % n].dot(u); };
+        auto across = [&](std::size_t k) { return hull[k % n].dot(v); };
+        if (first) {
+            right = top = left = i;
+            first = false;
         }
-        double a = (umax - umin) * (vmax - vmin);
+        right = std::max(right, i);
+        while (along(right + 1) > along(right)) ++right;
+        top = std::max(top, right);
+        while (across(top + 1) > across(top)) ++top;
+        left = std::max(left, top);
+        while (along(left + 1) < along(left)) ++left;
+        const double umax = along(right), umin = std::min(along(left), hull[i].dot(u));
+        const double vmin = across(i), vmax = across(top);
+        const double a = (umax - umin) * (vmax - vmin);
         if (a < best_area) {
             best_area = a;
             best = {std::min(umax - umin, vmax - vmin), std::max(umax - umin, vmax - vmin)};

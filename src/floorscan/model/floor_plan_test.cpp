@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <random>
 #include <string>
 
 #include "floorscan/core/error.h"
@@ -51,6 +54,60 @@ TEST(PlanJson, FrameWithOriginRoundTrips) {
     EXPECT_EQ(back.frame.origin_in_input, plan.frame.origin_in_input);
     EXPECT_EQ(back.frame.translation, plan.frame.translation);
     EXPECT_EQ(to_json(plan)["frame"]["site_offset_m"][2].get<double>(), 201.0);
+}
+
+// The definition: for every hull edge, the box of all points along and across it.
+std::pair<double, double> rect_by_every_edge(const std::vector<Vec2>& points) {
+    double best = std::numeric_limits<double>::infinity();
+    std::pair<double, double> out{0, 0};
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        for (std::size_t j = 0; j < points.size(); ++j) {
+            Vec2 u = points[j] - points[i];
+            if (i == j || u.norm() == 0) continue;
+            u.normalize();
+            const Vec2 v(-u.y(), u.x());
+            double a0 = 1e300, a1 = -1e300, b0 = 1e300, b1 = -1e300;
+            for (const auto& p : points) {
+                a0 = std::min(a0, p.dot(u)), a1 = std::max(a1, p.dot(u));
+                b0 = std::min(b0, p.dot(v)), b1 = std::max(b1, p.dot(v));
+            }
+            if ((a1 - a0) * (b1 - b0) < best) {
+                best = (a1 - a0) * (b1 - b0);
+                out = {std::min(a1 - a0, b1 - b0), std::max(a1 - a0, b1 - b0)};
+            }
+        }
+    }
+    return out;
+}
+
+TEST(MinAreaRect, RotatingCalipersMatchTheDefinition) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-3, 3);
+    for (int trial = 0; trial < 200; ++trial) {
+        std::vector<Vec2> points(3 + rng() % 12);
+        for (auto& p : points) p = Vec2(u(rng), 0.5 * u(rng));
+        const auto fast = min_area_rect_size(points);
+        const auto slow = rect_by_every_edge(points);
+        // Equal areas (a triangle's box has the same area along each of its edges) may come
+        // with other sides: the area is what is minimal.
+        EXPECT_NEAR(fast.first * fast.second, slow.first * slow.second, 1e-9) << trial;
+        EXPECT_LE(fast.first, fast.second);
+    }
+    // A rectangle turned by 30 degrees, with points on its sides; and a fine circle.
+    const Eigen::Rotation2Dd turn(M_PI / 6);
+    std::vector<Vec2> box;
+    for (int k = 0; k <= 10; ++k) {
+        box.push_back(turn * Vec2(0.4 * k, 0));
+        box.push_back(turn * Vec2(0.4 * k, 2.5));
+    }
+    const auto r = min_area_rect_size(box);
+    EXPECT_NEAR(r.first, 2.5, 1e-9);
+    EXPECT_NEAR(r.second, 4.0, 1e-9);
+    std::vector<Vec2> circle;
+    for (int k = 0; k < 200000; ++k)
+        circle.emplace_back(5 * std::cos(2 * M_PI * k / 200000),
+                            5 * std::sin(2 * M_PI * k / 200000));
+    EXPECT_NEAR(min_area_rect_size(circle).first, 10.0, 1e-6);
 }
 
 std::string error_of(const std::string& text) {
