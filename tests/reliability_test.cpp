@@ -110,12 +110,15 @@ TEST(BoundedMemory, FarOutlierClustersCostNeitherTimeNorMemory) {
             }
         }
     }
-    const auto r = testing::run_measured(
-        {"plan", dir + "/scan.xyz", "-o", dir + "/out", "--no-render"}, dir + "/log.txt");
+    const auto r =
+        testing::run_measured({"plan", dir + "/scan.xyz", "-o", dir + "/out"}, dir + "/log.txt");
     ASSERT_EQ(r.exit_code, 0) << r.output;
-    std::printf("plan with far outliers: %.2f s, %.0f MB peak\n", r.seconds, r.peak_mb);
+    std::printf("plan with far outliers: %.2f s (%.2f s CPU), %.0f MB peak\n", r.seconds,
+                r.cpu_seconds, r.peak_mb);
     EXPECT_LE(r.peak_mb, 500.0);
-    EXPECT_LE(r.seconds, 10.0);  // about 1.5 s alone on 2 cores; loose for a busy machine
+    // CPU time: about 1 s, whatever else the machine runs; the wall time only guards a hang.
+    EXPECT_LE(r.cpu_seconds, 2.0);
+    EXPECT_LE(r.seconds, 20.0);
     const nlohmann::json scores = eval_json(dir + "/out/plan.json", dir + "/gt.json", "frames");
     EXPECT_DOUBLE_EQ(scores["overall"]["rooms"]["f1"].get<double>(), 1.0);
 }

@@ -233,6 +233,7 @@ model::FloorPlan plan_from_cloud(PointCloud cloud, const PlanOptions& options) {
         steps.run("outliers", [&] { return cloud::inlier_indices(sampled, options.outliers); });
     sampled = sampled.select(keep);
     model::FloorPlan plan = plan_levelled(sampled, options, steps, Debug{});
+    plan.frame.origin_in_input = sampled.origin;  // positions are relative to it
     plan.points_in = points_in;
     plan.seconds = steps.seconds();
     return plan;

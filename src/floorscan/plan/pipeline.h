@@ -18,7 +18,8 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
                           const PlanOptions& options = {});
 
 // The plan of a cloud already in metres with z roughly up (tests, benchmarks, other front ends);
-// the same steps after reading, no files written. frame.rotation is the levelling alone.
+// the same steps after reading, no files written. frame.rotation is the levelling alone, and
+// frame.origin_in_input the cloud's origin.
 model::FloorPlan plan_from_cloud(PointCloud cloud, const PlanOptions& options = {});
 
 }  // namespace floorscan::plan
