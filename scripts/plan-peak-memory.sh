@@ -45,7 +45,7 @@ if [ -f "$work/sim/room-small/scan.ply" ]; then
         >/dev/null 2>&1
     for c in "1000 0" "-1000 2" "3 1000" "700 -700"; do
         set -- $c
-        for i in $(seq 0 29); do echo "$(($1)).$i $(($2)).$i 1.$i"; done
+        for i in $(seq 0 29); do echo "$(($1)).$i $(($2)).$i 1.$i 128 128 128"; done
     done >>"$work/sim/far/scan.xyz"
     inputs+=("$work/sim/far/scan.xyz")
 fi
@@ -65,13 +65,10 @@ for f in "${inputs[@]}"; do
             >"$work/log" 2>&1
     )
     code=$?
-    read -r kb seconds <"$work/time" 2>/dev/null || { kb=0; seconds=0; }
-    # /usr/bin/time prints "Command terminated by signal N" first when the plan was killed.
-    if grep -q "terminated by signal" "$work/time"; then
-        kb=$(tail -1 "$work/time" | cut -d' ' -f1)
-        seconds=$(tail -1 "$work/time" | cut -d' ' -f2)
-        code=signal
-    fi
+    # /usr/bin/time adds "Command exited with non-zero status N" or "Command terminated by
+    # signal N" before its own line, which is the last.
+    read -r kb seconds < <(tail -1 "$work/time" 2>/dev/null) || { kb=0; seconds=0; }
+    grep -q "terminated by signal" "$work/time" && code=signal
     mb=$((kb / 1024))
     printf '%-60s %5s %8s %9s\n' "${f#"$root/"}" "$code" "$seconds" "$mb"
     if [ "$mb" -gt "$max" ]; then max=$mb; max_input=$f; fi
