@@ -19,12 +19,12 @@
 namespace floorscan::testing {
 
 struct ChildResult {
-    int exit_code = -1;  // -1 when ended by a signal
-    int signal = 0;      // the signal that ended it, else 0
-    double seconds = 0;  // wall time
+    int exit_code = -1;      // -1 when ended by a signal
+    int signal = 0;          // the signal that ended it, else 0
+    double seconds = 0;      // wall time
     double cpu_seconds = 0;  // user + system time of the child
-    double peak_mb = 0;  // peak resident set (ru_maxrss)
-    std::string output;  // stdout and stderr together
+    double peak_mb = 0;      // peak resident set (ru_maxrss)
+    std::string output;      // stdout and stderr together
 };
 
 class Child {
