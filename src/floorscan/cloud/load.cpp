@@ -193,6 +193,52 @@ private:
     std::optional<TriangleMesh> mesh_;
 };
 
+// A mesh's surface as points at mesh_spacing_m (file units scaled by `known` m per unit),
+// within the sampling budget, downsampled like a scan.
+PointCloud sample_surface(const TriangleMesh& mesh, double known, const LoadOptions& options,
+                          const std::string& path) {
+    io::MeshSamplingOptions sampling;
+    sampling.spacing = options.mesh_spacing_m / known;
+    sampling.max_samples = options.mesh_max_samples;
+    sampling.max_widening = options.mesh_max_widening;
+    PointCloud cloud;
+    try {
+        cloud = io::sample_mesh(mesh, sampling);
+    } catch (const InputError& e) {
+        throw InputError("cloud", path, "", e.detail());
+    }
+    if (cloud.empty()) {
+        // A mesh smaller than one sample keeps its vertices.
+        log::warn(log::str(path, ": the mesh area is below one sample at ", options.mesh_spacing_m,
+                           " m spacing; using its vertices"));
+        for (const auto& v : mesh.vertices) {
+            if (v.allFinite()) cloud.positions.push_back(v);
+        }
+    }
+    if (options.voxel_m > 0) cloud = voxel_downsample(cloud, options.voxel_m / known);
+    return cloud;
+}
+
+// The mirror applied before levelling: the axes the file stores mirrored, else the third axis
+// of a left-handed frame, else none.
+Eigen::Matrix3d handedness_of(const io::FileInfo& info) {
+    Eigen::Matrix3d h = Eigen::Matrix3d::Identity();
+    const auto& mirrored = info.mirrored_axes;
+    if (mirrored[0] || mirrored[1] || mirrored[2]) {
+        for (int k = 0; k < 3; ++k) h(k, k) = mirrored[static_cast<std::size_t>(k)] ? -1 : 1;
+    } else if (info.left_handed) {
+        h(2, 2) = -1;
+    }
+    return h;
+}
+
+std::string handedness_evidence(const io::FileInfo& info) {
+    const auto& mirrored = info.mirrored_axes;
+    if (mirrored[0] || mirrored[1] || mirrored[2])
+        return "; mirrored axes (negative scale factors) negated first";
+    return info.left_handed ? "; left-handed input: third axis negated first" : "";
+}
+
 }  // namespace
 
 void LoadOptions::validate() const {
@@ -244,24 +290,7 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
             out.units = guess.units;
             units_evidence = guess.evidence + " (mesh vertices)";
         }
-        io::MeshSamplingOptions sampling;
-        sampling.spacing = options.mesh_spacing_m / known;
-        sampling.max_samples = options.mesh_max_samples;
-        sampling.max_widening = options.mesh_max_widening;
-        try {
-            cloud = io::sample_mesh(*mesh, sampling);
-        } catch (const InputError& e) {
-            throw InputError("cloud", path, "", e.detail());
-        }
-        if (cloud.empty()) {
-            // A mesh smaller than one sample keeps its vertices.
-            log::warn(log::str(path, ": the mesh area is below one sample at ",
-                               options.mesh_spacing_m, " m spacing; using its vertices"));
-            for (const auto& v : mesh->vertices) {
-                if (v.allFinite()) cloud.positions.push_back(v);
-            }
-        }
-        if (options.voxel_m > 0) cloud = voxel_downsample(cloud, options.voxel_m / known);
+        cloud = sample_surface(*mesh, known, options, path);
         out.info.fields.push_back("nx");
         out.info.fields.push_back("ny");
         out.info.fields.push_back("nz");
@@ -299,13 +328,7 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
     out.units_evidence = units_evidence;
 
     out.origin_in_input = cloud.origin;
-    const auto& mirrored = out.info.mirrored_axes;
-    const bool mirror = mirrored[0] || mirrored[1] || mirrored[2];
-    if (mirror) {
-        for (int k = 0; k < 3; ++k) out.handedness(k, k) = mirrored[k] ? -1 : 1;
-    } else if (out.info.left_handed) {
-        out.handedness.diagonal() << 1, 1, -1;
-    }
+    out.handedness = handedness_of(out.info);
     Eigen::Matrix3f pre = (out.handedness * known).cast<float>();
     for (auto& p : cloud.positions) p = pre * p;
     for (auto& n : cloud.normals) n = out.handedness.cast<float>() * n;
@@ -321,11 +344,7 @@ LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
         out.up_rotation = up_rotation(options.up);
         out.up_evidence = "set by the caller";
     }
-    if (mirror) {
-        out.up_evidence += "; mirrored axes (negative scale factors) negated first";
-    } else if (out.info.left_handed) {
-        out.up_evidence += "; left-handed input: third axis negated first";
-    }
+    out.up_evidence += handedness_evidence(out.info);
     Eigen::Matrix3f rot = out.up_rotation.cast<float>();
     for (auto& p : cloud.positions) p = rot * p;
     for (auto& n : cloud.normals) n = rot * n;
