@@ -131,12 +131,16 @@ TEST(BoundedMemory, AHugeTriangleIsRefusedAtOnceAndInfoDescribesIt) {
     EXPECT_EQ(plan.exit_code, 1) << plan.output;
     EXPECT_NE(plan.output.find(dir + "/t.obj"), std::string::npos) << plan.output;
     EXPECT_EQ(plan.output.find("internal error"), std::string::npos) << plan.output;
-    std::printf("1e6 m triangle: plan %.2f s, %.0f MB\n", plan.seconds, plan.peak_mb);
-    EXPECT_LE(plan.seconds, 2.0);
+    std::printf("1e6 m triangle: plan %.2f s (%.2f s CPU), %.0f MB\n", plan.seconds,
+                plan.cpu_seconds, plan.peak_mb);
+    EXPECT_LE(plan.cpu_seconds, 2.0);  // CPU time: a busy machine stretches the wall time
+    EXPECT_LE(plan.seconds, 20.0);
     const auto info = testing::run_measured({"info", dir + "/t.obj"}, dir + "/info.txt");
     EXPECT_EQ(info.exit_code, 0) << info.output;
-    std::printf("1e6 m triangle: info %.2f s, %.0f MB\n", info.seconds, info.peak_mb);
-    EXPECT_LE(info.seconds, 2.0);
+    std::printf("1e6 m triangle: info %.2f s (%.2f s CPU), %.0f MB\n", info.seconds,
+                info.cpu_seconds, info.peak_mb);
+    EXPECT_LE(info.cpu_seconds, 2.0);
+    EXPECT_LE(info.seconds, 20.0);
     EXPECT_LE(info.peak_mb, 300.0);
 }
 
