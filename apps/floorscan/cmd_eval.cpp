@@ -128,9 +128,11 @@ void define_eval(CLI::App& sub, Action& run) {
         args->options.validate();
         const model::FloorPlan plan = model::load_plan(args->plan);
         // An Apple RoomPlan capture is ground truth as its simulated layout has it.
+        eval::check_sizes(plan, args->plan, args->options);
         const model::FloorPlan gt = sim::is_roomplan_file(args->gt)
                                         ? sim::roomplan_ground_truth(args->gt)
                                         : model::load_plan(args->gt);
+        eval::check_sizes(gt, args->gt, args->options);
         const eval::EvalResult result = eval::evaluate(plan, gt, args->options);
         nlohmann::json j = eval::to_json(result);
         j["plan"] = args->plan;

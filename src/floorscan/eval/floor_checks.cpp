@@ -52,21 +52,19 @@ FloorScore score_floor(const model::Level& plan, const model::Level& gt, const L
 constexpr double kLargePart = 0.3;
 constexpr double kLargeArea = 1.0;  // m^2
 
-void count_merges_and_splits(const Eigen::MatrixXd& inter, const std::vector<double>& gt_area,
-                             FloorScore* f) {
-    auto large = [&](Eigen::Index i, Eigen::Index j) {
-        return inter(i, j) >= kLargeArea && inter(i, j) >= kLargePart * gt_area[j];
-    };
-    for (Eigen::Index i = 0; i < inter.rows(); ++i) {
-        int parts = 0;
-        for (Eigen::Index j = 0; j < inter.cols(); ++j) parts += large(i, j);
-        if (parts >= 2) ++f->merging_rooms;
+void count_merges_and_splits(const std::vector<PolygonOverlap>& overlaps, std::size_t plan_rooms,
+                             const std::vector<double>& gt_area, FloorScore* f) {
+    // Large parts per plan room and per GT room; pairs that do not overlap have none.
+    std::vector<int> parts_of_plan(plan_rooms, 0), parts_of_gt(gt_area.size(), 0);
+    for (const auto& o : overlaps) {
+        const auto i = static_cast<std::size_t>(o.a), j = static_cast<std::size_t>(o.b);
+        if (o.area >= kLargeArea && o.area >= kLargePart * gt_area[j]) {
+            ++parts_of_plan[i];
+            ++parts_of_gt[j];
+        }
     }
-    for (Eigen::Index j = 0; j < inter.cols(); ++j) {
-        int parts = 0;
-        for (Eigen::Index i = 0; i < inter.rows(); ++i) parts += large(i, j);
-        if (parts >= 2) ++f->split_rooms;
-    }
+    for (int parts : parts_of_plan) f->merging_rooms += parts >= 2;
+    for (int parts : parts_of_gt) f->split_rooms += parts >= 2;
 }
 
 std::vector<Polygon> extra_polygons(const json& list, std::size_t level) {

@@ -1,5 +1,6 @@
 #include "floorscan/export/dxf.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 #include "floorscan/core/atomic_file.h"
@@ -15,11 +16,35 @@ constexpr double kPi = 3.14159265358979323846;
 // CAD text heights are the height of capitals: DejaVu Sans' are 0.73 of its size.
 constexpr double kCapHeightPerPt = 0.73;
 
-// One level's laid-out drawing in metres: page points back to its drawing frame.
+// Page points back to metres: the level's drawing frame turned by `turn_deg` (minus the
+// level's drawing rotation gives the plan frame).
+struct PageToMetres {
+    PageToMetres(const render::LevelLayout& l, double turn_deg)
+        : l_(l),
+          turn_deg_(turn_deg),
+          turn_(Eigen::Rotation2Dd(turn_deg * kPi / 180).toRotationMatrix()) {}
+    Vec2 operator()(const Vec2& page) const { return turn_ * l_.transform.to_drawing(page); }
+    // The angle in degrees of a page direction (page y runs down).
+    double degrees(double page_angle) const {
+        double d = -page_angle * 180 / kPi + turn_deg_;
+        return std::abs(d) < 1e-9 ? 0.0 : d;
+    }
+    const render::LevelLayout& l_;
+    double turn_deg_;
+    Eigen::Matrix2d turn_;
+};
+
+// The turn from a level's drawing frame to the file's: none with `local`, else back to the plan
+// frame (site coordinates keep the input's orientation).
+double file_turn_deg(const render::LevelLayout& l, const DxfOptions& o) {
+    return o.local ? 0.0 : -l.drawing_rotation_deg;
+}
+
+// One level's laid-out drawing in metres.
 class LevelWriter {
 public:
     LevelWriter(const render::LevelLayout& l, const DxfOptions& o, DxfEntities& out)
-        : l_(l), options_(o), out_(out) {}
+        : l_(l), options_(o), out_(out), to_m_(l, file_turn_deg(l, o)) {}
     void walls();
     void openings();
     void rooms();
@@ -27,12 +52,9 @@ public:
     void dimensions();
 
 private:
-    Vec2 at(const Vec2& page) const { return l_.transform.to_drawing(page); }
+    Vec2 at(const Vec2& page) const { return to_m_(page); }
     double height(double size_pt) const { return size_pt * kCapHeightPerPt / l_.points_per_metre; }
-    double degrees(double page_angle) const {
-        double d = -page_angle * 180 / kPi;
-        return std::abs(d) < 1e-9 ? 0.0 : d;
-    }
+    double degrees(double page_angle) const { return to_m_.degrees(page_angle); }
     std::vector<Vec2> polygon(const render::Polygon& page) const {
         std::vector<Vec2> out;
         for (const auto& p : page) out.push_back(at(p));
@@ -48,6 +70,7 @@ private:
     const render::LevelLayout& l_;
     const DxfOptions& options_;
     DxfEntities& out_;
+    PageToMetres to_m_;
 };
 
 void LevelWriter::walls() {
@@ -112,12 +135,13 @@ void LevelWriter::dimensions() {
     }
 }
 
-// Extent of a level's drawing in its drawing frame, for laying levels side by side.
-bool level_extent(const render::LevelLayout& l, Vec2& lo, Vec2& hi) {
+// Extent of a level's drawing in the file's frame, for laying levels side by side.
+bool level_extent(const render::LevelLayout& l, const DxfOptions& o, Vec2& lo, Vec2& hi) {
     lo = Vec2::Constant(1e300);
     hi = Vec2::Constant(-1e300);
+    const PageToMetres to_m(l, file_turn_deg(l, o));
     auto add = [&](const Vec2& page) {
-        Vec2 p = l.transform.to_drawing(page);
+        Vec2 p = to_m(page);
         lo = lo.cwiseMin(p);
         hi = hi.cwiseMax(p);
     };
@@ -152,12 +176,14 @@ void write_dxf(const render::PlanDrawing& drawing, const std::string& path,
     options.validate();
     DxfEntities entities;
     DimensionStyle style;
+    const Vec2 site =
+        options.local ? Vec2(Vec2::Zero()) : Vec2(model::site_offset_m(drawing.frame).head<2>());
     double next_x = 0;
     bool drew = false;
     for (const auto& l : drawing.levels) {
         if (options.level >= 0 && static_cast<int>(l.level) != options.level) continue;
         Vec2 lo, hi;
-        if (!level_extent(l, lo, hi)) continue;
+        if (!level_extent(l, options, lo, hi)) continue;
         if (!drew && l.points_per_metre > 0) {
             double ppm = l.points_per_metre;
             style.text_height_m = l.text_pt * kCapHeightPerPt / ppm;
@@ -166,8 +192,9 @@ void write_dxf(const render::PlanDrawing& drawing, const std::string& path,
             style.extension_beyond_m = render::kDimensionOvershootPt / ppm;
             style.text_gap_m = 1.5 / ppm;
         }
-        // Levels side by side along x, each titled above its drawing.
-        entities.set_offset(Vec2(drew ? next_x - lo.x() : 0, 0));
+        // Levels side by side along x, each titled above its drawing; the first in site
+        // coordinates.
+        entities.set_offset(drew ? Vec2(next_x - lo.x(), site.y()) : site);
         LevelWriter writer(l, options, entities);
         writer.walls();
         writer.openings();
@@ -183,12 +210,12 @@ void write_dxf(const render::PlanDrawing& drawing, const std::string& path,
         drew = true;
     }
     if (!drew) {
-        entities.set_offset(Vec2::Zero());
+        entities.set_offset(site);
         entities.text("TEXT", Vec2(0, 0), 0.3, "floorscan: no walls or rooms to draw");
         log::warn("dxf: the plan has no walls or rooms; plan.dxf holds only a note");
     }
     AtomicFile file(path);
-    file.stream() << dxf_document(entities, style);
+    file.stream() << dxf_document(entities, style, site);
     file.commit();
 }
 

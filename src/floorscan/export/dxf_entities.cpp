@@ -261,11 +261,15 @@ void DxfEntities::dimension(const char* layer, const Vec2& from, const Vec2& to,
     pair(50, dxf_number(line_degrees));
 }
 
-std::string dxf_document(const DxfEntities& entities, const DimensionStyle& style) {
+std::string dxf_document(const DxfEntities& entities, const DimensionStyle& style,
+                         const Vec2& site) {
     Vec2 lo = entities.has_extent() ? entities.lo() : Vec2(0, 0);
     Vec2 hi = entities.has_extent() ? entities.hi() : Vec2(1, 1);
     std::ostringstream out;
     out << "999\nfloorscan " << kVersion << " plan; drawing units are metres\n";
+    // The offset that takes plan.json coordinates to these (the input's own, for a
+    // georeferenced scan); 0 0 with --local or for a scan without one.
+    out << "999\nsite offset " << dxf_number(site.x()) << " " << dxf_number(site.y()) << "\n";
     header(out, lo, hi, style);
     tables(out, style);
     out << "  0\nSECTION\n  2\nBLOCKS\n" << entities.blocks() << "  0\nENDSEC\n";

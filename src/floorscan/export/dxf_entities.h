@@ -64,8 +64,10 @@ private:
 };
 
 // The whole file: header, tables (linetypes, the six layers, text and dimension styles), the
-// dimension blocks, the entities.
-std::string dxf_document(const DxfEntities& entities, const DimensionStyle& style);
+// dimension blocks, the entities; a comment records `site`, the offset from plan.json's
+// coordinates to the file's.
+std::string dxf_document(const DxfEntities& entities, const DimensionStyle& style,
+                         const Vec2& site = Vec2::Zero());
 
 // A DXF group value: fixed 6 decimals, non-finite as 0.
 std::string dxf_number(double v);

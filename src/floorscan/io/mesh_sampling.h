@@ -9,10 +9,12 @@ namespace floorscan::io {
 struct MeshSamplingOptions {
     double spacing = 0.01;   // mean distance between samples, mesh units (m)
     std::uint64_t seed = 1;  // same seed, same samples
-    // The point budget: beyond it the spacing is widened (with a warning), so a mesh of huge
-    // triangles (a 1e6 m ground plane) cannot blow memory. 20 M samples with normals are 480 MB,
-    // 2000 m² of surface at 1 cm.
+    // The point budget: beyond it the spacing is widened (with a warning) to fit, by at most
+    // max_widening times; a mesh that would need more (a 1000 km triangle, wrong units) is
+    // refused with an InputError before anything is sampled. 20 M samples with normals are
+    // 480 MB, 2000 m² of surface at 1 cm.
     std::size_t max_samples = 20'000'000;
+    double max_widening = 4;  // >= 1; infinity never refuses
     void validate() const;
 };
 

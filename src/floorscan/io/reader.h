@@ -67,6 +67,10 @@ struct FileInfo {
     // specification, FBX names its up axis in GlobalSettings. cloud/ uses it as a strong prior.
     std::string declared_up;
     std::string declared_up_evidence;  // why declared_up was set
+    // Axes the file stores mirrored (a negative LAS scale factor: x = X * scale + offset runs
+    // against the integer grid): cloud/ negates them before levelling, which gives the scene
+    // as recorded, the right way up. Takes the place of left_handed when any is set.
+    std::array<bool, 3> mirrored_axes{};
 };
 
 struct ReadOptions {
@@ -89,6 +93,10 @@ public:
     // Called once at the end with the final counts.
     virtual void end(const FileInfo& /*info*/) {}
 };
+
+// Throws InputError naming the file unless `path` is a regular file this process may read
+// ("no such file", "is a folder, expected a scan file", "permission denied").
+void check_input_file(const std::string& path);
 
 // Chooses the format by content (magic bytes, header), falling back to the extension only for
 // headerless text. Throws InputError for unreadable files, FormatError for unknown content.

@@ -285,6 +285,7 @@ PlanDrawing lay_out_plan(const model::FloorPlan& plan, const RenderOptions& opti
     }
     TextMeasure measure = cairo_text_measure();
     PlanDrawing drawing;
+    drawing.frame = plan.frame;
     if (plan.levels.empty()) {
         model::Level empty;
         empty.name = "Empty plan";

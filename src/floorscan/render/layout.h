@@ -151,6 +151,7 @@ struct LevelLayout {
 // The laid-out drawing of a plan: one layout per drawn level, in plan order.
 struct PlanDrawing {
     std::vector<LevelLayout> levels;
+    model::Frame frame;  // the plan's frame (plan.json): where the input's coordinates are
 };
 
 // Lays out one level (turned by its drawing_rotation_deg). `level` must hold only finite
