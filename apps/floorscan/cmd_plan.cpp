@@ -99,8 +99,9 @@ void define_plan(CLI::App& sub, Action& run) {
     given.emplace_back(
         sub.add_flag("--debug", o.debug, "Write intermediate clouds and images to OUTDIR/debug"),
         [](const P& a, P& b) { b.debug = a.debug; });
-    given.emplace_back(sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf, plan.dxf and plan.ifc"),
-                       [](const P& a, P& b) { b.render = a.render; });
+    given.emplace_back(
+        sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf, plan.dxf and plan.ifc"),
+        [](const P& a, P& b) { b.render = a.render; });
     given.emplace_back(sub.add_flag("--local", o.local,
                                     "plan.dxf around the plan's origin instead of the input's "
                                     "(georeferenced) coordinates"),

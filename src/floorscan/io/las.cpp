@@ -276,7 +276,8 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
     info.declared_points = header.count;
     // A negative scale runs the coordinates against the integer grid: a mirrored axis (the
     // plan is unmirrored in cloud/), read as the spec says, X * scale + offset.
-    for (int k = 0; k < 3; ++k) info.mirrored_axes[static_cast<std::size_t>(k)] = header.scale[k] < 0;
+    for (int k = 0; k < 3; ++k)
+        info.mirrored_axes[static_cast<std::size_t>(k)] = header.scale[k] < 0;
     LasPointBuilder builder(header, options, sink, info);
     if (header.compressed) {
         read_laz_points(path, file.data(), file.size(), header, options, builder, info);

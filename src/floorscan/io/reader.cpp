@@ -144,6 +144,8 @@ Format detect_text_mesh(std::string_view head, const std::string& ext) {
     if (starts_with(body, "; FBX") || body.find("FBXHeaderExtension:") != std::string_view::npos)
         return Format::kFbx;
     return Format::kUnknown;
+}
+
 // A PCD header may start with any of its keywords, with or without comment lines first (PCL
 // writes "# .PCD v0.7", other writers begin at VERSION or FIELDS): the first line that is not
 // blank or a comment is text and starts with a keyword.
