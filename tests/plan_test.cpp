@@ -30,7 +30,7 @@ TEST(PlanCli, RotatedSimulatedRoomScoresPerfectly) {
     auto plan = run_floorscan("-q plan '" + dir + "/scan.ply' -o '" + dir + "/out'");
     ASSERT_EQ(plan.exit_code, 0) << plan.output;
     for (const char* name : {"plan.json", "plan.svg", "plan.png", "plan.pdf", "plan.dxf",
-                             "plan-over-scan.png", "plan.html", "options.json"}) {
+                             "plan.ifc", "plan-over-scan.png", "plan.html", "options.json"}) {
         EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + name)) << name;
     }
     // Drawn square to the walls: the turn is stored, the plan's coordinates keep the scan's 37°.

@@ -194,7 +194,7 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     model::FloorPlan plan = run_plan(dir + "/scan.ply", dir + "/plan", options);
     ASSERT_EQ(plan.levels.size(), 1u);
     for (const char* name : {"plan.json", "options.json", "plan.svg", "plan.png", "plan.pdf",
-                             "plan.dxf", "plan-over-scan.png", "plan.html"}) {
+                             "plan.dxf", "plan.ifc", "plan-over-scan.png", "plan.html"}) {
         EXPECT_TRUE(std::filesystem::exists(dir + "/plan/" + name)) << name;
     }
     EXPECT_TRUE(std::filesystem::exists(dir + "/plan/debug/level1_rooms.png"));

@@ -328,7 +328,7 @@ void LevelBuilder::rooms(LayoutLevel& level, const roomplan::WallGraph& graph,
         }
         const double h = median(tops, level.ceiling_z - level.floor_z);
         if (std::abs(h - (level.ceiling_z - level.floor_z)) > 0.01)
-            room.ceiling = LayoutCeiling{h, h, 0};
+            room.ceiling = LayoutCeiling::flat(h);
         level.rooms.push_back(room);
     }
     if (!level.rooms.empty()) return;
