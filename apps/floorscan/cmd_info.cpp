@@ -189,7 +189,7 @@ void define_info(CLI::App& sub, Action& run) {
         load.mesh_spacing_m = opts->mesh_spacing;
         // A description needs a sample of the surface for units and up, never a dense one:
         // a huge mesh is sampled sparser rather than refused or held whole.
-        load.mesh_max_samples = 500'000;
+        load.mesh_max_samples = 200'000;
         load.mesh_max_widening = std::numeric_limits<double>::infinity();
         load.validate();
         std::vector<std::string> objects;

@@ -34,17 +34,18 @@ struct PageToMetres {
     Eigen::Matrix2d turn_;
 };
 
-// The turn from a level's drawing frame to the file's: none with `local`, else back to the plan
-// frame (site coordinates keep the input's orientation).
-double file_turn_deg(const render::LevelLayout& l, const DxfOptions& o) {
-    return o.local ? 0.0 : -l.drawing_rotation_deg;
+// The turn from a level's drawing frame to the file's: back to the plan frame for a
+// georeferenced scan in site coordinates (its input's own orientation), else none (the page's).
+double file_turn_deg(const render::LevelLayout& l, const Vec2& site) {
+    return site.isZero() ? 0.0 : -l.drawing_rotation_deg;
 }
 
 // One level's laid-out drawing in metres.
 class LevelWriter {
 public:
-    LevelWriter(const render::LevelLayout& l, const DxfOptions& o, DxfEntities& out)
-        : l_(l), options_(o), out_(out), to_m_(l, file_turn_deg(l, o)) {}
+    LevelWriter(const render::LevelLayout& l, const DxfOptions& o, double turn_deg,
+                DxfEntities& out)
+        : l_(l), options_(o), out_(out), to_m_(l, turn_deg) {}
     void walls();
     void openings();
     void rooms();
@@ -136,10 +137,10 @@ void LevelWriter::dimensions() {
 }
 
 // Extent of a level's drawing in the file's frame, for laying levels side by side.
-bool level_extent(const render::LevelLayout& l, const DxfOptions& o, Vec2& lo, Vec2& hi) {
+bool level_extent(const render::LevelLayout& l, double turn_deg, Vec2& lo, Vec2& hi) {
     lo = Vec2::Constant(1e300);
     hi = Vec2::Constant(-1e300);
-    const PageToMetres to_m(l, file_turn_deg(l, o));
+    const PageToMetres to_m(l, turn_deg);
     auto add = [&](const Vec2& page) {
         Vec2 p = to_m(page);
         lo = lo.cwiseMin(p);
@@ -183,7 +184,8 @@ void write_dxf(const render::PlanDrawing& drawing, const std::string& path,
     for (const auto& l : drawing.levels) {
         if (options.level >= 0 && static_cast<int>(l.level) != options.level) continue;
         Vec2 lo, hi;
-        if (!level_extent(l, options, lo, hi)) continue;
+        const double turn_deg = file_turn_deg(l, site);
+        if (!level_extent(l, turn_deg, lo, hi)) continue;
         if (!drew && l.points_per_metre > 0) {
             double ppm = l.points_per_metre;
             style.text_height_m = l.text_pt * kCapHeightPerPt / ppm;
@@ -195,7 +197,7 @@ void write_dxf(const render::PlanDrawing& drawing, const std::string& path,
         // Levels side by side along x, each titled above its drawing; the first in site
         // coordinates.
         entities.set_offset(drew ? Vec2(next_x - lo.x(), site.y()) : site);
-        LevelWriter writer(l, options, entities);
+        LevelWriter writer(l, options, turn_deg, entities);
         writer.walls();
         writer.openings();
         writer.rooms();

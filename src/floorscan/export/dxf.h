@@ -7,10 +7,11 @@
 
 namespace floorscan::exporter {
 
-// How plan.dxf is written. Geometry is in metres (1 drawing unit = 1 m), in site coordinates
-// (plan + model::site_offset_m(frame): a georeferenced scan's own x, y, and the plan's own
-// orientation), or with `local` in each level's drawing frame (the plan turned by the level's
-// drawing rotation, as on the PDF page) around the plan's origin. Levels after the first are laid
+// How plan.dxf is written. Geometry is in metres (1 drawing unit = 1 m), in each level's drawing
+// frame (the plan turned by the level's drawing rotation, as on the PDF page), except for a
+// georeferenced scan (model::site_offset_m(frame) not 0), which is written in site coordinates:
+// plan + the site offset, in the plan's own orientation (the input's x, y). With `local` every
+// scan is drawn in the drawing frame around the plan's origin. Levels after the first are laid
 // side by side along x.
 struct DxfOptions {
     std::string units = "m";                 // of the dimension and label texts: "m" or "cm"
@@ -19,7 +20,7 @@ struct DxfOptions {
     double default_wall_thickness_m = 0.10;  // outline width when a wall has none (m); DASHED
     bool dimensions = true;
     bool room_labels = true;
-    bool local = false;  // the drawing frame, around the plan's origin, instead of site coordinates
+    bool local = false;  // the drawing frame around the plan's origin, never site coordinates
 
     // Throws UsageError (stage "dxf") naming the bad field.
     void validate() const;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace floorscan::io {
@@ -111,6 +112,7 @@ TEST(MeshSampling, AHugeTriangleStaysWithinThePointBudget) {
     m.triangles.push_back({base, base + 1, base + 2});
     MeshSamplingOptions options;
     options.max_samples = 50000;
+    options.max_widening = std::numeric_limits<double>::infinity();  // widened, never refused
     PointCloud c = sample_mesh(m, options);
     EXPECT_LE(c.size(), options.max_samples + 1);
     EXPECT_GE(c.size(), options.max_samples - 1);
