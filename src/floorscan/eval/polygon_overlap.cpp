@@ -5,26 +5,13 @@
 #include <utility>
 
 #include "floorscan/eval/hungarian.h"
+#include "floorscan/eval/slab_sweep.h"
 
 namespace floorscan::eval {
 
 using model::Vec2;
 
 namespace {
-
-struct Edge {
-    Vec2 p;
-    Vec2 q;
-};
-
-std::vector<Edge> edges_of(const std::vector<Vec2>& polygon) {
-    std::vector<Edge> edges;
-    const std::size_t n = polygon.size();
-    if (n < 3) return edges;
-    edges.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) edges.push_back({polygon[i], polygon[(i + 1) % n]});
-    return edges;
-}
 
 double overlap_length(const std::vector<std::pair<double, double>>& a,
                       const std::vector<std::pair<double, double>>& b) {
@@ -43,21 +30,6 @@ double overlap_length(const std::vector<std::pair<double, double>>& a,
     return sum;
 }
 
-// x of the proper crossing of two segments, if any (parallel and collinear pairs meet, if at all,
-// at end points, which are already events).
-bool crossing_x(const Edge& e, const Edge& f, double* x) {
-    const Vec2 r = e.q - e.p;
-    const Vec2 s = f.q - f.p;
-    const double denom = r.x() * s.y() - r.y() * s.x();
-    if (denom == 0) return false;
-    const Vec2 d = f.p - e.p;
-    const double t = (d.x() * s.y() - d.y() * s.x()) / denom;
-    const double u = (d.x() * r.y() - d.y() * r.x()) / denom;
-    if (t <= 0 || t >= 1 || u <= 0 || u >= 1) return false;
-    *x = e.p.x() + t * r.x();
-    return true;
-}
-
 struct Box {
     Vec2 lo, hi;
 };
@@ -71,71 +43,11 @@ Box box_of(const std::vector<Vec2>& poly) {
     return b;
 }
 
-double min_x(const Edge& e) { return std::min(e.p.x(), e.q.x()); }
-double max_x(const Edge& e) { return std::max(e.p.x(), e.q.x()); }
-
-// Abscissae of the proper crossings among `edges` with x in (lo, hi): a sweep over x that tests
-// only pairs whose x and y ranges overlap, so a polygon of many short edges costs about
-// O(n log n) instead of O(n^2).
-void crossings(std::vector<Edge> edges, double lo, double hi, std::vector<double>* xs) {
-    std::sort(edges.begin(), edges.end(),
-              [](const Edge& a, const Edge& b) { return min_x(a) < min_x(b); });
-    std::vector<const Edge*> active;
-    for (const auto& e : edges) {
-        const double x0 = min_x(e);
-        if (x0 >= hi) break;
-        std::size_t keep = 0;
-        for (const Edge* f : active) {
-            if (max_x(*f) > x0) active[keep++] = f;
-        }
-        active.resize(keep);
-        const double ylo = std::min(e.p.y(), e.q.y()), yhi = std::max(e.p.y(), e.q.y());
-        for (const Edge* f : active) {
-            if (std::max(f->p.y(), f->q.y()) < ylo || std::min(f->p.y(), f->q.y()) > yhi) continue;
-            double x;
-            if (crossing_x(e, *f, &x) && x > lo && x < hi) xs->push_back(x);
-        }
-        if (max_x(e) > lo) active.push_back(&e);
-    }
-}
-
-// The non-vertical edges sorted by their left end, walked slab by slab: `update(x0, x1)` leaves
-// in `active` exactly the edges spanning the slab (x0, x1).
-class SweepEdges {
-public:
-    explicit SweepEdges(const std::vector<Edge>& edges) {
-        for (const auto& e : edges) {
-            if (e.p.x() != e.q.x()) edges_.push_back(e);
-        }
-        std::sort(edges_.begin(), edges_.end(),
-                  [](const Edge& a, const Edge& b) { return min_x(a) < min_x(b); });
-    }
-    void update(double x0, double x1) {
-        std::size_t keep = 0;
-        for (const Edge* e : active) {
-            if (max_x(*e) >= x1) active[keep++] = e;
-        }
-        active.resize(keep);
-        while (next_ < edges_.size() && min_x(edges_[next_]) <= x0) {
-            if (max_x(edges_[next_]) >= x1) active.push_back(&edges_[next_]);
-            ++next_;
-        }
-    }
-    std::vector<const Edge*> active;
-
-private:
-    std::vector<Edge> edges_;
-    std::size_t next_ = 0;
-};
-
-std::vector<std::pair<double, double>> cross_section(const std::vector<const Edge*>& edges,
+std::vector<std::pair<double, double>> cross_section(const std::vector<const SweepEdge*>& edges,
                                                      double x) {
     std::vector<double> ys;
     ys.reserve(edges.size());
-    for (const Edge* e : edges) {
-        const double t = (x - e->p.x()) / (e->q.x() - e->p.x());
-        ys.push_back(e->p.y() + t * (e->q.y() - e->p.y()));
-    }
+    for (const SweepEdge* e : edges) ys.push_back(edge_y_at(*e, x));
     std::sort(ys.begin(), ys.end());
     std::vector<std::pair<double, double>> intervals;
     for (std::size_t i = 0; i + 1 < ys.size(); i += 2) intervals.emplace_back(ys[i], ys[i + 1]);
@@ -155,8 +67,9 @@ double polygon_intersection_area(const std::vector<Vec2>& a, const std::vector<V
     const double lo = std::max(ba.lo.x(), bb.lo.x()), hi = std::min(ba.hi.x(), bb.hi.x());
     if (!(lo < hi) || !(std::max(ba.lo.y(), bb.lo.y()) < std::min(ba.hi.y(), bb.hi.y())))
         return 0.0;
-    const auto edges_a = edges_of(a);
-    const auto edges_b = edges_of(b);
+    std::vector<SweepEdge> edges_a, edges_b;
+    add_polygon_edges(a, 0, &edges_a);
+    add_polygon_edges(b, 1, &edges_b);
     std::vector<double> xs = {lo, hi};
     for (const auto* poly : {&a, &b}) {
         for (const auto& p : *poly) {
@@ -165,12 +78,12 @@ double polygon_intersection_area(const std::vector<Vec2>& a, const std::vector<V
     }
     // Self-crossings matter only for non-simple input, but the sweep finds them at little cost
     // and keeps the slab property true for any polygon.
-    std::vector<Edge> all = edges_a;
+    std::vector<SweepEdge> all = edges_a;
     all.insert(all.end(), edges_b.begin(), edges_b.end());
-    crossings(all, lo, hi, &xs);
+    edge_crossings(std::move(all), lo, hi, &xs);
     std::sort(xs.begin(), xs.end());
     xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
-    SweepEdges sweep_a(edges_a), sweep_b(edges_b);
+    SlabSweep sweep_a(edges_a), sweep_b(edges_b);
     double area = 0;
     for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
         const double width = xs[k + 1] - xs[k];
