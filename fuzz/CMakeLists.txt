@@ -2,7 +2,7 @@
 file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
 foreach(source IN LISTS fuzz_sources)
     get_filename_component(name ${source} NAME_WE)
-    add_executable(${name} ${source})
+    add_executable(${name} ${source} ${CMAKE_CURRENT_SOURCE_DIR}/lsan_suppressions.cpp)
     target_link_libraries(${name} PRIVATE floorscan_io floorscan_depth)
     target_link_options(${name} PRIVATE -fsanitize=fuzzer)
     floorscan_warnings(${name})

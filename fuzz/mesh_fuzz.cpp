@@ -3,9 +3,7 @@
 
 // The Assimp-read mesh formats (glTF/GLB, FBX, STL, COLLADA, 3DS), chosen by content.
 
-// Assimp 5.2 leaks some of what it allocated when it gives up on a broken file (its COLLADA and
-// glTF importers); that is Debian's library, not this reader, so its leaks are not reported.
-extern "C" const char* __lsan_default_suppressions() { return "leak:libassimp.so\n"; }
+// Assimp's own leaks on broken files are suppressed for every target (lsan_suppressions.cpp).
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     return floorscan::fuzz::read_as_file(data, size, "mesh.bin", [](const std::string& path) {
         floorscan::io::ReadOptions options;
