@@ -1,6 +1,7 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -171,7 +172,8 @@ void print_text(const cloud::LoadedScan& s) {
 void define_info(CLI::App& sub, Action& run) {
     auto opts = std::make_shared<InfoOptions>();
     sub.add_option("files", opts->files,
-                   "Scan files (PLY, PCD, OBJ, LAS, LAZ, E57, XYZ/TXT/CSV/PTS, .gz)")
+                   "Scan files (PLY, PCD, OBJ, LAS, LAZ, E57, XYZ/TXT/CSV/PTS, glTF/GLB, FBX, STL, "
+                   "DAE, 3DS, .gz)")
         ->required();
     sub.add_flag("--json", opts->json, "Print JSON: one object per file, a list when several");
     sub.add_option("--units", opts->units, "Input units: m|cm|mm|in|ft|auto")
@@ -185,6 +187,10 @@ void define_info(CLI::App& sub, Action& run) {
         load.units = opts->units;
         load.up = opts->up;
         load.mesh_spacing_m = opts->mesh_spacing;
+        // A description needs a sample of the surface for units and up, never a dense one:
+        // a huge mesh is sampled sparser rather than refused or held whole.
+        load.mesh_max_samples = 200'000;
+        load.mesh_max_widening = std::numeric_limits<double>::infinity();
         load.validate();
         std::vector<std::string> objects;
         for (const auto& file : opts->files) {

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <utility>
@@ -33,15 +34,19 @@ plan::PlanOptions options_of(const PlanArgs& args) {
 }
 
 void print_summary(const model::FloorPlan& plan, const std::string& out_dir) {
+    // Heights as the input has them: a georeferenced scan's floor at its true elevation.
+    const double site_z = model::site_offset_m(plan.frame).z();
     for (const auto& level : plan.levels) {
         int doors = 0, windows = 0;
         for (const auto& o : level.openings) {
             doors += o.type == model::OpeningType::kDoor;
             windows += o.type == model::OpeningType::kWindow;
         }
+        double floor = level.floor_z + site_z;
+        if (std::abs(floor) < 0.005) floor = 0;  // no "-0.00"
         std::printf("%s: floor %.2f m, %zu rooms, %zu walls, %d doors, %d windows\n",
-                    level.name.c_str(), level.floor_z, level.rooms.size(), level.walls.size(),
-                    doors, windows);
+                    level.name.c_str(), floor, level.rooms.size(), level.walls.size(), doors,
+                    windows);
         for (const auto& room : level.rooms) {
             std::printf("  %-10s %6.2f m2  %5.2f x %5.2f m  ceiling %.2f m\n", room.name.c_str(),
                         room.area_m2, room.width_m, room.length_m, room.ceiling_height_m);
@@ -59,9 +64,11 @@ void print_summary(const model::FloorPlan& plan, const std::string& out_dir) {
 void define_plan(CLI::App& sub, Action& run) {
     auto args = std::make_shared<PlanArgs>();
     auto& o = args->options;
-    sub.add_option("scan", args->input, "Scan file (PLY, PCD, OBJ, XYZ/CSV/PTS, LAS)")
-        ->required()
-        ->check(CLI::ExistingFile);
+    // A missing or unreadable scan is bad input (exit 1, from the reader), not a usage error.
+    sub.add_option("scan", args->input,
+                   "Scan file (PLY, PCD, OBJ, XYZ/CSV/PTS, LAS, LAZ, E57, glTF/GLB, FBX, STL, "
+                   "DAE, 3DS, .gz)")
+        ->required();
     sub.add_option("-o,--output", args->out_dir, "Output folder")->required();
     sub.add_option("--options", args->options_file,
                    "Options of an earlier run (its options.json) to rerun it; the options given "
@@ -83,10 +90,22 @@ void define_plan(CLI::App& sub, Action& run) {
             ->capture_default_str(),
         [](const P& a, P& b) { b.display_units = a.display_units; });
     given.emplace_back(
+        sub.add_option("--orientation", o.orientation,
+                       "Drawings turned square to the walls (building) or in the scan's frame "
+                       "(scan)")
+            ->check(CLI::IsMember({"building", "scan"}))
+            ->capture_default_str(),
+        [](const P& a, P& b) { b.orientation = a.orientation; });
+    given.emplace_back(
         sub.add_flag("--debug", o.debug, "Write intermediate clouds and images to OUTDIR/debug"),
         [](const P& a, P& b) { b.debug = a.debug; });
-    given.emplace_back(sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf and plan.dxf"),
-                       [](const P& a, P& b) { b.render = a.render; });
+    given.emplace_back(
+        sub.add_flag("!--no-render", o.render, "Skip plan.svg/png/pdf, plan.dxf and plan.ifc"),
+        [](const P& a, P& b) { b.render = a.render; });
+    given.emplace_back(sub.add_flag("--local", o.local,
+                                    "plan.dxf around the plan's origin instead of the input's "
+                                    "(georeferenced) coordinates"),
+                       [](const P& a, P& b) { b.local = a.local; });
     given.emplace_back(
         sub.add_option("--voxel", o.voxel, "Downsampling voxel (m)")->capture_default_str(),
         [](const P& a, P& b) { b.voxel = a.voxel; });

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "floorscan/eval/evaluate.h"
+#include "floorscan/eval/polygon_overlap.h"
 
 namespace floorscan::eval {
 
@@ -14,9 +15,10 @@ namespace floorscan::eval {
 // Floor coverage, overlap and rooms on stairs of one level pair in the same frame.
 FloorScore score_floor(const model::Level& plan, const model::Level& gt, const LevelHoles& holes);
 
-// Merged and split rooms from the plan x GT room intersection areas (m^2) and the GT room areas.
-void count_merges_and_splits(const Eigen::MatrixXd& inter, const std::vector<double>& gt_area,
-                             FloorScore* f);
+// Merged and split rooms from the overlapping plan (a) and GT (b) rooms with their intersection
+// areas (m^2), and the GT room areas.
+void count_merges_and_splits(const std::vector<PolygonOverlap>& overlaps, std::size_t plan_rooms,
+                             const std::vector<double>& gt_area, FloorScore* f);
 
 nlohmann::json floor_json(const FloorScore& f);
 nlohmann::json up_json(const UpCheck& up);

@@ -1,3 +1,3 @@
 find_package(Threads REQUIRED)
 floorscan_stage(io DEPS core LIBS ZLIB::ZLIB liblzf::liblzf Threads::Threads
-                pugixml::pugixml)
+                pugixml::pugixml assimp::assimp)

@@ -15,5 +15,10 @@ void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& optio
 void read_las(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 void read_e57(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info);
 // read_las also decodes LASzip-compressed point data (LAZ, laz.h).
+// glTF/GLB, FBX, STL, COLLADA and 3DS through Assimp; info.format says which (OBJ and PLY too,
+// for bench/io's comparison with the own readers). `data_path` holds
+// the bytes (a decompressed copy of a gzipped `path`); errors and external resources go by `path`.
+void read_assimp(const std::string& path, const std::string& data_path, PointSink& sink,
+                 const ReadOptions& options, FileInfo& info);
 
 }  // namespace floorscan::io::detail

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -151,6 +152,19 @@ LasHeader parse_las_header(const std::string& path, const char* d, std::size_t s
     if (!h.scale.allFinite() || !h.offset.allFinite() || (h.scale.array() == 0).any()) {
         throw FormatError("io", path, at_byte(131), "invalid scale or offset in the LAS header");
     }
+    // Writers use 0.01 to 1e-7 (degrees); a scale far outside collapses every point onto the
+    // offset (or spreads them past any building) and is a broken header, not a scan. A negative
+    // scale is a mirrored axis (read_las reports it).
+    for (int k = 0; k < 3; ++k) {
+        const double magnitude = std::abs(h.scale[k]);
+        if (magnitude < 1e-12 || magnitude > 1e6) {
+            char value[32];
+            std::snprintf(value, sizeof value, "%g", h.scale[k]);
+            throw FormatError("io", path, at_byte(131 + 8 * static_cast<std::size_t>(k)),
+                              std::string("implausible ") + "xyz"[k] + " scale factor " + value +
+                                  " (LAS scales are 1e-12 to 1e6)");
+        }
+    }
     return h;
 }
 
@@ -260,6 +274,10 @@ void read_las(const std::string& path, PointSink& sink, const ReadOptions& optio
         "LAS 1." + std::to_string(header.minor) + " point format " + std::to_string(header.format);
     info.fields = field_names(header.format);
     info.declared_points = header.count;
+    // A negative scale runs the coordinates against the integer grid: a mirrored axis (the
+    // plan is unmirrored in cloud/), read as the spec says, X * scale + offset.
+    for (int k = 0; k < 3; ++k)
+        info.mirrored_axes[static_cast<std::size_t>(k)] = header.scale[k] < 0;
     LasPointBuilder builder(header, options, sink, info);
     if (header.compressed) {
         read_laz_points(path, file.data(), file.size(), header, options, builder, info);

@@ -10,7 +10,23 @@
 
 namespace floorscan::io {
 
-enum class Format { kUnknown, kPly, kPcd, kObj, kXyz, kLas, kLaz, kE57 };
+// Mesh formats after kE57 are read through Assimp (io/assimp_mesh.cpp).
+enum class Format {
+    kUnknown,
+    kPly,
+    kPcd,
+    kObj,
+    kXyz,
+    kLas,
+    kLaz,
+    kE57,
+    kGltf,
+    kGlb,
+    kFbx,
+    kStl,
+    kDae,
+    k3ds
+};
 const char* format_name(Format format);
 
 // One scan of a file that holds several (E57 data3D), with the pose that maps its points into the
@@ -47,6 +63,14 @@ struct FileInfo {
     // cloud/ mirrors one axis before levelling to keep plans unmirrored.
     bool left_handed = false;
     std::vector<ScanPart> scans;  // the scans of a multi-scan format (E57), even a single one
+    // The up axis the file declares ("+y"), empty when it declares none: glTF is y up by its
+    // specification, FBX names its up axis in GlobalSettings. cloud/ uses it as a strong prior.
+    std::string declared_up;
+    std::string declared_up_evidence;  // why declared_up was set
+    // Axes the file stores mirrored (a negative LAS scale factor: x = X * scale + offset runs
+    // against the integer grid): cloud/ negates them before levelling, which gives the scene
+    // as recorded, the right way up. Takes the place of left_handed when any is set.
+    std::array<bool, 3> mirrored_axes{};
 };
 
 struct ReadOptions {
@@ -69,6 +93,10 @@ public:
     // Called once at the end with the final counts.
     virtual void end(const FileInfo& /*info*/) {}
 };
+
+// Throws InputError naming the file unless `path` is a regular file this process may read
+// ("no such file", "is a folder, expected a scan file", "permission denied").
+void check_input_file(const std::string& path);
 
 // Chooses the format by content (magic bytes, header), falling back to the extension only for
 // headerless text. Throws InputError for unreadable files, FormatError for unknown content.

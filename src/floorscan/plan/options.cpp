@@ -17,6 +17,8 @@ void fields(V& v, cloud::LoadOptions& o) {
     v("units", o.units);
     v("up", o.up);
     v("mesh_spacing_m", o.mesh_spacing_m);
+    v("mesh_max_samples", o.mesh_max_samples);
+    v("mesh_max_widening", o.mesh_max_widening);
 }
 
 template <typename V>
@@ -44,6 +46,17 @@ void fields(V& v, cloud::LevelOptions& o) {
     v("max_storey_height_m", o.max_storey_height);
     v("max_slab_thickness_m", o.max_slab_thickness);
     v("flat_ceiling_share", o.flat_ceiling_share);
+}
+
+template <typename V>
+void fields(V& v, cloud::ExtentOptions& o) {
+    v("cell_m", o.cell_m);
+    v("min_cell_points", o.min_cell_points);
+    v("bridge_cells", o.bridge_cells);
+    v("min_cluster_share", o.min_cluster_share);
+    v("near_m", o.near_m);
+    v("margin_m", o.margin_m);
+    v("max_raster_cells", o.max_raster_cells);
 }
 
 template <typename V>
@@ -167,9 +180,12 @@ void fields(V& v, PlanOptions& o) {
     v("walls", o.walls);
     v("rooms", o.rooms);
     v("openings", o.openings);
+    v("extent", o.extent);
     v("display_units", o.display_units);
+    v("orientation", o.orientation);
     v("render", o.render);
     v("debug", o.debug);
+    v("local", o.local);
 }
 
 struct Writer {
@@ -243,8 +259,12 @@ void PlanOptions::validate() const {
     walls.validate();
     rooms.validate();
     openings.validate();
+    extent.validate();
     if (display_units != "m" && display_units != "cm") {
         throw UsageError("plan", "", "", "display units must be m or cm");
+    }
+    if (orientation != "building" && orientation != "scan") {
+        throw UsageError("plan", "", "", "orientation must be building or scan");
     }
 }
 

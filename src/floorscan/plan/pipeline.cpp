@@ -1,31 +1,35 @@
 #include "floorscan/plan/pipeline.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include "floorscan/cloud/extent.h"
 #include "floorscan/cloud/level.h"
 #include "floorscan/cloud/load.h"
 #include "floorscan/cloud/normals.h"
 #include "floorscan/cloud/outliers.h"
+#include "floorscan/cloud/units.h"
 #include "floorscan/cloud/voxel.h"
 #include "floorscan/core/atomic_file.h"
 #include "floorscan/core/error.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/timing.h"
 #include "floorscan/export/dxf.h"
+#include "floorscan/export/ifc.h"
+#include "floorscan/io/reader.h"
 #include "floorscan/io/writers.h"
+#include "floorscan/model/drawing_frame.h"
 #include "floorscan/plan/debug.h"
+#include "floorscan/plan/outputs.h"
+#include "floorscan/render/layout.h"
 #include "floorscan/render/render.h"
+#include "floorscan/render/underlay.h"
 #include "floorscan/rooms/openings.h"
 #include "floorscan/rooms/storey_rooms.h"
 #include "floorscan/walls/storey_walls.h"
 
 namespace floorscan::plan {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -77,10 +81,11 @@ void log_walls(std::size_t k, const walls::StoreyWalls& w) {
                           " faces, ", w.walls.size(), " walls"));
 }
 
-walls::PlanExtent extent_of(const PointCloud& levelled) {
-    const Bounds3 bounds = bounds_of(levelled);
-    return {bounds.min.head<2>() - levelled.origin.head<2>(),
-            bounds.max.head<2>() - levelled.origin.head<2>()};
+// What the plan's rasters cover: the scan's dense core (far strays left out), capped in size.
+walls::PlanExtent extent_of(const PointCloud& levelled, const PlanOptions& options) {
+    const cloud::Extent2 extent = cloud::raster_extent(
+        levelled, options.extent, std::min({options.walls.side_cell, options.rooms.cell, 0.05}));
+    return {extent.min, extent.max};
 }
 
 // The levels of the plan: storeys with walls or rooms, numbered from the lowest.
@@ -130,7 +135,7 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     debug.cloud("cloud_levelled.ply", cloud);
     log_levels(levelled);
 
-    const walls::PlanExtent extent = extent_of(cloud);
+    const walls::PlanExtent extent = extent_of(cloud, options);
     // The input's origin in the levelled frame: where a single-position scanner stood.
     const Vec3d viewpoint = levelled.levelled_from_input * (-cloud.origin);
     std::vector<StoreyResult> storeys(levelled.storeys.size());
@@ -166,11 +171,6 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     return plan;
 }
 
-void remove_quietly(const std::string& dir) {
-    std::error_code ignored;
-    fs::remove_all(dir, ignored);
-}
-
 }  // namespace
 
 model::FloorPlan plan_from_cloud(PointCloud cloud, const PlanOptions& options) {
@@ -184,6 +184,7 @@ model::FloorPlan plan_from_cloud(PointCloud cloud, const PlanOptions& options) {
                          [&] { return cloud::inlier_indices(sampled, options.outliers); });
     sampled = sampled.select(keep);
     model::FloorPlan plan = plan_levelled(sampled, options, steps, DebugSink{});
+    plan.frame.origin_in_input = sampled.origin;  // positions are relative to it
     plan.points_in = points_in;
     plan.seconds = steps.seconds();
     return plan;
@@ -193,26 +194,10 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
                           const PlanOptions& options) {
     options.validate();
     Stopwatch total;
-    std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec || !fs::is_directory(out_dir)) {
-        throw OutputError("plan", out_dir, "", "cannot create the output folder");
-    }
-    const std::string staging =
-        (fs::path(out_dir) / (".plan-staging-" + std::to_string(getpid()))).string();
-    remove_quietly(staging);
-    fs::create_directories(staging);
-    struct Cleanup {
-        std::string dir;
-        ~Cleanup() {
-            if (!dir.empty()) remove_quietly(dir);
-        }
-    } cleanup{staging};
-    DebugSink debug;
-    if (options.debug) {
-        debug = DebugSink(staging + "/debug");
-        fs::create_directories(debug.dir());
-    }
+    io::check_input_file(input);  // before OUTDIR is made: a bad input leaves nothing behind
+    OutputSet outputs(out_dir, options.debug);
+    const std::string& staging = outputs.staging();
+    const DebugSink debug(outputs.debug_dir());
 
     StepRunner steps(kStepCount);
     cloud::LoadOptions load = options.load;
@@ -223,22 +208,26 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
     debug.cloud("cloud_downsampled.ply", cloud);
     auto keep =
         run_step(steps, kOutliers, [&] { return cloud::inlier_indices(cloud, options.outliers); });
+    if (keep.size() < options.min_points) {
+        throw ProcessingError("plan", input, "",
+                              log::str("only ", keep.size(), " of ", cloud.size(),
+                                       " points left after downsampling and outlier removal: "
+                                       "nothing to plan",
+                                       cloud::units_hint(cloud, scan.units)));
+    }
     cloud = cloud.select(keep);
 
     model::FloorPlan plan;
     try {
         plan = plan_levelled(cloud, options, steps, debug);
     } catch (const ProcessingError& e) {
-        // The debug folder shows why no plan came out; the plan outputs stay absent.
-        if (debug.on()) {
-            fs::path target = fs::path(out_dir) / "debug";
-            fs::remove_all(target, ec);
-            fs::rename(debug.dir(), target, ec);
-        }
+        // The debug files show why no plan came out; the earlier plan outputs stay.
+        outputs.publish_debug_only();
         throw ProcessingError(e.stage(), input, e.position(), e.detail());
     }
     plan.frame.rotation = plan.frame.rotation * scan.up_rotation * scan.handedness;
     plan.frame.scale_to_m = scan.scale_to_m;
+    plan.frame.origin_in_input = scan.origin_in_input;
     plan.points_in = scan.info.points;
     plan.input = {{"path", input},
                   {"format", io::format_name(scan.info.format)},
@@ -249,13 +238,19 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
                   {"up_evidence", scan.up_evidence}};
 
     run_step(steps, kOutputs, [&] {
+        model::set_drawing_rotations(plan, options.orientation);
         if (options.render) {
             render::RenderOptions render_options;
             render_options.units = options.display_units;
-            render::render_plan(plan, staging, render_options);
+            const render::PlanDrawing drawing = render::lay_out_plan(plan, render_options);
+            const render::ScanUnderlay underlay =
+                render::scan_underlay(cloud, render::storey_heights(plan));
+            render::write_drawings(drawing, plan, staging, render_options, &underlay);
             exporter::DxfOptions dxf_options;
             dxf_options.units = options.display_units;
-            exporter::write_dxf(plan, staging + "/plan.dxf", dxf_options);
+            dxf_options.local = options.local;
+            exporter::write_dxf(drawing, staging + "/plan.dxf", dxf_options);
+            exporter::write_ifc(plan, staging + "/plan.ifc");
         }
         write_file_atomic(staging + "/options.json", to_json(options).dump(2) + "\n");
     });
@@ -263,22 +258,7 @@ model::FloorPlan run_plan(const std::string& input, const std::string& out_dir,
     plan.seconds.emplace_back("total", total.seconds());
     model::save_plan(plan, staging + "/plan.json");
 
-    // Everything exists: move it into place (plan.json last, so its presence means complete).
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(staging))
-        names.push_back(entry.path().filename().string());
-    std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) {
-        return (a == "plan.json") < (b == "plan.json") ||
-               ((a == "plan.json") == (b == "plan.json") && a < b);
-    });
-    for (const auto& name : names) {
-        fs::path target = fs::path(out_dir) / name;
-        if (fs::is_directory(target)) fs::remove_all(target);
-        fs::rename(fs::path(staging) / name, target, ec);
-        if (ec)
-            throw OutputError("plan", target.string(), "",
-                              "cannot move the output into place: " + ec.message());
-    }
+    outputs.publish();
     return plan;
 }
 

@@ -8,6 +8,7 @@
 #include "floorscan/cloud/synthetic.h"
 #include "floorscan/core/error.h"
 #include "floorscan/io/writers.h"
+#include "floorscan/plan/outputs.h"
 #include "support/test_support.h"
 
 namespace floorscan::plan {
@@ -192,8 +193,8 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
     options.debug = true;
     model::FloorPlan plan = run_plan(dir + "/scan.ply", dir + "/plan", options);
     ASSERT_EQ(plan.levels.size(), 1u);
-    for (const char* name :
-         {"plan.json", "options.json", "plan.svg", "plan.png", "plan.pdf", "plan.dxf"}) {
+    for (const char* name : {"plan.json", "options.json", "plan.svg", "plan.png", "plan.pdf",
+                             "plan.dxf", "plan.ifc", "plan-over-scan.png", "plan.html"}) {
         EXPECT_TRUE(std::filesystem::exists(dir + "/plan/" + name)) << name;
     }
     EXPECT_TRUE(std::filesystem::exists(dir + "/plan/debug/level1_rooms.png"));
@@ -206,9 +207,13 @@ TEST(Pipeline, RunPlanWritesOutputsAndNothingOnFailure) {
         flat.positions.emplace_back((i % 200) * 0.03f, (i / 200) * 0.03f, 0.0f);
     io::write_ply(dir + "/flat.ply", flat);
     EXPECT_THROW(run_plan(dir + "/flat.ply", dir + "/bad", options), ProcessingError);
-    // Only the debug folder, which shows why, is left; no plan output at all.
+    // Only the debug folder, which shows why, is left (and the manifest that lists its files);
+    // no plan output at all.
     for (const auto& entry : std::filesystem::directory_iterator(dir + "/bad")) {
-        EXPECT_EQ(entry.path().filename(), "debug");
+        const std::string name = entry.path().filename().string();
+        if (name != OutputSet::manifest_name()) {
+            EXPECT_EQ(name, "debug");
+        }
     }
 }
 

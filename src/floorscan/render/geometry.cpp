@@ -37,6 +37,23 @@ bool separated_by_edges_of(const Polygon& a, const Polygon& b) {
     return false;
 }
 
+// The smallest overlap of the projections of a and b on the edge normals of `edges`.
+double min_overlap_on_edges_of(const Polygon& edges, const Polygon& a, const Polygon& b) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0, n = edges.size(); i < n; ++i) {
+        Vec2 edge = edges[(i + 1) % n] - edges[i];
+        Vec2 axis(-edge.y(), edge.x());
+        double len = axis.norm();
+        if (len == 0) continue;
+        axis /= len;
+        double a_lo, a_hi, b_lo, b_hi;
+        project(a, axis, a_lo, a_hi);
+        project(b, axis, b_lo, b_hi);
+        best = std::min(best, std::min(a_hi, b_hi) - std::max(a_lo, b_lo));
+    }
+    return best;
+}
+
 }  // namespace
 
 Box bounds(const Polygon& polygon) {
@@ -64,6 +81,12 @@ bool convex_overlap(const Polygon& a, const Polygon& b) {
     return !separated_by_edges_of(a, b) && !separated_by_edges_of(b, a);
 }
 
+double convex_overlap_depth(const Polygon& a, const Polygon& b) {
+    if (a.size() < 2 || b.size() < 2) return 0;
+    if (!bounds(a).overlaps(bounds(b))) return 0;
+    return std::min(min_overlap_on_edges_of(a, a, b), min_overlap_on_edges_of(b, a, b));
+}
+
 double distance_to_boundary(const Vec2& p, const Polygon& polygon) {
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
@@ -79,6 +102,17 @@ bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) 
     double d4 = cross(d - c, b - c);
     return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
            d4 != 0;
+}
+
+bool segment_enters(const Vec2& a, const Vec2& b, const Polygon& polygon, double margin) {
+    for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
+        if (segments_cross(a, b, polygon[i], polygon[(i + 1) % n])) return true;
+    }
+    for (double t : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+        Vec2 p = a + (b - a) * t;
+        if (point_in_polygon(p, polygon) && distance_to_boundary(p, polygon) > margin) return true;
+    }
+    return false;
 }
 
 bool convex_inside(const Polygon& convex, const Polygon& polygon) {
