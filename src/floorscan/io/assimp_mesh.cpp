@@ -7,8 +7,11 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <pugixml.hpp>
+#include <sstream>
 #include <string>
 
 #include "floorscan/core/error.h"
@@ -307,6 +310,75 @@ void deliver(const std::vector<Vec3f>& points, const std::vector<Rgb8>& colors, 
     }
 }
 
+// COLLADA's numeric lists checked before Assimp reads them: its parser sizes its buffers by the
+// lists' `count` attributes and polygon counts, and a stray byte in a list (a fuzzed or damaged
+// file) made it allocate gigabytes. Every array's `count` must match its tokens, every token be a
+// number, and a polylist's `<p>` hold its `<vcount>` total times its inputs' stride.
+std::size_t numeric_tokens(const char* text, bool integers, const std::string& path,
+                           const char* element) {
+    std::size_t n = 0;
+    const char* c = text;
+    while (*c) {
+        while (*c == ' ' || *c == '\n' || *c == '\t' || *c == '\r') ++c;
+        if (!*c) break;
+        char* end = nullptr;
+        if (integers) {
+            std::strtoll(c, &end, 10);
+        } else {
+            std::strtod(c, &end);
+        }
+        if (end == c || (*end && *end != ' ' && *end != '\n' && *end != '\t' && *end != '\r')) {
+            throw FormatError("io", path,
+                              std::string("<") + element + "> token " + std::to_string(n + 1),
+                              "not a number in a COLLADA list");
+        }
+        c = end;
+        ++n;
+    }
+    return n;
+}
+
+void check_collada_lists(const std::string& path, const std::string& data_path) {
+    pugi::xml_document doc;
+    if (!doc.load_file(data_path.c_str())) throw FormatError("io", path, "", "not well-formed XML");
+    for (const char* name : {"float_array", "int_array"}) {
+        for (const auto& x : doc.select_nodes((std::string("//") + name).c_str())) {
+            const pugi::xml_node a = x.node();
+            const std::size_t n = numeric_tokens(a.child_value(), name[0] == 'i', path, name);
+            if (a.attribute("count") && a.attribute("count").as_ullong() != n) {
+                throw FormatError(
+                    "io", path,
+                    std::string("<") + name + " id=\"" + a.attribute("id").value() + "\">",
+                    "count " + std::string(a.attribute("count").value()) + " but " +
+                        std::to_string(n) + " values");
+            }
+        }
+    }
+    for (const auto& x : doc.select_nodes("//polylist | //triangles | //polygons | //lines")) {
+        const pugi::xml_node prim = x.node();
+        std::size_t stride = 0, corners = 0;
+        for (const auto& in : prim.children("input"))
+            stride = std::max<std::size_t>(stride, in.attribute("offset").as_ullong() + 1);
+        if (const pugi::xml_node vc = prim.child("vcount")) {
+            std::istringstream in(vc.child_value());
+            numeric_tokens(vc.child_value(), true, path, "vcount");
+            for (unsigned long long v; in >> v;) corners += v;
+        }
+        std::size_t indices = 0;
+        for (const auto& p : prim.children("p"))
+            indices += numeric_tokens(p.child_value(), true, path, "p");
+        const std::string kind = prim.name();
+        if (kind == "triangles" || kind == "lines")
+            corners = prim.attribute("count").as_ullong() * (kind == "triangles" ? 3 : 2);
+        const bool counted = prim.child("vcount") || kind == "triangles" || kind == "lines";
+        if (counted && indices != corners * std::max<std::size_t>(stride, 1)) {
+            throw FormatError("io", path, "<" + kind + ">",
+                              std::to_string(indices) + " indices for " + std::to_string(corners) +
+                                  " corners of " + std::to_string(stride) + " inputs");
+        }
+    }
+}
+
 std::unique_ptr<Assimp::Importer> import(const std::string& path, const std::string& data_path,
                                          Format format) {
     auto importer = std::make_unique<Assimp::Importer>();
@@ -315,6 +387,7 @@ std::unique_ptr<Assimp::Importer> import(const std::string& path, const std::str
         (dir.empty() ? std::string(".") : dir) + "/floorscan-input." + virtual_extension(format);
     importer->SetIOHandler(new ScanIOSystem(name, data_path));  // the importer owns it
     importer->SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+    if (format == Format::kDae) check_collada_lists(path, data_path);
     const aiScene* scene = nullptr;
     try {
         scene = importer->ReadFile(name, 0);

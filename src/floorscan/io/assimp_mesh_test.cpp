@@ -247,5 +247,32 @@ TEST(AssimpMesh, BrokenFilesAreOneClearError) {
     EXPECT_THROW(read_scan(dir + "/empty.gltf"), FormatError);
 }
 
+TEST(AssimpMesh, DamagedColladaListsAreRefusedBeforeAssimpReadsThem) {
+    // One stray byte in a <p> list made Assimp allocate gigabytes (found by mesh_fuzz).
+    auto dir = temp_dir("collada_lists");
+    write_mesh(dir + "/a.dae", random_box(5), "dae");
+    const std::string good = read_text(dir + "/a.dae");
+    EXPECT_NO_THROW(read_scan(dir + "/a.dae"));
+    const std::size_t p = good.find("<p>");
+    ASSERT_NE(p, std::string::npos);
+    const std::size_t space = good.find(' ', p);
+    std::string stray = good;
+    stray.replace(space, 1, "\xd7");  // "65×67": two indices run together
+    write_text(dir + "/stray.dae", stray);
+    std::string counted = good;
+    const std::size_t count = counted.find("count=\"", counted.find("<float_array"));
+    counted.insert(count + 7, "999999");
+    write_text(dir + "/count.dae", counted);
+    for (const char* name : {"stray.dae", "count.dae"}) {
+        SCOPED_TRACE(name);
+        try {
+            read_scan(dir + "/" + name);
+            FAIL() << "expected FormatError";
+        } catch (const FormatError& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+        }
+    }
+}
+
 }  // namespace
 }  // namespace floorscan::io
