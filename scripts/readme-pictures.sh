@@ -14,7 +14,9 @@ mkdir -p "$out" "$images"
 cp "$out/demo/plan/plan.png" "$images/demo-plan.png"
 cp "$out/demo/plan/plan-over-scan.png" "$images/demo-plan-over-scan.png"
 for entry in pcl-room-scans/room_scan1.pcd:pcl-room-scan1 pcl-room-scans/room_scan2.pcd:pcl-room-scan2 \
-             3dtk-corridor-scans/scan000.3d:3dtk-corridor-scan000; do
+             3dtk-corridor-scans/scan000.3d:3dtk-corridor-scan000 \
+             hololens2-apartment/world_mesh_zup.ply:hololens2-apartment \
+             kaarta-two-storey-laz/indoor.laz:kaarta-two-storey; do
     scan=${entry%%:*}
     name=${entry#*:}
     if [ ! -f "$shared/$scan" ]; then
