@@ -76,12 +76,14 @@ void fields(V& v, walls::WallOptions& o) {
     v("min_band_coverage", o.min_band_coverage);
     v("free_probe_m", o.free_probe);
     v("side_cell_m", o.side_cell);
+    v("side_close_cells", o.side_close_cells);
     v("min_thickness_m", o.min_thickness);
     v("max_thickness_m", o.max_thickness);
     v("default_thickness_m", o.default_thickness);
     v("corner_join_m", o.corner_join);
     v("min_above_floor_m", o.min_above_floor_m);
     v("horizontal_cell_m", o.horizontal_cell_m);
+    v("point_spacing_m", o.point_spacing_m);
     v("rays", o.rays);
 }
 

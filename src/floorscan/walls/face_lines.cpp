@@ -101,7 +101,8 @@ int side_from_rays(const DirectionFrame& frame, double u, std::size_t b, std::si
     return 0;
 }
 
-// Band support of a candidate line along its length, in bins of along_bin (and 5 cm heights).
+// Band support of a candidate line along its length, in bins of along_bin (square cells of the
+// band's coverage).
 struct Support {
     double smin = 0;
     int sbins = 0, zbins = 0;
@@ -109,14 +110,13 @@ struct Support {
     std::vector<std::uint8_t> band_cells;  // sbins x zbins, 1 where the band has points
 };
 
-constexpr double kZBin = 0.05;  // m, heights of the band coverage cells
-
 Support support_of(const DirectionFrame& frame, std::size_t b, std::size_t e, double smin,
                    double smax, const WallOptions& options) {
     Support sup;
     sup.smin = smin;
     sup.sbins = static_cast<int>((smax - smin) / options.along_bin) + 1;
-    sup.zbins = std::max(1, static_cast<int>(std::ceil((frame.band.hi - frame.band.lo) / kZBin)));
+    const double zbin = options.along_bin;
+    sup.zbins = std::max(1, static_cast<int>(std::ceil((frame.band.hi - frame.band.lo) / zbin)));
     sup.band_count.assign(sup.sbins, 0);
     sup.any_count.assign(sup.sbins, 0);
     sup.band_cells.assign(static_cast<std::size_t>(sup.sbins) * sup.zbins, 0);
@@ -126,7 +126,7 @@ Support support_of(const DirectionFrame& frame, std::size_t b, std::size_t e, do
         sup.any_count[sb]++;
         if (!frame.band.contains(p.z)) continue;
         sup.band_count[sb]++;
-        int zb = std::min(sup.zbins - 1, static_cast<int>((p.z - frame.band.lo) / kZBin));
+        int zb = std::min(sup.zbins - 1, static_cast<int>((p.z - frame.band.lo) / zbin));
         sup.band_cells[static_cast<std::size_t>(sb) * sup.zbins + zb] = 1;
     }
     return sup;

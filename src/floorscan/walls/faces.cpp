@@ -31,9 +31,34 @@ void WallOptions::validate() const {
     if (!(default_thickness > 0 && side_cell > 0 && free_probe > 0)) {
         bad("default_thickness, side_cell, free_probe must be > 0");
     }
+    if (side_close_cells < 0) bad("side_close_cells must be >= 0");
     if (!(min_above_floor_m >= 0 && horizontal_cell_m > 0))
         bad("min_above_floor_m >= 0 and horizontal_cell_m > 0");
+    if (!(point_spacing_m >= 0 && point_spacing_m < 1)) bad("point_spacing_m must be in [0, 1)");
     rays.validate();
+}
+
+WallOptions WallOptions::for_spacing(double h) const {
+    WallOptions o = *this;
+    if (!(h > 0)) return o;
+    // A face sampled h apart has a sample in each coverage cell only when the cell is wider
+    // than h; its band gaps are bridged over 4 sample gaps, as for sparse faces.
+    o.along_bin = std::max(along_bin, 1.5 * h);
+    o.gap_bridge = std::max(gap_bridge, 4 * h);
+    // Voxel centres quantise a face's offsets uniformly over up to +-h/2 (sd h/sqrt(12)):
+    // +-0.6 h holds about 2 sd.
+    o.inlier_distance = std::max(inlier_distance, 0.6 * h);
+    // Closing the side image over one cell fills the gaps between floor samples up to about
+    // 1.5 cells apart. Sparser floor samples fill the cells when the cells are h wide; then
+    // there are no sampling gaps to close, and closing would fill a wall's interior (10 cm
+    // walls are one or two such cells). The probe lands inside that interior at 0.75 h.
+    if (h > 1.5 * side_cell) {
+        o.side_cell = h;
+        o.side_close_cells = 0;
+    }
+    o.free_probe = std::max(free_probe, 0.75 * h);
+    o.horizontal_cell_m = std::max(horizontal_cell_m, h);
+    return o;
 }
 
 std::pair<double, double> wall_band(double floor_z, double ceiling_low_z,

@@ -20,20 +20,28 @@ struct WallOptions {
     double offset_bin = 0.01;         // m, histogram bin across a direction
     double inlier_distance = 0.035;   // m, points this close to a face line fit it
     double merge_distance = 0.07;     // m, parallel same-side faces closer than this merge
-    double along_bin = 0.05;          // m, support bins along a face
+    double along_bin = 0.05;          // m, support bins along a face and band coverage cells
     double gap_bridge = 0.3;          // m, band gaps shorter than this are bridged
     double min_length = 0.3;          // m, shorter faces are dropped
     double min_band_coverage = 0.2;   // share of the band a face must cover
     double free_probe = 0.06;         // m, offset at which a face's free side is probed
     double side_cell = 0.02;          // m, cell of the free-space image for side probes
+    int side_close_cells = 1;         // that image is closed over this many cells
     double min_thickness = 0.04;      // m, opposite faces this far apart form a wall
     double max_thickness = 0.45;      // m
     double default_thickness = 0.1;   // m, single faces: centre line offset by half of this
     double corner_join = 0.35;        // m, wall ends this close to another wall's line join it
     double min_above_floor_m = 0.05;  // vertical points start this far above the floor
     double horizontal_cell_m = 0.05;  // cell of the floor/ceiling counts for sparse side tests
-    RayOptions rays;                  // the single-position scan test and its free space
+    // m, sampling spacing of the storey's vertical points; 0: measured (their median
+    // nearest-neighbour distance). The scale-dependent lengths follow it (for_spacing).
+    double point_spacing_m = 0;
+    RayOptions rays;  // the single-position scan test and its free space
     void validate() const;
+    // These options for points sampled `spacing_m` apart: each scale-dependent length is raised
+    // to the multiple of the spacing that one sample needs (see docs/plan-algorithm.md, step 5);
+    // dense input (spacing up to 3 cm) keeps them as they are.
+    WallOptions for_spacing(double spacing_m) const;
 };
 
 // A dominant wall direction: the angle of the face normals, modulo 180 degrees.

@@ -1,6 +1,19 @@
 #include "floorscan/walls/storey_walls.h"
 
+#include "floorscan/cloud/spacing.h"
+
 namespace floorscan::walls {
+
+double vertical_spacing(const VerticalPoints& points) {
+    std::vector<Vec3f> xyz(points.xy.size());
+    for (std::size_t i = 0; i < xyz.size(); ++i) {
+        xyz[i] = Vec3f(static_cast<float>(points.xy[i].x()), static_cast<float>(points.xy[i].y()),
+                       points.z[i]);
+    }
+    // Whole cells of the storey keep the spacing being measured; a few thousand queries give
+    // the median to a few per cent.
+    return cloud::median_spacing(xyz, 5000, 500000);
+}
 
 FreeSpaceInput storey_input(const PointCloud& levelled, const cloud::Storey& storey,
                             const PlanExtent& extent) {
@@ -10,14 +23,16 @@ FreeSpaceInput storey_input(const PointCloud& levelled, const cloud::Storey& sto
 
 StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey& storey,
                                 const PlanExtent& extent, const Vec3d& viewpoint,
-                                const WallOptions& options, double ray_cell_m) {
+                                const WallOptions& given, double ray_cell_m) {
     StoreyWalls out;
     const VerticalPoints points =
-        vertical_points(levelled, storey.floor_z + options.min_above_floor_m, storey.ceiling_high_z,
-                        options.vertical_max_nz);
+        vertical_points(levelled, storey.floor_z + given.min_above_floor_m, storey.ceiling_high_z,
+                        given.vertical_max_nz);
+    out.spacing_m = given.point_spacing_m > 0 ? given.point_spacing_m : vertical_spacing(points);
+    const WallOptions options = given.for_spacing(out.spacing_m);
     out.directions = dominant_directions(points, options);
     const FreeSpaceInput input = storey_input(levelled, storey, extent);
-    out.side_free = free_space(input, options.side_cell, 1);
+    out.side_free = free_space(input, options.side_cell, options.side_close_cells);
     const Raster horizontal = horizontal_counts(input, options.horizontal_cell_m);
     out.rays = ray_free_space(input, viewpoint, ray_cell_m, options.rays);
     FaceInput faces{&points,
