@@ -146,5 +146,62 @@ TEST(Walls, ParallelFaceFartherThanDriftStaysAWallOfItsOwn) {
     EXPECT_EQ(paired, 1);
 }
 
+TEST(Faces, OptionsFollowOnlyASparseSpacing) {
+    const WallOptions given;
+    for (double h : {0.0, 0.01, 0.015, 0.03}) {
+        const WallOptions o = given.for_spacing(h);
+        EXPECT_EQ(o.along_bin, given.along_bin) << h;
+        EXPECT_EQ(o.inlier_distance, given.inlier_distance) << h;
+        EXPECT_EQ(o.gap_bridge, given.gap_bridge) << h;
+        EXPECT_EQ(o.side_cell, given.side_cell) << h;
+        EXPECT_EQ(o.side_close_cells, given.side_close_cells) << h;
+        EXPECT_EQ(o.free_probe, given.free_probe) << h;
+        EXPECT_EQ(o.horizontal_cell_m, given.horizontal_cell_m) << h;
+    }
+    const WallOptions o = given.for_spacing(0.1);
+    EXPECT_DOUBLE_EQ(o.along_bin, 0.15);
+    EXPECT_DOUBLE_EQ(o.inlier_distance, 0.06);
+    EXPECT_DOUBLE_EQ(o.gap_bridge, 0.4);
+    EXPECT_DOUBLE_EQ(o.side_cell, 0.1);
+    EXPECT_EQ(o.side_close_cells, 0);
+    EXPECT_DOUBLE_EQ(o.free_probe, 0.075);
+}
+
+TEST(Faces, SparseRotatedRoomsGiveTheirWalls) {
+    // Two rooms 4 x 3 and 2.8 x 3 m with a 20 cm partition, rotated 23 degrees, sampled 8 cm
+    // apart (a 100 k-point cloud of a large floor samples its surfaces so sparsely): every
+    // outer wall within 2 cm and 0.3 degrees along at least 80 % of its length, the partition
+    // from at least one side.
+    cloud::SyntheticScene scene;
+    scene.rooms = {cloud::rectangle(0, 0, 4, 3), cloud::rectangle(4.2, 0, 7, 3)};
+    scene.rotation_deg = 23;
+    scene.spacing = 0.08;
+    scene.noise = 0.01;
+    Detected d = detect(scene);
+    const double c = std::cos(23 * M_PI / 180), s = std::sin(23 * M_PI / 180);
+    const Vec2d ex(c, s), ey(-s, c);
+    const double parallel = std::cos(0.3 * M_PI / 180);
+    struct Truth {
+        Vec2d normal;
+        double offset, length;
+    } truths[] = {{ex, 0.0, 3}, {-ex, -7.0, 3}, {ey, 0.0, 7}, {-ey, -3.0, 7}};
+    for (const auto& t : truths) {
+        double longest = 0;
+        for (const auto& f : d.faces) {
+            if (f.normal.dot(t.normal) > parallel && std::abs(f.offset - t.offset) < 0.02) {
+                longest = std::max(longest, f.length());
+            }
+        }
+        EXPECT_GT(longest, 0.8 * t.length) << t.offset;
+    }
+    bool partition = false;
+    for (const auto& f : d.faces) {
+        const double x = f.offset * f.normal.dot(ex);
+        partition |= std::abs(f.normal.dot(ex)) > parallel &&
+                     (std::abs(x - 4.0) < 0.02 || std::abs(x - 4.2) < 0.02);
+    }
+    EXPECT_TRUE(partition);
+}
+
 }  // namespace
 }  // namespace floorscan::walls
