@@ -48,11 +48,11 @@ WallOptions WallOptions::for_spacing(double h) const {
     // Voxel centres quantise a face's offsets uniformly over up to +-h/2 (sd h/sqrt(12)):
     // +-0.6 h holds about 2 sd.
     o.inlier_distance = std::max(inlier_distance, 0.6 * h);
-    // Closing the side image over one cell fills the gaps between floor samples up to about
-    // 1.5 cells apart. Sparser floor samples fill the cells when the cells are h wide; then
+    // Closing the side image over one cell fills the gap of one cell between floor samples up
+    // to two cells apart. Sparser floor samples fill the cells when the cells are h wide; then
     // there are no sampling gaps to close, and closing would fill a wall's interior (10 cm
     // walls are one or two such cells). The probe lands inside that interior at 0.75 h.
-    if (h > 1.5 * side_cell) {
+    if (h > 2 * side_cell) {
         o.side_cell = h;
         o.side_close_cells = 0;
     }

@@ -28,13 +28,20 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
     const VerticalPoints points =
         vertical_points(levelled, storey.floor_z + given.min_above_floor_m, storey.ceiling_high_z,
                         given.vertical_max_nz);
-    out.spacing_m = given.point_spacing_m > 0 ? given.point_spacing_m : vertical_spacing(points);
+    const FreeSpaceInput input = storey_input(levelled, storey, extent);
+    out.rays = ray_free_space(input, viewpoint, ray_cell_m, given.rays);
+    // The samples of a single-position scan thin out with range, so no one spacing describes
+    // its faces: they keep the dense lengths and their own sparse-face rules (bridging over
+    // their own point gaps, coverage over the bins the rays saw).
+    if (given.point_spacing_m > 0) {
+        out.spacing_m = given.point_spacing_m;
+    } else if (!out.rays.single_viewpoint) {
+        out.spacing_m = vertical_spacing(points);
+    }
     const WallOptions options = given.for_spacing(out.spacing_m);
     out.directions = dominant_directions(points, options);
-    const FreeSpaceInput input = storey_input(levelled, storey, extent);
     out.side_free = free_space(input, options.side_cell, options.side_close_cells);
     const Raster horizontal = horizontal_counts(input, options.horizontal_cell_m);
-    out.rays = ray_free_space(input, viewpoint, ray_cell_m, options.rays);
     FaceInput faces{&points,
                     &out.directions,
                     &out.side_free,

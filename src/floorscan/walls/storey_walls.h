@@ -22,7 +22,7 @@ struct StoreyWalls {
     std::vector<WallFaces> walls;
     RayFreeSpace rays;     // free space swept by a single-position scan's rays, when it is one
     Raster side_free;      // the free-space image the faces' sides were probed in
-    double spacing_m = 0;  // sampling spacing of the vertical points the scales followed
+    double spacing_m = 0;  // sampling spacing the scales followed; 0: not measured (dense scales)
 };
 
 // Median nearest-neighbour distance of the vertical points (m), 0 when fewer than two.
@@ -35,7 +35,7 @@ FreeSpaceInput storey_input(const PointCloud& levelled, const cloud::Storey& sto
 // Step "walls" of one storey: the vertical points between the floor and the highest ceiling,
 // their dominant directions, the ray test from `viewpoint` (the input's origin in the levelled
 // frame), the faces and the walls they pair into. The scale-dependent options follow the
-// points' spacing (WallOptions::for_spacing).
+// points' spacing (WallOptions::for_spacing), except in a single-position scan.
 StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey& storey,
                                 const PlanExtent& extent, const Vec3d& viewpoint,
                                 const WallOptions& options, double ray_cell_m);
