@@ -1,6 +1,19 @@
 #include "floorscan/walls/storey_walls.h"
 
+#include "floorscan/cloud/spacing.h"
+
 namespace floorscan::walls {
+
+double vertical_spacing(const VerticalPoints& points) {
+    std::vector<Vec3f> xyz(points.xy.size());
+    for (std::size_t i = 0; i < xyz.size(); ++i) {
+        xyz[i] = Vec3f(static_cast<float>(points.xy[i].x()), static_cast<float>(points.xy[i].y()),
+                       points.z[i]);
+    }
+    // Whole cells of the storey keep the spacing being measured; a few thousand queries give
+    // the median to a few per cent.
+    return cloud::median_spacing(xyz, 5000, 500000);
+}
 
 FreeSpaceInput storey_input(const PointCloud& levelled, const cloud::Storey& storey,
                             const PlanExtent& extent) {
@@ -10,16 +23,25 @@ FreeSpaceInput storey_input(const PointCloud& levelled, const cloud::Storey& sto
 
 StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey& storey,
                                 const PlanExtent& extent, const Vec3d& viewpoint,
-                                const WallOptions& options, double ray_cell_m) {
+                                const WallOptions& given, double ray_cell_m) {
     StoreyWalls out;
     const VerticalPoints points =
-        vertical_points(levelled, storey.floor_z + options.min_above_floor_m, storey.ceiling_high_z,
-                        options.vertical_max_nz);
-    out.directions = dominant_directions(points, options);
+        vertical_points(levelled, storey.floor_z + given.min_above_floor_m, storey.ceiling_high_z,
+                        given.vertical_max_nz);
     const FreeSpaceInput input = storey_input(levelled, storey, extent);
-    out.side_free = free_space(input, options.side_cell, 1);
+    out.rays = ray_free_space(input, viewpoint, ray_cell_m, given.rays);
+    // The samples of a single-position scan thin out with range, so no one spacing describes
+    // its faces: they keep the dense lengths and their own sparse-face rules (bridging over
+    // their own point gaps, coverage over the bins the rays saw).
+    if (given.point_spacing_m > 0) {
+        out.spacing_m = given.point_spacing_m;
+    } else if (!out.rays.single_viewpoint) {
+        out.spacing_m = vertical_spacing(points);
+    }
+    const WallOptions options = given.for_spacing(out.spacing_m);
+    out.directions = dominant_directions(points, options);
+    out.side_free = free_space(input, options.side_cell, options.side_close_cells);
     const Raster horizontal = horizontal_counts(input, options.horizontal_cell_m);
-    out.rays = ray_free_space(input, viewpoint, ray_cell_m, options.rays);
     FaceInput faces{&points,
                     &out.directions,
                     &out.side_free,
