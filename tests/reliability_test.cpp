@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,50 @@ bool staging_left(const std::string& dir) {
         if (e.path().filename().string().rfind(".plan-staging-", 0) == 0) return true;
     }
     return false;
+}
+
+// A 12 x 9 m hall (centre lines) with a door, a window and a table under a ceiling `height` m
+// high, as a layout for `floorscan simulate`.
+std::string hall_layout(double height) {
+    char buf[2048];
+    std::snprintf(buf, sizeof buf, R"({"schema": "floorscan.layout/1", "name": "hall",
+ "capture": {"sensor": "tls", "points": 250000},
+ "levels": [{"name": "Hall", "floor_z": 0, "ceiling_z": %.2f,
+  "walls": [{"id": "s", "start": [0, 0], "end": [12, 0], "thickness": 0.3},
+            {"id": "e", "start": [12, 0], "end": [12, 9], "thickness": 0.3},
+            {"id": "n", "start": [12, 9], "end": [0, 9], "thickness": 0.3},
+            {"id": "w", "start": [0, 9], "end": [0, 0], "thickness": 0.3}],
+  "rooms": [{"id": "r0", "name": "Hall", "outline": [[0, 0], [12, 0], [12, 9], [0, 9]]}],
+  "openings": [{"id": "d0", "type": "door", "wall": "s", "at": 3.0, "width": 1.0, "top": 2.1},
+               {"id": "w0", "type": "window", "wall": "n", "at": 6.0, "width": 2.0,
+                "bottom": 1.0, "top": 3.0}],
+  "furniture": [{"type": "table", "center": [5, 4], "size": [2.0, 1.0, 0.75]}]}]})",
+                  height);
+    return buf;
+}
+
+// Halls, gyms and churches: a 7 m and a 12 m ceiling are read in metres (not as a small room in
+// feet) and measured; one storey, the room within 1 %, the ceiling within 5 cm.
+TEST(TallSpaces, SevenAndTwelveMetreCeilingsAreMeasured) {
+    for (double height : {7.0, 12.0}) {
+        SCOPED_TRACE(height);
+        const std::string dir = testing::temp_dir("tall");
+        std::ofstream(dir + "/hall.json") << hall_layout(height);
+        auto sim =
+            run_floorscan("-q simulate --layout '" + dir + "/hall.json' -o '" + dir + "/scene'");
+        ASSERT_EQ(sim.exit_code, 0) << sim.output;
+        auto plan =
+            run_floorscan("-q plan '" + dir + "/scene/scan.ply' -o '" + dir + "/plan' --no-render");
+        ASSERT_EQ(plan.exit_code, 0) << plan.output;
+        const model::FloorPlan p = model::load_plan(dir + "/plan/plan.json");
+        ASSERT_EQ(p.levels.size(), 1u);
+        ASSERT_EQ(p.levels[0].rooms.size(), 1u);
+        const model::Room& room = p.levels[0].rooms[0];
+        EXPECT_NEAR(room.width_m, 8.7, 0.087);  // interior: 9 m less two half walls
+        EXPECT_NEAR(room.length_m, 11.7, 0.117);
+        EXPECT_NEAR(room.ceiling_height_m, height, 0.05);
+        fs::remove_all(dir);
+    }
 }
 
 // The same room with and without a survey offset: the same scores, exactly aligned by frames,

@@ -30,6 +30,15 @@ double outside(double value, double lo, double hi) {
     return 0.0;
 }
 
+// Cost of a floor-to-ceiling distance (m) in a reading: rooms are 2.1-4.5 m high; halls, gyms
+// and churches reach 15 m, so taller costs half as much per log unit as lower.
+double storey_cost(double storey_m) {
+    return storey_m > 4.5 ? 0.5 * outside(storey_m, 2.1, 4.5) : outside(storey_m, 2.1, 4.5);
+}
+
+// A reading with at least this much doorway width (m) in its walls gains kDoorwayBonus.
+constexpr double kDoorwayEvidence = 0.6, kDoorwayBonus = 0.7;
+
 std::string fmt(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3g", v);
@@ -85,6 +94,7 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
         const Unit* unit;
         double cost;
         double storey = -1;
+        double doorways = 0;
     };
     std::vector<Candidate> candidates;
     for (const auto& u : kUnits) {
@@ -111,10 +121,13 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
             UpGuess up = detect_up_axis(scaled);
             if (up.storey_height > 0) {
                 candidates[c].storey = up.storey_height;
-                candidates[c].cost += outside(candidates[c].storey, 2.1, 4.5);
+                candidates[c].cost += storey_cost(candidates[c].storey);
             } else {
                 candidates[c].cost += 1.0;
             }
+            // Doorways are the one metric feature nearly every building scan has.
+            candidates[c].doorways = up.doorways_m;
+            if (up.doorways_m >= kDoorwayEvidence) candidates[c].cost -= kDoorwayBonus;
         }
         std::sort(candidates.begin(), candidates.begin() + 2, by_cost);
     }
@@ -131,6 +144,7 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
                   fmt(smallest * u->scale) + " m thinnest";
     if (spacing > 0) g.evidence += ", spacing " + fmt(spacing * u->scale) + " m";
     if (best.storey > 0) g.evidence += ", floor to ceiling " + fmt(best.storey) + " m";
+    if (best.doorways > 0) g.evidence += ", doorways " + fmt(best.doorways) + " m wide";
     if (best.cost > 1.0) {
         g.evidence += " (poor fit for every unit)";
     } else if (candidates[1].cost - best.cost < 0.3) {

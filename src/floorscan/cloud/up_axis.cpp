@@ -488,6 +488,7 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
     for (const auto& [a, b] : spaces) {
         if (g.storey_height == 0 || b - a < g.storey_height) g.storey_height = b - a;
     }
+    g.doorways_m = best.doors_m;
     const double sign_confidence = std::min(1.0, std::abs(total) / (2 * kAmbiguous));
     g.confidence = std::min(std::min(1.0, 3 * axis_margin), sign_confidence);
     g.ambiguous = std::abs(total) < kAmbiguous || axis_margin < 0.15;

@@ -40,6 +40,9 @@ struct UpGuess {
     // m, the lowest distance between consecutive floor and ceiling planes at least 1.8 m apart
     // (a multi-storey scan's storey, not its whole height), else floor to ceiling; 0: none.
     double storey_height = 0;
+    // m, total width of doorway-shaped gaps (0.6-1.6 m wide, 1.6-2.4 m high, jambs beside) in the
+    // walls across the direction: metric features, so also evidence for the units.
+    double doorways_m = 0;
 };
 
 // Finds the up direction of an indoor scan (coordinates in metres, any frame, tilted too).
