@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "floorscan/core/geometry.h"
+
 namespace floorscan::cloud {
 
 std::vector<Vec2d> rectangle(double x0, double y0, double x1, double y1) {
@@ -11,19 +13,6 @@ std::vector<Vec2d> rectangle(double x0, double y0, double x1, double y1) {
 }
 
 namespace {
-
-bool inside_polygon(const std::vector<Vec2d>& poly, const Vec2d& p) {
-    bool in = false;
-    for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-        const Vec2d& a = poly[i];
-        const Vec2d& b = poly[j];
-        if ((a.y() > p.y()) != (b.y() > p.y()) &&
-            p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-            in = !in;
-        }
-    }
-    return in;
-}
 
 bool in_box(const SyntheticBox& box, const Vec2d& p, double margin) {
     return p.x() >= box.min.x() - margin && p.x() <= box.max.x() + margin &&
@@ -82,7 +71,7 @@ PointCloud make_synthetic_scan(const SyntheticScene& scene) {
         double area = (hi - lo).prod();
         for (std::size_t k = 0, n = count_for(area); k < n; ++k) {
             Vec2d p(lo.x() + unit(rng) * (hi.x() - lo.x()), lo.y() + unit(rng) * (hi.y() - lo.y()));
-            if (!inside_polygon(room, p)) continue;
+            if (!geometry::point_in_polygon(p, room)) continue;
             points.emplace_back(p.x(), p.y(), scene.ceiling_z);
             bool under_box = false;
             for (const auto& box : scene.boxes) under_box = under_box || in_box(box, p, 0.0);
@@ -96,7 +85,7 @@ PointCloud make_synthetic_scan(const SyntheticScene& scene) {
             Vec2d p =
                 o.center + Vec2d((unit(rng) - 0.5) * 2 * o.depth, (unit(rng) - 0.5) * 2 * o.depth);
             bool near = false;
-            for (const auto& room : scene.rooms) near = near || inside_polygon(room, p);
+            for (const auto& room : scene.rooms) near = near || geometry::point_in_polygon(p, room);
             if (!near) points.emplace_back(p.x(), p.y(), scene.floor_z);
         }
     }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "floorscan/core/geometry.h"
+
 namespace floorscan::model {
 
 using Vec2 = Eigen::Vector2d;
@@ -107,14 +109,14 @@ struct FloorPlan {
     nlohmann::json extra = nlohmann::json::object();      // free-form additions (e.g. GT metadata)
 };
 
-// Geometry helpers shared by the pipeline, the simulator and the scorer.
-double polygon_area(const std::vector<Vec2>& polygon);  // signed, > 0 when counter-clockwise
-double polygon_perimeter(const std::vector<Vec2>& polygon);
-// Width (shorter) and length (longer) of the minimum-area enclosing rectangle (rotating calipers).
-std::pair<double, double> min_area_rect_size(const std::vector<Vec2>& polygon);
-// Even-odd rule; points on an edge may fall either way.
-bool point_in_polygon(const Vec2& p, const std::vector<Vec2>& polygon);
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
+// The plane geometry of core/geometry.h, by the names the model's users call it.
+using geometry::distance_to_boundary;
+using geometry::distance_to_segment;
+using geometry::min_area_rect_size;
+using geometry::point_in_polygon;
+using geometry::polygon_area;
+using geometry::polygon_perimeter;
+using geometry::segments_cross;
 // Fills area, perimeter, width, length and makes the polygon counter-clockwise.
 void finish_room_geometry(Room& room);
 

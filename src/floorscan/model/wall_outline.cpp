@@ -5,11 +5,11 @@
 #include <map>
 #include <string>
 
+#include "floorscan/core/geometry.h"
+
 namespace floorscan::model {
 
 namespace {
-
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 void extend_to_junctions(std::vector<WallOutline>& walls) {
     for (auto& w : walls) {
@@ -17,14 +17,15 @@ void extend_to_junctions(std::vector<WallOutline>& walls) {
         // and lengthening would make the two overlap.
         bool continued_a = false, continued_b = false;
         for (const auto& other : walls) {
-            if (&other == &w || std::abs(cross(w.u, other.u)) > kStraightOnSine) continue;
+            if (&other == &w || std::abs(geometry::cross(w.u, other.u)) > kStraightOnSine) continue;
             for (const Vec2& p : {other.a, other.b}) {
                 continued_a |= (p - w.a).norm() <= kWallJunctionToleranceM;
                 continued_b |= (p - w.b).norm() <= kWallJunctionToleranceM;
             }
         }
         for (const auto& other : walls) {
-            if (&other == &w || std::abs(cross(w.u, other.u)) <= kStraightOnSine) continue;
+            if (&other == &w || std::abs(geometry::cross(w.u, other.u)) <= kStraightOnSine)
+                continue;
             const double reach = other.thickness / 2 + kWallJunctionToleranceM;
             if (!continued_a && distance_to_segment(w.a, other.a, other.b) <= reach) {
                 w.extend_a = std::max(w.extend_a, other.thickness / 2);
@@ -37,8 +38,8 @@ void extend_to_junctions(std::vector<WallOutline>& walls) {
 }
 
 Vec2 intersect_lines(const Vec2& p, const Vec2& d, const Vec2& q, const Vec2& e) {
-    double det = cross(d, e);
-    double t = cross(q - p, e) / det;
+    double det = geometry::cross(d, e);
+    double t = geometry::cross(q - p, e) / det;
     return p + t * d;
 }
 
@@ -60,7 +61,7 @@ std::optional<std::pair<Vec2, Vec2>> mitre(const std::vector<WallOutline>& walls
         partner = &other;
         partner_into = starts ? other.u : Vec2(-other.u);
     }
-    if (!partner || std::abs(cross(into, partner_into)) < kStraightOnSine) {
+    if (!partner || std::abs(geometry::cross(into, partner_into)) < kStraightOnSine) {
         return std::nullopt;  // a free end, or nearly straight on (under 15°)
     }
     // The inner face of each wall is the one on the side of the other wall.

@@ -8,8 +8,6 @@ namespace floorscan::render {
 
 namespace {
 
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
 // Projects onto `axis` and reports the interval.
 void project(const Polygon& polygon, const Vec2& axis, double& lo, double& hi) {
     lo = std::numeric_limits<double>::infinity();
@@ -21,25 +19,10 @@ void project(const Polygon& polygon, const Vec2& axis, double& lo, double& hi) {
     }
 }
 
-bool separated_by_edges_of(const Polygon& a, const Polygon& b) {
-    constexpr double kTouch = 1e-9;
-    for (std::size_t i = 0, n = a.size(); i < n; ++i) {
-        Vec2 edge = a[(i + 1) % n] - a[i];
-        Vec2 axis(-edge.y(), edge.x());
-        double len = axis.norm();
-        if (len == 0) continue;
-        axis /= len;
-        double a_lo, a_hi, b_lo, b_hi;
-        project(a, axis, a_lo, a_hi);
-        project(b, axis, b_lo, b_hi);
-        if (a_hi <= b_lo + kTouch || b_hi <= a_lo + kTouch) return true;
-    }
-    return false;
-}
-
-// The smallest overlap of the projections of a and b on the edge normals of `edges`.
-double min_overlap_on_edges_of(const Polygon& edges, const Polygon& a, const Polygon& b) {
-    double best = std::numeric_limits<double>::infinity();
+// Calls f(lo_a, hi_a, lo_b, hi_b), the intervals of a and b projected on each unit edge normal
+// of `edges` in turn (zero-length edges skipped), until f returns false.
+template <class F>
+void for_each_edge_normal(const Polygon& edges, const Polygon& a, const Polygon& b, F&& f) {
     for (std::size_t i = 0, n = edges.size(); i < n; ++i) {
         Vec2 edge = edges[(i + 1) % n] - edges[i];
         Vec2 axis(-edge.y(), edge.x());
@@ -49,8 +32,27 @@ double min_overlap_on_edges_of(const Polygon& edges, const Polygon& a, const Pol
         double a_lo, a_hi, b_lo, b_hi;
         project(a, axis, a_lo, a_hi);
         project(b, axis, b_lo, b_hi);
-        best = std::min(best, std::min(a_hi, b_hi) - std::max(a_lo, b_lo));
+        if (!f(a_lo, a_hi, b_lo, b_hi)) return;
     }
+}
+
+bool separated_by_edges_of(const Polygon& a, const Polygon& b) {
+    constexpr double kTouch = 1e-9;
+    bool separated = false;
+    for_each_edge_normal(a, a, b, [&](double a_lo, double a_hi, double b_lo, double b_hi) {
+        separated = a_hi <= b_lo + kTouch || b_hi <= a_lo + kTouch;
+        return !separated;
+    });
+    return separated;
+}
+
+// The smallest overlap of the projections of a and b on the edge normals of `edges`.
+double min_overlap_on_edges_of(const Polygon& edges, const Polygon& a, const Polygon& b) {
+    double best = std::numeric_limits<double>::infinity();
+    for_each_edge_normal(edges, a, b, [&](double a_lo, double a_hi, double b_lo, double b_hi) {
+        best = std::min(best, std::min(a_hi, b_hi) - std::max(a_lo, b_lo));
+        return true;
+    });
     return best;
 }
 
@@ -85,23 +87,6 @@ double convex_overlap_depth(const Polygon& a, const Polygon& b) {
     if (a.size() < 2 || b.size() < 2) return 0;
     if (!bounds(a).overlaps(bounds(b))) return 0;
     return std::min(min_overlap_on_edges_of(a, a, b), min_overlap_on_edges_of(b, a, b));
-}
-
-double distance_to_boundary(const Vec2& p, const Polygon& polygon) {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
-        best = std::min(best, distance_to_segment(p, polygon[i], polygon[(i + 1) % n]));
-    }
-    return best;
-}
-
-bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-    double d1 = cross(b - a, c - a);
-    double d2 = cross(b - a, d - a);
-    double d3 = cross(d - c, a - c);
-    double d4 = cross(d - c, b - c);
-    return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 && d3 != 0 &&
-           d4 != 0;
 }
 
 bool segment_enters(const Vec2& a, const Vec2& b, const Polygon& polygon, double margin) {

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "floorscan/core/geometry.h"
 #include "floorscan/model/floor_plan.h"
 
 namespace floorscan::render {
@@ -38,10 +39,10 @@ bool convex_overlap(const Polygon& a, const Polygon& b);
 // How deep two convex polygons overlap: the smallest overlap of their projections over the
 // edge normals of both (<= 0 when they are apart or only touch).
 double convex_overlap_depth(const Polygon& a, const Polygon& b);
-using model::distance_to_segment;
-using model::point_in_polygon;
-double distance_to_boundary(const Vec2& p, const Polygon& polygon);
-bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d);
+using geometry::distance_to_boundary;
+using geometry::distance_to_segment;
+using geometry::point_in_polygon;
+using geometry::segments_cross;
 // True when the segment a-b enters the polygon: crosses an edge, or runs inside it farther than
 // `margin` from its boundary. A segment along an edge (an extension line continuing a wall's
 // face) does not.

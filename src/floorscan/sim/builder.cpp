@@ -4,12 +4,12 @@
 #include <cmath>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/geometry.h"
 
 namespace floorscan::sim {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 }  // namespace
 
 Quad rect(const Vec2& c, const Vec2& ax, double hx, double hy) {
@@ -145,7 +145,7 @@ double LevelBuilder::along(const LayoutWall& w, const Vec2& p) {
 }
 
 double LevelBuilder::side(const LayoutWall& w, const Vec2& p) {
-    return cross2(w.end - w.start, p - w.start) >= 0 ? 1 : -1;
+    return geometry::cross(w.end - w.start, p - w.start) >= 0 ? 1 : -1;
 }
 
 bool LevelBuilder::claim(const Quad& footprint, const LayoutFurniture& f) {

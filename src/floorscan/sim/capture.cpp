@@ -7,6 +7,7 @@
 #include <random>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/geometry.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/threads.h"
 #include "floorscan/sim/depth_noise.h"
@@ -39,16 +40,6 @@ double uniform(std::mt19937_64& rng, double a, double b) {
     return std::uniform_real_distribution<double>(a, b)(rng);
 }
 
-double distance_to_polygon(const std::vector<Vec2>& poly, const Vec2& p) {
-    double best = 1e300;
-    for (std::size_t i = 0, n = poly.size(); i < n; ++i) {
-        Vec2 a = poly[i], ab = poly[(i + 1) % n] - a;
-        double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-        best = std::min(best, (a + t * ab - p).norm());
-    }
-    return best;
-}
-
 bool is_tls(const NoiseModel& m) { return m.kind == SensorKind::kTls; }
 
 // Stops inside one room, spread by farthest-point sampling over free floor.
@@ -61,12 +52,13 @@ std::vector<Vec2> room_stops(const Scene& scene, const SceneRoom& room, std::siz
         for (double x = box.min().x() + 0.1; x < box.max().x(); x += 0.2) {
             for (double y = box.min().y() + 0.1; y < box.max().y(); y += 0.2) {
                 Vec2 p(x, y);
-                if (!point_in_polygon(room.polygon, p) ||
-                    distance_to_polygon(room.polygon, p) < clearance ||
+                if (!geometry::point_in_polygon(p, room.polygon) ||
+                    geometry::distance_to_boundary(p, room.polygon) < clearance ||
                     room.ceiling_height_at(p) < kLowestStopCeiling)
                     continue;
                 bool blocked = std::any_of(obstacles.begin(), obstacles.end(), [&](const auto& o) {
-                    return point_in_polygon(o, p) || distance_to_polygon(o, p) < 0.6 * clearance;
+                    return geometry::point_in_polygon(p, o) ||
+                           geometry::distance_to_boundary(p, o) < 0.6 * clearance;
                 });
                 if (!blocked) candidates.push_back(p);
             }

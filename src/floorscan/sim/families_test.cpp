@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/geometry.h"
 #include "floorscan/sim/capture.h"
 #include "floorscan/sim/scene.h"
 #include "floorscan/sim/scene_mesh.h"
@@ -38,7 +39,7 @@ void expect_rooms_disjoint(const model::Level& level) {
 void expect_rooms_closed(const Scene& scene, const model::FloorPlan& gt) {
     for (std::size_t li = 0; li < gt.levels.size(); ++li) {
         for (const auto& room : gt.levels[li].rooms) {
-            auto t = triangulate_polygon(room.polygon).front();
+            auto t = geometry::triangulate_polygon(room.polygon).front();
             Vec2 inside = (room.polygon[t[0]] + room.polygon[t[1]] + room.polygon[t[2]]) / 3;
             Vec3 o(inside.x(), inside.y(), gt.levels[li].floor_z + 0.3);
             for (std::size_t k = 0; k < room.polygon.size(); ++k) {
@@ -167,7 +168,7 @@ TEST(Families, UnscannedRoomsAreBuiltButNeitherWalkedNorInTheGroundTruth) {
         const SceneRoom& beyond = scene.rooms[1];
         EXPECT_FALSE(beyond.scanned);
         for (const auto& stop : plan_walk(scene, "kinect_v1", seed))
-            EXPECT_FALSE(point_in_polygon(beyond.polygon, stop.position.head<2>()));
+            EXPECT_FALSE(geometry::point_in_polygon(stop.position.head<2>(), beyond.polygon));
         return;
     }
     FAIL() << "no seed drew an unscanned corridor";
@@ -192,7 +193,7 @@ TEST(SceneMesh, RegionsWithCutsAndHolesKeepTheirArea) {
     EXPECT_NEAR(triangles_area(cut), 11, 1e-9);
     for (const auto& t : cut) {
         Vec2 c = (t[0] + t[1] + t[2]) / 3;
-        EXPECT_FALSE(point_in_polygon(hole, c));
+        EXPECT_FALSE(geometry::point_in_polygon(c, hole));
         // No triangle straddles a cut line.
         for (double line : {1.0, 2.5}) {
             double lo = 1e9, hi = -1e9;

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "floorscan/core/geometry.h"
 #include "floorscan/model/floor_plan.h"
 #include "floorscan/sim/families.h"
 #include "floorscan/sim/scene_mesh.h"
@@ -12,8 +13,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kMinRoomArea = 7.0;   // m^2
 constexpr double kMinRoomWidth = 2.2;  // m
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // A convex outline of 5-7 corners on a jittered ellipse, edges at least 1.8 m long, each corner
 // turning by at least 20 degrees, and two edge directions at least 15 degrees from square.
@@ -28,7 +27,7 @@ bool random_outline(Dice& d, std::vector<Vec2>* out) {
     for (int i = 0; i < n; ++i) {
         Vec2 e0 = poly[(i + 1) % n] - poly[i], e1 = poly[(i + 2) % n] - poly[(i + 1) % n];
         if (e0.norm() < 1.8) return false;
-        double turn = std::atan2(cross2(e0, e1), e0.dot(e1));
+        double turn = std::atan2(geometry::cross(e0, e1), e0.dot(e1));
         if (turn < 20 * kPi / 180) return false;  // also rejects reflex corners
         double diff =
             std::fmod(std::abs(std::atan2(e1.y(), e1.x()) - std::atan2(e0.y(), e0.x())), kPi / 2);
@@ -58,8 +57,8 @@ bool split_piece(Dice& d, const std::vector<Vec2>& piece, Split* out) {
     Vec2 normal(std::cos(angle), std::sin(angle));
     double offset = normal.dot(c) + d.uniform(-0.6, 0.6);
     Split s;
-    s.a = clip_half_plane(piece, normal, offset);
-    s.b = clip_half_plane(piece, -normal, -offset);
+    s.a = geometry::clip_half_plane(piece, normal, offset);
+    s.b = geometry::clip_half_plane(piece, -normal, -offset);
     std::vector<Vec2> ends;
     for (const auto& p : s.a) {
         if (std::abs(normal.dot(p) - offset) < 1e-9) ends.push_back(p);

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "floorscan/core/geometry.h"
 #include "floorscan/sim/scene.h"
 #include "floorscan/sim/scene_mesh.h"
 
@@ -26,7 +27,7 @@ model::Room gt_room(const SceneRoom& room) {
     std::vector<double> heights;
     for (double x = box.min().x() + 0.01; x < box.max().x(); x += 0.02) {
         for (double y = box.min().y() + 0.01; y < box.max().y(); y += 0.02) {
-            if (point_in_polygon(room.polygon, {x, y}))
+            if (geometry::point_in_polygon({x, y}, room.polygon))
                 heights.push_back(room.ceiling_height_at({x, y}));
         }
     }

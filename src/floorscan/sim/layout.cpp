@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/geometry.h"
 #include "floorscan/sim/layout_reader.h"
 #include "floorscan/sim/roomplan.h"
 
@@ -49,6 +50,9 @@ using layout_json::index_path;
 using layout_json::Reader;
 
 namespace {
+
+// m^2: a cross product this small counts as collinear when checking that an outline is simple.
+constexpr double kCrossingTolerance = 1e-12;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -201,29 +205,11 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
     return level;
 }
 
-bool point_on_segment(const Vec2& p, const Vec2& a, const Vec2& b, double tol) {
-    Vec2 ab = b - a;
-    double len2 = ab.squaredNorm();
-    double t = std::clamp((p - a).dot(ab) / len2, 0.0, 1.0);
-    return (a + t * ab - p).norm() <= tol;
-}
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-    double d1 = cross2(b - a, c - a), d2 = cross2(b - a, d - a);
-    double d3 = cross2(d - c, a - c), d4 = cross2(d - c, b - c);
-    return ((d1 > 1e-12 && d2 < -1e-12) || (d1 < -1e-12 && d2 > 1e-12)) &&
-           ((d3 > 1e-12 && d4 < -1e-12) || (d3 < -1e-12 && d4 > 1e-12));
-}
-
 void check_simple_polygon(const std::vector<Vec2>& poly, const std::string& source,
                           const std::string& where) {
     std::size_t n = poly.size();
     if (n < 3) throw FormatError("sim", source, where, "a room needs at least 3 corners");
-    double area = 0;
-    for (std::size_t i = 0; i < n; ++i) area += cross2(poly[i], poly[(i + 1) % n]);
-    if (std::abs(area) * 0.5 < 0.05)
+    if (std::abs(geometry::polygon_area(poly)) < 0.05)
         throw FormatError("sim", source, where, "the room has (almost) no area");
     for (std::size_t i = 0; i < n; ++i) {
         if ((poly[(i + 1) % n] - poly[i]).norm() < 1e-6) {
@@ -232,7 +218,8 @@ void check_simple_polygon(const std::vector<Vec2>& poly, const std::string& sour
         }
         for (std::size_t k = i + 2; k < n; ++k) {
             if (i == 0 && k == n - 1) continue;
-            if (segments_cross(poly[i], poly[(i + 1) % n], poly[k], poly[(k + 1) % n])) {
+            if (geometry::segments_cross(poly[i], poly[(i + 1) % n], poly[k], poly[(k + 1) % n],
+                                         kCrossingTolerance)) {
                 throw FormatError("sim", source, where, "the outline crosses itself");
             }
         }
@@ -287,8 +274,8 @@ void validate_rooms(const LayoutLevel& level, const std::string& source, const s
             const Vec2& b = poly[(k + 1) % poly.size()];
             bool on_wall =
                 std::any_of(level.walls.begin(), level.walls.end(), [&](const LayoutWall& w) {
-                    return point_on_segment(a, w.start, w.end, 1e-6) &&
-                           point_on_segment(b, w.start, w.end, 1e-6);
+                    return geometry::point_on_segment(a, w.start, w.end, 1e-6) &&
+                           geometry::point_on_segment(b, w.start, w.end, 1e-6);
                 });
             if (!on_wall) {
                 throw FormatError("sim", source, rw + ".outline[" + std::to_string(k) + "]",

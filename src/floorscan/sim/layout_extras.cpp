@@ -1,13 +1,13 @@
 #include <cmath>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/geometry.h"
 #include "floorscan/sim/layout_reader.h"
 
 namespace floorscan::sim {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 nlohmann::json pt(const Vec2& p) { return nlohmann::json::array({p.x(), p.y()}); }
 }  // namespace
 
@@ -112,7 +112,8 @@ bool convex(const std::vector<Vec2>& poly) {
     if (poly.size() < 3) return false;
     int sign = 0;
     for (std::size_t i = 0, n = poly.size(); i < n; ++i) {
-        double c = cross2(poly[(i + 1) % n] - poly[i], poly[(i + 2) % n] - poly[(i + 1) % n]);
+        double c =
+            geometry::cross(poly[(i + 1) % n] - poly[i], poly[(i + 2) % n] - poly[(i + 1) % n]);
         if (std::abs(c) < 1e-12) continue;
         int s = c > 0 ? 1 : -1;
         if (sign != 0 && s != sign) return false;

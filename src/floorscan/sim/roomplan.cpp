@@ -8,6 +8,7 @@
 #include <map>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/geometry.h"
 #include "floorscan/core/log.h"
 #include "floorscan/sim/scene.h"
 
@@ -283,7 +284,7 @@ std::vector<roomplan::Face> LevelBuilder::room_faces(const roomplan::WallGraph& 
         std::size_t best = faces.size();
         double best_distance = 1.0;
         for (std::size_t i = 0; i < faces.size() && best_distance > 0; ++i) {
-            double d = point_in_polygon(polygons[i], s.centre) ? 0.0 : 1e300;
+            double d = geometry::point_in_polygon(s.centre, polygons[i]) ? 0.0 : 1e300;
             for (std::size_t k = 0; d > 0 && k < polygons[i].size(); ++k) {
                 const Vec2& a = polygons[i][k];
                 const Vec2& b = polygons[i][(k + 1) % polygons[i].size()];

@@ -7,13 +7,15 @@
 #include <numeric>
 #include <set>
 
+#include "floorscan/core/geometry.h"
+
 namespace floorscan::sim::roomplan {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+// m^2: a cross product this small counts as collinear when walls are tested for crossing.
+constexpr double kCrossingTolerance = 1e-9;
 
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b, double* t_out = nullptr) {
     const Vec2 ab = b - a;
@@ -21,13 +23,6 @@ double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b, double* t_o
     const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
     if (t_out) *t_out = t;
     return (a + t * ab - p).norm();
-}
-
-bool proper_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-    const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
-    const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-    return ((d1 > 1e-9 && d2 < -1e-9) || (d1 < -1e-9 && d2 > 1e-9)) &&
-           ((d3 > 1e-9 && d4 < -1e-9) || (d3 < -1e-9 && d4 > 1e-9));
 }
 
 int find(std::vector<int>& parent, int i) {
@@ -38,7 +33,7 @@ int find(std::vector<int>& parent, int i) {
 double signed_area(const std::vector<Vec2>& nodes, const std::vector<int>& ring) {
     double a = 0;
     for (std::size_t i = 0; i < ring.size(); ++i) {
-        a += cross(nodes[ring[i]], nodes[ring[(i + 1) % ring.size()]]);
+        a += geometry::cross(nodes[ring[i]], nodes[ring[(i + 1) % ring.size()]]);
     }
     return a / 2;
 }
@@ -106,7 +101,8 @@ int WallGraph::degree(int node) const {
 
 bool WallGraph::crosses_any(const Vec2& p, const Vec2& q) const {
     for (const auto& e : edges_) {
-        if (proper_cross(p, q, nodes_[e.a], nodes_[e.b])) return true;
+        if (geometry::segments_cross(p, q, nodes_[e.a], nodes_[e.b], kCrossingTolerance))
+            return true;
     }
     return false;
 }
@@ -283,7 +279,8 @@ void WallGraph::offset_exterior(const std::vector<Face>& rooms, double thickness
             const Line& l = lines[e];
             const Vec2 foot = l.p + (nodes_[n] - l.p).dot(l.d) * l.d;
             std::size_t g = 0;
-            while (g < groups.size() && std::abs(cross(groups[g].d, l.d)) > options_.straight_sine)
+            while (g < groups.size() &&
+                   std::abs(geometry::cross(groups[g].d, l.d)) > options_.straight_sine)
                 ++g;
             if (g == groups.size()) {
                 groups.push_back({foot, l.d});

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/geometry.h"
 #include "floorscan/sim/scene_mesh.h"
 
 namespace floorscan::sim {
@@ -26,14 +27,6 @@ constexpr double kOnLine = 1e-6;
 constexpr double kHeadHeight = 1.7;
 
 Vec2 perp(const Vec2& v) { return {-v.y(), v.x()}; }
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-double signed_area(const std::vector<Vec2>& poly) {
-    double a = 0;
-    for (std::size_t i = 0, n = poly.size(); i < n; ++i) a += cross2(poly[i], poly[(i + 1) % n]);
-    return 0.5 * a;
-}
-
 bool on_segment(const Vec2& p, const Vec2& a, const Vec2& b, double tol) {
     Vec2 ab = b - a;
     double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
@@ -42,9 +35,9 @@ bool on_segment(const Vec2& p, const Vec2& a, const Vec2& b, double tol) {
 
 // Where line p1 + s d1 meets line p2 + r d2, as s; NaN when parallel.
 double line_meet(const Vec2& p1, const Vec2& d1, const Vec2& p2, const Vec2& d2) {
-    double den = cross2(d1, d2);
+    double den = geometry::cross(d1, d2);
     if (std::abs(den) < 1e-9) return std::nan("");
-    return cross2(p2 - p1, d2) / den;
+    return geometry::cross(p2 - p1, d2) / den;
 }
 
 // One wall as built: centre line, unit direction, and how far each face runs (u from the start
@@ -88,7 +81,7 @@ std::pair<double, double> end_cut(const LayoutLevel& level, std::size_t self, co
     }
     if (arms.size() == 1) return {0.0, 0.0};
     auto angle = [&](const Vec2& d) {
-        double a = std::atan2(cross2(out, d), out.dot(d));
+        double a = std::atan2(geometry::cross(out, d), out.dot(d));
         return a <= 1e-12 ? a + 2 * kPi : a;  // (0, 2 pi]: counter-clockwise from `out`
     };
     const Arm* ccw = nullptr;
@@ -129,10 +122,10 @@ public:
                    std::uint32_t object) {
         if (z1 - z0 < 1e-9 || footprint.size() < 3) return;
         std::vector<Vec2> fp = footprint;
-        if (signed_area(fp) < 0) std::reverse(fp.begin(), fp.end());
-        if (signed_area(fp) < 1e-12) return;
+        if (geometry::polygon_area(fp) < 0) std::reverse(fp.begin(), fp.end());
+        if (geometry::polygon_area(fp) < 1e-12) return;
         auto v3 = [](const Vec2& p, double z) { return Vec3(p.x(), p.y(), z); };
-        for (const auto& t : triangulate_polygon(fp)) {
+        for (const auto& t : geometry::triangulate_polygon(fp)) {
             add_triangle(v3(fp[t[0]], z0), v3(fp[t[1]], z0), v3(fp[t[2]], z0), kind, object);
             add_triangle(v3(fp[t[0]], z1), v3(fp[t[1]], z1), v3(fp[t[2]], z1), kind, object);
         }
@@ -266,7 +259,7 @@ std::vector<double> SceneRoom::ceiling_kinks() const {
 std::vector<Vec2> interior_polygon(const LayoutLevel& level, const std::vector<Vec2>& outline_in,
                                    const std::string& source, const std::string& where) {
     std::vector<Vec2> outline = outline_in;
-    bool reversed = signed_area(outline) < 0;
+    bool reversed = geometry::polygon_area(outline) < 0;
     if (reversed) std::reverse(outline.begin(), outline.end());
     std::size_t n = outline.size();
     struct Edge {
@@ -397,7 +390,7 @@ void build_floor(Builder& b, LevelBuild& c) {
     double z0 = c.level.floor_z;
     auto v3 = [](const Vec2& p, double z) { return Vec3(p.x(), p.y(), z); };
     if (c.li == 0) {
-        for (const auto& t : triangulate_polygon(slab))
+        for (const auto& t : geometry::triangulate_polygon(slab))
             b.add_triangle(v3(slab[t[0]], z0), v3(slab[t[1]], z0), v3(slab[t[2]], z0),
                            SurfaceKind::kFloor, 0);
         return;
@@ -437,7 +430,8 @@ SceneRoom scene_room(const LevelBuild& c, std::size_t ri) {
     room.polygon = lr.outline.empty()
                        ? lr.polygon
                        : interior_polygon(level, lr.outline, "layout", where + ".outline");
-    if (signed_area(room.polygon) < 0) std::reverse(room.polygon.begin(), room.polygon.end());
+    if (geometry::polygon_area(room.polygon) < 0)
+        std::reverse(room.polygon.begin(), room.polygon.end());
     double flat = level.ceiling_z - level.floor_z;
     room.ceiling = lr.ceiling ? *lr.ceiling : LayoutCeiling::flat(flat);
     if (room.ceiling.sloped()) {
@@ -470,7 +464,7 @@ void build_rooms(Builder& b, Scene& scene, const LevelBuild& c) {
             return Vec3(p.x(), p.y(), z0 + room.ceiling_height_at(p));
         };
         if (!cut && kinks.empty()) {
-            for (const auto& t : triangulate_polygon(room.polygon))
+            for (const auto& t : geometry::triangulate_polygon(room.polygon))
                 b.add_triangle(lift(room.polygon[t[0]]), lift(room.polygon[t[1]]),
                                lift(room.polygon[t[2]]), SurfaceKind::kCeiling, room_id);
         } else {
@@ -532,9 +526,11 @@ void link_doors(Scene& scene) {
         double reach = 0.5 * door.thickness + 0.25;
         for (std::size_t r = 0; r < scene.rooms.size(); ++r) {
             if (scene.rooms[r].level != door.level) continue;
-            if (point_in_polygon(scene.rooms[r].polygon, door.center + reach * door.normal))
+            if (geometry::point_in_polygon(door.center + reach * door.normal,
+                                           scene.rooms[r].polygon))
                 door.room_left = static_cast<int>(r);
-            if (point_in_polygon(scene.rooms[r].polygon, door.center - reach * door.normal))
+            if (geometry::point_in_polygon(door.center - reach * door.normal,
+                                           scene.rooms[r].polygon))
                 door.room_right = static_cast<int>(r);
         }
     }

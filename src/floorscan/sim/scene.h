@@ -61,8 +61,4 @@ model::FloorPlan ground_truth(const Layout& layout, const Scene& scene);
 std::vector<Vec2> interior_polygon(const LayoutLevel& level, const std::vector<Vec2>& outline,
                                    const std::string& source, const std::string& where);
 
-bool point_in_polygon(const std::vector<Vec2>& polygon, const Vec2& p);
-// Triangles of a simple polygon by ear clipping (indices into `polygon`).
-std::vector<std::array<std::size_t, 3>> triangulate_polygon(const std::vector<Vec2>& polygon);
-
 }  // namespace floorscan::sim

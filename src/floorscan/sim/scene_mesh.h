@@ -19,10 +19,6 @@ std::vector<Tri2> region_triangles(const std::vector<Vec2>& polygon,
                                    const std::vector<std::vector<Vec2>>& holes,
                                    const Vec2& direction, const std::vector<double>& cuts);
 
-// Clips a convex polygon to the half-plane {p : normal . p <= offset}.
-std::vector<Vec2> clip_half_plane(const std::vector<Vec2>& convex, const Vec2& normal,
-                                  double offset);
-
 // The holes of level `li`'s floor: its voids and the footprints of the stairs coming up from the
 // level below.
 std::vector<std::vector<Vec2>> floor_holes(const Layout& layout, std::size_t li);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "floorscan/core/geometry.h"
 #include "floorscan/sim/presets.h"
 
 namespace floorscan::sim {
@@ -197,7 +198,7 @@ TEST(Scene, EveryPresetBuildsClosedRooms) {
                 Vec2 centre = Vec2::Zero();
                 for (const auto& p : room.polygon) centre += p;
                 centre /= static_cast<double>(room.polygon.size());
-                if (!point_in_polygon(room.polygon, centre)) continue;
+                if (!geometry::point_in_polygon(centre, room.polygon)) continue;
                 for (std::size_t k = 0; k < room.polygon.size(); ++k) {
                     Vec2 m = 0.5 * (room.polygon[k] + room.polygon[(k + 1) % room.polygon.size()]);
                     Vec3 o(centre.x(), centre.y(), level.floor_z + 0.3);
@@ -212,14 +213,14 @@ TEST(Scene, EveryPresetBuildsClosedRooms) {
 
 TEST(Scene, PolygonHelpers) {
     std::vector<Vec2> l_shape = {{0, 0}, {4, 0}, {4, 2}, {2, 2}, {2, 4}, {0, 4}};
-    auto tris = triangulate_polygon(l_shape);
+    auto tris = geometry::triangulate_polygon(l_shape);
     ASSERT_EQ(tris.size(), 4u);
     double area = 0;
     for (const auto& t : tris)
         area += model::polygon_area({l_shape[t[0]], l_shape[t[1]], l_shape[t[2]]});
     EXPECT_NEAR(area, 12.0, 1e-12);
-    EXPECT_TRUE(point_in_polygon(l_shape, {1, 3}));
-    EXPECT_FALSE(point_in_polygon(l_shape, {3, 3}));
+    EXPECT_TRUE(geometry::point_in_polygon({1, 3}, l_shape));
+    EXPECT_FALSE(geometry::point_in_polygon({3, 3}, l_shape));
 }
 
 }  // namespace

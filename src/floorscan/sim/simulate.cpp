@@ -9,6 +9,7 @@
 
 #include "floorscan/core/atomic_file.h"
 #include "floorscan/core/error.h"
+#include "floorscan/core/geometry.h"
 #include "floorscan/core/log.h"
 #include "floorscan/core/timing.h"
 #include "floorscan/io/e57_writer.h"
@@ -183,7 +184,7 @@ struct FileTransform {
 };
 
 void add_floor_polygon(const std::vector<Vec2>& polygon, double z, std::vector<Triangle>& out) {
-    for (const auto& t : triangulate_polygon(polygon)) {
+    for (const auto& t : geometry::triangulate_polygon(polygon)) {
         Triangle tri;
         tri.a = Vec3(polygon[t[0]].x(), polygon[t[0]].y(), z);
         tri.b = Vec3(polygon[t[1]].x(), polygon[t[1]].y(), z);

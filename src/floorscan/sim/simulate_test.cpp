@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/geometry.h"
 #include "floorscan/core/threads.h"
 #include "floorscan/io/reader.h"
 #include "floorscan/sim/presets.h"
@@ -63,7 +64,7 @@ TEST(Capture, WalksThroughEveryRoomAtHandHeight) {
     ASSERT_FALSE(stops.empty());
     for (const auto& room : scene.rooms) {
         bool visited = std::any_of(stops.begin(), stops.end(), [&](const SensorStop& s) {
-            return point_in_polygon(room.polygon, Vec2(s.position.x(), s.position.y()));
+            return geometry::point_in_polygon(Vec2(s.position.x(), s.position.y()), room.polygon);
         });
         EXPECT_TRUE(visited) << room.name;
     }
