@@ -1,1 +1,1 @@
-floorscan_stage(core LIBS Eigen3::Eigen nlohmann_json::nlohmann_json)
+floorscan_stage(core LIBS Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::PNG)

@@ -1,14 +1,16 @@
+#include "floorscan/core/png.h"
+
 #include <png.h>
 
 #include <algorithm>
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
 
-#include "floorscan/core/atomic_file.h"
 #include "floorscan/core/error.h"
 #include "floorscan/depth/file_bytes.h"
 #include "floorscan/depth/readers.h"
@@ -137,48 +139,19 @@ DepthFrame read_png_frame(const std::string& path, PngScale scale) {
     return frame;
 }
 
-namespace {
-void png_write_to_string(png_structp png, png_bytep data, png_size_t length) {
-    auto* out = static_cast<std::string*>(png_get_io_ptr(png));
-    out->append(reinterpret_cast<const char*>(data), length);
-}
-void png_flush_noop(png_structp) {}
-
-int encode_png(const std::vector<unsigned char>& be16, int width, int height, std::string* out) {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-    if (!png) return 1;
-    png_infop info = png_create_info_struct(png);
-    if (!info || setjmp(png_jmpbuf(png))) {
-        png_destroy_write_struct(&png, &info);
-        return 1;
-    }
-    png_set_write_fn(png, out, png_write_to_string, png_flush_noop);
-    png_set_IHDR(png, info, width, height, 16, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_write_info(png, info);
-    for (int y = 0; y < height; ++y) {
-        png_write_row(png,
-                      const_cast<png_bytep>(be16.data() + static_cast<std::size_t>(y) * width * 2));
-    }
-    png_write_end(png, nullptr);
-    png_destroy_write_struct(&png, &info);
-    return 0;
-}
-}  // namespace
-
 void write_png_frame(const std::string& path, const DepthFrame& frame) {
-    std::vector<unsigned char> be16(frame.mm.size() * 2);
+    std::vector<std::uint16_t> samples(frame.mm.size());
     for (std::size_t i = 0; i < frame.mm.size(); ++i) {
         float v = frame.mm[i];
-        unsigned u = v > 0 ? static_cast<unsigned>(std::min(65535.0f, v + 0.5f)) : 0u;
-        be16[2 * i] = static_cast<unsigned char>(u >> 8);
-        be16[2 * i + 1] = static_cast<unsigned char>(u & 0xFF);
+        samples[i] = v > 0 ? static_cast<std::uint16_t>(std::min(65535.0f, v + 0.5f)) : 0;
     }
-    std::string out;
-    if (encode_png(be16, frame.width, frame.height, &out) != 0) {
-        throw OutputError("depth", path, "", "cannot encode PNG");
-    }
-    write_file_atomic(path, out);
+    PngImage png;
+    png.width = frame.width;
+    png.height = frame.height;
+    png.bit_depth = 16;
+    png.data = reinterpret_cast<const unsigned char*>(samples.data());
+    png.row_bytes = static_cast<std::size_t>(frame.width) * sizeof(std::uint16_t);
+    write_png_file(path, png, "depth");
 }
 
 }  // namespace floorscan::depth
