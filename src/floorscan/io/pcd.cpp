@@ -37,32 +37,32 @@ Role role_of(const PcdField& f) {
     return kNone;
 }
 
-// One value of a field at p (little-endian), as double.
-double load_value(const char* p, char type, std::size_t size) {
+// An integer of `size` bytes at p (little-endian), as double: the type of each size is given,
+// signed or not.
+template <typename T1, typename T2, typename T4, typename T8>
+double load_integer(const char* p, std::size_t size) {
     using binary::load;
-    if (type == 'F') return size == 8 ? load<double>(p, false) : load<float>(p, false);
-    if (type == 'U') {
-        switch (size) {
-            case 1:
-                return load<std::uint8_t>(p, false);
-            case 2:
-                return load<std::uint16_t>(p, false);
-            case 4:
-                return load<std::uint32_t>(p, false);
-            default:
-                return static_cast<double>(load<std::uint64_t>(p, false));
-        }
-    }
     switch (size) {
         case 1:
-            return load<std::int8_t>(p, false);
+            return load<T1>(p, false);
         case 2:
-            return load<std::int16_t>(p, false);
+            return load<T2>(p, false);
         case 4:
-            return load<std::int32_t>(p, false);
+            return load<T4>(p, false);
         default:
-            return static_cast<double>(load<std::int64_t>(p, false));
+            return static_cast<double>(load<T8>(p, false));
     }
+}
+
+// One value of a field at p (little-endian), as double.
+double load_value(const char* p, char type, std::size_t size) {
+    if (type == 'F') {
+        return size == 8 ? binary::load<double>(p, false) : binary::load<float>(p, false);
+    }
+    if (type == 'U') {
+        return load_integer<std::uint8_t, std::uint16_t, std::uint32_t, std::uint64_t>(p, size);
+    }
+    return load_integer<std::int8_t, std::int16_t, std::int32_t, std::int64_t>(p, size);
 }
 
 // Where the values of one field live: row-major data has stride = point size, column-major
@@ -74,18 +74,12 @@ struct Column {
     std::size_t size = 4;
 };
 
-constexpr double kOriginThreshold = 1e4;
-
-class PcdReader {
+class PcdReader : private MappedScanReader {
 public:
-    PcdReader(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info)
-        : path_(path), sink_(sink), options_(options), info_(info), file_(path) {}
+    using MappedScanReader::MappedScanReader;
 
     void run() {
-        if (file_.size() == 0) throw InputError("io", path_, "", "the file is empty");
-        data_ = file_.data();
-        size_ = file_.size();
-        window_ = std::make_unique<PageWindow>(data_, size_);
+        map_file();
         header_ = parse_pcd_header(path_, data_, size_);
         info_.encoding = header_.data == PcdData::kAscii    ? "ascii"
                          : header_.data == PcdData::kBinary ? "binary"
@@ -120,24 +114,11 @@ public:
         }
         emitter.flush();
         emitter_ = nullptr;
-        if (info_.points == 0) {
-            throw InputError("io", path_, "",
-                             "no valid points (" + std::to_string(info_.dropped_invalid) +
-                                 " dropped for NaN/Inf coordinates, " +
-                                 std::to_string(header_.points) + " declared)");
-        }
-        if (info_.dropped_invalid > 0) {
-            log::verbose(log::str(path_, ": dropped ", info_.dropped_invalid,
-                                  " points with NaN/Inf coordinates"));
-        }
+        check_points(header_.points);
         sink_.end(info_);
     }
 
 private:
-    [[noreturn]] void fail_byte(std::size_t off, const std::string& what) const {
-        throw FormatError("io", path_, at_byte(off), what);
-    }
-
     void plan() {
         const auto& fields = header_.fields;
         for (std::size_t k = 0; k < fields.size(); ++k) {
@@ -460,14 +441,6 @@ private:
         return static_cast<std::uint32_t>(value);
     }
 
-    const std::string& path_;
-    PointSink& sink_;
-    const ReadOptions& options_;
-    FileInfo& info_;
-    MappedFile file_;
-    std::unique_ptr<PageWindow> window_;
-    const char* data_ = nullptr;
-    std::size_t size_ = 0;
     PcdHeader header_;
     int field_of_[kRoles] = {-1, -1, -1, -1, -1, -1, -1, -1, -1};
     std::vector<Role> role_of_field_;
@@ -482,9 +455,7 @@ private:
 
 void read_pcd(const std::string& path, PointSink& sink, const ReadOptions& options,
               FileInfo& info) {
-    info.format = Format::kPcd;
-    PcdReader reader(path, sink, options, info);
-    reader.run();
+    read_mapped<PcdReader>(Format::kPcd, path, sink, options, info);
 }
 
 }  // namespace floorscan::io::detail

@@ -1,39 +1,17 @@
 #include "floorscan/io/pcd_header.h"
 
-#include <charconv>
 #include <cmath>
-#include <cstring>
 #include <string_view>
 
 #include "floorscan/core/error.h"
+#include "floorscan/io/header_text.h"
 
 namespace floorscan::io::detail {
 
-namespace {
-
-std::vector<std::string_view> split(std::string_view line) {
-    std::vector<std::string_view> out;
-    std::size_t i = 0;
-    while (i < line.size()) {
-        while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-        std::size_t b = i;
-        while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-        if (i > b) out.push_back(line.substr(b, i - b));
-    }
-    return out;
-}
-
-template <typename T>
-bool to_number(std::string_view s, T& out) {
-    auto res = std::from_chars(s.data(), s.data() + s.size(), out);
-    return res.ec == std::errc() && res.ptr == s.data() + s.size();
-}
-
-}  // namespace
-
 PcdHeader parse_pcd_header(const std::string& path, const char* data, std::size_t size) {
     PcdHeader h;
-    std::size_t pos = 0;
+    HeaderLines lines(data, size);
+    std::string_view line;
     std::uint64_t line_no = 0;
     bool have_size = false, have_type = false, have_count = false, have_width = false;
     bool have_height = false, have_points = false;
@@ -46,14 +24,8 @@ PcdHeader parse_pcd_header(const std::string& path, const char* data, std::size_
     std::vector<char> types;
 
     while (true) {
-        if (pos >= size) fail("the PCD header ends without a DATA line");
-        ++line_no;
-        const void* nl = std::memchr(data + pos, '\n', size - pos);
-        std::size_t line_end =
-            nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - data) : size;
-        std::string_view line(data + pos, line_end - pos);
-        pos = nl ? line_end + 1 : size;
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        if (!lines.next(&line)) fail("the PCD header ends without a DATA line");
+        line_no = lines.line_no();
         std::size_t first = line.find_first_not_of(" \t");
         if (first == std::string_view::npos) continue;
         if (line[first] == '#') {
@@ -62,7 +34,7 @@ PcdHeader parse_pcd_header(const std::string& path, const char* data, std::size_
             h.comments.emplace_back(b == std::string_view::npos ? std::string_view() : c.substr(b));
             continue;
         }
-        auto t = split(line);
+        auto t = split_words(line);
         const std::string_view key = t[0];
         const std::size_t nargs = t.size() - 1;
         if (key == "VERSION") {
@@ -77,7 +49,7 @@ PcdHeader parse_pcd_header(const std::string& path, const char* data, std::size_
             sizes.clear();
             for (std::size_t i = 1; i < t.size(); ++i) {
                 std::size_t v = 0;
-                if (!to_number(t[i], v) || (v != 1 && v != 2 && v != 4 && v != 8)) {
+                if (!parse_whole(t[i], v) || (v != 1 && v != 2 && v != 4 && v != 8)) {
                     fail("SIZE " + std::string(t[i].substr(0, 20)) + " is not 1, 2, 4 or 8");
                 }
                 sizes.push_back(v);
@@ -99,7 +71,7 @@ PcdHeader parse_pcd_header(const std::string& path, const char* data, std::size_
             counts.clear();
             for (std::size_t i = 1; i < t.size(); ++i) {
                 std::size_t v = 0;
-                if (!to_number(t[i], v) || v == 0 || v > (1u << 20)) {
+                if (!parse_whole(t[i], v) || v == 0 || v > (1u << 20)) {
                     fail("COUNT " + std::string(t[i].substr(0, 20)) + " is not a positive count");
                 }
                 counts.push_back(v);
@@ -109,7 +81,7 @@ PcdHeader parse_pcd_header(const std::string& path, const char* data, std::size_
         } else if (key == "WIDTH" || key == "HEIGHT" || key == "POINTS") {
             if (nargs != 1) fail("expected \"" + std::string(key) + " <count>\"");
             std::uint64_t v = 0;
-            if (!to_number(t[1], v)) {
+            if (!parse_whole(t[1], v)) {
                 fail(std::string(key) + ": expected a non-negative count, found \"" +
                      std::string(t[1].substr(0, 20)) + "\"");
             }
@@ -126,27 +98,23 @@ PcdHeader parse_pcd_header(const std::string& path, const char* data, std::size_
             if (nargs != 7) fail("expected \"VIEWPOINT tx ty tz qw qx qy qz\"");
             for (std::size_t i = 0; i < 7; ++i) {
                 double v = 0;
-                auto s = t[i + 1];
-                auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-                if (res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v)) {
-                    fail("VIEWPOINT value \"" + std::string(s.substr(0, 20)) +
+                if (!parse_whole(t[i + 1], v) || !std::isfinite(v)) {
+                    fail("VIEWPOINT value \"" + std::string(t[i + 1].substr(0, 20)) +
                          "\" is not a number");
                 }
                 h.viewpoint[i] = v;
             }
         } else if (key == "DATA") {
             if (nargs != 1) fail("expected \"DATA ascii|binary|binary_compressed\"");
-            if (t[1] == "ascii") {
-                h.data = PcdData::kAscii;
-            } else if (t[1] == "binary") {
-                h.data = PcdData::kBinary;
-            } else if (t[1] == "binary_compressed") {
-                h.data = PcdData::kBinaryCompressed;
-            } else {
+            static const std::pair<const char*, PcdData> kEncodings[] = {
+                {"ascii", PcdData::kAscii},
+                {"binary", PcdData::kBinary},
+                {"binary_compressed", PcdData::kBinaryCompressed}};
+            if (!lookup_name(t[1], kEncodings, h.data)) {
                 fail("unknown DATA encoding \"" + std::string(t[1].substr(0, 30)) +
                      "\" (expected ascii, binary or binary_compressed)");
             }
-            h.data_offset = pos;
+            h.data_offset = lines.offset();
             h.data_line = line_no + 1;
             break;
         } else {

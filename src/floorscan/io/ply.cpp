@@ -66,20 +66,12 @@ std::uint8_t color_value(double v, PlyType t) {
     }
 }
 
-// Coordinates beyond this magnitude (georeferenced double files) are stored relative to an
-// origin so that float positions keep millimetres.
-constexpr double kOriginThreshold = 1e4;
-
-class PlyReader {
+class PlyReader : private MappedScanReader {
 public:
-    PlyReader(const std::string& path, PointSink& sink, const ReadOptions& options, FileInfo& info)
-        : path_(path), sink_(sink), options_(options), info_(info), file_(path) {}
+    using MappedScanReader::MappedScanReader;
 
     void run() {
-        if (file_.size() == 0) throw InputError("io", path_, "", "the file is empty");
-        data_ = file_.data();
-        size_ = file_.size();
-        window_ = std::make_unique<PageWindow>(data_, size_);
+        map_file();
         header_ = parse_ply_header(path_, data_, size_);
         ascii_ = header_.encoding == PlyEncodingKind::kAscii;
         swap_ = header_.encoding == PlyEncodingKind::kBinaryBigEndian;
@@ -114,16 +106,7 @@ public:
         }
         emitter.flush();
         emitter_ = nullptr;
-        if (info_.points == 0) {
-            throw InputError("io", path_, "",
-                             "no valid points (" + std::to_string(info_.dropped_invalid) +
-                                 " dropped for NaN/Inf coordinates, " +
-                                 std::to_string(vertex().count) + " declared)");
-        }
-        if (info_.dropped_invalid > 0) {
-            log::verbose(log::str(path_, ": dropped ", info_.dropped_invalid,
-                                  " points with NaN/Inf coordinates"));
-        }
+        check_points(vertex().count);
         if (need_mesh_) deliver_mesh();
         sink_.end(info_);
     }
@@ -131,9 +114,6 @@ public:
 private:
     const PlyElement& vertex() const { return header_.elements[vertex_index_]; }
 
-    [[noreturn]] void fail_byte(std::size_t off, const std::string& what) const {
-        throw FormatError("io", path_, at_byte(off), what);
-    }
     [[noreturn]] void fail_line(std::uint64_t line, const std::string& what) const {
         throw FormatError("io", path_, at_line(line), what);
     }
@@ -503,14 +483,6 @@ private:
 
     static constexpr std::size_t kNoElement = std::numeric_limits<std::size_t>::max();
 
-    const std::string& path_;
-    PointSink& sink_;
-    const ReadOptions& options_;
-    FileInfo& info_;
-    MappedFile file_;
-    std::unique_ptr<PageWindow> window_;
-    const char* data_ = nullptr;
-    std::size_t size_ = 0;
     PlyHeader header_;
     bool ascii_ = false;
     bool swap_ = false;
@@ -538,9 +510,7 @@ private:
 
 void read_ply(const std::string& path, PointSink& sink, const ReadOptions& options,
               FileInfo& info) {
-    info.format = Format::kPly;
-    PlyReader reader(path, sink, options, info);
-    reader.run();
+    read_mapped<PlyReader>(Format::kPly, path, sink, options, info);
 }
 
 }  // namespace floorscan::io::detail

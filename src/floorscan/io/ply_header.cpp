@@ -1,21 +1,16 @@
 #include "floorscan/io/ply_header.h"
 
-#include <charconv>
-#include <cstring>
 #include <string_view>
 
 #include "floorscan/core/error.h"
+#include "floorscan/io/header_text.h"
 
 namespace floorscan::io::detail {
 
 namespace {
 
 bool parse_type(std::string_view name, PlyType& out) {
-    struct Entry {
-        const char* name;
-        PlyType type;
-    };
-    static const Entry kTypes[] = {
+    static const std::pair<const char*, PlyType> kTypes[] = {
         {"char", PlyType::kInt8},      {"int8", PlyType::kInt8},
         {"uchar", PlyType::kUint8},    {"uint8", PlyType::kUint8},
         {"short", PlyType::kInt16},    {"int16", PlyType::kInt16},
@@ -25,25 +20,7 @@ bool parse_type(std::string_view name, PlyType& out) {
         {"float", PlyType::kFloat32},  {"float32", PlyType::kFloat32},
         {"double", PlyType::kFloat64}, {"float64", PlyType::kFloat64},
     };
-    for (const auto& e : kTypes) {
-        if (name == e.name) {
-            out = e.type;
-            return true;
-        }
-    }
-    return false;
-}
-
-std::vector<std::string_view> split(std::string_view line) {
-    std::vector<std::string_view> out;
-    std::size_t i = 0;
-    while (i < line.size()) {
-        while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-        std::size_t b = i;
-        while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-        if (i > b) out.push_back(line.substr(b, i - b));
-    }
-    return out;
+    return lookup_name(name, kTypes, out);
 }
 
 std::string_view rest_after_keyword(std::string_view line, std::size_t keyword_len) {
@@ -56,28 +33,21 @@ std::string_view rest_after_keyword(std::string_view line, std::size_t keyword_l
 
 PlyHeader parse_ply_header(const std::string& path, const char* data, std::size_t size) {
     PlyHeader header;
-    std::size_t pos = 0;
+    HeaderLines lines(data, size);
+    std::string_view line;
     std::uint64_t line_no = 0;
     bool have_format = false;
     auto fail = [&](const std::string& what) -> void {
         throw FormatError("io", path, at_line(line_no), what);
     };
     while (true) {
-        if (pos >= size) {
-            fail("the PLY header ends without end_header");
-        }
-        ++line_no;
-        const void* nl = std::memchr(data + pos, '\n', size - pos);
-        std::size_t line_end =
-            nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - data) : size;
-        std::string_view line(data + pos, line_end - pos);
-        pos = nl ? line_end + 1 : size;
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        if (!lines.next(&line)) fail("the PLY header ends without end_header");
+        line_no = lines.line_no();
         if (line_no == 1) {
             if (line != "ply") fail("expected the magic line \"ply\"");
             continue;
         }
-        auto tokens = split(line);
+        auto tokens = split_words(line);
         if (tokens.empty()) continue;
         const std::string_view key = tokens[0];
         if (key == "comment") {
@@ -87,13 +57,11 @@ PlyHeader parse_ply_header(const std::string& path, const char* data, std::size_
         } else if (key == "format") {
             if (have_format) fail("second format line");
             if (tokens.size() != 3) fail("expected \"format <encoding> 1.0\"");
-            if (tokens[1] == "ascii") {
-                header.encoding = PlyEncodingKind::kAscii;
-            } else if (tokens[1] == "binary_little_endian") {
-                header.encoding = PlyEncodingKind::kBinaryLittleEndian;
-            } else if (tokens[1] == "binary_big_endian") {
-                header.encoding = PlyEncodingKind::kBinaryBigEndian;
-            } else {
+            static const std::pair<const char*, PlyEncodingKind> kEncodings[] = {
+                {"ascii", PlyEncodingKind::kAscii},
+                {"binary_little_endian", PlyEncodingKind::kBinaryLittleEndian},
+                {"binary_big_endian", PlyEncodingKind::kBinaryBigEndian}};
+            if (!lookup_name(tokens[1], kEncodings, header.encoding)) {
                 fail("unknown PLY encoding \"" + std::string(tokens[1]) +
                      "\" (expected ascii, binary_little_endian or binary_big_endian)");
             }
@@ -107,11 +75,9 @@ PlyHeader parse_ply_header(const std::string& path, const char* data, std::size_
             PlyElement e;
             e.name = std::string(tokens[1]);
             e.line = line_no;
-            auto t = tokens[2];
-            auto res = std::from_chars(t.data(), t.data() + t.size(), e.count);
-            if (res.ec != std::errc() || res.ptr != t.data() + t.size()) {
+            if (!parse_whole(tokens[2], e.count)) {
                 fail("element " + e.name + ": expected a non-negative count, found \"" +
-                     std::string(t) + "\"");
+                     std::string(tokens[2]) + "\"");
             }
             header.elements.push_back(std::move(e));
         } else if (key == "property") {
@@ -138,7 +104,7 @@ PlyHeader parse_ply_header(const std::string& path, const char* data, std::size_
             header.elements.back().properties.push_back(std::move(p));
         } else if (key == "end_header") {
             if (!have_format) fail("end_header before the format line");
-            header.data_offset = pos;
+            header.data_offset = lines.offset();
             header.data_line = line_no + 1;
             return header;
         } else {

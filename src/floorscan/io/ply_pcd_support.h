@@ -9,11 +9,14 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <string>
 #include <system_error>
 
 #include "floorscan/core/error.h"
+#include "floorscan/core/log.h"
 #include "floorscan/core/point_cloud.h"
+#include "floorscan/io/mapped_file.h"
 #include "floorscan/io/reader.h"
 
 // Pieces shared by the PLY and PCD readers: the chunked point emitter and ASCII number scanning
@@ -301,6 +304,65 @@ private:
     const char* end_;
     std::uint64_t line_;
 };
+
+// Coordinates beyond this magnitude (georeferenced double files) are stored relative to an
+// origin so that float positions keep millimetres.
+constexpr double kOriginThreshold = 1e4;
+
+// What the PLY and PCD readers share: the mapped file, where its points go, and the checks after
+// the last point.
+class MappedScanReader {
+public:
+    MappedScanReader(const std::string& path, PointSink& sink, const ReadOptions& options,
+                     FileInfo& info)
+        : path_(path), sink_(sink), options_(options), info_(info), file_(path) {}
+
+protected:
+    // The file's bytes in data_ and size_ (and the page window over them); an empty file is
+    // refused.
+    void map_file() {
+        if (file_.size() == 0) throw InputError("io", path_, "", "the file is empty");
+        data_ = file_.data();
+        size_ = file_.size();
+        window_ = std::make_unique<PageWindow>(data_, size_);
+    }
+
+    // After the last point: refuses a file without a valid one (of `declared`), logs the dropped.
+    void check_points(std::uint64_t declared) const {
+        if (info_.points == 0) {
+            throw InputError("io", path_, "",
+                             "no valid points (" + std::to_string(info_.dropped_invalid) +
+                                 " dropped for NaN/Inf coordinates, " + std::to_string(declared) +
+                                 " declared)");
+        }
+        if (info_.dropped_invalid > 0) {
+            log::verbose(log::str(path_, ": dropped ", info_.dropped_invalid,
+                                  " points with NaN/Inf coordinates"));
+        }
+    }
+
+    [[noreturn]] void fail_byte(std::size_t off, const std::string& what) const {
+        throw FormatError("io", path_, at_byte(off), what);
+    }
+
+    const std::string& path_;
+    PointSink& sink_;
+    const ReadOptions& options_;
+    FileInfo& info_;
+    MappedFile file_;
+    std::unique_ptr<PageWindow> window_;
+    const char* data_ = nullptr;
+    std::size_t size_ = 0;
+};
+
+// A file read by a MappedScanReader `Reader` into `sink`, `info` saying it is of `format`.
+template <class Reader>
+void read_mapped(Format format, const std::string& path, PointSink& sink,
+                 const ReadOptions& options, FileInfo& info) {
+    info.format = format;
+    Reader reader(path, sink, options, info);
+    reader.run();
+}
 
 // Lower-case copy, for matching field names written in any case.
 inline std::string lower(std::string s) {
