@@ -139,8 +139,12 @@ TEST(Geometry, SegmentCrossing) {
         const double s = cross(c - a, d - c) / den, t = cross(c - a, b - a) / den;
         const bool inside = s > 1e-9 && s < 1 - 1e-9 && t > 1e-9 && t < 1 - 1e-9;
         const bool outside = s < -1e-9 || s > 1 + 1e-9 || t < -1e-9 || t > 1 + 1e-9;
-        if (inside) EXPECT_TRUE(segments_cross(a, b, c, d)) << k;
-        if (outside) EXPECT_FALSE(segments_cross(a, b, c, d)) << k;
+        if (inside) {
+            EXPECT_TRUE(segments_cross(a, b, c, d)) << k;
+        }
+        if (outside) {
+            EXPECT_FALSE(segments_cross(a, b, c, d)) << k;
+        }
     }
 }
 

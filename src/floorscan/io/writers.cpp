@@ -43,6 +43,49 @@ void append_number(std::string& out, T value) {
     out.append(buf, res.ptr);
 }
 
+// The points as text, one line a point: x y z, then the normal, the colour (as `append_color`
+// writes point i's) and the intensity where the cloud has them; written in blocks of 1 MiB.
+template <class AppendColor>
+void write_ascii_points(std::ostream& out, const PointCloud& cloud, bool dbl,
+                        AppendColor&& append_color) {
+    std::string buf;
+    buf.reserve((1u << 20) + 256);
+    for (std::size_t i = 0, n = cloud.size(); i < n; ++i) {
+        if (dbl) {
+            Vec3d p = coordinates(cloud, i);
+            for (int k = 0; k < 3; ++k) {
+                append_number(buf, p[k]);
+                buf += ' ';
+            }
+        } else {
+            for (int k = 0; k < 3; ++k) {
+                append_number(buf, cloud.positions[i][k]);
+                buf += ' ';
+            }
+        }
+        if (cloud.has_normals()) {
+            for (int k = 0; k < 3; ++k) {
+                append_number(buf, cloud.normals[i][k]);
+                buf += ' ';
+            }
+        }
+        if (cloud.has_colors()) {
+            append_color(buf, i);
+            buf += ' ';
+        }
+        if (cloud.has_intensities()) {
+            append_number(buf, cloud.intensities[i]);
+            buf += ' ';
+        }
+        buf.back() = '\n';
+        if (buf.size() >= (1u << 20)) {
+            out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+            buf.clear();
+        }
+    }
+    out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+}
+
 const char* ply_format_name(PlyEncoding encoding) {
     switch (encoding) {
         case PlyEncoding::kBinaryLittleEndian:
@@ -59,44 +102,12 @@ void write_ply_points(std::ostream& out, const PointCloud& cloud, PlyEncoding en
     const bool dbl = needs_double(cloud);
     const std::size_t n = cloud.size();
     if (encoding == PlyEncoding::kAscii) {
-        std::string buf;
-        buf.reserve((1u << 20) + 256);
-        for (std::size_t i = 0; i < n; ++i) {
-            if (dbl) {
-                Vec3d p = coordinates(cloud, i);
-                for (int k = 0; k < 3; ++k) {
-                    append_number(buf, p[k]);
-                    buf += ' ';
-                }
-            } else {
-                for (int k = 0; k < 3; ++k) {
-                    append_number(buf, cloud.positions[i][k]);
-                    buf += ' ';
-                }
+        write_ascii_points(out, cloud, dbl, [&](std::string& buf, std::size_t i) {
+            for (int k = 0; k < 3; ++k) {
+                if (k) buf += ' ';
+                append_number(buf, static_cast<unsigned>(cloud.colors[i][k]));
             }
-            if (cloud.has_normals()) {
-                for (int k = 0; k < 3; ++k) {
-                    append_number(buf, cloud.normals[i][k]);
-                    buf += ' ';
-                }
-            }
-            if (cloud.has_colors()) {
-                for (int k = 0; k < 3; ++k) {
-                    append_number(buf, static_cast<unsigned>(cloud.colors[i][k]));
-                    buf += ' ';
-                }
-            }
-            if (cloud.has_intensities()) {
-                append_number(buf, cloud.intensities[i]);
-                buf += ' ';
-            }
-            buf.back() = '\n';
-            if (buf.size() >= (1u << 20)) {
-                out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-                buf.clear();
-            }
-        }
-        out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+        });
         return;
     }
     binary::BlockWriter w(out, encoding == PlyEncoding::kBinaryBigEndian);
@@ -300,40 +311,10 @@ void write_pcd(const std::string& path, const PointCloud& cloud, PcdEncoding enc
     for (const auto& f : fields) point_bytes += static_cast<std::size_t>(f.size);
 
     if (encoding == PcdEncoding::kAscii) {
-        std::string buf;
-        buf.reserve((1u << 20) + 256);
-        for (std::size_t i = 0; i < n; ++i) {
-            Vec3d p = coordinates(cloud, i);
-            for (int k = 0; k < 3; ++k) {
-                if (dbl) {
-                    append_number(buf, p[k]);
-                } else {
-                    append_number(buf, cloud.positions[i][k]);
-                }
-                buf += ' ';
-            }
-            if (cloud.has_normals()) {
-                for (int k = 0; k < 3; ++k) {
-                    append_number(buf, cloud.normals[i][k]);
-                    buf += ' ';
-                }
-            }
-            // PCL writes packed colour as the unsigned integer of its bits in ASCII files.
-            if (cloud.has_colors()) {
-                append_number(buf, pack_rgb(cloud.colors[i]));
-                buf += ' ';
-            }
-            if (cloud.has_intensities()) {
-                append_number(buf, cloud.intensities[i]);
-                buf += ' ';
-            }
-            buf.back() = '\n';
-            if (buf.size() >= (1u << 20)) {
-                out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
-                buf.clear();
-            }
-        }
-        out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
+        // PCL writes packed colour as the unsigned integer of its bits in ASCII files.
+        write_ascii_points(out, cloud, dbl, [&](std::string& buf, std::size_t i) {
+            append_number(buf, pack_rgb(cloud.colors[i]));
+        });
     } else if (encoding == PcdEncoding::kBinary) {
         binary::BlockWriter w(out, false);
         char bytes[8];
