@@ -24,7 +24,6 @@ namespace {
 constexpr double kVoxel = 0.05;     // m, area weighting: one point per 5 cm voxel
 constexpr double kMinStorey = 1.5;  // m, floor and ceiling are at least this far apart
 constexpr double kSnapDeg = 3;      // a direction this close to a file axis is that axis
-constexpr double kZUpPrior = 1.25;  // axis score factor for z (scanners write z up)
 constexpr double kGridDeg =
     12;  // normals within this of across (or kAlongDeg of along): on the grid
 constexpr double kOffGridWeight = 6;  // axis score factor exp(-weight * off-grid share)

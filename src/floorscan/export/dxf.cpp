@@ -43,9 +43,8 @@ double file_turn_deg(const render::LevelLayout& l, const Vec2& site) {
 // One level's laid-out drawing in metres.
 class LevelWriter {
 public:
-    LevelWriter(const render::LevelLayout& l, const DxfOptions& o, double turn_deg,
-                DxfEntities& out)
-        : l_(l), options_(o), out_(out), to_m_(l, turn_deg) {}
+    LevelWriter(const render::LevelLayout& l, double turn_deg, DxfEntities& out)
+        : l_(l), out_(out), to_m_(l, turn_deg) {}
     void walls();
     void openings();
     void rooms();
@@ -69,7 +68,6 @@ private:
     }
 
     const render::LevelLayout& l_;
-    const DxfOptions& options_;
     DxfEntities& out_;
     PageToMetres to_m_;
 };
@@ -197,7 +195,7 @@ void write_dxf(const render::PlanDrawing& drawing, const std::string& path,
         // Levels side by side along x, each titled above its drawing; the first in site
         // coordinates.
         entities.set_offset(drew ? Vec2(next_x - lo.x(), site.y()) : site);
-        LevelWriter writer(l, options, turn_deg, entities);
+        LevelWriter writer(l, turn_deg, entities);
         writer.walls();
         writer.openings();
         writer.rooms();
