@@ -83,7 +83,9 @@ std::vector<HorizontalPlane> peaks_of(const HeightHistogram& h) {
 long cell_key(const Vec3f& p) {
     const auto ix = static_cast<std::int64_t>(std::floor(p.x() / kFootprintCell));
     const auto iy = static_cast<std::int64_t>(std::floor(p.y() / kFootprintCell));
-    return static_cast<long>((ix << 32) ^ (iy & 0xffffffff));
+    // Unsigned: shifting a negative index is undefined.
+    const auto ux = static_cast<std::uint64_t>(ix), uy = static_cast<std::uint64_t>(iy);
+    return static_cast<long>((ux << 32) ^ (uy & 0xffffffffu));
 }
 
 // Each plane's footprint, area and the vertical surface above and below it.
