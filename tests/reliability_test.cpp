@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,12 @@ nlohmann::json eval_json(const std::string& plan, const std::string& gt, const c
     EXPECT_EQ(eval.exit_code, 0) << eval.output;
     auto start = eval.output.find('{');
     return nlohmann::json::parse(eval.output.substr(start == std::string::npos ? 0 : start));
+}
+
+// CPU-time bounds (s) of the checks that bad input costs neither time nor memory: ASan+UBSan
+// builds (make asan sets FLOORSCAN_SANITIZED) run the same work 2-8 times slower.
+double cpu_bound(double seconds) {
+    return std::getenv("FLOORSCAN_SANITIZED") ? 10 * seconds : seconds;
 }
 
 bool staging_left(const std::string& dir) {
@@ -162,7 +169,7 @@ TEST(BoundedMemory, FarOutlierClustersCostNeitherTimeNorMemory) {
                 r.cpu_seconds, r.peak_mb);
     EXPECT_LE(r.peak_mb, 500.0);
     // CPU time: about 1 s, whatever else the machine runs; the wall time only guards a hang.
-    EXPECT_LE(r.cpu_seconds, 2.0);
+    EXPECT_LE(r.cpu_seconds, cpu_bound(2.0));
     EXPECT_LE(r.seconds, 20.0);
     const nlohmann::json scores = eval_json(dir + "/out/plan.json", dir + "/gt.json", "frames");
     EXPECT_DOUBLE_EQ(scores["overall"]["rooms"]["f1"].get<double>(), 1.0);
@@ -178,13 +185,14 @@ TEST(BoundedMemory, AHugeTriangleIsRefusedAtOnceAndInfoDescribesIt) {
     EXPECT_EQ(plan.output.find("internal error"), std::string::npos) << plan.output;
     std::printf("1e6 m triangle: plan %.2f s (%.2f s CPU), %.0f MB\n", plan.seconds,
                 plan.cpu_seconds, plan.peak_mb);
-    EXPECT_LE(plan.cpu_seconds, 2.0);  // CPU time: a busy machine stretches the wall time
+    EXPECT_LE(plan.cpu_seconds,
+              cpu_bound(2.0));  // CPU time: a busy machine stretches the wall time
     EXPECT_LE(plan.seconds, 20.0);
     const auto info = testing::run_measured({"info", dir + "/t.obj"}, dir + "/info.txt");
     EXPECT_EQ(info.exit_code, 0) << info.output;
     std::printf("1e6 m triangle: info %.2f s (%.2f s CPU), %.0f MB\n", info.seconds,
                 info.cpu_seconds, info.peak_mb);
-    EXPECT_LE(info.cpu_seconds, 2.0);
+    EXPECT_LE(info.cpu_seconds, cpu_bound(2.0));
     EXPECT_LE(info.seconds, 20.0);
     EXPECT_LE(info.peak_mb, 300.0);
 }
@@ -318,7 +326,7 @@ TEST(LasScales, NegativeScalesAreMirroredAxesAndAbsurdOnesAreRefused) {
     const auto r = testing::run_measured({"plan", tiny, "-o", dir + "/tiny"}, dir + "/tiny.txt");
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("scale factor"), std::string::npos) << r.output;
-    EXPECT_LE(r.cpu_seconds, 2.0);
+    EXPECT_LE(r.cpu_seconds, cpu_bound(2.0));
 }
 
 // The two plans that took minutes and gigabytes: one room of 200 000 vertices, and 5000 rooms
@@ -349,7 +357,7 @@ TEST(EvalLimits, HugePlansAreScoredQuickly) {
         EXPECT_EQ(r.exit_code, 0) << r.output.substr(0, 500);
         std::printf("eval %s against itself: %.2f s CPU, %.2f s wall, %.0f MB\n", name,
                     r.cpu_seconds, r.seconds, r.peak_mb);
-        EXPECT_LE(r.cpu_seconds, 10.0);
+        EXPECT_LE(r.cpu_seconds, cpu_bound(10.0));
         EXPECT_LE(r.peak_mb, 1000.0);
         const auto start = r.output.find('{');
         ASSERT_NE(start, std::string::npos) << r.output;

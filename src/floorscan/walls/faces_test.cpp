@@ -185,14 +185,17 @@ TEST(Faces, SparseRotatedRoomsGiveTheirWalls) {
         Vec2d normal;
         double offset, length;
     } truths[] = {{ex, 0.0, 3}, {-ex, -7.0, 3}, {ey, 0.0, 7}, {-ey, -3.0, 7}};
+    // The long walls' inner faces meet the partition, so they may be found as one face or as
+    // one per room: what counts is how much of the line the faces along it cover.
     for (const auto& t : truths) {
-        double longest = 0;
+        double covered = 0;
         for (const auto& f : d.faces) {
             if (f.normal.dot(t.normal) > parallel && std::abs(f.offset - t.offset) < 0.02) {
-                longest = std::max(longest, f.length());
+                covered += f.length();
             }
         }
-        EXPECT_GT(longest, 0.8 * t.length) << t.offset;
+        EXPECT_GT(covered, 0.8 * t.length) << t.offset;
+        EXPECT_LT(covered, 1.05 * t.length) << t.offset;
     }
     bool partition = false;
     for (const auto& f : d.faces) {

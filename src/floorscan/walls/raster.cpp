@@ -96,7 +96,9 @@ RayFreeSpace ray_free_space(const FreeSpaceInput& input, const Vec3d& viewpoint,
     const long nx = static_cast<long>((hi.x() - lo.x()) / v) + 1,
                ny = static_cast<long>((hi.y() - lo.y()) / v) + 1,
                nz = static_cast<long>((hi.z() - lo.z()) / v) + 1;
-    if (nx * ny * nz > 200'000'000L) return out;
+    // In double: a georeferenced scan's far viewpoint makes the product overflow a long.
+    if (static_cast<double>(nx) * static_cast<double>(ny) * static_cast<double>(nz) > 2e8)
+        return out;
     std::vector<std::uint8_t> occupied(static_cast<std::size_t>(nx * ny * nz), 0);
     auto index = [&](const Vec3d& p) -> long {
         long x = static_cast<long>((p.x() - lo.x()) / v),
