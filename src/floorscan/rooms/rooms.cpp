@@ -422,7 +422,7 @@ void fit_polygons(std::vector<Candidate>& rooms, const cv::Mat& labels, const Ra
             room.polygon.clear();
             continue;
         }
-        const cv::Mat drawn = polygon_cells(room.polygon, free);
+        cv::Mat drawn = polygon_cells(room.polygon, free);
         const double lost = cv::countNonZero(drawn & (labels != 0) & ~room.mask) * cell_area;
         const double gained = cv::countNonZero(room.mask & ~drawn) * cell_area;
         const double limit = std::max(0.3, 0.03 * cv::countNonZero(drawn) * cell_area);
@@ -431,9 +431,12 @@ void fit_polygons(std::vector<Candidate>& rooms, const cv::Mat& labels, const Ra
             const double cells = cv::countNonZero(room.mask) * cell_area;
             std::vector<Vec2d> polygon =
                 polygon_of(room.mask, room.open, cells, free, faces, directions, options);
-            if (polygon.size() >= 3) room.polygon = polygon;
+            if (polygon.size() >= 3) {
+                room.polygon = polygon;
+                drawn = polygon_cells(room.polygon, free);
+            }
         }
-        cv::Mat mine = polygon_cells(room.polygon, free);
+        cv::Mat mine = drawn;
         cv::Mat shared = mine & covered;
         cv::erode(shared, shared, cv::Mat());  // a cell's width of rounding is no overlap
         if (cv::countNonZero(shared) > 0) {
