@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <memory>
 #include <pugixml.hpp>
-#include <sstream>
 #include <string>
 
 #include "floorscan/core/error.h"
@@ -314,20 +313,25 @@ void deliver(const std::vector<Vec3f>& points, const std::vector<Rgb8>& colors, 
 // lists' `count` attributes and polygon counts, and a stray byte in a list (a fuzzed or damaged
 // file) made it allocate gigabytes. Every array's `count` must match its tokens, every token be a
 // number, and a polylist's `<p>` hold its `<vcount>` total times its inputs' stride.
+bool is_space(char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r'; }
+
+// The number of tokens of a COLLADA list, each checked to be a number; `sum`, if given, gets the
+// total of an integer list.
 std::size_t numeric_tokens(const char* text, bool integers, const std::string& path,
-                           const char* element) {
+                           const char* element, unsigned long long* sum = nullptr) {
     std::size_t n = 0;
     const char* c = text;
     while (*c) {
-        while (*c == ' ' || *c == '\n' || *c == '\t' || *c == '\r') ++c;
+        while (is_space(*c)) ++c;
         if (!*c) break;
         char* end = nullptr;
         if (integers) {
-            std::strtoll(c, &end, 10);
+            const long long v = std::strtoll(c, &end, 10);
+            if (sum && v > 0) *sum += static_cast<unsigned long long>(v);
         } else {
             std::strtod(c, &end);
         }
-        if (end == c || (*end && *end != ' ' && *end != '\n' && *end != '\t' && *end != '\r')) {
+        if (end == c || (*end && !is_space(*end))) {
             throw FormatError("io", path,
                               std::string("<") + element + "> token " + std::to_string(n + 1),
                               "not a number in a COLLADA list");
@@ -360,9 +364,9 @@ void check_collada_lists(const std::string& path, const std::string& data_path) 
         for (const auto& in : prim.children("input"))
             stride = std::max<std::size_t>(stride, in.attribute("offset").as_ullong() + 1);
         if (const pugi::xml_node vc = prim.child("vcount")) {
-            std::istringstream in(vc.child_value());
-            numeric_tokens(vc.child_value(), true, path, "vcount");
-            for (unsigned long long v; in >> v;) corners += v;
+            unsigned long long total = 0;
+            numeric_tokens(vc.child_value(), true, path, "vcount", &total);
+            corners += total;
         }
         std::size_t indices = 0;
         for (const auto& p : prim.children("p"))
