@@ -4,11 +4,11 @@
 JOBS ?= $(shell nproc)
 BUILD ?= build/release
 ASAN_BUILD ?= build/asan
-FUZZ_BUILD ?= build/fuzz
 FUZZ_SECONDS ?= 20
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps test-deps build demo test unit asan fuzz bench format clean
+.PHONY: all deps test-deps build demo test unit slow release-tests asan-configure asan fuzz bench \
+        format clean
 
 all: build
 
@@ -25,27 +25,40 @@ build: deps
 demo: build
 	@scripts/demo.sh $(BUILD)/bin/floorscan $(DEMO_OUT)
 
-unit: test-deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DFLOORSCAN_BUILD_TESTS=ON >/dev/null
+# Every test in the Release build (the quick loop while developing).
+unit: test-deps release-tests
 	@cmake --build $(BUILD) -j $(JOBS)
 	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# Clang: GCC 12 takes over twice as long to compile with -fsanitize=undefined at -O1, and this
-# build is most of the time of `make test`.
-asan: test-deps
+# The suites that plan whole scans ("slow": real scans, golden outputs, the accuracy guard,
+# drawings, viewer, IFC) in the Release build users run; only what they need is built.
+slow: test-deps release-tests
+	@cmake --build $(BUILD) -j $(JOBS) --target floorscan floorscan_slow_cli_tests
+	@cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -L slow
+
+release-tests:
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DFLOORSCAN_BUILD_TESTS=ON >/dev/null
+
+# Clang: GCC 12 takes over twice as long to compile with -fsanitize=undefined at -O1. The fuzz
+# targets are built in the same tree (their parsers also instrumented for coverage).
+asan-configure: test-deps
 	@cmake -S . -B $(ASAN_BUILD) -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
 	    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DFLOORSCAN_SANITIZE=ON \
-	    -DFLOORSCAN_BUILD_TESTS=ON >/dev/null
+	    -DFLOORSCAN_FUZZ=ON -DFLOORSCAN_BUILD_TESTS=ON >/dev/null
+
+# Every test but the "slow" ones under ASan+UBSan.
+asan: asan-configure
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	    FLOORSCAN_SANITIZED=1 ctest --output-on-failure -j $(JOBS) -LE slow
 
-fuzz: test-deps
-	@CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLOORSCAN_FUZZ=ON >/dev/null
-	@cmake --build $(FUZZ_BUILD) -j $(JOBS)
-	@scripts/run-fuzzers.sh $(FUZZ_BUILD)/fuzz $(FUZZ_SECONDS)
+fuzz: asan-configure
+	@cmake --build $(ASAN_BUILD) -j $(JOBS) --target fuzzers
+	@scripts/run-fuzzers.sh $(ASAN_BUILD)/fuzz $(FUZZ_SECONDS)
 
-test: unit fuzz asan
+# Every suite, each in one of two builds: the whole-scan suites in Release (GCC), every other
+# test and the fuzzers under ASan+UBSan (clang). `make unit` runs them all in Release.
+test: slow asan fuzz
 	@echo "make test: all suites passed"
 
 bench:

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every libFuzzer target in DIR for SECONDS each, seeded from fuzz/corpus/<target>/, as many
 # at once as there are cores (each target runs on one). A crash, leak or sanitizer report fails
-# the run; the reproducer is left in build/fuzz/crashes/.
+# the run; the reproducer is left in DIR/../crashes/.
 set -euo pipefail
 dir=$1
 seconds=${2:-30}
