@@ -42,7 +42,10 @@ constexpr double kThinWeight = 2;
 constexpr double kClutterWeight = 1;
 constexpr double kDoorWeight = 2;
 constexpr double kHeadWeight = 1.5;
-constexpr double kHeadReach = 0.6;       // m, door and window heads stand 0.3-0.6 m below a ceiling
+constexpr double kHeadReach = 0.6;  // m, door and window heads stand 0.3-0.6 m below a ceiling
+// m, a plane's own depth: its noise and the layers of a voxel map (8 cm voxels in a tilted
+// frame) reach this far from it, in sparse patches that look like strips.
+constexpr double kPlaneDepth = 0.2;
 constexpr double kFurnitureReach = 1.2;  // m, table tops and seats stand this high at most
 constexpr double kClutterGap = 0.15, kClutterDepth = 0.9;  // m
 constexpr double kMinSpace = 1.8;                          // m, a storey between two planes
@@ -273,7 +276,8 @@ Cue head_cue(const PointCloud& sample, const Vec3d& u,
                 continue;
             const Vec3d p = sample.positions[i].cast<double>();
             const double t = p.dot(u);
-            if (t > a + 0.1 && t < b - 0.1) inside_txy.emplace_back(t, p.dot(e1), p.dot(e2));
+            if (t > a + kPlaneDepth && t < b - kPlaneDepth)
+                inside_txy.emplace_back(t, p.dot(e1), p.dot(e2));
         }
         const std::vector<Patch> patches = surface_patches(inside_txy);
         for (std::size_t k = 0; k < patches.size(); ++k) {

@@ -10,7 +10,11 @@ namespace floorscan::cloud {
 
 namespace {
 
-constexpr double kCell = 0.05;          // m, wall image cells (the up test's voxel size)
+constexpr double kCell = 0.05;  // m, wall image rows (the up test's voxel size)
+// m, wall image columns: two voxels wide, since a wall that the 5 cm voxels of a tilted frame
+// sample fills only about half of the 5 cm cells of its own frame (a lintel's short columns
+// would break into pieces narrower than a doorway).
+constexpr double kColumn = 0.1;
 constexpr double kPlaneReach = 0.04;    // m, points this close to a wall plane are the wall
 constexpr double kMinGap = 1.6;         // m, a gap from a plane this long ...
 constexpr double kMaxGap = 2.4;         // ... up to this is a doorway's (or a wardrobe's)
@@ -64,7 +68,7 @@ std::map<long, Column> plane_columns(const std::vector<WallPoint>& points, doubl
         if (std::abs(p.offset - offset) > kPlaneReach) continue;
         const int row = static_cast<int>(p.t / kCell);
         if (row < 0 || row >= rows) continue;
-        auto& column = cells[std::lround(p.s / kCell)];
+        auto& column = cells[std::lround(p.s / kColumn)];
         if (column.empty()) column.assign(static_cast<std::size_t>(rows), false);
         column[static_cast<std::size_t>(row)] = true;
     }
@@ -106,7 +110,7 @@ DoorGaps plane_gaps(const std::vector<WallPoint>& points, double offset, double 
             long last = first;
             for (++it; it != columns.end() && it->first <= last + 2 && gap(it->second); ++it)
                 last = it->first;
-            const double width = static_cast<double>(last - first + 1) * kCell;
+            const double width = static_cast<double>(last - first + 1) * kColumn;
             const bool jambs = (jamb(first - 1) || jamb(first - 2) || jamb(first - 3)) &&
                                (jamb(last + 1) || jamb(last + 2) || jamb(last + 3));
             if (width >= kMinWidth && width <= kMaxWidth && jambs)
