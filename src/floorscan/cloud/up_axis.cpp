@@ -214,9 +214,10 @@ std::vector<Patch> surface_patches(const std::vector<Vec3d>& points_txy) {
     return out;
 }
 
-// Oriented normals (a mesh's winding, a file's normals): the broad horizontal surfaces between
-// the planes (furniture) face the same way as the floor and the opposite way to the ceiling,
-// whichever way the file winds its faces.
+// Oriented normals (a mesh's winding, a file's normals): the horizontal surfaces between the
+// planes other than narrow strips (furniture tops and seats, seen whole or in part; strips are door
+// and window heads, which face as the ceiling) face the same way as the floor and the opposite way
+// to the ceiling, whichever way the file winds its faces.
 Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, const Vec3d& u,
                  const std::vector<std::pair<double, double>>& spaces) {
     Cue cue;
@@ -245,7 +246,7 @@ Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, c
         const std::vector<Patch> patches = surface_patches(inside_txy);
         double inside = 0, n_inside = 0;
         for (std::size_t k = 0; k < patches.size(); ++k) {
-            if (patches[k] == Patch::kBroad) inside += inside_sign[k], n_inside += 1;
+            if (patches[k] != Patch::kStrip) inside += inside_sign[k], n_inside += 1;
         }
         // Floor and ceiling must face each other (or away from each other) for the test to hold.
         if (low * high >= 0 || n_inside < 20) continue;
@@ -256,7 +257,7 @@ Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, c
     const double consistency = agree / count;  // +1: every surface faces as the lower plane
     cue.value = kOrientedWeight * consistency * std::min(1.0, count / 200.0);
     cue.why = "oriented normals: " + fmt(100 * std::abs(consistency), "%.0f") +
-              "% of the broad surfaces between the planes lean to face as the " +
+              "% of the horizontal surfaces between the planes (no strips) lean to face as the " +
               (consistency > 0 ? "lower" : "upper") + " plane";
     return cue;
 }
