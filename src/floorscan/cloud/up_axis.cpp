@@ -51,6 +51,9 @@ constexpr double kClutterGap = 0.15, kClutterDepth = 0.9;  // m
 constexpr double kMinSpace = 1.8;                          // m, a storey between two planes
 constexpr double kSpacePlaneShare = 0.3;  // of the strongest plane: floors and ceilings, no tables
 constexpr double kAmbiguous = 0.5;        // sign evidence below: a guess
+constexpr double kEncloseMargin = 0.3;    // m, beyond a floor or ceiling: its noise and fittings
+constexpr double kMinStoreyStack = 2.1, kMaxStoreyStack = 4.5;  // m, storeys that stack
+constexpr double kMaxSlab = 0.6;                                // m, a slab between storeys
 
 std::string fmt(double v, const char* f = "%.2f") {
     char buf[64];
@@ -88,6 +91,7 @@ struct AxisReading {
     double along = 0;       // share of the normals within kAlongDeg of the direction
     double separation = 0;  // m, between the pair's planes, else the points' extent
     double doors_m = 0;     // m, total width of doorway-shaped gaps on the walls across it
+    double enclosed = 0;    // share of the points the floor and ceiling (or storeys) enclose
     double score = 0;
 };
 
@@ -212,6 +216,39 @@ std::vector<Patch> surface_patches(const std::vector<Vec3d>& points_txy) {
         }
     }
     return out;
+}
+
+// The share of the points between two heights (and kEncloseMargin beyond them).
+double share_within(const HeightProfile& p, double low_t, double high_t) {
+    const std::ptrdiff_t a = std::max<std::ptrdiff_t>(0, p.index(low_t - kEncloseMargin));
+    const std::ptrdiff_t b = std::min(p.size() - 1, p.index(high_t + kEncloseMargin));
+    double in = 0;
+    for (std::ptrdiff_t i = a; i <= b; ++i) in += p.all[static_cast<std::size_t>(i)];
+    return p.all_total > 0 ? in / p.all_total : 0.0;
+}
+
+// A storey's floor and ceiling enclose it: nothing lies below the floor or above the ceiling but
+// further storeys, stacked over slabs. The share of the points between the floor-ceiling pair, or
+// within a stack of storey-high spaces (kMinStoreyStack-kMaxStoreyStack) each joined to the next by
+// a slab (at most kMaxSlab): about all of them along the true up; along a wall's normal, a pair of
+// walls encloses one room of several, and rooms of different widths do not stack over slabs.
+// Without a pair there is nothing to weigh: 1.
+double enclosure(const AxisReading& r) {
+    if (!r.pair.found) return 1;
+    double best = share_within(r.profile, r.pair.low.t, r.pair.high.t);
+    const auto spaces = spaces_of(r);
+    auto storey = [](const std::pair<double, double>& s) {
+        return s.second - s.first >= kMinStoreyStack && s.second - s.first <= kMaxStoreyStack;
+    };
+    for (std::size_t i = 0; i < spaces.size(); ++i) {
+        if (!storey(spaces[i])) continue;
+        std::size_t j = i;
+        while (j + 1 < spaces.size() && storey(spaces[j + 1]) &&
+               spaces[j + 1].first - spaces[j].second <= kMaxSlab)
+            ++j;
+        best = std::max(best, share_within(r.profile, spaces[i].first, spaces[j].second));
+    }
+    return best;
 }
 
 // Oriented normals (a mesh's winding, a file's normals): the horizontal surfaces between the
@@ -452,6 +489,10 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t i = 0; i < directions.size(); ++i)
         readings[i] = read_axis(sample, directions[i], prior.z_axis_factor);
+    for (auto& r : readings) {
+        r.enclosed = enclosure(r);
+        r.score *= r.enclosed * r.enclosed;
+    }
     std::sort(readings.begin(), readings.end(),
               [](const AxisReading& a, const AxisReading& b) { return a.score > b.score; });
     weigh_doorways(sample, modes, readings);
@@ -461,7 +502,8 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
             ", planes ",
             r.pair.found ? fmt(r.pair.low.strength + r.pair.high.strength, "%.3f") : "none",
             ", along ", fmt(r.along, "%.3f"), ", separation ", fmt(r.separation), " m, off-grid ",
-            fmt(r.off_grid, "%.3f"), ", doorways ", fmt(r.doors_m, "%.1f"), " m"));
+            fmt(r.off_grid, "%.3f"), ", doorways ", fmt(r.doors_m, "%.1f"), " m, enclosing ",
+            fmt(100 * r.enclosed, "%.0f"), "%"));
     }
     const AxisReading& best = readings.front();
     const double runner_up = readings.size() > 1 ? readings[1].score : 0.0;

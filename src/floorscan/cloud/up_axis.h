@@ -53,7 +53,10 @@ struct UpGuess {
 // 1.5 m apart are a floor and a ceiling, scored by their strength (less when much further apart
 // than a storey) and by how many normals lie along or across the direction (walls at every
 // angle, furniture turned any way and open door leaves all stand upright: across the true up,
-// but not across a wall's normal). The z axis is preferred by a factor where readings are close.
+// but not across a wall's normal), and by the share of the scan the floor and ceiling enclose
+// (nothing lies below a floor or above a ceiling but further storeys stacked over slabs; a pair of
+// walls encloses one room of several). The z axis is preferred by a factor where readings are
+// close.
 // The sign comes from gravity, summed over every storey: with oriented normals (meshes), the
 // horizontal surfaces between floor and ceiling (table tops, seats) face the same way as the
 // floor and the opposite way to the ceiling; thin horizontal surfaces lie within 1.2 m of the
