@@ -46,6 +46,7 @@ constexpr double kHeadReach = 0.6;  // m, door and window heads stand 0.3-0.6 m 
 // m, a plane's own depth: its noise and the layers of a voxel map (8 cm voxels in a tilted
 // frame) reach this far from it, in sparse patches that look like strips.
 constexpr double kPlaneDepth = 0.2;
+constexpr double kStepClearance = 0.08;  // m, a first tread stands at least this over a floor
 constexpr double kFurnitureReach = 1.2;  // m, table tops and seats stand this high at most
 constexpr double kClutterGap = 0.15, kClutterDepth = 0.9;  // m
 constexpr double kMinSpace = 1.8;                          // m, a storey between two planes
@@ -299,37 +300,81 @@ Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, c
     return cue;
 }
 
+// Whether each point (t along up, x, y across it) has horizontal surface 0.1-0.3 m above or below
+// it within 0.4 m across (among `surface_txy`): a step of a flight of stairs, which is a stack of
+// treads; nothing stands that close over or under a door or window head (the wall above, the
+// opening below).
+std::vector<bool> stacked_steps(const std::vector<Vec3d>& points_txy,
+                                const std::vector<Vec3d>& surface_txy) {
+    constexpr double kCell = 0.1, kLayer = 0.05;           // m
+    constexpr int kMinRise = 2, kMaxRise = 6, kReach = 4;  // layers (0.1-0.3 m), cells (0.4 m)
+    auto key = [](long long t, long long x, long long y) {
+        return (t * 73856093LL) ^ (x * 19349663LL) ^ (y * 83492791LL);
+    };
+    auto cell = [&](const Vec3d& p) {
+        return std::array<long long, 3>{std::llround(p.x() / kLayer),
+                                        static_cast<long long>(std::floor(p.y() / kCell)),
+                                        static_cast<long long>(std::floor(p.z() / kCell))};
+    };
+    std::unordered_set<long long> occupied;
+    for (const auto& p : surface_txy) {
+        const auto c = cell(p);
+        occupied.insert(key(c[0], c[1], c[2]));
+    }
+    std::vector<bool> out(points_txy.size(), false);
+    for (std::size_t i = 0; i < points_txy.size(); ++i) {
+        const auto c = cell(points_txy[i]);
+        for (int rise = kMinRise; rise <= kMaxRise && !out[i]; ++rise) {
+            for (int side : {-1, 1}) {
+                for (int dx = -kReach; dx <= kReach && !out[i]; ++dx) {
+                    for (int dy = -kReach; dy <= kReach && !out[i]; ++dy) {
+                        out[i] = occupied.count(key(c[0] + side * rise, c[1] + dx, c[2] + dy)) > 0;
+                    }
+                }
+            }
+        }
+    }
+    return out;
+}
+
 // Narrow horizontal strips a wall deep (the undersides of door and window heads) stand within
 // kHeadReach of the ceiling; nothing that narrow lies that close above a floor (sills stand
-// 0.8 m or more above it, furniture is broad).
+// 0.8 m or more above it, furniture is broad, stair treads are stacked steps).
 Cue head_cue(const PointCloud& sample, const Vec3d& u,
              const std::vector<std::pair<double, double>>& spaces) {
     const Vec3d e1 = u.unitOrthogonal(), e2 = u.cross(e1);
     double low = 0, high = 0;
     for (const auto& [a, b] : spaces) {
-        std::vector<Vec3d> inside_txy;
+        std::vector<Vec3d> inside_txy, surface_txy;
         for (std::size_t i = 0; i < sample.size(); ++i) {
             const double len = sample.normals[i].norm();
             if (!(len > 0.5) || std::abs(sample.normals[i].cast<double>().dot(u)) < 0.9 * len)
                 continue;
             const Vec3d p = sample.positions[i].cast<double>();
             const double t = p.dot(u);
-            if (t > a + kPlaneDepth && t < b - kPlaneDepth)
-                inside_txy.emplace_back(t, p.dot(e1), p.dot(e2));
+            const Vec3d txy(t, p.dot(e1), p.dot(e2));
+            if (t > a + kPlaneDepth && t < b - kPlaneDepth) inside_txy.push_back(txy);
+            if (t > a + kStepClearance && t < b - kStepClearance) surface_txy.push_back(txy);
         }
         const std::vector<Patch> patches = surface_patches(inside_txy);
+        std::vector<Vec3d> strips_txy;
         for (std::size_t k = 0; k < patches.size(); ++k) {
-            if (patches[k] != Patch::kStrip) continue;
             const double t = inside_txy[k].x();
-            if (t < a + kHeadReach) low += 1;
-            if (t > b - kHeadReach) high += 1;
+            if (patches[k] == Patch::kStrip && (t < a + kHeadReach || t > b - kHeadReach))
+                strips_txy.push_back(inside_txy[k]);
+        }
+        const std::vector<bool> steps = stacked_steps(strips_txy, surface_txy);
+        for (std::size_t k = 0; k < strips_txy.size(); ++k) {
+            if (steps[k]) continue;
+            (strips_txy[k].x() < a + kHeadReach ? low : high) += 1;
         }
     }
     Cue cue;
     // Heads near the upper plane say the lower one is the floor.
     cue.value = kHeadWeight * lean(high, low) * std::min(1.0, (low + high) / 50.0);
-    cue.why = "narrow horizontal strips (door and window heads) within " + fmt(kHeadReach, "%.1f") +
-              " m of the lower plane " + fmt(low, "%.0f") + ", of the upper " + fmt(high, "%.0f");
+    cue.why = "narrow horizontal strips (door and window heads; no stair treads) within " +
+              fmt(kHeadReach, "%.1f") + " m of the lower plane " + fmt(low, "%.0f") +
+              ", of the upper " + fmt(high, "%.0f");
     return cue;
 }
 

@@ -15,7 +15,9 @@ constexpr double kCell = 0.05;  // m, wall image rows (the up test's voxel size)
 // sample fills only about half of the 5 cm cells of its own frame (a lintel's short columns
 // would break into pieces narrower than a doorway).
 constexpr double kColumn = 0.1;
-constexpr double kPlaneReach = 0.04;    // m, points this close to a wall plane are the wall
+// m, points this close to a wall plane are the wall: a voxel map's wall at an angle to its grid
+// (8 cm voxels) is a staircase one voxel deep.
+constexpr double kPlaneReach = 0.08;
 constexpr double kMinGap = 1.6;         // m, a gap from a plane this long ...
 constexpr double kMaxGap = 2.4;         // ... up to this is a doorway's (or a wardrobe's)
 constexpr double kMinWall = 0.5;        // m2, smaller planes are no walls
@@ -28,7 +30,8 @@ struct WallPoint {
     double offset, s, t;
 };
 
-// Offsets of the wall planes facing `w`: peaks of a 2 cm histogram of the facing points.
+// Offsets of the wall planes facing `w`: peaks of a 2 cm histogram of the facing points, counted
+// over +-kPlaneReach.
 std::vector<double> wall_planes(const std::vector<WallPoint>& points) {
     std::unordered_map<long, double> hist;
     for (const auto& p : points) hist[std::lround(p.offset / 0.02)] += 1;
@@ -37,7 +40,8 @@ std::vector<double> wall_planes(const std::vector<WallPoint>& points) {
     for (const auto& [bin, count] : hist) {
         double window = 0;
         bool is_max = true;
-        for (long k = -2; k <= 2; ++k) {
+        const long reach = std::lround(kPlaneReach / 0.02);
+        for (long k = -reach; k <= reach; ++k) {
             auto it = hist.find(bin + k);
             if (it == hist.end()) continue;
             window += it->second;
