@@ -194,6 +194,47 @@ TEST(UpAxis, AnAtticsPitchedRoofKeepsZUp) {
     EXPECT_NEAR(g.ceiling_at - g.floor_at, ridge, 1.0) << g.evidence;
 }
 
+// A flat of rooms in a 3 x 3 grid (3.2, 1.3 and 4.0 m along x, 3.0, 1.2 and 3.6 m along y: rooms
+// with corridors between them; walls 0.12 m thick, 2.6 m high), seen as a short-range sensor sees
+// it: walls sampled every 4 cm, floor and ceiling every 12 cm. Along x and y the two walls of one
+// room also read as a floor and a ceiling a storey apart, and face more of the surface; but they
+// enclose a part of the flat, where the floor and ceiling enclose all of it. (Rooms of storey
+// width in a row with no corridor would stack like storeys: only gravity's evidence tells them.)
+PointCloud grid_of_rooms() {
+    PointCloud c;
+    auto add = [&](double x, double y, double z) {
+        c.positions.emplace_back(static_cast<float>(x), static_cast<float>(y),
+                                 static_cast<float>(z));
+    };
+    const double xs[] = {3.2, 1.3, 4.0}, ys[] = {3.0, 1.2, 3.6};
+    const double height = 2.6, wall = 0.12, fine = 0.04, coarse = 0.12;
+    double x0 = 0;
+    for (double w : xs) {
+        double y0 = 0;
+        for (double d : ys) {
+            for (double x = x0; x <= x0 + w; x += coarse) {
+                for (double y = y0; y <= y0 + d; y += coarse) add(x, y, 0), add(x, y, height);
+            }
+            for (double z = 0; z <= height; z += fine) {
+                for (double y = y0; y <= y0 + d; y += fine) add(x0, y, z), add(x0 + w, y, z);
+                for (double x = x0; x <= x0 + w; x += fine) add(x, y0, z), add(x, y0 + d, z);
+            }
+            y0 += d + wall;
+        }
+        x0 += w + wall;
+    }
+    return c;
+}
+
+TEST(UpAxis, AFlatOfRoomsKeepsTheAxisItsFloorAndCeilingEnclose) {
+    const PointCloud c = grid_of_rooms();
+    EXPECT_EQ(detect_up_axis(c).axis, "+z") << detect_up_axis(c).evidence;
+    Eigen::Matrix3f tilt = Eigen::AngleAxisf(0.6f, Vec3f(1, 2, 0.5).normalized()).matrix();
+    const UpGuess g = detect_up_axis(transformed(c, tilt));
+    EXPECT_GT(std::abs(g.direction.dot((tilt * Vec3f::UnitZ()).cast<double>())), 0.99)
+        << g.evidence;
+}
+
 TEST(UpAxis, UpVectorsAreAccepted) {
     const Eigen::Matrix3d r = up_rotation("0,2,0");
     EXPECT_NEAR((r * Vec3d::UnitY() - Vec3d::UnitZ()).norm(), 0.0, 1e-12);
