@@ -38,6 +38,12 @@ double storey_cost(double storey_m) {
 
 // A reading with at least this much doorway width (m) in its walls gains kDoorwayBonus.
 constexpr double kDoorwayEvidence = 0.6, kDoorwayBonus = 0.7;
+// At the right scale a floor and a ceiling a storey apart hold a good share of the surface; a
+// reading whose pair holds less than kWeakPlanes of the other's gains kWeakPlanesCost (at a
+// wrong scale the true floor and ceiling are too close or too far apart to be a pair, and the
+// best pair left is two walls or clutter). Only where the other's pair holds kPlanesSeen of the
+// surface: sparse feature clouds (SLAM points) have no planes at either scale.
+constexpr double kWeakPlanes = 0.5, kWeakPlanesCost = 0.7, kPlanesSeen = 0.1;
 
 std::string fmt(double v) {
     char buf[32];
@@ -95,6 +101,7 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
         double cost;
         double storey = -1;
         double doorways = 0;
+        double planes = 0;  // share of the surface in the reading's floor and ceiling planes
     };
     std::vector<Candidate> candidates;
     for (const auto& u : kUnits) {
@@ -128,6 +135,12 @@ UnitsGuess detect_units(const PointCloud& cloud, double spacing) {
             // Doorways are the one metric feature nearly every building scan has.
             candidates[c].doorways = up.doorways_m;
             if (up.doorways_m >= kDoorwayEvidence) candidates[c].cost -= kDoorwayBonus;
+            candidates[c].planes = up.peak_fraction;
+        }
+        for (int c = 0; c < 2; ++c) {
+            const double other = candidates[1 - c].planes;
+            if (other >= kPlanesSeen && candidates[c].planes < kWeakPlanes * other)
+                candidates[c].cost += kWeakPlanesCost;
         }
         std::sort(candidates.begin(), candidates.begin() + 2, by_cost);
     }
