@@ -42,12 +42,19 @@ constexpr double kThinWeight = 2;
 constexpr double kClutterWeight = 1;
 constexpr double kDoorWeight = 2;
 constexpr double kHeadWeight = 1.5;
-constexpr double kHeadReach = 0.6;       // m, door and window heads stand 0.3-0.6 m below a ceiling
+constexpr double kHeadReach = 0.6;  // m, door and window heads stand 0.3-0.6 m below a ceiling
+// m, a plane's own depth: its noise and the layers of a voxel map (8 cm voxels in a tilted
+// frame) reach this far from it, in sparse patches that look like strips.
+constexpr double kPlaneDepth = 0.2;
+constexpr double kStepClearance = 0.08;  // m, a first tread stands at least this over a floor
 constexpr double kFurnitureReach = 1.2;  // m, table tops and seats stand this high at most
 constexpr double kClutterGap = 0.15, kClutterDepth = 0.9;  // m
 constexpr double kMinSpace = 1.8;                          // m, a storey between two planes
 constexpr double kSpacePlaneShare = 0.3;  // of the strongest plane: floors and ceilings, no tables
 constexpr double kAmbiguous = 0.5;        // sign evidence below: a guess
+constexpr double kEncloseMargin = 0.3;    // m, beyond a floor or ceiling: its noise and fittings
+constexpr double kMinStoreyStack = 2.1, kMaxStoreyStack = 4.5;  // m, storeys that stack
+constexpr double kMaxSlab = 0.6;                                // m, a slab between storeys
 
 std::string fmt(double v, const char* f = "%.2f") {
     char buf[64];
@@ -85,6 +92,7 @@ struct AxisReading {
     double along = 0;       // share of the normals within kAlongDeg of the direction
     double separation = 0;  // m, between the pair's planes, else the points' extent
     double doors_m = 0;     // m, total width of doorway-shaped gaps on the walls across it
+    double enclosed = 0;    // share of the points the floor and ceiling (or storeys) enclose
     double score = 0;
 };
 
@@ -211,9 +219,43 @@ std::vector<Patch> surface_patches(const std::vector<Vec3d>& points_txy) {
     return out;
 }
 
-// Oriented normals (a mesh's winding, a file's normals): the broad horizontal surfaces between
-// the planes (furniture) face the same way as the floor and the opposite way to the ceiling,
-// whichever way the file winds its faces.
+// The share of the points between two heights (and kEncloseMargin beyond them).
+double share_within(const HeightProfile& p, double low_t, double high_t) {
+    const std::ptrdiff_t a = std::max<std::ptrdiff_t>(0, p.index(low_t - kEncloseMargin));
+    const std::ptrdiff_t b = std::min(p.size() - 1, p.index(high_t + kEncloseMargin));
+    double in = 0;
+    for (std::ptrdiff_t i = a; i <= b; ++i) in += p.all[static_cast<std::size_t>(i)];
+    return p.all_total > 0 ? in / p.all_total : 0.0;
+}
+
+// A storey's floor and ceiling enclose it: nothing lies below the floor or above the ceiling but
+// further storeys, stacked over slabs. The share of the points between the floor-ceiling pair, or
+// within a stack of storey-high spaces (kMinStoreyStack-kMaxStoreyStack) each joined to the next by
+// a slab (at most kMaxSlab): about all of them along the true up; along a wall's normal, a pair of
+// walls encloses one room of several, and rooms of different widths do not stack over slabs.
+// Without a pair there is nothing to weigh: 1.
+double enclosure(const AxisReading& r) {
+    if (!r.pair.found) return 1;
+    double best = share_within(r.profile, r.pair.low.t, r.pair.high.t);
+    const auto spaces = spaces_of(r);
+    auto storey = [](const std::pair<double, double>& s) {
+        return s.second - s.first >= kMinStoreyStack && s.second - s.first <= kMaxStoreyStack;
+    };
+    for (std::size_t i = 0; i < spaces.size(); ++i) {
+        if (!storey(spaces[i])) continue;
+        std::size_t j = i;
+        while (j + 1 < spaces.size() && storey(spaces[j + 1]) &&
+               spaces[j + 1].first - spaces[j].second <= kMaxSlab)
+            ++j;
+        best = std::max(best, share_within(r.profile, spaces[i].first, spaces[j].second));
+    }
+    return best;
+}
+
+// Oriented normals (a mesh's winding, a file's normals): the horizontal surfaces between the
+// planes other than narrow strips (furniture tops and seats, seen whole or in part; strips are door
+// and window heads, which face as the ceiling) face the same way as the floor and the opposite way
+// to the ceiling, whichever way the file winds its faces.
 Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, const Vec3d& u,
                  const std::vector<std::pair<double, double>>& spaces) {
     Cue cue;
@@ -242,7 +284,7 @@ Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, c
         const std::vector<Patch> patches = surface_patches(inside_txy);
         double inside = 0, n_inside = 0;
         for (std::size_t k = 0; k < patches.size(); ++k) {
-            if (patches[k] == Patch::kBroad) inside += inside_sign[k], n_inside += 1;
+            if (patches[k] != Patch::kStrip) inside += inside_sign[k], n_inside += 1;
         }
         // Floor and ceiling must face each other (or away from each other) for the test to hold.
         if (low * high >= 0 || n_inside < 20) continue;
@@ -253,41 +295,86 @@ Cue oriented_cue(const PointCloud& sample, const std::vector<Vec3f>& oriented, c
     const double consistency = agree / count;  // +1: every surface faces as the lower plane
     cue.value = kOrientedWeight * consistency * std::min(1.0, count / 200.0);
     cue.why = "oriented normals: " + fmt(100 * std::abs(consistency), "%.0f") +
-              "% of the broad surfaces between the planes lean to face as the " +
+              "% of the horizontal surfaces between the planes (no strips) lean to face as the " +
               (consistency > 0 ? "lower" : "upper") + " plane";
     return cue;
 }
 
+// Whether each point (t along up, x, y across it) has horizontal surface 0.1-0.3 m above or below
+// it within 0.4 m across (among `surface_txy`): a step of a flight of stairs, which is a stack of
+// treads; nothing stands that close over or under a door or window head (the wall above, the
+// opening below).
+std::vector<bool> stacked_steps(const std::vector<Vec3d>& points_txy,
+                                const std::vector<Vec3d>& surface_txy) {
+    constexpr double kCell = 0.1, kLayer = 0.05;           // m
+    constexpr int kMinRise = 2, kMaxRise = 6, kReach = 4;  // layers (0.1-0.3 m), cells (0.4 m)
+    auto key = [](long long t, long long x, long long y) {
+        return (t * 73856093LL) ^ (x * 19349663LL) ^ (y * 83492791LL);
+    };
+    auto cell = [&](const Vec3d& p) {
+        return std::array<long long, 3>{std::llround(p.x() / kLayer),
+                                        static_cast<long long>(std::floor(p.y() / kCell)),
+                                        static_cast<long long>(std::floor(p.z() / kCell))};
+    };
+    std::unordered_set<long long> occupied;
+    for (const auto& p : surface_txy) {
+        const auto c = cell(p);
+        occupied.insert(key(c[0], c[1], c[2]));
+    }
+    std::vector<bool> out(points_txy.size(), false);
+    for (std::size_t i = 0; i < points_txy.size(); ++i) {
+        const auto c = cell(points_txy[i]);
+        for (int rise = kMinRise; rise <= kMaxRise && !out[i]; ++rise) {
+            for (int side : {-1, 1}) {
+                for (int dx = -kReach; dx <= kReach && !out[i]; ++dx) {
+                    for (int dy = -kReach; dy <= kReach && !out[i]; ++dy) {
+                        out[i] = occupied.count(key(c[0] + side * rise, c[1] + dx, c[2] + dy)) > 0;
+                    }
+                }
+            }
+        }
+    }
+    return out;
+}
+
 // Narrow horizontal strips a wall deep (the undersides of door and window heads) stand within
 // kHeadReach of the ceiling; nothing that narrow lies that close above a floor (sills stand
-// 0.8 m or more above it, furniture is broad).
+// 0.8 m or more above it, furniture is broad, stair treads are stacked steps).
 Cue head_cue(const PointCloud& sample, const Vec3d& u,
              const std::vector<std::pair<double, double>>& spaces) {
     const Vec3d e1 = u.unitOrthogonal(), e2 = u.cross(e1);
     double low = 0, high = 0;
     for (const auto& [a, b] : spaces) {
-        std::vector<Vec3d> inside_txy;
+        std::vector<Vec3d> inside_txy, surface_txy;
         for (std::size_t i = 0; i < sample.size(); ++i) {
             const double len = sample.normals[i].norm();
             if (!(len > 0.5) || std::abs(sample.normals[i].cast<double>().dot(u)) < 0.9 * len)
                 continue;
             const Vec3d p = sample.positions[i].cast<double>();
             const double t = p.dot(u);
-            if (t > a + 0.1 && t < b - 0.1) inside_txy.emplace_back(t, p.dot(e1), p.dot(e2));
+            const Vec3d txy(t, p.dot(e1), p.dot(e2));
+            if (t > a + kPlaneDepth && t < b - kPlaneDepth) inside_txy.push_back(txy);
+            if (t > a + kStepClearance && t < b - kStepClearance) surface_txy.push_back(txy);
         }
         const std::vector<Patch> patches = surface_patches(inside_txy);
+        std::vector<Vec3d> strips_txy;
         for (std::size_t k = 0; k < patches.size(); ++k) {
-            if (patches[k] != Patch::kStrip) continue;
             const double t = inside_txy[k].x();
-            if (t < a + kHeadReach) low += 1;
-            if (t > b - kHeadReach) high += 1;
+            if (patches[k] == Patch::kStrip && (t < a + kHeadReach || t > b - kHeadReach))
+                strips_txy.push_back(inside_txy[k]);
+        }
+        const std::vector<bool> steps = stacked_steps(strips_txy, surface_txy);
+        for (std::size_t k = 0; k < strips_txy.size(); ++k) {
+            if (steps[k]) continue;
+            (strips_txy[k].x() < a + kHeadReach ? low : high) += 1;
         }
     }
     Cue cue;
     // Heads near the upper plane say the lower one is the floor.
     cue.value = kHeadWeight * lean(high, low) * std::min(1.0, (low + high) / 50.0);
-    cue.why = "narrow horizontal strips (door and window heads) within " + fmt(kHeadReach, "%.1f") +
-              " m of the lower plane " + fmt(low, "%.0f") + ", of the upper " + fmt(high, "%.0f");
+    cue.why = "narrow horizontal strips (door and window heads; no stair treads) within " +
+              fmt(kHeadReach, "%.1f") + " m of the lower plane " + fmt(low, "%.0f") +
+              ", of the upper " + fmt(high, "%.0f");
     return cue;
 }
 
@@ -447,6 +534,10 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t i = 0; i < directions.size(); ++i)
         readings[i] = read_axis(sample, directions[i], prior.z_axis_factor);
+    for (auto& r : readings) {
+        r.enclosed = enclosure(r);
+        r.score *= r.enclosed * r.enclosed;
+    }
     std::sort(readings.begin(), readings.end(),
               [](const AxisReading& a, const AxisReading& b) { return a.score > b.score; });
     weigh_doorways(sample, modes, readings);
@@ -456,7 +547,8 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
             ", planes ",
             r.pair.found ? fmt(r.pair.low.strength + r.pair.high.strength, "%.3f") : "none",
             ", along ", fmt(r.along, "%.3f"), ", separation ", fmt(r.separation), " m, off-grid ",
-            fmt(r.off_grid, "%.3f"), ", doorways ", fmt(r.doors_m, "%.1f"), " m"));
+            fmt(r.off_grid, "%.3f"), ", doorways ", fmt(r.doors_m, "%.1f"), " m, enclosing ",
+            fmt(100 * r.enclosed, "%.0f"), "%"));
     }
     const AxisReading& best = readings.front();
     const double runner_up = readings.size() > 1 ? readings[1].score : 0.0;
