@@ -266,121 +266,157 @@ UpPrior up_prior_of(io::Format format) {
     return prior;
 }
 
-LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
-    options.validate();
-    Stopwatch watch;
-    LoadedScan out;
-    double known = options.units == "auto" ? 0.0 : unit_scale(options.units);
-    LoadSink sink(options.voxel_m, known);
-    out.info = io::read_points(path, sink, {});
+namespace {
 
-    std::string units_evidence;
-    if (known > 0) {
+// The units the caller set or the file declares; 0 m per unit when neither (detected later).
+double known_units(const LoadOptions& options, LoadedScan& out) {
+    if (options.units != "auto") {
         out.units = options.units;
-        units_evidence = "set by the caller";
-    } else if (out.info.unit_to_m && *out.info.unit_to_m > 0) {
-        known = *out.info.unit_to_m;
-        out.units = "declared";
-        units_evidence =
-            out.info.unit_evidence.empty() ? "declared by the file" : out.info.unit_evidence;
-        for (const char* u : {"m", "cm", "mm", "in", "ft"}) {
-            if (std::abs(unit_scale(u) - known) < 1e-12) out.units = u;
-        }
+        out.units_evidence = "set by the caller";
+        return unit_scale(options.units);
     }
+    if (!out.info.unit_to_m || !(*out.info.unit_to_m > 0)) return 0.0;
+    const double known = *out.info.unit_to_m;
+    out.units = "declared";
+    out.units_evidence =
+        out.info.unit_evidence.empty() ? "declared by the file" : out.info.unit_evidence;
+    for (const char* u : {"m", "cm", "mm", "in", "ft"}) {
+        if (std::abs(unit_scale(u) - known) < 1e-12) out.units = u;
+    }
+    return known;
+}
 
-    PointCloud cloud;
-    double spacing = 0;  // file units
-    auto& mesh = sink.mesh_data();
-    if (mesh && !mesh->triangles.empty()) {
-        out.from_mesh = true;
+void take_units_guess(const UnitsGuess& guess, const std::string& suffix, LoadedScan& out) {
+    out.units = guess.units;
+    out.units_evidence = guess.evidence + suffix;
+}
+
+// A mesh's surface samples (units detected from its vertices when unknown).
+PointCloud mesh_points(TriangleMesh& mesh, double& known, const LoadOptions& options,
+                       const std::string& path, LoadedScan& out) {
+    out.from_mesh = true;
+    if (known <= 0) {
         PointCloud vertices;
-        vertices.positions = mesh->vertices;
-        if (known <= 0) {
-            UnitsGuess guess = detect_units(vertices, 0.0);
-            known = guess.scale_to_m;
-            out.units = guess.units;
-            units_evidence = guess.evidence + " (mesh vertices)";
-        }
-        cloud = sample_surface(*mesh, known, options, path);
-        out.info.fields.push_back("nx");
-        out.info.fields.push_back("ny");
-        out.info.fields.push_back("nz");
-        mesh.reset();
-    } else {
-        bool voxelized = sink.voxelized();
-        cloud = sink.take_points();
-        if (!voxelized && (known <= 0 || options.estimate_spacing)) {
-            spacing = median_spacing(cloud.positions, 20000, 1000000);
-        }
-        if (known <= 0) {
-            UnitsGuess guess = detect_units(cloud, spacing);
-            known = guess.scale_to_m;
-            out.units = guess.units;
-            units_evidence = guess.evidence;
-            if (sink.provisional() > 0 && std::abs(sink.provisional() - known) > 1e-12) {
-                log::warn(log::str(path,
-                                   ": the voxel grid was sized for other units than the "
-                                   "ones finally detected (",
-                                   out.units, "); voxel size is off by ",
-                                   known / sink.provisional()));
-            }
-        }
-        if (options.voxel_m > 0 && !voxelized) {
-            cloud = voxel_downsample(cloud, options.voxel_m / known);
-            spacing = 0;
-        }
+        vertices.positions = mesh.vertices;
+        UnitsGuess guess = detect_units(vertices, 0.0);
+        known = guess.scale_to_m;
+        take_units_guess(guess, " (mesh vertices)", out);
     }
-    if (cloud.empty()) {
-        throw InputError("cloud", path, "",
-                         "no valid points (" + std::to_string(out.info.dropped_invalid) +
-                             " dropped as NaN/Inf)");
-    }
-    out.scale_to_m = known;
-    out.units_evidence = units_evidence;
+    for (const char* field : {"nx", "ny", "nz"}) out.info.fields.push_back(field);
+    return sample_surface(mesh, known, options, path);
+}
 
+// The points read (units detected from them and their spacing when unknown), downsampled;
+// `spacing` is their median spacing in file units when it was measured, else 0.
+PointCloud scan_points(LoadSink& sink, double& known, double& spacing, const LoadOptions& options,
+                       const std::string& path, LoadedScan& out) {
+    const bool voxelized = sink.voxelized();
+    PointCloud cloud = sink.take_points();
+    if (!voxelized && (known <= 0 || options.estimate_spacing)) {
+        spacing = median_spacing(cloud.positions, 20000, 1000000);
+    }
+    if (known <= 0) {
+        UnitsGuess guess = detect_units(cloud, spacing);
+        known = guess.scale_to_m;
+        take_units_guess(guess, "", out);
+        if (sink.provisional() > 0 && std::abs(sink.provisional() - known) > 1e-12) {
+            log::warn(log::str(path,
+                               ": the voxel grid was sized for other units than the ones finally "
+                               "detected (",
+                               out.units, "); voxel size is off by ", known / sink.provisional()));
+        }
+    }
+    if (options.voxel_m > 0 && !voxelized) {
+        cloud = voxel_downsample(cloud, options.voxel_m / known);
+        spacing = 0;
+    }
+    return cloud;
+}
+
+// Metres and a right-handed frame: the file's mirrored axes undone, the units applied.
+void to_metres(PointCloud& cloud, double known, LoadedScan& out) {
+    out.scale_to_m = known;
     out.origin_in_input = cloud.origin;
     out.handedness = handedness_of(out.info);
     Eigen::Matrix3f pre = (out.handedness * known).cast<float>();
     for (auto& p : cloud.positions) p = pre * p;
     for (auto& n : cloud.normals) n = out.handedness.cast<float>() * n;
     cloud.origin = out.handedness * known * cloud.origin;
+}
 
-    if (options.up == "auto") {
-        UpGuess up = detect_up_axis(cloud, up_prior_of(out.info.format));
-        out.up_axis = up.axis;
-        out.up_rotation = up.rotation;
-        out.up_evidence = up.evidence;
-        out.up_confidence = up.confidence;
-        if (const std::string& declared = out.info.declared_up; !declared.empty()) {
-            // A format's own declaration (glTF: y up by its specification) outweighs the floor
-            // and ceiling peaks, which a corridor's long walls can outweigh; both are reported.
-            out.up_axis = declared;
-            out.up_rotation = up_rotation(declared);
-            out.up_confidence = 1.0;
-            out.up_evidence = "declared " + declared + " by the file (" +
-                              out.info.declared_up_evidence + "); detected " + up.axis + ": " +
-                              up.evidence;
-            if (up.axis != declared) {
-                log::warn(log::str(path, ": the file declares ", declared, " up, the scan looks ",
-                                   up.axis, " up; using ", declared, " (--up overrides)"));
-            }
-        } else if (up.ambiguous) {
-            log::warn(log::str(path, ": the up direction is a close call (", up.axis,
-                               ", confidence ", up.confidence,
-                               "): check the plan, or give it with --up (e.g. --up +z, --up "
-                               "-y, --up 0,0.7,0.7)"));
-        }
-    } else {
+// The up direction detected from the scan, unless the caller or the file gives it.
+void decide_up(const PointCloud& cloud, const LoadOptions& options, const std::string& path,
+               LoadedScan& out) {
+    if (options.up != "auto") {
         out.up_axis = options.up;
         out.up_rotation = up_rotation(options.up);
         out.up_evidence = "set by the caller";
+        return;
     }
+    UpGuess up = detect_up_axis(cloud, up_prior_of(out.info.format));
+    out.up_axis = up.axis;
+    out.up_rotation = up.rotation;
+    out.up_evidence = up.evidence;
+    out.up_confidence = up.confidence;
+    if (const std::string& declared = out.info.declared_up; !declared.empty()) {
+        // A format's own declaration (glTF: y up by its specification) outweighs the floor and
+        // ceiling peaks, which a corridor's long walls can outweigh; both are reported.
+        out.up_axis = declared;
+        out.up_rotation = up_rotation(declared);
+        out.up_confidence = 1.0;
+        out.up_evidence = "declared " + declared + " by the file (" +
+                          out.info.declared_up_evidence + "); detected " + up.axis + ": " +
+                          up.evidence;
+        if (up.axis != declared) {
+            log::warn(log::str(path, ": the file declares ", declared, " up, the scan looks ",
+                               up.axis, " up; using ", declared, " (--up overrides)"));
+        }
+    } else if (up.ambiguous) {
+        log::warn(log::str(path, ": the up direction is a close call (", up.axis, ", confidence ",
+                           up.confidence,
+                           "): check the plan, or give it with --up (e.g. --up +z, --up -y, --up "
+                           "0,0.7,0.7)"));
+    }
+}
+
+// Turns the cloud so that up is +z; plan_from_input is the whole map from the file's frame.
+void level(PointCloud& cloud, LoadedScan& out) {
     out.up_evidence += handedness_evidence(out.info);
     Eigen::Matrix3f rot = out.up_rotation.cast<float>();
     for (auto& p : cloud.positions) p = rot * p;
     for (auto& n : cloud.normals) n = rot * n;
     cloud.origin = out.up_rotation * cloud.origin;
-    out.plan_from_input = out.up_rotation * known * out.handedness;
+    out.plan_from_input = out.up_rotation * out.scale_to_m * out.handedness;
+}
+
+}  // namespace
+
+LoadedScan load_scan(const std::string& path, const LoadOptions& options) {
+    options.validate();
+    Stopwatch watch;
+    LoadedScan out;
+    const double caller_units = options.units == "auto" ? 0.0 : unit_scale(options.units);
+    LoadSink sink(options.voxel_m, caller_units);
+    out.info = io::read_points(path, sink, {});
+    double known = known_units(options, out);
+
+    double spacing = 0;  // file units
+    auto& mesh = sink.mesh_data();
+    PointCloud cloud;
+    if (mesh && !mesh->triangles.empty()) {
+        cloud = mesh_points(*mesh, known, options, path, out);
+        mesh.reset();
+    } else {
+        cloud = scan_points(sink, known, spacing, options, path, out);
+    }
+    if (cloud.empty()) {
+        throw InputError("cloud", path, "",
+                         "no valid points (" + std::to_string(out.info.dropped_invalid) +
+                             " dropped as NaN/Inf)");
+    }
+    to_metres(cloud, known, out);
+    decide_up(cloud, options, path, out);
+    level(cloud, out);
 
     // A spacing measured on `cloud` before scaling and levelling is kept: both are similarities,
     // so nearest-neighbour distances only scale.

@@ -172,9 +172,6 @@ std::vector<std::pair<double, double>> spaces_of(const AxisReading& r) {
     return out;
 }
 
-// Oriented normals (a mesh's winding, a file's normals): the horizontal surfaces between the
-// planes face the same way as the floor and the opposite way to the ceiling, whichever way
-// the file winds its faces.
 // The shape of the horizontal surface around each horizontal point (`t` along up, `x`, `y`
 // across it), in its own layer: broad when there is surface 0.2-0.3 m away on every side (four
 // directions a right angle apart), a strip when there is on two opposite sides and none on the

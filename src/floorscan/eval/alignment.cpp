@@ -337,11 +337,91 @@ double dominant_direction(const model::Level& level) {
     return dominant_direction_of(segments);
 }
 
+namespace {
+
+Vec2 area_weighted_centroid(const std::vector<FitRoom>& rooms) {
+    Vec2 sum = Vec2::Zero();
+    double total = 0;
+    for (const auto& r : rooms) {
+        sum += r.area * r.centroid;
+        total += r.area;
+    }
+    return total > 0 ? Vec2(sum / total) : rooms.front().centroid;
+}
+
+// The rooms of both sides, their centroids and levels as the matcher takes them.
+struct FitSides {
+    std::vector<FitRoom> plan, gt;
+    std::vector<Vec2> gt_centroids;
+    std::vector<int> plan_levels, gt_levels;
+};
+
+// One least-squares step over matched room centroids (weighted by the smaller area): the
+// rotation stays at the walls' dominant direction while the fit agrees with it within
+// kDirectionTrust, so that a few matched rooms cannot turn a plan off its walls.
+Rigid2 centroid_step(const FitSides& sides, const std::vector<std::pair<int, int>>& pairs,
+                     const Rigid2& t, double direction_angle) {
+    auto weight = [&](int i, int j) {
+        return std::max(1e-6, std::min(sides.plan[i].area, sides.gt[j].area));
+    };
+    Vec2 cp = Vec2::Zero(), cg = Vec2::Zero();
+    double total = 0;
+    for (const auto& [i, j] : pairs) {
+        cp += weight(i, j) * sides.plan[i].centroid;
+        cg += weight(i, j) * sides.gt[j].centroid;
+        total += weight(i, j);
+    }
+    cp /= total;
+    cg /= total;
+    double angle = t.angle_rad;
+    if (pairs.size() >= 2) {
+        double s = 0, c = 0;
+        for (const auto& [i, j] : pairs) {
+            const Vec2 p = sides.plan[i].centroid - cp;
+            const Vec2 g = sides.gt[j].centroid - cg;
+            s += weight(i, j) * (p.x() * g.y() - p.y() * g.x());
+            c += weight(i, j) * (p.x() * g.x() + p.y() * g.y());
+        }
+        const double kabsch = std::atan2(s, c);
+        if (std::hypot(s, c) > 1e-6) {
+            angle = std::abs(wrap_angle(kabsch - direction_angle)) <= kDirectionTrust
+                        ? direction_angle
+                        : kabsch;
+        }
+    }
+    Rigid2 next = t;
+    next.angle_rad = angle;
+    next.translation = cg - rotation(angle) * cp;
+    return next;
+}
+
+// Iterative closest rooms from a start transform, the match gate halving to kMinGate.
+Rigid2 fit_from(const FitSides& sides, Rigid2 t, double gate) {
+    const double direction_angle = t.angle_rad;
+    for (int iteration = 0; iteration < kFitIterations; ++iteration) {
+        std::vector<Vec2> plan_centroids;
+        for (const auto& r : sides.plan) plan_centroids.push_back(t.apply(r.centroid));
+        // The nearest few are enough while the gate is wide; it shrinks to 0.75 m.
+        const auto pairs =
+            match_points_within(plan_centroids, sides.gt_centroids, gate, &sides.plan_levels,
+                                &sides.gt_levels, kFitCandidates, kFitSteps);
+        gate = std::max(kMinGate, 0.5 * gate);
+        if (pairs.empty()) continue;
+        Rigid2 next = centroid_step(sides, pairs, t, direction_angle);
+        const bool converged = std::abs(wrap_angle(next.angle_rad - t.angle_rad)) < 1e-12 &&
+                               (next.translation - t.translation).norm() < 1e-12;
+        t = next;
+        if (converged && gate <= kMinGate) break;
+    }
+    return t;
+}
+
+}  // namespace
+
 Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
-    Rigid2 best;
-    double best_score = -1;
-    const auto plan = fit_rooms(levels, false);
-    const auto gt = fit_rooms(levels, true);
+    FitSides sides;
+    sides.plan = fit_rooms(levels, false);
+    sides.gt = fit_rooms(levels, true);
     double plan_floor = std::numeric_limits<double>::infinity();
     double gt_floor = plan_floor;
     std::vector<Segment> plan_segments, gt_segments;
@@ -351,84 +431,33 @@ Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
         plan_floor = std::min(plan_floor, pair.plan->floor_z);
         gt_floor = std::min(gt_floor, pair.gt->floor_z);
     }
-    const double z_offset = levels.empty() ? 0.0 : gt_floor - plan_floor;
-    if (plan.empty() || gt.empty()) {
+    Rigid2 best;
+    best.z_offset = levels.empty() ? 0.0 : gt_floor - plan_floor;
+    if (sides.plan.empty() || sides.gt.empty()) {
         if (score) *score = 0;
-        best.z_offset = z_offset;
         return best;
     }
-    auto weighted_centroid = [](const std::vector<FitRoom>& rooms) {
-        Vec2 sum = Vec2::Zero();
-        double total = 0;
-        for (const auto& r : rooms) {
-            sum += r.area * r.centroid;
-            total += r.area;
-        }
-        return total > 0 ? Vec2(sum / total) : rooms.front().centroid;
-    };
-    const Vec2 plan_centre = weighted_centroid(plan);
-    const Vec2 gt_centre = weighted_centroid(gt);
+    const Vec2 plan_centre = area_weighted_centroid(sides.plan);
+    const Vec2 gt_centre = area_weighted_centroid(sides.gt);
     double extent = 0;
-    for (const auto& r : gt) extent = std::max(extent, (r.centroid - gt_centre).norm());
+    for (const auto& r : sides.gt) extent = std::max(extent, (r.centroid - gt_centre).norm());
+    for (const auto& r : sides.gt) {
+        sides.gt_centroids.push_back(r.centroid);
+        sides.gt_levels.push_back(r.level);
+    }
+    for (const auto& r : sides.plan) sides.plan_levels.push_back(r.level);
     const double base_angle =
         dominant_direction_of(gt_segments) - dominant_direction_of(plan_segments);
-    std::vector<Vec2> gt_centroids;
-    std::vector<int> plan_levels, gt_levels;
-    for (const auto& r : gt) gt_centroids.push_back(r.centroid), gt_levels.push_back(r.level);
-    for (const auto& r : plan) plan_levels.push_back(r.level);
 
+    // The walls fix the rotation up to quarter turns: try each, keep the best overlap.
+    double best_score = -1;
     for (int turn = 0; turn < 4; ++turn) {
-        Rigid2 t;
+        Rigid2 t = best;
         t.angle_rad = wrap_angle(base_angle + turn * kQuarter);
         t.translation = gt_centre - rotation(t.angle_rad) * plan_centre;
-        t.z_offset = z_offset;
-        const double direction_angle = t.angle_rad;
-        double gate = 2.0 * extent + 2.0;
-        for (int iteration = 0; iteration < kFitIterations; ++iteration) {
-            std::vector<Vec2> plan_centroids;
-            for (const auto& r : plan) plan_centroids.push_back(t.apply(r.centroid));
-            // The nearest few are enough while the gate is wide; it shrinks to 0.75 m.
-            const auto pairs = match_points_within(plan_centroids, gt_centroids, gate, &plan_levels,
-                                                   &gt_levels, kFitCandidates, kFitSteps);
-            gate = std::max(kMinGate, 0.5 * gate);
-            if (pairs.empty()) continue;
-            Vec2 cp = Vec2::Zero(), cg = Vec2::Zero();
-            double total = 0;
-            for (const auto& [i, j] : pairs) {
-                const double w = std::max(1e-6, std::min(plan[i].area, gt[j].area));
-                cp += w * plan[i].centroid;
-                cg += w * gt[j].centroid;
-                total += w;
-            }
-            cp /= total;
-            cg /= total;
-            double angle = t.angle_rad;
-            if (pairs.size() >= 2) {
-                double s = 0, c = 0;
-                for (const auto& [i, j] : pairs) {
-                    const double w = std::max(1e-6, std::min(plan[i].area, gt[j].area));
-                    const Vec2 p = plan[i].centroid - cp;
-                    const Vec2 g = gt[j].centroid - cg;
-                    s += w * (p.x() * g.y() - p.y() * g.x());
-                    c += w * (p.x() * g.x() + p.y() * g.y());
-                }
-                const double kabsch = std::atan2(s, c);
-                const bool spread = std::hypot(s, c) > 1e-6;
-                if (spread) {
-                    angle = std::abs(wrap_angle(kabsch - direction_angle)) <= kDirectionTrust
-                                ? direction_angle
-                                : kabsch;
-                }
-            }
-            Rigid2 next = t;
-            next.angle_rad = angle;
-            next.translation = cg - rotation(angle) * cp;
-            const bool converged = std::abs(wrap_angle(next.angle_rad - t.angle_rad)) < 1e-12 &&
-                                   (next.translation - t.translation).norm() < 1e-12;
-            t = next;
-            if (converged && gate <= kMinGate) break;
-        }
-        const double s = iou_score(plan, gt, t) + kOpeningBonus * matched_openings(levels, t);
+        t = fit_from(sides, t, 2.0 * extent + 2.0);
+        const double s =
+            iou_score(sides.plan, sides.gt, t) + kOpeningBonus * matched_openings(levels, t);
         log::verbose(log::str("eval: fit turn ", turn, ": ", t.angle_rad * 180 / kPi,
                               " degrees, summed IoU ", s));
         if (s > best_score + 1e-9) {
@@ -437,7 +466,7 @@ Rigid2 fit_gt_from_plan(const std::vector<LevelPair>& levels, double* score) {
         }
     }
     best = refine_translation(levels, best);
-    if (score) *score = iou_score(plan, gt, best);
+    if (score) *score = iou_score(sides.plan, sides.gt, best);
     return best;
 }
 

@@ -153,15 +153,65 @@ bool normal_like(const std::vector<std::vector<double>>& rows, const std::vector
     return unit * 10 >= rows.size() * 9;
 }
 
-// Finds the delimiter, header, PTS count or 3DTK raster line, and the column roles from the
-// first lines of the file.
-Layout sniff(const std::string& path, std::string_view head, bool is_3d_extension) {
-    Layout layout;
+// The sample lines of the file's head: the data rows (each token's value, 0 if not numeric), the
+// header names of a named-column line or comment, and the delimiter, PTS count and 3DTK raster
+// line found in `layout`.
+struct Sample {
     std::vector<std::string_view> header;
     std::vector<std::vector<double>> rows;
-    std::size_t line_no = 0, pos = 0;
-    bool seen_count = false;
-    while (pos < head.size() && line_no < kSniffLines && rows.size() < kSampleLines) {
+    std::size_t lines = 0;
+};
+
+// A comment naming x, y and z before any data is the header ("# x y z intensity").
+void read_comment_header(std::string_view line, Sample& sample) {
+    std::string_view body = line;
+    while (!body.empty() && (body[0] == '#' || body[0] == '%' || body[0] == '/'))
+        body.remove_prefix(1);
+    auto names = split(trim(body), guess_delimiter(body));
+    int found = 0;
+    for (auto n : names) found += role_of(n) >= 0 && role_of(n) <= kZ;
+    if (found == 3 && sample.rows.empty()) sample.header = names;
+}
+
+// One non-empty, non-comment line: a PTS count, a 3DTK raster line, a header or a data row.
+void read_sample_line(std::string_view line, Layout& layout, Sample& sample) {
+    char delimiter = guess_delimiter(line);
+    auto tokens = split(line, delimiter);
+    if (sample.rows.empty() && tokens.size() == 1 && is_integer_token(tokens[0]) && !layout.pts) {
+        layout.pts = true;
+        layout.pts_count = std::stoull(std::string(tokens[0]));
+        return;
+    }
+    if (sample.rows.empty() && tokens.size() == 3 && is_integer_token(tokens[0]) &&
+        lower(tokens[1]) == "x" && is_integer_token(tokens[2])) {
+        layout.uos = true;
+        return;
+    }
+    int numeric = 0;
+    bool comma_decimal = delimiter == ';' && line.find(',') != std::string_view::npos &&
+                         line.find('.') == std::string_view::npos;
+    std::vector<double> values(tokens.size(), 0.0);
+    for (std::size_t t = 0; t < tokens.size(); ++t) {
+        numeric += token_number(tokens[t], comma_decimal, values[t]);
+    }
+    if (numeric < 3) {
+        if (sample.rows.empty()) sample.header = tokens;
+        return;
+    }
+    if (sample.rows.empty()) {
+        layout.delimiter = delimiter;
+        layout.decimal_comma = comma_decimal;
+        layout.columns = static_cast<int>(tokens.size());
+    } else if (static_cast<int>(tokens.size()) != layout.columns || delimiter != layout.delimiter) {
+        return;
+    }
+    sample.rows.push_back(values);
+}
+
+Sample read_sample(std::string_view head, Layout& layout) {
+    Sample sample;
+    std::size_t pos = 0;
+    while (pos < head.size() && sample.lines < kSniffLines && sample.rows.size() < kSampleLines) {
         std::size_t eol = head.find('\n', pos);
         if (eol == std::string_view::npos) {
             // A partial last line of the sniffed head is not used unless it is the whole file.
@@ -170,137 +220,90 @@ Layout sniff(const std::string& path, std::string_view head, bool is_3d_extensio
         }
         std::string_view line = trim(head.substr(pos, eol - pos));
         pos = eol + 1;
-        ++line_no;
+        ++sample.lines;
         if (line.empty()) continue;
         bool comment = line[0] == '#' || line[0] == '%' ||
                        (line.size() > 1 && line[0] == '/' && line[1] == '/');
-        char delimiter = guess_delimiter(line);
-        auto tokens = split(line, delimiter);
         if (comment) {
-            std::string_view body = line;
-            while (!body.empty() && (body[0] == '#' || body[0] == '%' || body[0] == '/'))
-                body.remove_prefix(1);
-            auto names = split(trim(body), guess_delimiter(body));
-            int found = 0;
-            for (auto n : names) found += role_of(n) >= 0 && role_of(n) <= kZ;
-            if (found == 3 && rows.empty()) header = names;
-            continue;
-        }
-        if (rows.empty() && tokens.size() == 1 && is_integer_token(tokens[0]) && !seen_count) {
-            seen_count = true;
-            layout.pts = true;
-            layout.pts_count = std::stoull(std::string(tokens[0]));
-            continue;
-        }
-        if (rows.empty() && tokens.size() == 3 && is_integer_token(tokens[0]) &&
-            lower(tokens[1]) == "x" && is_integer_token(tokens[2])) {
-            layout.uos = true;
-            continue;
-        }
-        int numeric = 0;
-        bool comma_decimal = delimiter == ';' && line.find(',') != std::string_view::npos &&
-                             line.find('.') == std::string_view::npos;
-        std::vector<double> values(tokens.size(), 0.0);
-        for (std::size_t t = 0; t < tokens.size(); ++t) {
-            numeric += token_number(tokens[t], comma_decimal, values[t]);
-        }
-        if (numeric < 3) {
-            if (rows.empty()) header = tokens;
-            continue;
-        }
-        if (rows.empty()) {
-            layout.delimiter = delimiter;
-            layout.decimal_comma = comma_decimal;
-            layout.columns = static_cast<int>(tokens.size());
-        } else if (static_cast<int>(tokens.size()) != layout.columns ||
-                   delimiter != layout.delimiter) {
-            continue;
-        }
-        rows.push_back(values);
-    }
-    if (rows.empty()) {
-        throw FormatError("io", path, at_line(std::max<std::size_t>(1, line_no)),
-                          "no line with three numeric columns: not a point list (expected "
-                          "\"x y z ...\" per line)");
-    }
-    if (!header.empty()) {
-        // A header line is tokenised with the data's delimiter when it has one.
-        if (layout.delimiter != 0 && header.size() == 1) {
-            header = split(header[0], layout.delimiter);
-        }
-        std::vector<ColumnStats> dummy;
-        Layout named = layout;
-        for (std::size_t c = 0; c < header.size() && static_cast<int>(c) < layout.columns; ++c) {
-            int role = role_of(header[c]);
-            if (role >= 0 && named.role_column[role] < 0)
-                named.role_column[role] = static_cast<int>(c);
-        }
-        if (named.role_column[kX] >= 0 && named.role_column[kY] >= 0 &&
-            named.role_column[kZ] >= 0) {
-            layout = named;
-            for (auto h : header) layout.names.emplace_back(trim(h));
+            read_comment_header(line, sample);
+        } else {
+            read_sample_line(line, layout, sample);
         }
     }
-    std::vector<ColumnStats> stats(static_cast<std::size_t>(layout.columns));
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-        // Re-split the sample rows is unnecessary: `rows` holds every token's value (0 if not
-        // numeric), so numeric-ness is checked on the first sample line only via finite range.
+    return sample;
+}
+
+// Named columns take their roles from the header when it names x, y and z.
+void apply_header(std::vector<std::string_view> header, Layout& layout) {
+    if (header.empty()) return;
+    // A header line is tokenised with the data's delimiter when it has one.
+    if (layout.delimiter != 0 && header.size() == 1) header = split(header[0], layout.delimiter);
+    Layout named = layout;
+    for (std::size_t c = 0; c < header.size() && static_cast<int>(c) < layout.columns; ++c) {
+        int role = role_of(header[c]);
+        if (role >= 0 && named.role_column[role] < 0) named.role_column[role] = static_cast<int>(c);
+    }
+    if (named.role_column[kX] >= 0 && named.role_column[kY] >= 0 && named.role_column[kZ] >= 0) {
+        layout = named;
+        for (auto h : header) layout.names.emplace_back(trim(h));
+    }
+}
+
+std::vector<ColumnStats> column_stats(const std::vector<std::vector<double>>& rows, int columns) {
+    std::vector<ColumnStats> stats(static_cast<std::size_t>(columns));
+    for (const auto& row : rows) {
         for (std::size_t c = 0; c < stats.size(); ++c) {
-            double v = rows[r][c];
+            double v = row[c];
             stats[c].lo = std::min(stats[c].lo, v);
             stats[c].hi = std::max(stats[c].hi, v);
             if (v != std::floor(v)) stats[c].integer = false;
         }
     }
-    if (layout.role_column[kX] < 0) {
-        layout.role_column[kX] = 0;
-        layout.role_column[kY] = 1;
-        layout.role_column[kZ] = 2;
-        int n = layout.columns;
-        auto set = [&](int role, int col) { layout.role_column[role] = col; };
-        auto set_rgb = [&](int from) {
-            set(kR, from);
-            set(kG, from + 1);
-            set(kB, from + 2);
-        };
-        auto set_normals = [&](int from) {
-            set(kNx, from);
-            set(kNy, from + 1);
-            set(kNz, from + 2);
-        };
-        if (n == 4) {
-            set(kI, 3);
-        } else if (n == 6) {
-            if (normal_like(rows, stats, 3))
-                set_normals(3);
-            else if (rgb_like(stats, 3))
-                set_rgb(3);
-        } else if (n == 7) {
-            if (rgb_like(stats, 4)) {
-                set(kI, 3);
-                set_rgb(4);
-            }
-        } else if (n == 9) {
-            if (rgb_like(stats, 3) && normal_like(rows, stats, 6)) {
-                set_rgb(3);
-                set_normals(6);
-            }
-        } else if (n == 10) {
-            if (rgb_like(stats, 4) && normal_like(rows, stats, 7)) {
-                set(kI, 3);
-                set_rgb(4);
-                set_normals(7);
-            }
+    return stats;
+}
+
+// Unnamed columns: x y z first, then intensity, colour and normals told apart by the column
+// count and the values (0-255 integers are colour, unit vectors are normals).
+void guess_roles(const std::vector<std::vector<double>>& rows,
+                 const std::vector<ColumnStats>& stats, Layout& layout) {
+    layout.role_column[kX] = 0;
+    layout.role_column[kY] = 1;
+    layout.role_column[kZ] = 2;
+    auto set3 = [&](int first_role, int from) {
+        for (int k = 0; k < 3; ++k) layout.role_column[first_role + k] = from + k;
+    };
+    const int n = layout.columns;
+    if (n == 4) {
+        layout.role_column[kI] = 3;
+    } else if (n == 6) {
+        if (normal_like(rows, stats, 3)) {
+            set3(kNx, 3);
+        } else if (rgb_like(stats, 3)) {
+            set3(kR, 3);
         }
-        for (int c = 0; c < n; ++c) {
-            std::string name = "col" + std::to_string(c + 1);
-            for (int role = 0; role < kRoles; ++role) {
-                if (layout.role_column[role] == c) name = kRoleNames[role];
-            }
-            layout.names.push_back(name);
-        }
+    } else if (n == 7 && rgb_like(stats, 4)) {
+        layout.role_column[kI] = 3;
+        set3(kR, 4);
+    } else if (n == 9 && rgb_like(stats, 3) && normal_like(rows, stats, 6)) {
+        set3(kR, 3);
+        set3(kNx, 6);
+    } else if (n == 10 && rgb_like(stats, 4) && normal_like(rows, stats, 7)) {
+        layout.role_column[kI] = 3;
+        set3(kR, 4);
+        set3(kNx, 7);
     }
-    // Colour columns all within 0..1 and not all integers are unit-range floats.
+    for (int c = 0; c < n; ++c) {
+        std::string name = "col" + std::to_string(c + 1);
+        for (int role = 0; role < kRoles; ++role) {
+            if (layout.role_column[role] == c) name = kRoleNames[role];
+        }
+        layout.names.push_back(name);
+    }
+}
+
+// Colour and normals count only as whole triples; colour columns all within 0..1 and not all
+// integers are unit-range floats.
+void finish_triples(const std::vector<ColumnStats>& stats, Layout& layout) {
     if (layout.role_column[kR] >= 0 && layout.role_column[kG] >= 0 && layout.role_column[kB] >= 0) {
         bool unit = true, all_integer = true;
         for (int role : {kR, kG, kB}) {
@@ -315,7 +318,22 @@ Layout sniff(const std::string& path, std::string_view head, bool is_3d_extensio
     if (layout.role_column[kNx] < 0 || layout.role_column[kNy] < 0 || layout.role_column[kNz] < 0) {
         layout.role_column[kNx] = layout.role_column[kNy] = layout.role_column[kNz] = -1;
     }
-    (void)is_3d_extension;
+}
+
+// Finds the delimiter, header, PTS count or 3DTK raster line, and the column roles from the
+// first lines of the file.
+Layout sniff(const std::string& path, std::string_view head) {
+    Layout layout;
+    Sample sample = read_sample(head, layout);
+    if (sample.rows.empty()) {
+        throw FormatError("io", path, at_line(std::max<std::size_t>(1, sample.lines)),
+                          "no line with three numeric columns: not a point list (expected "
+                          "\"x y z ...\" per line)");
+    }
+    apply_header(sample.header, layout);
+    auto stats = column_stats(sample.rows, layout.columns);
+    if (layout.role_column[kX] < 0) guess_roles(sample.rows, stats, layout);
+    finish_triples(stats, layout);
     return layout;
 }
 
@@ -504,7 +522,7 @@ void read_xyz(const std::string& path, PointSink& sink, const ReadOptions& optio
     info.gzip = source.gzip();
     std::string_view block = source.next();
     if (block.empty()) throw InputError("io", path, "", "the file is empty");
-    Layout layout = sniff(path, block.substr(0, 64u << 10), has_extension(path, ".3d"));
+    Layout layout = sniff(path, block.substr(0, 64u << 10));
     if (layout.columns > 256) {
         throw FormatError("io", path, "", "more than 256 columns per line");
     }

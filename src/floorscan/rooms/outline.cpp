@@ -59,108 +59,95 @@ std::vector<Vec2d> clean_polygon(std::vector<Vec2d> poly) {
 constexpr double kBlockMargin = 0.05;
 constexpr double kNearSide = 0.3;
 
-}  // namespace
-
-// Snaps a raster outline (CCW) to the face lines; returns the regularised polygon.
-std::vector<Vec2d> regularise(const std::vector<Vec2d>& outline, const std::vector<Face>& faces,
-                              const std::vector<walls::Direction>& directions,
-                              const RoomOptions& options) {
-    const std::size_t n = outline.size();
+// The line one raster edge a -> b (the room on its left) snaps to: the nearest face within the
+// snap distance that faces into the room and overlaps the edge, else a wall direction within 5°,
+// else the edge itself.
+Line snap_edge(Vec2d a, Vec2d b, const std::vector<Face>& faces,
+               const std::vector<walls::Direction>& directions, const RoomOptions& options) {
     const double snap_sin = std::sin(options.snap_angle_deg * M_PI / 180);
-    std::vector<Line> lines;
-    for (std::size_t i = 0; i < n; ++i) {
-        Vec2d a = outline[i], b = outline[(i + 1) % n];
-        Vec2d dir = b - a;
-        double length = dir.norm();
-        if (length < 1e-9) continue;
-        dir /= length;
-        Vec2d left(-dir.y(), dir.x());
-        Vec2d mid = 0.5 * (a + b);
-        Line line;
-        line.point = mid;
-        line.dir = dir;
-        double best = options.snap_distance;
-        for (std::size_t f = 0; f < faces.size(); ++f) {
-            const Face& face = faces[f];
-            if (std::abs(dir.dot(face.normal)) > snap_sin || face.normal.dot(left) < 0.9) continue;
-            double dist = face.normal.dot(mid) - face.offset;  // > 0: ahead of the face, inside
-            if (dist < -0.05 || dist > best) continue;
-            double sa = face.s_of(a), sb = face.s_of(b);
-            double lo = std::min(sa, sb), hi = std::max(sa, sb);
-            double ov = std::min(hi, face.s_max + 0.3) - std::max(lo, face.s_min - 0.3);
-            if (ov < 0.5 * (hi - lo)) continue;
-            best = dist;
-            line.face = static_cast<int>(f);
-        }
-        if (line.face >= 0) {
-            const Face& face = faces[line.face];
-            line.point = face.offset * face.normal;
-            line.dir = face.tangent() * (face.tangent().dot(dir) >= 0 ? 1.0 : -1.0);
-        } else {
-            for (const auto& d : directions) {
-                Vec2d t(-std::sin(d.angle), std::cos(d.angle));
-                if (std::abs(cross2(t, dir)) < std::sin(5 * M_PI / 180)) {
-                    line.dir = t * (t.dot(dir) >= 0 ? 1.0 : -1.0);
-                    break;
-                }
-            }
-        }
-        lines.push_back(line);
+    Vec2d dir = (b - a).normalized();
+    Vec2d left(-dir.y(), dir.x());
+    Vec2d mid = 0.5 * (a + b);
+    Line line;
+    line.point = mid;
+    line.dir = dir;
+    double best = options.snap_distance;
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+        const Face& face = faces[f];
+        if (std::abs(dir.dot(face.normal)) > snap_sin || face.normal.dot(left) < 0.9) continue;
+        double dist = face.normal.dot(mid) - face.offset;  // > 0: ahead of the face, inside
+        if (dist < -0.05 || dist > best) continue;
+        double sa = face.s_of(a), sb = face.s_of(b);
+        double lo = std::min(sa, sb), hi = std::max(sa, sb);
+        double ov = std::min(hi, face.s_max + 0.3) - std::max(lo, face.s_min - 0.3);
+        if (ov < 0.5 * (hi - lo)) continue;
+        best = dist;
+        line.face = static_cast<int>(f);
     }
-    // The raster vertex between line i and i+1 is outline[i+1] in the original order; keep it
-    // beside each line to resolve near-parallel neighbours.
-    struct Item {
-        Line line;
-        Vec2d start, end;  // outline span it covers
-    };
-    std::vector<Item> items;
-    for (std::size_t i = 0, k = 0; i < n; ++i) {
-        Vec2d a = outline[i], b = outline[(i + 1) % n];
-        if ((b - a).norm() < 1e-9) continue;
-        items.push_back({lines[k++], a, b});
+    if (line.face >= 0) {
+        const Face& face = faces[static_cast<std::size_t>(line.face)];
+        line.point = face.offset * face.normal;
+        line.dir = face.tangent() * (face.tangent().dot(dir) >= 0 ? 1.0 : -1.0);
+        return line;
     }
-    bool changed = true;
-    while (changed && items.size() > 3) {
-        changed = false;
-        for (std::size_t i = 0; i < items.size() && items.size() > 3; ++i) {
-            Item& cur = items[i];
-            Item& next = items[(i + 1) % items.size()];
-            if (cur.line.face >= 0 && cur.line.face == next.line.face) {
-                cur.end = next.end;
-                items.erase(items.begin() + static_cast<long>((i + 1) % items.size()));
-                changed = true;
-                break;
-            }
-            // Corner chamfers of the raster: short unsnapped edges between two snapped lines
-            // that cross.
-            Item& prev = items[(i + items.size() - 1) % items.size()];
-            double length = (cur.end - cur.start).norm();
-            Vec2d corner;
-            if (cur.line.face < 0 && length < 0.7 && prev.line.face >= 0 && next.line.face >= 0 &&
-                std::abs(cross2(prev.line.dir, next.line.dir)) > std::sin(20 * M_PI / 180) &&
-                intersect(prev.line, next.line, corner) && (corner - cur.start).norm() < 0.5 &&
-                (corner - cur.end).norm() < 0.5) {
-                prev.end = cur.end;
-                items.erase(items.begin() + static_cast<long>(i));
-                changed = true;
-                break;
-            }
-            // Unsnapped short edges parallel to a neighbour on the same line: fold them in.
-            if (cur.line.face < 0 && length < 0.2 && next.line.face < 0 &&
-                std::abs(cross2(cur.line.dir, next.line.dir)) < 0.05) {
-                cur.end = next.end;
-                cur.line.point = 0.5 * (cur.start + cur.end);
-                items.erase(items.begin() + static_cast<long>((i + 1) % items.size()));
-                changed = true;
-                break;
-            }
+    for (const auto& d : directions) {
+        Vec2d t(-std::sin(d.angle), std::cos(d.angle));
+        if (std::abs(cross2(t, dir)) < std::sin(5 * M_PI / 180)) {
+            line.dir = t * (t.dot(dir) >= 0 ? 1.0 : -1.0);
+            break;
         }
     }
+    return line;
+}
+
+// A snapped line and the span of the raster outline it covers.
+struct SnappedEdge {
+    Line line;
+    Vec2d start, end;
+};
+
+// One merge of neighbouring edges, if any applies at i: two edges on one face; a raster corner
+// chamfer (a short unsnapped edge between two snapped lines that cross near it); a short
+// unsnapped edge parallel to its unsnapped neighbour.
+bool merge_at(std::vector<SnappedEdge>& edges, std::size_t i) {
+    const std::size_t n = edges.size();
+    SnappedEdge& cur = edges[i];
+    SnappedEdge& next = edges[(i + 1) % n];
+    SnappedEdge& prev = edges[(i + n - 1) % n];
+    auto erase = [&](std::size_t k) { edges.erase(edges.begin() + static_cast<long>(k)); };
+    if (cur.line.face >= 0 && cur.line.face == next.line.face) {
+        cur.end = next.end;
+        erase((i + 1) % n);
+        return true;
+    }
+    const double length = (cur.end - cur.start).norm();
+    Vec2d corner;
+    if (cur.line.face < 0 && length < 0.7 && prev.line.face >= 0 && next.line.face >= 0 &&
+        std::abs(cross2(prev.line.dir, next.line.dir)) > std::sin(20 * M_PI / 180) &&
+        intersect(prev.line, next.line, corner) && (corner - cur.start).norm() < 0.5 &&
+        (corner - cur.end).norm() < 0.5) {
+        prev.end = cur.end;
+        erase(i);
+        return true;
+    }
+    if (cur.line.face < 0 && length < 0.2 && next.line.face < 0 &&
+        std::abs(cross2(cur.line.dir, next.line.dir)) < 0.05) {
+        cur.end = next.end;
+        cur.line.point = 0.5 * (cur.start + cur.end);
+        erase((i + 1) % n);
+        return true;
+    }
+    return false;
+}
+
+// The polygon of the snapped edges: neighbours meet where their lines cross near the raster
+// vertex between them, else each is closed at that vertex's projection.
+std::vector<Vec2d> corners_of(const std::vector<SnappedEdge>& edges) {
     std::vector<Vec2d> poly;
-    for (std::size_t i = 0; i < items.size(); ++i) {
-        const Item& cur = items[i];
-        const Item& next = items[(i + 1) % items.size()];
-        const Vec2d v = cur.end;  // raster vertex between them
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+        const SnappedEdge& cur = edges[i];
+        const SnappedEdge& next = edges[(i + 1) % edges.size()];
+        const Vec2d v = cur.end;
         Vec2d x;
         if (std::abs(cross2(cur.line.dir, next.line.dir)) > std::sin(20 * M_PI / 180) &&
             intersect(cur.line, next.line, x) && (x - v).norm() < 0.6) {
@@ -170,7 +157,29 @@ std::vector<Vec2d> regularise(const std::vector<Vec2d>& outline, const std::vect
             poly.push_back(project(next.line, v));
         }
     }
-    return clean_polygon(poly);
+    return poly;
+}
+
+}  // namespace
+
+// Snaps a raster outline (CCW) to the face lines; returns the regularised polygon.
+std::vector<Vec2d> regularise(const std::vector<Vec2d>& outline, const std::vector<Face>& faces,
+                              const std::vector<walls::Direction>& directions,
+                              const RoomOptions& options) {
+    std::vector<SnappedEdge> edges;
+    for (std::size_t i = 0; i < outline.size(); ++i) {
+        Vec2d a = outline[i], b = outline[(i + 1) % outline.size()];
+        if ((b - a).norm() < 1e-9) continue;
+        edges.push_back({snap_edge(a, b, faces, directions, options), a, b});
+    }
+    bool changed = true;
+    while (changed && edges.size() > 3) {
+        changed = false;
+        for (std::size_t i = 0; i < edges.size() && edges.size() > 3 && !changed; ++i) {
+            changed = merge_at(edges, i);
+        }
+    }
+    return clean_polygon(corners_of(edges));
 }
 
 std::vector<Vec2d> observed_rectangle(const cv::Mat& mask, const Raster& raster,

@@ -100,6 +100,101 @@ double side_value(const Reader& r, const char* key) {
     r.fail("expected \"left\" or \"right\"", key);
 }
 
+LayoutWall read_wall(const Reader& w, std::size_t i) {
+    w.only({"id", "start", "end", "thickness", "height"});
+    LayoutWall wall;
+    wall.id = w.text("id", "w" + std::to_string(i));
+    wall.start = w.point("start");
+    wall.end = w.point("end");
+    wall.thickness = w.positive("thickness", 0.12);
+    if (w.has("height")) wall.height = w.positive("height", 2.5);
+    return wall;
+}
+
+LayoutRoom read_room(const Reader& rr, const std::string& source, std::size_t i) {
+    rr.only({"id", "name", "outline", "polygon", "ceiling", "scanned"});
+    LayoutRoom room;
+    room.id = rr.text("id", "r" + std::to_string(i));
+    room.name = rr.text("name", "Room " + std::to_string(i + 1));
+    if (rr.has("outline") == rr.has("polygon"))
+        rr.fail("give exactly one of \"outline\" and \"polygon\"");
+    if (rr.has("outline")) room.outline = rr.points("outline");
+    if (rr.has("polygon")) room.polygon = rr.points("polygon");
+    if (rr.has("ceiling"))
+        room.ceiling =
+            layout_json::read_ceiling(Reader(rr.at("ceiling"), source, rr.sub("ceiling")));
+    room.scanned = rr.flag("scanned", true);
+    return room;
+}
+
+OpeningKind opening_kind(const Reader& o) {
+    std::string type = o.text("type", "door");
+    if (type == "door") return OpeningKind::kDoor;
+    if (type == "window") return OpeningKind::kWindow;
+    if (type == "opening") return OpeningKind::kOpening;
+    o.fail("unknown opening type \"" + type + "\" (known: door, window, opening)", "type");
+}
+
+LayoutOpening read_opening(const Reader& o, std::size_t i) {
+    o.only({"id", "type", "wall", "at", "width", "bottom", "top", "open", "leaf_side"});
+    LayoutOpening op;
+    op.kind = opening_kind(o);
+    const bool window = op.kind == OpeningKind::kWindow;
+    op.id = o.text("id", (window ? "win" : "d") + std::to_string(i));
+    if (!o.has("wall")) o.fail("missing field \"wall\"");
+    op.wall = o.text("wall", "");
+    op.at = o.number("at");
+    op.width = o.positive("width", window ? 1.2 : 0.9);
+    op.bottom = o.number("bottom", window ? 0.9 : 0.0);
+    op.top = o.positive("top", window ? 2.1 : 2.05);
+    op.open = o.flag("open", true);
+    op.leaf_side = side_value(o, "leaf_side");
+    if (op.bottom < 0) o.fail("must not be negative", "bottom");
+    if (op.top <= op.bottom) o.fail("\"top\" must be above \"bottom\"", "top");
+    return op;
+}
+
+LayoutFurniture read_furniture(const Reader& f) {
+    f.only(
+        {"type", "size", "center", "rotation_deg", "wall", "at", "side", "shelves", "elevation"});
+    LayoutFurniture item;
+    item.kind = furniture_kind(f);
+    item.size = default_size(item.kind);
+    if (f.has("size")) {
+        const json& s = f.at("size");
+        if (!s.is_array() || s.size() != 3) f.fail("expected [width, depth, height]", "size");
+        for (int k = 0; k < 3; ++k) {
+            if (!s[k].is_number() || !(s[k].get<double>() > 0))
+                f.fail("sizes must be positive numbers", "size");
+            item.size[k] = s[k].get<double>();
+        }
+    }
+    item.rotation_deg = f.number("rotation_deg", 0);
+    if (f.has("wall")) {
+        item.wall = f.text("wall", "");
+        item.at = f.number("at");
+        item.side = side_value(f, "side");
+        if (f.has("center")) f.fail("give either \"center\" or \"wall\", not both");
+    } else {
+        item.center = f.point("center");
+    }
+    item.shelves = static_cast<int>(f.number("shelves", 4));
+    if (item.shelves < 0 || item.shelves > 20) f.fail("expected 0 to 20", "shelves");
+    item.elevation = f.number("elevation", 0);
+    if (item.elevation < 0) f.fail("must not be negative", "elevation");
+    return item;
+}
+
+// Reads every element of the level's array `key` with `read(reader, index)`.
+template <typename T, typename Read>
+void read_all(const Reader& r, const std::string& source, const std::string& where, const char* key,
+              std::vector<T>& into, Read read) {
+    const json& items = r.array(key);
+    for (std::size_t i = 0; i < items.size(); ++i) {
+        into.push_back(read(Reader(items[i], source, index_path(where, key, i)), i));
+    }
+}
+
 LayoutLevel read_level(const json& lj, const std::string& source, const std::string& where,
                        std::size_t index, double default_floor) {
     Reader r(lj, source, where);
@@ -112,95 +207,12 @@ LayoutLevel read_level(const json& lj, const std::string& source, const std::str
     level.slab_thickness = r.positive("slab_thickness", 0.25);
     if (level.ceiling_z <= level.floor_z + 0.5)
         r.fail("ceiling_z must be at least 0.5 m above floor_z", "ceiling_z");
-    const json& walls = r.array("walls");
-    for (std::size_t i = 0; i < walls.size(); ++i) {
-        Reader w(walls[i], source, index_path(where, "walls", i));
-        w.only({"id", "start", "end", "thickness", "height"});
-        LayoutWall wall;
-        wall.id = w.text("id", "w" + std::to_string(i));
-        wall.start = w.point("start");
-        wall.end = w.point("end");
-        wall.thickness = w.positive("thickness", 0.12);
-        if (w.has("height")) wall.height = w.positive("height", 2.5);
-        level.walls.push_back(wall);
-    }
-    const json& rooms = r.array("rooms");
-    for (std::size_t i = 0; i < rooms.size(); ++i) {
-        Reader rr(rooms[i], source, index_path(where, "rooms", i));
-        rr.only({"id", "name", "outline", "polygon", "ceiling", "scanned"});
-        LayoutRoom room;
-        room.id = rr.text("id", "r" + std::to_string(i));
-        room.name = rr.text("name", "Room " + std::to_string(i + 1));
-        if (rr.has("outline") == rr.has("polygon"))
-            rr.fail("give exactly one of \"outline\" and \"polygon\"");
-        if (rr.has("outline")) room.outline = rr.points("outline");
-        if (rr.has("polygon")) room.polygon = rr.points("polygon");
-        if (rr.has("ceiling"))
-            room.ceiling =
-                layout_json::read_ceiling(Reader(rr.at("ceiling"), source, rr.sub("ceiling")));
-        room.scanned = rr.flag("scanned", true);
-        level.rooms.push_back(room);
-    }
-    const json& openings = r.array("openings");
-    for (std::size_t i = 0; i < openings.size(); ++i) {
-        Reader o(openings[i], source, index_path(where, "openings", i));
-        o.only({"id", "type", "wall", "at", "width", "bottom", "top", "open", "leaf_side"});
-        LayoutOpening op;
-        std::string type = o.text("type", "door");
-        if (type == "door") {
-            op.kind = OpeningKind::kDoor;
-        } else if (type == "window") {
-            op.kind = OpeningKind::kWindow;
-        } else if (type == "opening") {
-            op.kind = OpeningKind::kOpening;
-        } else {
-            o.fail("unknown opening type \"" + type + "\" (known: door, window, opening)", "type");
-        }
-        op.id = o.text("id", (op.kind == OpeningKind::kWindow ? "win" : "d") + std::to_string(i));
-        if (!o.has("wall")) o.fail("missing field \"wall\"");
-        op.wall = o.text("wall", "");
-        op.at = o.number("at");
-        op.width = o.positive("width", op.kind == OpeningKind::kWindow ? 1.2 : 0.9);
-        op.bottom = o.number("bottom", op.kind == OpeningKind::kWindow ? 0.9 : 0.0);
-        op.top = o.positive("top", op.kind == OpeningKind::kWindow ? 2.1 : 2.05);
-        op.open = o.flag("open", true);
-        op.leaf_side = side_value(o, "leaf_side");
-        if (op.bottom < 0) o.fail("must not be negative", "bottom");
-        if (op.top <= op.bottom) o.fail("\"top\" must be above \"bottom\"", "top");
-        level.openings.push_back(op);
-    }
-    const json& furniture = r.array("furniture");
-    for (std::size_t i = 0; i < furniture.size(); ++i) {
-        Reader f(furniture[i], source, index_path(where, "furniture", i));
-        f.only({"type", "size", "center", "rotation_deg", "wall", "at", "side", "shelves",
-                "elevation"});
-        LayoutFurniture item;
-        item.kind = furniture_kind(f);
-        item.size = default_size(item.kind);
-        if (f.has("size")) {
-            const json& s = f.at("size");
-            if (!s.is_array() || s.size() != 3) f.fail("expected [width, depth, height]", "size");
-            for (int k = 0; k < 3; ++k) {
-                if (!s[k].is_number() || !(s[k].get<double>() > 0))
-                    f.fail("sizes must be positive numbers", "size");
-                item.size[k] = s[k].get<double>();
-            }
-        }
-        item.rotation_deg = f.number("rotation_deg", 0);
-        if (f.has("wall")) {
-            item.wall = f.text("wall", "");
-            item.at = f.number("at");
-            item.side = side_value(f, "side");
-            if (f.has("center")) f.fail("give either \"center\" or \"wall\", not both");
-        } else {
-            item.center = f.point("center");
-        }
-        item.shelves = static_cast<int>(f.number("shelves", 4));
-        if (item.shelves < 0 || item.shelves > 20) f.fail("expected 0 to 20", "shelves");
-        item.elevation = f.number("elevation", 0);
-        if (item.elevation < 0) f.fail("must not be negative", "elevation");
-        level.furniture.push_back(item);
-    }
+    read_all(r, source, where, "walls", level.walls, read_wall);
+    read_all(r, source, where, "rooms", level.rooms,
+             [&](const Reader& rr, std::size_t i) { return read_room(rr, source, i); });
+    read_all(r, source, where, "openings", level.openings, read_opening);
+    read_all(r, source, where, "furniture", level.furniture,
+             [](const Reader& f, std::size_t) { return read_furniture(f); });
     layout_json::read_level_extras(r, level);
     return level;
 }
