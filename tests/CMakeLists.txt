@@ -29,11 +29,13 @@ floorscan_warnings(floorscan_slow_cli_tests)
 gtest_discover_tests(floorscan_slow_cli_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                      DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "slow;cli;real" TIMEOUT 600)
 
-find_package(Python3 COMPONENTS Interpreter)
-if(Python3_FOUND)
-    add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
-             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-endif()
+# The layer table and the size limits of ARCHITECTURE.md (scripts/setup-deps.sh --test installs
+# Python).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_layers.py
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME sizes COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_sizes.py)
+set_tests_properties(layers sizes PROPERTIES LABELS "style")
 
 # Sources as .clang-format has them (skipped without clang-format-14).
 add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)

@@ -24,16 +24,15 @@ constexpr std::size_t kSampleLines = 64;
 constexpr double kOriginThreshold = 1e4;
 
 struct Layout {
-    char delimiter = 0;           // 0: blanks (spaces, tabs)
-    bool decimal_comma = false;   // "1,5;2,25;0,75"
-    int columns = 0;              // tokens in a data line
-    int role_column[kRoles];      // column of each role, -1 when absent
-    bool color_unit = false;      // colours given as 0..1
-    std::uint64_t pts_count = 0;  // PTS count line
+    char delimiter = 0;                                                  // 0: blanks (spaces, tabs)
+    bool decimal_comma = false;                                          // "1,5;2,25;0,75"
+    int columns = 0;                                                     // tokens in a data line
+    int role_column[kRoles] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1};  // -1: absent
+    bool color_unit = false;                                             // colours given as 0..1
+    std::uint64_t pts_count = 0;                                         // PTS count line
     bool pts = false;
     bool uos = false;  // 3DTK "W x H" raster line
     std::vector<std::string> names;
-    Layout() { std::fill(std::begin(role_column), std::end(role_column), -1); }
 };
 
 std::string lower(std::string_view s) {
