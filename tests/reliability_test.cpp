@@ -74,8 +74,11 @@ TEST(TallSpaces, SevenAndTwelveMetreCeilingsAreMeasured) {
             run_floorscan("-q simulate --layout '" + dir + "/hall.json' -o '" + dir + "/scene'");
         ASSERT_EQ(sim.exit_code, 0) << sim.output;
         auto plan =
-            run_floorscan("-q plan '" + dir + "/scene/scan.ply' -o '" + dir + "/plan' --no-render");
+            run_floorscan("plan '" + dir + "/scene/scan.ply' -o '" + dir + "/plan' --no-render");
         ASSERT_EQ(plan.exit_code, 0) << plan.output;
+        // Planned, and said to be out of the usual range of rooms.
+        EXPECT_NE(plan.output.find("warning: storey 1"), std::string::npos) << plan.output;
+        EXPECT_NE(plan.output.find("a hall"), std::string::npos) << plan.output;
         const model::FloorPlan p = model::load_plan(dir + "/plan/plan.json");
         ASSERT_EQ(p.levels.size(), 1u);
         ASSERT_EQ(p.levels[0].rooms.size(), 1u);

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "floorscan/cloud/storeys.h"
 #include "floorscan/core/error.h"
@@ -26,6 +27,24 @@ void LevelOptions::validate() const {
     if (!(max_slab_thickness > 0)) bad("max_slab_thickness must be > 0");
     if (!(flat_ceiling_share > 0 && flat_ceiling_share <= 1))
         bad("flat_ceiling_share must be in (0, 1]");
+    if (!(usual_ceiling_min_m > 0 && usual_ceiling_max_m > usual_ceiling_min_m)) {
+        bad("need 0 < usual_ceiling_min_m < usual_ceiling_max_m");
+    }
+}
+
+std::string unusual_ceiling(const Storey& storey, const LevelOptions& options) {
+    const double height = storey.ceiling_z - storey.floor_z;
+    if (height >= options.usual_ceiling_min_m && height <= options.usual_ceiling_max_m) return "";
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "the ceiling is %.2f m above the floor, outside the usual %.1f-%.1f m of rooms: "
+                  "%s",
+                  height, options.usual_ceiling_min_m, options.usual_ceiling_max_m,
+                  height < options.usual_ceiling_min_m
+                      ? "check that the floor and ceiling are not furniture tops, or a loft"
+                      : "a hall or a double-height space, or check that no floor or ceiling was "
+                        "missed");
+    return text;
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "floorscan/core/point_cloud.h"
@@ -18,6 +19,10 @@ struct LevelOptions {
     double max_slab_thickness = 1.3;     // m, ceiling of one storey to the floor of the next
     double flat_ceiling_share = 0.5;     // ceiling peaks holding less of the high horizontal
                                          // points than this: a sloped ceiling (quantiles used)
+    // Floor to ceiling of rooms: outside this range the plan is made and a warning names the
+    // storey (a hall or a loft, or a table top or a void taken for a floor or ceiling).
+    double usual_ceiling_min_m = 2.0;
+    double usual_ceiling_max_m = 4.5;
     void validate() const;
 };
 
@@ -40,5 +45,8 @@ struct LevelResult {
 // is horizontal, then splits the height range into storeys at their floor slabs. Throws
 // ProcessingError when no floor or no storey can be found.
 LevelResult level_cloud(PointCloud& cloud, const LevelOptions& options = {});
+
+// "" when the storey's ceiling height is in the usual range of options, else what to check.
+std::string unusual_ceiling(const Storey& storey, const LevelOptions& options);
 
 }  // namespace floorscan::cloud

@@ -101,5 +101,22 @@ TEST(Level, NoHorizontalSurfaceIsAnError) {
     EXPECT_THROW(level_cloud(cloud), Error);
 }
 
+// Rooms are 2-4.5 m high: a hall or a storey read from a table top is planned, and reported.
+TEST(Level, CeilingsOutsideTheUsualRangeAreReported) {
+    const LevelOptions options;
+    Storey storey;
+    storey.floor_z = 10.0;
+    storey.ceiling_z = 12.6;
+    EXPECT_EQ(unusual_ceiling(storey, options), "");
+    storey.ceiling_z = 17.0;
+    EXPECT_NE(unusual_ceiling(storey, options).find("7.00 m above the floor"), std::string::npos);
+    EXPECT_NE(unusual_ceiling(storey, options).find("a hall"), std::string::npos);
+    storey.ceiling_z = 11.2;
+    EXPECT_NE(unusual_ceiling(storey, options).find("furniture tops"), std::string::npos);
+    LevelOptions bad;
+    bad.usual_ceiling_max_m = 1.0;
+    EXPECT_THROW(bad.validate(), UsageError);
+}
+
 }  // namespace
 }  // namespace floorscan::cloud

@@ -46,6 +46,8 @@ void fields(V& v, cloud::LevelOptions& o) {
     v("max_storey_height_m", o.max_storey_height);
     v("max_slab_thickness_m", o.max_slab_thickness);
     v("flat_ceiling_share", o.flat_ceiling_share);
+    v("usual_ceiling_min_m", o.usual_ceiling_min_m);
+    v("usual_ceiling_max_m", o.usual_ceiling_max_m);
 }
 
 template <typename V>

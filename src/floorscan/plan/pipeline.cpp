@@ -61,12 +61,16 @@ void require_points(const PointCloud& cloud, const PlanOptions& options) {
     }
 }
 
-void log_levels(const cloud::LevelResult& levelled) {
+void report_levels(const cloud::LevelResult& levelled, const cloud::LevelOptions& options) {
     log::verbose(log::str("levelled by ", levelled.tilt_deg, " deg; ", levelled.storeys.size(),
                           " storey(s)"));
-    for (const auto& s : levelled.storeys) {
+    for (std::size_t k = 0; k < levelled.storeys.size(); ++k) {
+        const auto& s = levelled.storeys[k];
         log::verbose(log::str("  floor ", s.floor_z, " m, ceiling ", s.ceiling_z, " m (",
                               s.ceiling_low_z, " to ", s.ceiling_high_z, ")"));
+        if (auto why = cloud::unusual_ceiling(s, options); !why.empty()) {
+            log::warn(log::str("storey ", k + 1, " (floor at ", s.floor_z, " m): ", why));
+        }
     }
 }
 
@@ -137,7 +141,7 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     const auto levelled =
         run_step(steps, kLevel, [&] { return cloud::level_cloud(cloud, options.level); });
     debug.cloud("cloud_levelled.ply", cloud);
-    log_levels(levelled);
+    report_levels(levelled, options.level);
 
     const walls::PlanExtent extent = extent_of(cloud, options);
     // The input's origin in the levelled frame: where a single-position scanner stood.
