@@ -78,5 +78,23 @@ TEST(Spacing, GridSpacingIsFound) {
     EXPECT_EQ(median_spacing(std::vector<Vec3f>{Vec3f::Zero()}), 0.0);
 }
 
+TEST(Spacing, SurfaceSpacingHoldsForIrregularSamples) {
+    // 40 k random samples of a 10 x 10 m wall (density 400 per m^2, 5 cm apart): their nearest
+    // neighbours lie about half of that apart, the surface each covers is 5 cm square.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0.0f, 10.0f);
+    std::vector<Vec3f> wall;
+    for (int i = 0; i < 40000; ++i) wall.emplace_back(u(rng), 0.0f, u(rng));
+    EXPECT_NEAR(median_spacing(wall), 0.47 * 0.05, 0.003);
+    EXPECT_NEAR(surface_spacing(wall), 0.05, 0.004);
+    // A square grid: 0.89 of its pitch.
+    std::vector<Vec3f> grid;
+    for (int i = 0; i < 100; ++i) {
+        for (int j = 0; j < 100; ++j) grid.emplace_back(0.08f * i, 0.08f * j, 0.0f);
+    }
+    EXPECT_NEAR(surface_spacing(grid), 0.886 * 0.08, 0.004);
+    EXPECT_EQ(surface_spacing(std::vector<Vec3f>(5, Vec3f::Zero())), 0.0);
+}
+
 }  // namespace
 }  // namespace floorscan::cloud

@@ -55,10 +55,11 @@ std::vector<Vec3f> crop_cells(const std::vector<Vec3f>& points, std::size_t budg
     return out;
 }
 
-}  // namespace
-
-double median_spacing(const std::vector<Vec3f>& points, std::size_t queries,
-                      std::size_t max_tree_points, std::uint64_t seed) {
+// The median over up to `queries` random points of `measure(tree, point)` (values <= 0 skipped),
+// on the tree of median_spacing's cells.
+template <typename Measure>
+double median_of(const std::vector<Vec3f>& points, std::size_t queries, std::size_t max_tree_points,
+                 std::uint64_t seed, Measure measure) {
     if (points.size() < 2) return 0.0;
     std::mt19937_64 rng(seed);
     const std::vector<Vec3f>* tree_points = &points;
@@ -78,20 +79,42 @@ double median_spacing(const std::vector<Vec3f>& points, std::size_t queries,
     for (std::size_t q = 0; q < n; ++q) {
         std::size_t i = n == pts.size() ? q : pick(rng);
         if (!pts[i].allFinite()) continue;
-        // A few neighbours so that exact duplicates of the query do not hide the nearest distinct
-        // one.
-        tree.knn(pts[i], 8, nn);
-        for (const auto& h : nn) {
-            if (h.distance_sq > 0) {
-                dists.push_back(std::sqrt(h.distance_sq));
-                break;
-            }
-        }
+        const float d = measure(tree, pts[i], nn);
+        if (d > 0) dists.push_back(d);
     }
     if (dists.empty()) return 0.0;
     auto mid = dists.begin() + static_cast<std::ptrdiff_t>(dists.size() / 2);
     std::nth_element(dists.begin(), mid, dists.end());
     return static_cast<double>(*mid);
+}
+
+}  // namespace
+
+double median_spacing(const std::vector<Vec3f>& points, std::size_t queries,
+                      std::size_t max_tree_points, std::uint64_t seed) {
+    return median_of(points, queries, max_tree_points, seed,
+                     [](const KdTree& tree, const Vec3f& p, std::vector<Neighbor>& nn) {
+                         // A few neighbours so that exact duplicates of the query do not hide
+                         // the nearest distinct one.
+                         tree.knn(p, 8, nn);
+                         for (const auto& h : nn) {
+                             if (h.distance_sq > 0) return std::sqrt(h.distance_sq);
+                         }
+                         return 0.0f;
+                     });
+}
+
+double surface_spacing(const std::vector<Vec3f>& points, int k, std::size_t queries,
+                       std::size_t max_tree_points, std::uint64_t seed) {
+    if (k < 1) return 0.0;
+    const float scale = std::sqrt(static_cast<float>(M_PI) / static_cast<float>(k));
+    return median_of(points, queries, max_tree_points, seed,
+                     [&](const KdTree& tree, const Vec3f& p, std::vector<Neighbor>& nn) {
+                         // The query itself comes first: its k-th other point is the last.
+                         tree.knn(p, static_cast<std::size_t>(k) + 1, nn);
+                         if (nn.size() < static_cast<std::size_t>(k) + 1) return 0.0f;
+                         return scale * std::sqrt(nn.back().distance_sq);
+                     });
 }
 
 }  // namespace floorscan::cloud

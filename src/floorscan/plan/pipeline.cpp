@@ -75,9 +75,11 @@ void log_walls(std::size_t k, const walls::StoreyWalls& w) {
         "storey ", k + 1, ": ", 100 * w.rays.blocked_share,
         " % of the rays from the origin blocked: ",
         w.rays.single_viewpoint ? "a single-position scan" : "not a single-position scan"));
-    if (w.spacing_m > 0) {
-        log::verbose(
-            log::str("storey ", k + 1, ": vertical points ", 100 * w.spacing_m, " cm apart"));
+    if (w.spacing.band_m > 0) {
+        log::verbose(log::str("storey ", k + 1, ": wall band points ", 100 * w.spacing.band_m,
+                              " cm apart (pitch ", 100 * w.spacing.pitch_m,
+                              " cm), floor and ceiling points ", 100 * w.spacing.horizontal_m,
+                              " cm apart"));
     }
     std::string angles;
     for (const auto& d : w.directions) angles += log::str(" ", d.angle * 180 / M_PI);

@@ -38,26 +38,34 @@ void WallOptions::validate() const {
     rays.validate();
 }
 
-WallOptions WallOptions::for_spacing(double h) const {
+WallOptions WallOptions::for_spacing(double h) const { return for_spacing({h, h, h}); }
+
+WallOptions WallOptions::for_spacing(const SampleSpacing& spacing) const {
     WallOptions o = *this;
-    if (!(h > 0)) return o;
-    // A face sampled h apart has a sample in each coverage cell only when the cell is wider
-    // than h; its band gaps are bridged over 4 sample gaps, as for sparse faces.
-    o.along_bin = std::max(along_bin, 1.5 * h);
-    o.gap_bridge = std::max(gap_bridge, 4 * h);
-    // Voxel centres quantise a face's offsets uniformly over up to +-h/2 (sd h/sqrt(12)):
-    // +-0.6 h holds about 2 sd.
-    o.inlier_distance = std::max(inlier_distance, 0.6 * h);
-    // Closing the side image over one cell fills the gap of one cell between floor samples up
-    // to two cells apart. Sparser floor samples fill the cells when the cells are h wide; then
-    // there are no sampling gaps to close, and closing would fill a wall's interior (10 cm
-    // walls are one or two such cells). The probe lands inside that interior at 0.75 h.
-    if (h > 2 * side_cell) {
-        o.side_cell = h;
-        o.side_close_cells = 0;
+    const double h = spacing.band_m, horizontal = spacing.horizontal_m;
+    if (h > 0) {
+        // A face sampled h apart has a sample in each coverage cell only when the cell is wider
+        // than h; its band gaps are bridged over 4 sample gaps, as for sparse faces.
+        o.along_bin = std::max(along_bin, 1.5 * h);
+        o.gap_bridge = std::max(gap_bridge, 4 * h);
     }
-    o.free_probe = std::max(free_probe, 0.75 * h);
-    o.horizontal_cell_m = std::max(horizontal_cell_m, h);
+    // Voxel centres quantise a face's offsets uniformly over up to +-p/2 for a pitch p (sd
+    // p/sqrt(12)): +-0.6 p holds about 2 sd. Irregular samples are not quantised: their pitch,
+    // the nearest-neighbour distance, is below the surface each covers.
+    o.inlier_distance = std::max(inlier_distance, 0.6 * spacing.pitch_m);
+    if (horizontal > 0) {
+        // Closing the side image over one cell fills the gap of one cell between floor samples
+        // up to two cells apart. Sparser floor samples fill the cells when the cells are h wide;
+        // then there are no sampling gaps to close, and closing would fill a wall's interior
+        // (10 cm walls are one or two such cells). The probe lands inside that interior at
+        // 0.75 h.
+        if (horizontal > 2 * side_cell) {
+            o.side_cell = horizontal;
+            o.side_close_cells = 0;
+        }
+        o.free_probe = std::max(free_probe, 0.75 * horizontal);
+        o.horizontal_cell_m = std::max(horizontal_cell_m, horizontal);
+    }
     return o;
 }
 

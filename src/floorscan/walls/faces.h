@@ -7,6 +7,13 @@
 
 namespace floorscan::walls {
 
+// How far apart a storey's samples lie (m; 0: not measured), for WallOptions::for_spacing.
+struct SampleSpacing {
+    double pitch_m = 0;  // the band's vertical points' nearest-neighbour distance (voxel pitch)
+    double band_m = 0;   // the surface each of them covers (cloud::surface_spacing)
+    double horizontal_m = 0;  // the same for the floor and ceiling points
+};
+
 struct WallOptions {
     double vertical_max_nz = 0.3;         // |normal.z| below this: a vertical surface point
     double band_height = 0.6;             // m, the wall band ends this far below the lowest ceiling
@@ -33,8 +40,9 @@ struct WallOptions {
     double corner_join = 0.35;        // m, wall ends this close to another wall's line join it
     double min_above_floor_m = 0.05;  // vertical points start this far above the floor
     double horizontal_cell_m = 0.05;  // cell of the floor/ceiling counts for sparse side tests
-    // m, sampling spacing of the storey's vertical points; 0: measured (their median
-    // nearest-neighbour distance). The scale-dependent lengths follow it (for_spacing).
+    // m, sampling spacing of the storey's wall band and of its floor and ceiling; 0: measured
+    // (cloud::surface_spacing, at least the nearest-neighbour distance). The scale-dependent
+    // lengths follow them (for_spacing).
     double point_spacing_m = 0;
     RayOptions rays;  // the single-position scan test and its free space
     void validate() const;
@@ -42,6 +50,8 @@ struct WallOptions {
     // to the multiple of the spacing that one sample needs (see docs/plan-algorithm.md, step 5);
     // dense input (spacing up to 3 cm) keeps them as they are.
     WallOptions for_spacing(double spacing_m) const;
+    // The same with the spacing of the points each length is measured on (SampleSpacing).
+    WallOptions for_spacing(const SampleSpacing& spacing) const;
 };
 
 // A dominant wall direction: the angle of the face normals, modulo 180 degrees.

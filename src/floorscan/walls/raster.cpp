@@ -42,16 +42,20 @@ Raster Raster::like(int type) const {
     return r;
 }
 
+bool is_floor_or_ceiling(const FreeSpaceInput& input, std::size_t i) {
+    const PointCloud& cloud = *input.cloud;
+    const double z = cloud.positions[i].z();
+    const bool floor = std::abs(z - input.floor_z) < 0.06;
+    const bool ceiling = z > input.ceiling_low_z - 0.15 && z < input.ceiling_high_z + 0.15;
+    return (floor || ceiling) && std::abs(cloud.normals[i].z()) >= 0.8f;
+}
+
 Raster horizontal_counts(const FreeSpaceInput& input, double cell) {
     Raster raster(input.min, input.max, cell, CV_32F);
     const PointCloud& cloud = *input.cloud;
-    const float min_nz = 0.8f;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (!is_floor_or_ceiling(input, i)) continue;
         const Vec3f& p = cloud.positions[i];
-        double z = p.z();
-        bool floor = std::abs(z - input.floor_z) < 0.06;
-        bool ceiling = z > input.ceiling_low_z - 0.15 && z < input.ceiling_high_z + 0.15;
-        if (!(floor || ceiling) || std::abs(cloud.normals[i].z()) < min_nz) continue;
         cv::Point px = raster.pixel_of(Vec2d(p.x(), p.y()));
         if (raster.contains(px.y, px.x)) raster.image.at<float>(px.y, px.x) += 1;
     }

@@ -39,6 +39,9 @@ struct FreeSpaceInput {
     Vec2d min = Vec2d::Zero(), max = Vec2d::Zero();
 };
 Raster free_space(const FreeSpaceInput& input, double cell, int close_cells);
+// Whether point i of the input's cloud is floor or ceiling evidence: horizontal (|n.z| >= 0.8)
+// within 6 cm of the floor or 15 cm of the ceiling's range.
+bool is_floor_or_ceiling(const FreeSpaceInput& input, std::size_t i);
 // The number of those floor and ceiling points per cell (CV_32F).
 Raster horizontal_counts(const FreeSpaceInput& input, double cell);
 

@@ -1,18 +1,48 @@
 #include "floorscan/walls/storey_walls.h"
 
+#include <algorithm>
+
 #include "floorscan/cloud/spacing.h"
 
 namespace floorscan::walls {
 
-double vertical_spacing(const VerticalPoints& points) {
-    std::vector<Vec3f> xyz(points.xy.size());
-    for (std::size_t i = 0; i < xyz.size(); ++i) {
-        xyz[i] = Vec3f(static_cast<float>(points.xy[i].x()), static_cast<float>(points.xy[i].y()),
-                       points.z[i]);
-    }
+double sample_spacing(const std::vector<Vec3f>& points) {
     // Whole cells of the storey keep the spacing being measured; a few thousand queries give
-    // the median to a few per cent.
-    return cloud::median_spacing(xyz, 5000, 500000);
+    // the median to a few per cent. What the scales need is the surface each sample covers:
+    // irregular samples (a moving sensor's frames) lie about half of that from their nearest
+    // neighbour, while a wall two voxels thick has more samples per area than its voxel pitch
+    // says; the larger of the two measures holds for both.
+    return std::max(cloud::median_spacing(points, 5000, 500000),
+                    cloud::surface_spacing(points, 8, 5000, 500000));
+}
+
+std::vector<Vec3f> band_points(const VerticalPoints& points, double z_lo, double z_hi) {
+    std::vector<Vec3f> xyz;
+    for (std::size_t i = 0; i < points.xy.size(); ++i) {
+        if (points.z[i] < z_lo || points.z[i] > z_hi) continue;
+        xyz.emplace_back(static_cast<float>(points.xy[i].x()), static_cast<float>(points.xy[i].y()),
+                         points.z[i]);
+    }
+    return xyz;
+}
+
+std::vector<Vec3f> horizontal_points(const FreeSpaceInput& input) {
+    std::vector<Vec3f> xyz;
+    for (std::size_t i = 0; i < input.cloud->size(); ++i) {
+        if (is_floor_or_ceiling(input, i)) xyz.push_back(input.cloud->positions[i]);
+    }
+    return xyz;
+}
+
+SampleSpacing storey_spacing(const VerticalPoints& points, const FreeSpaceInput& input,
+                             const WallOptions& options) {
+    const auto band = wall_band(input.floor_z, input.ceiling_low_z, options);
+    const std::vector<Vec3f> in_band = band_points(points, band.first, band.second);
+    SampleSpacing out;
+    out.pitch_m = cloud::median_spacing(in_band, 5000, 500000);
+    out.band_m = std::max(out.pitch_m, cloud::surface_spacing(in_band, 8, 5000, 500000));
+    out.horizontal_m = sample_spacing(horizontal_points(input));
+    return out;
 }
 
 FreeSpaceInput storey_input(const PointCloud& levelled, const cloud::Storey& storey,
@@ -33,12 +63,16 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
     // The samples of a single-position scan thin out with range, so no one spacing describes
     // its faces: they keep the dense lengths and their own sparse-face rules (bridging over
     // their own point gaps, coverage over the bins the rays saw).
+    // Each scale follows the points it is measured on: the band's for the faces' coverage, the
+    // floor's and ceiling's for the free-space image (a sensor that sees the upper walls
+    // obliquely samples them several times more sparsely than the floor).
     if (given.point_spacing_m > 0) {
-        out.spacing_m = given.point_spacing_m;
+        const double h = given.point_spacing_m;
+        out.spacing = {h, h, h};
     } else if (!out.rays.single_viewpoint) {
-        out.spacing_m = vertical_spacing(points);
+        out.spacing = storey_spacing(points, input, given);
     }
-    const WallOptions options = given.for_spacing(out.spacing_m);
+    const WallOptions options = given.for_spacing(out.spacing);
     out.directions = dominant_directions(points, options);
     out.side_free = free_space(input, options.side_cell, options.side_close_cells);
     const Raster horizontal = horizontal_counts(input, options.horizontal_cell_m);

@@ -20,13 +20,22 @@ struct StoreyWalls {
     std::vector<Direction> directions;  // refined by the faces' least squares
     std::vector<Face> faces;
     std::vector<WallFaces> walls;
-    RayFreeSpace rays;     // free space swept by a single-position scan's rays, when it is one
-    Raster side_free;      // the free-space image the faces' sides were probed in
-    double spacing_m = 0;  // sampling spacing the scales followed; 0: not measured (dense scales)
+    RayFreeSpace rays;      // free space swept by a single-position scan's rays, when it is one
+    Raster side_free;       // the free-space image the faces' sides were probed in
+    SampleSpacing spacing;  // what the scales followed; zeros: not measured (dense scales)
 };
 
-// Median nearest-neighbour distance of the vertical points (m), 0 when fewer than two.
-double vertical_spacing(const VerticalPoints& points);
+// The sampling spacing of points on surfaces (m): the larger of cloud::surface_spacing and the
+// median nearest-neighbour distance; 0 when fewer than nine points.
+double sample_spacing(const std::vector<Vec3f>& points);
+// The spacing of a storey's band points and of its floor and ceiling points.
+SampleSpacing storey_spacing(const VerticalPoints& points, const FreeSpaceInput& input,
+                             const WallOptions& options);
+
+// The vertical points within the wall band [z_lo, z_hi], and the floor and ceiling points that
+// the free-space images count (horizontal_counts), as 3D positions.
+std::vector<Vec3f> band_points(const VerticalPoints& points, double z_lo, double z_hi);
+std::vector<Vec3f> horizontal_points(const FreeSpaceInput& input);
 
 // The floor, ceiling and extent of one storey as the rasters of later steps take them.
 FreeSpaceInput storey_input(const PointCloud& levelled, const cloud::Storey& storey,
