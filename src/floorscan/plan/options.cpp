@@ -90,6 +90,8 @@ void fields(V& v, walls::WallOptions& o) {
     v("free_probe_m", o.free_probe);
     v("side_cell_m", o.side_cell);
     v("side_close_cells", o.side_close_cells);
+    v("side_floor_radius_m", o.side_floor_radius_m);
+    v("side_wall_radius_m", o.side_wall_radius_m);
     v("min_thickness_m", o.min_thickness);
     v("max_thickness_m", o.max_thickness);
     v("default_thickness_m", o.default_thickness);

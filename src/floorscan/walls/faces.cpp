@@ -32,6 +32,8 @@ void WallOptions::validate() const {
         bad("default_thickness, side_cell, free_probe must be > 0");
     }
     if (side_close_cells < 0) bad("side_close_cells must be >= 0");
+    if (!(side_floor_radius_m >= 0 && side_wall_radius_m >= 0))
+        bad("side_floor_radius_m and side_wall_radius_m must be >= 0");
     if (!(min_above_floor_m >= 0 && horizontal_cell_m > 0))
         bad("min_above_floor_m >= 0 and horizontal_cell_m > 0");
     if (!(point_spacing_m >= 0 && point_spacing_m < 1)) bad("point_spacing_m must be in [0, 1)");
@@ -53,19 +55,18 @@ WallOptions WallOptions::for_spacing(const SampleSpacing& spacing) const {
     // p/sqrt(12)): +-0.6 p holds about 2 sd. Irregular samples are not quantised: their pitch,
     // the nearest-neighbour distance, is below the surface each covers.
     o.inlier_distance = std::max(inlier_distance, 0.6 * spacing.pitch_m);
-    if (horizontal > 0) {
-        // Closing the side image over one cell fills the gap of one cell between floor samples
-        // up to two cells apart. Sparser floor samples fill the cells when the cells are h wide;
-        // then there are no sampling gaps to close, and closing would fill a wall's interior
-        // (10 cm walls are one or two such cells). The probe lands inside that interior at
-        // 0.75 h.
-        if (horizontal > 2 * side_cell) {
-            o.side_cell = horizontal;
-            o.side_close_cells = 0;
-        }
-        o.free_probe = std::max(free_probe, 0.75 * horizontal);
-        o.horizontal_cell_m = std::max(horizontal_cell_m, horizontal);
+    if (horizontal > 2 * side_cell) {
+        // Floor samples further apart than two cells leave gaps that closing over one cell
+        // cannot fill, and closing over more would fill a wall's interior (10 cm walls are a
+        // few cells). Each sample marks the disc it stands for instead, and the cells the band
+        // points stand on are cleared: free space ends at the wall whatever the floor's
+        // sampling. The probe lands beyond that footprint, inside a wall two pitches thick.
+        o.side_close_cells = 0;
+        o.side_floor_radius_m = 0.5 * horizontal;
+        o.side_wall_radius_m = 0.5 * spacing.pitch_m;
+        o.free_probe = std::max(free_probe, 0.75 * spacing.pitch_m + side_cell);
     }
+    if (horizontal > 0) o.horizontal_cell_m = std::max(horizontal_cell_m, horizontal);
     return o;
 }
 

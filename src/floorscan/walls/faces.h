@@ -24,16 +24,21 @@ struct WallOptions {
     double direction_tolerance_deg = 8;  // a point belongs to a direction within this angle
     double min_direction_share = 0.03;   // of the vertical points, for a dominant direction
     int max_directions = 8;
-    double offset_bin = 0.01;         // m, histogram bin across a direction
-    double inlier_distance = 0.035;   // m, points this close to a face line fit it
-    double merge_distance = 0.07;     // m, parallel same-side faces closer than this merge
-    double along_bin = 0.05;          // m, support bins along a face and band coverage cells
-    double gap_bridge = 0.3;          // m, band gaps shorter than this are bridged
-    double min_length = 0.3;          // m, shorter faces are dropped
-    double min_band_coverage = 0.2;   // share of the band a face must cover
-    double free_probe = 0.06;         // m, offset at which a face's free side is probed
-    double side_cell = 0.02;          // m, cell of the free-space image for side probes
-    int side_close_cells = 1;         // that image is closed over this many cells
+    double offset_bin = 0.01;        // m, histogram bin across a direction
+    double inlier_distance = 0.035;  // m, points this close to a face line fit it
+    double merge_distance = 0.07;    // m, parallel same-side faces closer than this merge
+    double along_bin = 0.05;         // m, support bins along a face and band coverage cells
+    double gap_bridge = 0.3;         // m, band gaps shorter than this are bridged
+    double min_length = 0.3;         // m, shorter faces are dropped
+    double min_band_coverage = 0.2;  // share of the band a face must cover
+    double free_probe = 0.06;        // m, offset at which a face's free side is probed
+    double side_cell = 0.02;         // m, cell of the free-space image for side probes
+    int side_close_cells = 1;        // that image is closed over this many cells
+    // m; when > 0 (sparse floors), that image is made by sparse_free_space instead: floor and
+    // ceiling points as discs of this radius, the band points' footprint (side_wall_radius_m)
+    // cleared
+    double side_floor_radius_m = 0;
+    double side_wall_radius_m = 0;
     double min_thickness = 0.04;      // m, opposite faces this far apart form a wall
     double max_thickness = 0.45;      // m
     double default_thickness = 0.1;   // m, single faces: centre line offset by half of this

@@ -74,6 +74,32 @@ Raster free_space(const FreeSpaceInput& input, double cell, int close_cells) {
     return raster;
 }
 
+namespace {
+
+// Discs of `radius` (m) about the set cells of a binary image.
+void dilate_by(cv::Mat& image, double radius, double cell) {
+    const int r = static_cast<int>(std::lround(radius / cell));
+    if (r < 1) return;
+    cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
+    cv::dilate(image, image, kernel);
+}
+
+}  // namespace
+
+Raster sparse_free_space(const FreeSpaceInput& input, double cell, double floor_radius,
+                         const std::vector<Vec2d>& wall_xy, double wall_radius) {
+    Raster raster = free_space(input, cell, 0);
+    dilate_by(raster.image, floor_radius, cell);
+    cv::Mat wall = cv::Mat::zeros(raster.rows(), raster.cols(), CV_8U);
+    for (const Vec2d& p : wall_xy) {
+        const cv::Point px = raster.pixel_of(p);
+        if (raster.contains(px.y, px.x)) wall.at<std::uint8_t>(px.y, px.x) = 255;
+    }
+    dilate_by(wall, wall_radius, cell);
+    raster.image.setTo(0, wall);
+    return raster;
+}
+
 RayFreeSpace ray_free_space(const FreeSpaceInput& input, const Vec3d& viewpoint, double cell,
                             const RayOptions& options) {
     RayFreeSpace out;

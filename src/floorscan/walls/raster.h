@@ -1,6 +1,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "floorscan/core/point_cloud.h"
 
@@ -39,6 +40,12 @@ struct FreeSpaceInput {
     Vec2d min = Vec2d::Zero(), max = Vec2d::Zero();
 };
 Raster free_space(const FreeSpaceInput& input, double cell, int close_cells);
+// Free space of sparse samples, where closing would fill walls: each floor or ceiling point
+// marks a disc of `floor_radius` (m), and the cells within `wall_radius` of any of the wall
+// points `wall_xy` are cleared (the wall's footprint stays occupied however far apart the
+// floor samples beside it lie).
+Raster sparse_free_space(const FreeSpaceInput& input, double cell, double floor_radius,
+                         const std::vector<Vec2d>& wall_xy, double wall_radius);
 // Whether point i of the input's cloud is floor or ceiling evidence: horizontal (|n.z| >= 0.8)
 // within 6 cm of the floor or 15 cm of the ceiling's range.
 bool is_floor_or_ceiling(const FreeSpaceInput& input, std::size_t i);

@@ -34,6 +34,21 @@ std::vector<Vec3f> horizontal_points(const FreeSpaceInput& input) {
     return xyz;
 }
 
+Raster side_image(const VerticalPoints& points, const FreeSpaceInput& input,
+                  const WallOptions& options) {
+    if (!(options.side_floor_radius_m > 0)) {
+        return free_space(input, options.side_cell, options.side_close_cells);
+    }
+    const auto band = wall_band(input.floor_z, input.ceiling_low_z, options);
+    std::vector<Vec2d> wall_xy;
+    for (std::size_t i = 0; i < points.xy.size(); ++i) {
+        if (points.z[i] >= band.first && points.z[i] <= band.second)
+            wall_xy.push_back(points.xy[i]);
+    }
+    return sparse_free_space(input, options.side_cell, options.side_floor_radius_m, wall_xy,
+                             options.side_wall_radius_m);
+}
+
 SampleSpacing storey_spacing(const VerticalPoints& points, const FreeSpaceInput& input,
                              const WallOptions& options) {
     const auto band = wall_band(input.floor_z, input.ceiling_low_z, options);
@@ -74,7 +89,7 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
     }
     const WallOptions options = given.for_spacing(out.spacing);
     out.directions = dominant_directions(points, options);
-    out.side_free = free_space(input, options.side_cell, options.side_close_cells);
+    out.side_free = side_image(points, input, options);
     const Raster horizontal = horizontal_counts(input, options.horizontal_cell_m);
     FaceInput faces{&points,
                     &out.directions,

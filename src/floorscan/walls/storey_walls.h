@@ -28,6 +28,10 @@ struct StoreyWalls {
 // The sampling spacing of points on surfaces (m): the larger of cloud::surface_spacing and the
 // median nearest-neighbour distance; 0 when fewer than nine points.
 double sample_spacing(const std::vector<Vec3f>& points);
+// The free-space image the faces' sides are probed in (free_space, or sparse_free_space over the
+// band points when options.side_floor_radius_m > 0).
+Raster side_image(const VerticalPoints& points, const FreeSpaceInput& input,
+                  const WallOptions& options);
 // The spacing of a storey's band points and of its floor and ceiling points.
 SampleSpacing storey_spacing(const VerticalPoints& points, const FreeSpaceInput& input,
                              const WallOptions& options);
