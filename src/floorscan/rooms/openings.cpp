@@ -9,6 +9,20 @@
 
 namespace floorscan::rooms {
 
+OpeningOptions OpeningOptions::for_spacing(const walls::SampleSpacing& spacing) const {
+    OpeningOptions o = *this;
+    const double h = spacing.band_m, pitch = spacing.pitch_m;
+    if (!(h > cell_m)) return o;
+    o.cell_m = h;
+    // Voxel centres lie up to half a pitch off the face and off the floor.
+    o.face_distance_m = std::max(face_distance_m, 0.6 * pitch + 0.02);
+    o.floor_clearance_m = std::max(floor_clearance_m, 0.6 * pitch);
+    o.door_band_bottom_m = std::max(door_band_bottom_m, o.floor_clearance_m + h);
+    // A gap's column holds a stray sample or two: a cell of blocked height per sample.
+    o.door_gap_tolerance_m = std::max(door_gap_tolerance_m, 1.5 * h);
+    return o;
+}
+
 void OpeningOptions::validate() const {
     auto bad = [](const char* what) { throw UsageError("openings", "", "", what); };
     if (!(cell_m > 0.005 && cell_m <= 0.2)) bad("cell_m must be in (0.005, 0.2] m");

@@ -80,6 +80,11 @@ struct OpeningOptions {
     // De-duplication of one opening found in two walls of one wall side.
     double duplicate_share = 0.5;  // centres closer than this share of the narrower width
     void validate() const;
+    // These options for walls sampled as `spacing` says (walls::SampleSpacing): the image's
+    // cells hold a sample each, and the lengths measured in cells or offsets (the wall's depth,
+    // the floor's clearance, the blocked height a gap may hold) follow; dense input (up to
+    // 2.5 cm) keeps them as they are.
+    OpeningOptions for_spacing(const walls::SampleSpacing& spacing) const;
 };
 
 // Doors, windows and lintel-less openings in the wall faces, from an occupancy image along each
