@@ -14,6 +14,18 @@ namespace floorscan::rooms {
 using walls::Face;
 using walls::Raster;
 
+RoomOptions RoomOptions::for_spacing(const walls::SampleSpacing& spacing) const {
+    RoomOptions o = *this;
+    if (spacing.horizontal_m > 0) {
+        // Closing by r cells fills gaps up to 2 r cells: the common gaps of random samples
+        // reach 1.5 spacings.
+        const int cells = static_cast<int>(std::ceil(0.75 * spacing.horizontal_m / cell));
+        o.free_close_cells = std::max(free_close_cells, cells);
+    }
+    o.wall_extension = std::max(wall_extension, 2.5 * spacing.band_m);
+    return o;
+}
+
 void RoomOptions::validate() const {
     auto bad = [](const char* what) { throw UsageError("rooms", "", "", what); };
     if (!(cell >= 0.01 && cell <= 0.2)) bad("cell must be in [0.01, 0.2] m");

@@ -27,6 +27,11 @@ struct RoomOptions {
     double lobe_fill = 0.5;        // share of the rectangle beyond that face a lobe fills
     double ceiling_search_above_m = 0.2;  // ceiling points up to this above the highest ceiling
     void validate() const;
+    // These options for samples `spacing` apart (walls::SampleSpacing): the floor evidence is
+    // closed over its own sampling gaps, and faces, which end up to a couple of band samples
+    // short of a corner (the normals there mix both walls), are drawn that much longer. Dense
+    // input keeps them as they are.
+    RoomOptions for_spacing(const walls::SampleSpacing& spacing) const;
 };
 
 struct RoomSegmentation {

@@ -4,8 +4,9 @@ namespace floorscan::rooms {
 
 RoomSegmentation segment_storey(const PointCloud& levelled, const cloud::Storey& storey,
                                 const walls::PlanExtent& extent, const walls::StoreyWalls& walls,
-                                const Vec3d& viewpoint, const RoomOptions& options,
+                                const Vec3d& viewpoint, const RoomOptions& given,
                                 const walls::WallOptions& wall_options) {
+    const RoomOptions options = given.for_spacing(walls.spacing);
     const walls::FreeSpaceInput input = walls::storey_input(levelled, storey, extent);
     walls::Raster free = walls::free_space(input, options.cell, options.free_close_cells);
     if (walls.rays.single_viewpoint) free.image |= walls.rays.free.image;
