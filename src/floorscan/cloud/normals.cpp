@@ -23,6 +23,9 @@ void NormalOptions::validate() const {
     if (!(share_cube >= 0 && share_cube <= radius)) {
         throw UsageError("normals", "", "", "share_cube must be in [0, radius] m");
     }
+    if (lattice_k != 0 && lattice_k < min_neighbors) {
+        throw UsageError("normals", "", "", "lattice_k must be 0 or >= min_neighbors");
+    }
     if (!(sparse_radius >= radius) || sparse_k < min_neighbors) {
         throw UsageError("normals", "", "",
                          "need sparse_radius >= radius and sparse_k >= min_neighbors");
@@ -222,6 +225,34 @@ private:
 
 }  // namespace
 
+namespace {
+
+// Whether the sparse points lie on a lattice: at 2000 of them spread evenly, over half of the
+// nearest-neighbour distances within 2 % of their median (voxel centres: the axis neighbours;
+// irregular samples spread their distances continuously, a few per cent in any 4 % window).
+bool on_lattice(const KdTree& tree, const std::vector<std::uint8_t>& sparse) {
+    std::vector<std::size_t> picked;
+    for (std::size_t i = 0; i < sparse.size(); ++i) {
+        if (sparse[i]) picked.push_back(i);
+    }
+    const std::size_t stride = std::max<std::size_t>(1, picked.size() / 2000);
+    std::vector<float> d;
+    std::vector<Neighbor> nn;
+    for (std::size_t j = 0; j < picked.size(); j += stride) {
+        tree.knn(tree.points()[picked[j]], 2, nn);
+        if (nn.size() == 2 && nn[1].distance_sq > 0) d.push_back(std::sqrt(nn[1].distance_sq));
+    }
+    if (d.size() < 100) return false;
+    std::vector<float> sorted = d;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const float median = sorted[sorted.size() / 2];
+    const auto near = std::count_if(
+        d.begin(), d.end(), [&](float v) { return std::abs(v - median) <= 0.02f * median; });
+    return 2 * near > static_cast<long>(d.size());
+}
+
+}  // namespace
+
 void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
     options.validate();
     const auto& positions = cloud.positions;
@@ -262,12 +293,14 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
         }
     }
     if (sparse_count == 0) return;
-    log::verbose(log::str("normals: ", sparse_count, " of ", n, " points have fewer than ",
-                          options.min_neighbors, " neighbours within ", options.radius,
-                          " m; their ", options.sparse_k, " nearest are used"));
     // Sparse regions (far from the sensor, scan-line patterns): the k nearest within a larger
     // radius instead.
     KdTree tree(positions);
+    const int k =
+        options.lattice_k > 0 && on_lattice(tree, sparse) ? options.lattice_k : options.sparse_k;
+    log::verbose(log::str("normals: ", sparse_count, " of ", n, " points have fewer than ",
+                          options.min_neighbors, " neighbours within ", options.radius,
+                          " m; their ", k, " nearest are used"));
     const float max_d2 = static_cast<float>(options.sparse_radius * options.sparse_radius);
 #pragma omp parallel
     {
@@ -275,7 +308,7 @@ void estimate_normals(PointCloud& cloud, const NormalOptions& options) {
 #pragma omp for schedule(dynamic, 1024)
         for (long i = 0; i < n; ++i) {
             if (!sparse[i]) continue;
-            tree.knn(positions[i], static_cast<std::size_t>(options.sparse_k), found);
+            tree.knn(positions[i], static_cast<std::size_t>(k), found);
             Moments m;
             for (const auto& nb : found) {
                 if (nb.distance_sq <= max_d2)

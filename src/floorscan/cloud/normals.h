@@ -7,10 +7,13 @@ namespace floorscan::cloud {
 struct NormalOptions {
     double radius = 0.06;   // m, neighbourhood for the PCA plane fit
     int min_neighbors = 5;  // fewer within radius: the sparse_k nearest are used instead
-    // 30 samples span a few pitches: a wall at an angle to a voxel map's grid is a staircase of
-    // voxel centres, whose fits over 12 (a step or two) lean towards the grid's axes by up to
-    // 10-15 degrees and read as extra wall directions (bench/accuracy, hard-voxel-map).
-    int sparse_k = 30;
+    int sparse_k = 12;
+    // The k of sparse points on a lattice (voxel-map centres: most nearest-neighbour distances
+    // equal): a wall at an angle to the grid is a staircase of centres, whose fits over 12 (a
+    // step or two) lean 10-15 degrees towards the grid's axes and read as extra wall directions
+    // (bench/accuracy, hard-voxel-map); 30 span a few pitches. Irregular sparse samples (the far
+    // walls of a single-position scan, in scan lines) keep sparse_k. 0: sparse_k always.
+    int lattice_k = 30;
     double sparse_radius = 0.3;  // m, farther neighbours are not used; none: a zero normal
     // m, points within one cube of this size share one fit, centred on their mean (0: one fit
     // per point). It moves a neighbourhood's centre by at most the cube's diagonal (4.3 cm at

@@ -438,7 +438,7 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
     normal_options.radius = 3 * kVoxel;
     normal_options.min_neighbors = 6;
     normal_options.sparse_radius = 8 * kVoxel;
-    normal_options.sparse_k = 12;  // what the up readings were measured with (bench/accuracy)
+    normal_options.lattice_k = 0;  // what the up readings were measured with (bench/accuracy)
     normal_options.share_cube = 0;
     estimate_normals(sample, normal_options);
 

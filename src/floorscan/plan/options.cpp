@@ -32,6 +32,7 @@ void fields(V& v, cloud::NormalOptions& o) {
     v("radius_m", o.radius);
     v("min_neighbors", o.min_neighbors);
     v("sparse_k", o.sparse_k);
+    v("lattice_k", o.lattice_k);
     v("sparse_radius_m", o.sparse_radius);
     v("share_cube_m", o.share_cube);
 }

@@ -162,9 +162,19 @@ TEST(Faces, OptionsFollowOnlyASparseSpacing) {
     EXPECT_DOUBLE_EQ(o.along_bin, 0.15);
     EXPECT_DOUBLE_EQ(o.inlier_distance, 0.06);
     EXPECT_DOUBLE_EQ(o.gap_bridge, 0.4);
-    EXPECT_DOUBLE_EQ(o.side_cell, 0.1);
+    EXPECT_DOUBLE_EQ(o.side_cell, given.side_cell);
     EXPECT_EQ(o.side_close_cells, 0);
-    EXPECT_DOUBLE_EQ(o.free_probe, 0.075);
+    EXPECT_DOUBLE_EQ(o.side_floor_radius_m, 0.05);
+    EXPECT_DOUBLE_EQ(o.side_wall_radius_m, 0.05);
+    EXPECT_NEAR(o.free_probe, 0.075 + given.side_cell, 1e-12);
+    // Random samples: the band's pitch is about half the surface each covers; the inlier
+    // distance follows the pitch, the coverage cells the surface, the side image the floor's.
+    const WallOptions r = given.for_spacing(SampleSpacing{0.05, 0.1, 0.08});
+    EXPECT_DOUBLE_EQ(r.along_bin, 0.15);
+    EXPECT_DOUBLE_EQ(r.inlier_distance, given.inlier_distance);
+    EXPECT_DOUBLE_EQ(r.side_floor_radius_m, 0.04);
+    EXPECT_DOUBLE_EQ(r.side_wall_radius_m, 0.025);
+    EXPECT_DOUBLE_EQ(r.horizontal_cell_m, 0.08);
 }
 
 TEST(Faces, SparseRotatedRoomsGiveTheirWalls) {

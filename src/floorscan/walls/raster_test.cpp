@@ -53,5 +53,35 @@ TEST(RayFreeSpace, AViewpointOutsideIsNotASinglePositionScan) {
     EXPECT_TRUE(rays.free.image.empty());
 }
 
+TEST(SparseFreeSpace, FloorDiscsStopAtTheWallFootprint) {
+    // Floor samples on an 8 cm grid (a voxel map) either side of a one-voxel wall at x = 0:
+    // each marks a 4 cm disc, and the wall's points clear 4 cm about them, so the floor beside
+    // the wall is free and the wall's own cells are not, whatever the grid's phase.
+    PointCloud cloud;
+    std::vector<Vec2d> wall;
+    for (int j = 0; j < 40; ++j) {
+        const double y = 0.08 * j;
+        wall.emplace_back(0.0, y);
+        for (int i = 1; i <= 10; ++i) {
+            for (int sign : {-1, 1}) {
+                cloud.positions.emplace_back(static_cast<float>(sign * 0.08 * i),
+                                             static_cast<float>(y), 0.0f);
+                cloud.normals.emplace_back(0.0f, 0.0f, 1.0f);
+            }
+        }
+    }
+    const FreeSpaceInput input{&cloud, 0.0, 2.6, 2.6, Vec2d(-1, 0), Vec2d(1, 3.2)};
+    const Raster free = sparse_free_space(input, 0.02, 0.04, wall, 0.04);
+    for (double y : {0.5, 1.3, 2.1}) {
+        EXPECT_FALSE(free_at(free, Vec2d(0.01, y))) << y;
+        EXPECT_FALSE(free_at(free, Vec2d(-0.01, y))) << y;
+        EXPECT_TRUE(free_at(free, Vec2d(0.07, y))) << y;
+        EXPECT_TRUE(free_at(free, Vec2d(-0.07, y))) << y;
+        EXPECT_TRUE(free_at(free, Vec2d(0.44, y + 0.04))) << y;  // between samples
+    }
+    // Closing the floor over its sampling gaps fills the wall too (5 cells: up to 20 cm).
+    EXPECT_TRUE(free_at(free_space(input, 0.02, 5), Vec2d(0.01, 1.3)));
+}
+
 }  // namespace
 }  // namespace floorscan::walls
