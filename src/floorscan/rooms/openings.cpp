@@ -12,7 +12,9 @@ namespace floorscan::rooms {
 OpeningOptions OpeningOptions::for_spacing(const walls::SampleSpacing& spacing) const {
     OpeningOptions o = *this;
     const double h = spacing.band_m, pitch = spacing.pitch_m;
-    if (!(h > cell_m)) return o;
+    // Samples up to 1.5 cells apart leave few cells empty where a wall was seen (the fill
+    // share is relative to the local median): dense input keeps the options.
+    if (!(h > 1.5 * cell_m)) return o;
     o.cell_m = h;
     // Voxel centres lie up to half a pitch off the face and off the floor.
     o.face_distance_m = std::max(face_distance_m, 0.6 * pitch + 0.02);

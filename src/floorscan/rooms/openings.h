@@ -82,8 +82,8 @@ struct OpeningOptions {
     void validate() const;
     // These options for walls sampled as `spacing` says (walls::SampleSpacing): the image's
     // cells hold a sample each, and the lengths measured in cells or offsets (the wall's depth,
-    // the floor's clearance, the blocked height a gap may hold) follow; dense input (up to
-    // 2.5 cm) keeps them as they are.
+    // the floor's clearance, the blocked height a gap may hold) follow; input up to 1.5 cells
+    // (3.75 cm) keeps them as they are.
     OpeningOptions for_spacing(const walls::SampleSpacing& spacing) const;
 };
 
