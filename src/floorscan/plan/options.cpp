@@ -32,6 +32,7 @@ void fields(V& v, cloud::NormalOptions& o) {
     v("radius_m", o.radius);
     v("min_neighbors", o.min_neighbors);
     v("sparse_k", o.sparse_k);
+    v("lattice_k", o.lattice_k);
     v("sparse_radius_m", o.sparse_radius);
     v("share_cube_m", o.share_cube);
 }
@@ -92,6 +93,8 @@ void fields(V& v, walls::WallOptions& o) {
     v("free_probe_m", o.free_probe);
     v("side_cell_m", o.side_cell);
     v("side_close_cells", o.side_close_cells);
+    v("side_floor_radius_m", o.side_floor_radius_m);
+    v("side_wall_radius_m", o.side_wall_radius_m);
     v("min_thickness_m", o.min_thickness);
     v("max_thickness_m", o.max_thickness);
     v("default_thickness_m", o.default_thickness);
