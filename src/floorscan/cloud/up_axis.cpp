@@ -514,8 +514,7 @@ UpGuess detect_up_axis(const PointCloud& cloud, const UpPrior& prior) {
         g.evidence = "too few points: assuming +z";
         return g;
     }
-    // Counting voxels instead of points weighs surfaces by area, not by how close they were
-    // to the sensor (a wall beside a scanner gets more points than the whole floor).
+    // Voxels, not points, weigh surfaces by area, not by how near the sensor was.
     PointCloud sample = area_sample(cloud);
     const std::vector<Vec3f> oriented = sample.normals;  // the file's own, if any
     NormalOptions normal_options;
