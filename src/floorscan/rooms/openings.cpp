@@ -87,9 +87,11 @@ bool wall_image(const walls::WallFaces& wf, const std::vector<walls::Face>& face
         return false;
     for (auto& f : image.face) {
         openings_detail::observed_and_hidden(image, f, options);
-        if (!f.present) continue;
-        openings_detail::fit_face_line(image, f, options);
-        openings_detail::level_to_local_face(image, f, options);
+        if (f.present) {
+            openings_detail::fit_face_line(image, f, options);
+            openings_detail::level_to_local_face(image, f, options);
+        }
+        openings_detail::mark_deep_cells(image, f, options);
     }
     return openings_detail::densely_observed(image, options);
 }

@@ -72,7 +72,7 @@ void classify_door_columns(const WallImage& image, const OpeningOptions& options
             // Through a door of a wall seen from both sides the other room shows up in front of
             // the far face, so only an empty gap in both faces counts there; a wall seen from one
             // side needs its gap not hidden by furniture.
-            blocked += image.obs_any(c, r) || (!image.b && fa.hid[image.at(c, r)]);
+            blocked += image.blocks(c, r) || (!image.b && fa.hid[image.at(c, r)]);
             hidden += fa.hid[image.at(c, r)];
             seen[0] += fa.obs[image.at(c, r)];
             if (image.b) seen[1] += image.face[1].obs[image.at(c, r)];
@@ -108,7 +108,7 @@ std::optional<Found> open_door(const WallImage& image, const OpeningOptions& opt
     std::vector<double> tops;
     for (int k = c0; k <= c1; ++k) {
         int r = image.row_of(options.min_door_height_m - options.lintel_search_below_m);
-        while (r < image.rows && !image.obs_any(k, r)) ++r;
+        while (r < image.rows && !image.blocks(k, r)) ++r;
         tops.push_back(r < image.rows ? r * image.cell : image.height);
     }
     Found door;
@@ -129,14 +129,17 @@ std::optional<Found> open_door(const WallImage& image, const OpeningOptions& opt
 }
 
 // The leaf's depth behind face k over a run: the median offset of its points, when it lies
-// recess_m..max_recess_m behind and most columns with points agree with it. NaN otherwise.
+// recess_m..max_recess_m behind (or down to the image's depth, max_recess_m + behind_margin_m: a
+// leaf at max_recess_m whose noise straddles it) and most columns with points agree with it. NaN
+// otherwise.
 double leaf_depth(const WallImage& image, const OpeningOptions& options, const DoorColumns& dc,
                   int k, double run_l, double run_r) {
     const double inset = options.edge_inset_m;
     std::vector<double> inner = image.face[k].offsets(run_l + inset, run_r - inset, dc.z0, dc.z1);
     if (inner.size() < kMinLeafPoints) return std::nan("");
     const double depth = median(inner);
-    if (depth > -options.recess_m || depth < -options.max_recess_m) return std::nan("");
+    if (depth > -options.recess_m || depth < -(options.max_recess_m + options.behind_margin_m))
+        return std::nan("");
     int consistent = 0, inner_cols = 0;
     for (int c = image.col_of(run_l + inset); c <= image.col_of(run_r - inset); ++c) {
         // Columns without points (a leaf seen by few scan lines) neither confirm nor refute.

@@ -108,6 +108,8 @@ void each_face_gap(const WallImage& image, const OpeningOptions& options, bool a
         if (!f.present) continue;
         std::vector<EdgePoint> pts;
         f.for_near(s_lo, s_hi, z_lo, z_hi, [&](const Near& p) {
+            // Deeper than a leaf can lie: seen through the opening, not its edge.
+            if (p.d < -options.max_recess_m) return;
             const bool behind = p.d < -options.reveal_depth_m;
             pts.push_back(across ? EdgePoint{p.s, p.z, behind} : EdgePoint{p.z, p.s, behind});
         });

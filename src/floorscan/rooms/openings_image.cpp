@@ -209,6 +209,16 @@ void level_to_local_face(const WallGrid& g, FaceImage& f, const OpeningOptions& 
     }
 }
 
+void mark_deep_cells(const WallGrid& g, FaceImage& f, const OpeningOptions& options) {
+    f.deep.assign(g.cells(), 0);
+    if (!f.present) return;
+    std::vector<std::uint32_t> deep_points(g.cells(), 0);
+    for (const Near& p : f.near) {
+        if (p.d < -options.max_recess_m) ++deep_points[g.at(g.col_of(p.s), g.row_of(p.z))];
+    }
+    for (std::size_t i = 0; i < g.cells(); ++i) f.deep[i] = 2 * deep_points[i] > f.n_near[i];
+}
+
 bool densely_observed(const WallImage& image, const OpeningOptions& options) {
     std::vector<double> column_fill;
     for (int c = 0; c < image.cols; ++c) {

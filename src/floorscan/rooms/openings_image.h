@@ -23,7 +23,9 @@ struct FaceImage {
     std::vector<Near> near;  // sorted by s
     std::vector<std::uint32_t> n_near, n_front;
     std::vector<std::uint8_t> obs, hid;
-    std::vector<double> ref;  // per column, the local median count of the occupied cells
+    std::vector<std::uint8_t> deep;  // observed cells whose points lie mostly deeper than
+                                     // max_recess_m behind the face: seen through an opening
+    std::vector<double> ref;         // per column, the local median count of the occupied cells
 
     // The near points with s in [s_lo, s_hi) and z in [z_lo, z_hi).
     template <typename F>
@@ -60,6 +62,11 @@ struct WallImage : WallGrid {
     bool obs_any(int c, int r) const {
         return face[0].obs[at(c, r)] || (b && face[1].obs[at(c, r)]);
     }
+    // Observed at the face or a leaf's recess (not seen through the wall).
+    bool blocks(int c, int r) const {
+        const std::size_t i = at(c, r);
+        return (face[0].obs[i] && !face[0].deep[i]) || (b && face[1].obs[i] && !face[1].deep[i]);
+    }
 };
 
 // An opening found in one wall, in the wall's image coordinates (s along face a, heights).
@@ -82,6 +89,10 @@ void observed_and_hidden(const WallGrid& grid, FaceImage& f, const OpeningOption
 // of the face above any door's head.
 void fit_face_line(const WallGrid& grid, FaceImage& f, const OpeningOptions& options);
 void level_to_local_face(const WallGrid& grid, FaceImage& f, const OpeningOptions& options);
+// Deep cells: most of their points lie deeper behind the face than a closed door's leaf can
+// (max_recess_m), so the face has an opening there (a leaf at the far side of a thick wall, or
+// what lies beyond).
+void mark_deep_cells(const WallGrid& grid, FaceImage& f, const OpeningOptions& options);
 // Whether the face is observed densely enough for its empty cells to mean anything.
 bool densely_observed(const WallImage& image, const OpeningOptions& options);
 
