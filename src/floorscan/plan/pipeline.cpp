@@ -164,7 +164,8 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     run_step(steps, kOpenings, [&] {
         for (auto& s : storeys) {
             s.openings = rooms::find_openings(s.walls.walls, s.walls.faces, cloud, s.storey.floor_z,
-                                              s.storey.ceiling_low_z, options.openings);
+                                              s.storey.ceiling_low_z,
+                                              options.openings.for_spacing(s.walls.spacing_m));
         }
     });
 

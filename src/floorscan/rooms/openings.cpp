@@ -65,6 +65,14 @@ void OpeningOptions::validate() const {
     }
 }
 
+OpeningOptions OpeningOptions::for_spacing(double spacing_m) const {
+    // Two spacings a side: about four samples per cell of a face, an empty cell by chance e^-4.
+    constexpr double kCellSpacings = 2;
+    OpeningOptions o = *this;
+    if (spacing_m > 0) o.cell_m = std::min(0.2, std::max(cell_m, kCellSpacings * spacing_m));
+    return o;
+}
+
 namespace {
 
 using openings_detail::Found;

@@ -80,6 +80,10 @@ struct OpeningOptions {
     // De-duplication of one opening found in two walls of one wall side.
     double duplicate_share = 0.5;  // centres closer than this share of the narrower width
     void validate() const;
+    // These options for wall points sampled `spacing_m` apart (0: not measured, unchanged): the
+    // image cells at least kCellSpacings spacings wide, so that a face's cell holds a few samples
+    // and an empty cell means a gap, not a missed sample.
+    OpeningOptions for_spacing(double spacing_m) const;
 };
 
 // Doors, windows and lintel-less openings in the wall faces, from an occupancy image along each
