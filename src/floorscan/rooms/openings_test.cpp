@@ -43,6 +43,7 @@ void add_leaf(PointCloud& cloud, const Leaf& leaf, const cloud::SyntheticScene& 
 }
 
 // The plan pipeline's steps up to the openings (voxel grid, normals, levelling, faces, walls).
+// The openings options follow the measured point spacing, as in the plan pipeline.
 std::vector<model::Opening> openings_of(const PointCloud& scan, const OpeningOptions& options = {},
                                         bool split_paired_walls = false) {
     PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
@@ -64,7 +65,8 @@ std::vector<model::Opening> openings_of(const PointCloud& scan, const OpeningOpt
         side.face_b = -1;
         wall_list.push_back(side);
     }
-    return find_openings(wall_list, faces, cloud, storey.floor_z, storey.ceiling_low_z, options);
+    return find_openings(wall_list, faces, cloud, storey.floor_z, storey.ceiling_low_z,
+                         options.for_spacing(found.spacing_m));
 }
 
 std::vector<model::Opening> of_type(const std::vector<model::Opening>& all,
@@ -167,6 +169,43 @@ TEST(Openings, ClosedDoorIsARecessedLeafUnderALintel) {
         EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
         EXPECT_NEAR(doors[0].top_m, 2.05, 0.05);
         EXPECT_EQ(of_type(found, model::OpeningType::kWindow).size(), 0u);
+    }
+}
+
+TEST(Openings, ALeafDeeperThanTheRecessRangeIsStillADoor) {
+    // The leaf at the far side of a thick wall seen from one side only: 9 cm (its noise straddles
+    // max_recess_m) and 25 cm (behind the image's depth: seen through the face) behind the face.
+    for (double recess : {0.09, 0.25}) {
+        SCOPED_TRACE(recess);
+        auto scene = room(0.004);
+        scene.openings.push_back(door_at(1.2, 0.85));
+        PointCloud scan = cloud::make_synthetic_scan(scene);
+        add_leaf(scan, {0.775, 1.625, 2.05, recess}, scene);
+        auto doors = of_type(openings_of(scan), model::OpeningType::kDoor);
+        ASSERT_EQ(doors.size(), 1u);
+        EXPECT_NEAR(doors[0].center.x(), 1.2, 0.03);
+        EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
+        EXPECT_NEAR(doors[0].top_m, 2.05, 0.05);
+    }
+}
+
+TEST(Openings, SparseScansKeepTheirDoorsAndWindows) {
+    // 3.5 and 5 cm point spacing (about 40 k points over a 50 m2 flat): the image cells follow
+    // the spacing, so the faces are searched and their gaps found.
+    for (double spacing : {0.035, 0.05}) {
+        SCOPED_TRACE(spacing);
+        auto scene = room(0.006, spacing);
+        scene.openings.push_back(door_at(1.2, 0.85));
+        scene.openings.push_back(window_at(Vec2d(2.2, 3), 1.2, 0.9, 2.1));
+        auto found = openings_of(cloud::make_synthetic_scan(scene));
+        auto doors = of_type(found, model::OpeningType::kDoor);
+        auto windows = of_type(found, model::OpeningType::kWindow);
+        ASSERT_EQ(doors.size(), 1u);
+        EXPECT_NEAR(doors[0].center.x(), 1.2, 0.05);
+        EXPECT_NEAR(doors[0].width_m, 0.85, 0.06);
+        ASSERT_EQ(windows.size(), 1u);
+        EXPECT_NEAR(windows[0].center.x(), 2.2, 0.05);
+        EXPECT_NEAR(windows[0].width_m, 1.2, 0.06);
     }
 }
 
