@@ -12,9 +12,14 @@ namespace floorscan::rooms {
 OpeningOptions OpeningOptions::for_spacing(const walls::SampleSpacing& spacing) const {
     OpeningOptions o = *this;
     const double h = spacing.band_m, pitch = spacing.pitch_m;
-    // Samples up to 1.5 cells apart leave few cells empty where a wall was seen (the fill
-    // share is relative to the local median): dense input keeps the options.
-    if (!(h > 1.5 * cell_m)) return o;
+    // Samples up to 1.5 cells apart leave few cells empty where a wall was seen (the fill share
+    // is relative to the local median) once a cell spans two nearest-neighbour distances (about
+    // four samples, an empty cell by chance e^-4).
+    if (!(h > 1.5 * cell_m)) {
+        constexpr double kCellPitches = 2;
+        if (pitch > 0) o.cell_m = std::min(0.2, std::max(cell_m, kCellPitches * pitch));
+        return o;
+    }
     o.cell_m = h;
     // Voxel centres lie up to half a pitch off the face and off the floor.
     o.face_distance_m = std::max(face_distance_m, 0.6 * pitch + 0.02);
@@ -103,9 +108,11 @@ bool wall_image(const walls::WallFaces& wf, const std::vector<walls::Face>& face
         return false;
     for (auto& f : image.face) {
         openings_detail::observed_and_hidden(image, f, options);
-        if (!f.present) continue;
-        openings_detail::fit_face_line(image, f, options);
-        openings_detail::level_to_local_face(image, f, options);
+        if (f.present) {
+            openings_detail::fit_face_line(image, f, options);
+            openings_detail::level_to_local_face(image, f, options);
+        }
+        openings_detail::mark_deep_cells(image, f, options);
     }
     return openings_detail::densely_observed(image, options);
 }

@@ -81,9 +81,10 @@ struct OpeningOptions {
     double duplicate_share = 0.5;  // centres closer than this share of the narrower width
     void validate() const;
     // These options for walls sampled as `spacing` says (walls::SampleSpacing): the image's
-    // cells hold a sample each, and the lengths measured in cells or offsets (the wall's depth,
-    // the floor's clearance, the blocked height a gap may hold) follow; input up to 1.5 cells
-    // (3.75 cm) keeps them as they are.
+    // cells hold a few samples each (an empty cell is a gap, not a missed sample), and for
+    // sparse walls (samples over 1.5 cells apart, 3.75 cm) the lengths measured in cells or
+    // offsets (the wall's depth, the floor's clearance, the blocked height a gap may hold)
+    // follow; dense input (pitch up to half a cell) keeps them as they are.
     OpeningOptions for_spacing(const walls::SampleSpacing& spacing) const;
 };
 
