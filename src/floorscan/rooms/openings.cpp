@@ -162,6 +162,8 @@ std::vector<model::Opening> deduplicate(const std::vector<WallOpenings>& per_wal
 
 // Walls shorter than this many image rows in height hold no door or window.
 constexpr int kMinRows = 10;
+// m, a wall top this close to the storey's lowest ceiling is that ceiling.
+constexpr double kSameTop = 0.1;
 
 }  // namespace
 
@@ -178,7 +180,11 @@ std::vector<model::Opening> find_openings(const std::vector<walls::WallFaces>& w
 #pragma omp parallel for schedule(dynamic, 1)
     for (long wl = 0; wl < wall_count; ++wl) {
         const auto wi = static_cast<std::size_t>(wl);
-        per_wall[wi] = openings_of_wall(walls[wi], faces, levelled, floor_z, height, options);
+        // A wall under a sloped ceiling (a gable) rises above the storey's lowest ceiling; its
+        // doors and windows are searched up to its own top.
+        const double top = walls[wi].top_z - floor_z;
+        const double wall_height = top > height + kSameTop ? top : height;
+        per_wall[wi] = openings_of_wall(walls[wi], faces, levelled, floor_z, wall_height, options);
     }
     return deduplicate(per_wall, options);
 }

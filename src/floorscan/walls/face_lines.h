@@ -14,7 +14,7 @@ namespace floorscan::walls::detail {
 // A vertical point in a direction's frame: u along the normal (the offset), s along the line.
 struct Projected {
     double u, s;
-    float z;
+    float z;  // in the band's frame (VerticalPoints::band_z)
 };
 
 // Heights of the wall band.

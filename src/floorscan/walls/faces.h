@@ -74,6 +74,9 @@ struct VerticalPoints {
     std::vector<Vec2d> xy;
     std::vector<float> z;
     std::vector<float> angle;  // normal angle modulo pi, radians
+    // Heights in the frame of the storey's wall band (set_band_heights: each point's band lies
+    // under the ceiling over it); empty: z itself.
+    std::vector<float> band_z;
 };
 
 VerticalPoints vertical_points(const PointCloud& levelled, double z_min, double z_max,

@@ -1,6 +1,7 @@
 #include "floorscan/walls/storey_walls.h"
 
 #include "floorscan/cloud/spacing.h"
+#include "floorscan/walls/ceiling_map.h"
 
 namespace floorscan::walls {
 
@@ -15,6 +16,22 @@ double vertical_spacing(const VerticalPoints& points) {
     return cloud::median_spacing(xyz, 5000, 500000);
 }
 
+namespace {
+
+// Each wall's top from the ceiling over it; walls clearly lower than the storey (knee walls under
+// a sloped roof) take that height.
+void set_wall_tops(std::vector<WallFaces>& walls, const CeilingMap& ceilings,
+                   const cloud::Storey& storey) {
+    for (auto& w : walls) {
+        w.top_z = ceiling_along(ceilings, w.wall.start, w.wall.end);
+        if (w.top_z > 0 && w.top_z < storey.ceiling_low_z - 0.3) {
+            w.wall.height_m = w.top_z - storey.floor_z;
+        }
+    }
+}
+
+}  // namespace
+
 FreeSpaceInput storey_input(const PointCloud& levelled, const cloud::Storey& storey,
                             const PlanExtent& extent) {
     return {&levelled,  storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
@@ -25,9 +42,8 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
                                 const PlanExtent& extent, const Vec3d& viewpoint,
                                 const WallOptions& given, double ray_cell_m) {
     StoreyWalls out;
-    const VerticalPoints points =
-        vertical_points(levelled, storey.floor_z + given.min_above_floor_m, storey.ceiling_high_z,
-                        given.vertical_max_nz);
+    VerticalPoints points = vertical_points(levelled, storey.floor_z + given.min_above_floor_m,
+                                            storey.ceiling_high_z, given.vertical_max_nz);
     const FreeSpaceInput input = storey_input(levelled, storey, extent);
     out.rays = ray_free_space(input, viewpoint, ray_cell_m, given.rays);
     // The samples of a single-position scan thin out with range, so no one spacing describes
@@ -39,6 +55,9 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
         out.spacing_m = vertical_spacing(points);
     }
     const WallOptions options = given.for_spacing(out.spacing_m);
+    const CeilingMap ceilings = ceiling_map(input, options.vertical_max_nz);
+    set_band_heights(points, ceilings, storey.floor_z, storey.ceiling_low_z, storey.ceiling_z,
+                     options);
     out.directions = dominant_directions(points, options);
     out.side_free = free_space(input, options.side_cell, options.side_close_cells);
     const Raster horizontal = horizontal_counts(input, options.horizontal_cell_m);
@@ -51,6 +70,7 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
                     storey.ceiling_low_z};
     out.faces = detect_faces(faces, options, &out.directions);
     out.walls = build_walls(out.faces, storey.ceiling_z - storey.floor_z, options);
+    set_wall_tops(out.walls, ceilings, storey);
     return out;
 }
 

@@ -15,6 +15,9 @@ struct WallFaces {
     // Further faces of either side of a paired wall: what other rooms saw of that side, set
     // apart from face_a or face_b by drift.
     std::vector<int> joined;
+    // Height of the ceiling the wall meets (the highest along it, m in the levelled frame); 0
+    // where unknown (the storey's ceiling).
+    double top_z = 0;
 };
 
 // Pairs opposite-facing parallel faces min..max_thickness apart (with no free space between

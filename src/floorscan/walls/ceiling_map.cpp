@@ -1,0 +1,98 @@
+#include "floorscan/walls/ceiling_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "floorscan/core/error.h"
+
+namespace floorscan::walls {
+
+void CeilingMapOptions::validate() const {
+    if (!(cell_m > 0 && reach_m >= 0 && min_height_m > 0 && floor_band_m > 0)) {
+        throw UsageError("walls", "", "",
+                         "ceiling map: cell_m, min_height_m, floor_band_m > 0, reach_m >= 0");
+    }
+}
+
+namespace {
+
+// Unknown cells while taking the lowest ceiling within reach.
+constexpr float kNone = 1e9f;
+// m, local ceilings closer than this to the storey's lowest one keep the storey's band.
+constexpr double kSameCeiling = 0.1;
+
+}  // namespace
+
+double CeilingMap::at(const Vec2d& p, double fallback) const {
+    if (top.image.empty()) return fallback;
+    cv::Point px = top.pixel_of(p);
+    if (!top.contains(px.y, px.x)) return fallback;
+    float v = top.image.at<float>(px.y, px.x);
+    return v > 0 ? v : fallback;
+}
+
+CeilingMap ceiling_map(const FreeSpaceInput& input, double vertical_max_nz,
+                       const CeilingMapOptions& options) {
+    options.validate();
+    CeilingMap map;
+    Raster highest(input.min, input.max, options.cell_m, CV_32F);
+    cv::Mat floor_seen = cv::Mat::zeros(highest.rows(), highest.cols(), CV_8U);
+    const PointCloud& cloud = *input.cloud;
+    const double lowest = input.floor_z + options.min_height_m;
+    const double limit = input.ceiling_high_z + 0.15;
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+        const Vec3f& p = cloud.positions[i];
+        const float nz = std::abs(cloud.normals[i].z());
+        cv::Point px = highest.pixel_of(Vec2d(p.x(), p.y()));
+        if (!highest.contains(px.y, px.x)) continue;
+        if (std::abs(p.z() - input.floor_z) < options.floor_band_m && nz >= 0.8f) {
+            floor_seen.at<std::uint8_t>(px.y, px.x) = 255;
+        } else if (nz >= vertical_max_nz && p.z() > lowest && p.z() <= limit) {
+            float& h = highest.image.at<float>(px.y, px.x);
+            h = std::max(h, p.z());
+        }
+    }
+    // The lowest ceiling within reach: a wall under two ceilings (a partition between a low and
+    // a high room, a knee wall under a slope) reaches the lower one on both of its faces.
+    cv::Mat ceiling(highest.rows(), highest.cols(), CV_32F, cv::Scalar(kNone));
+    highest.image.copyTo(ceiling, floor_seen & (highest.image > 0));
+    const int r = static_cast<int>(std::lround(options.reach_m / options.cell_m));
+    if (r > 0) {
+        cv::erode(ceiling, ceiling,
+                  cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+    }
+    ceiling.setTo(0, ceiling >= kNone);
+    map.top = highest.like(CV_32F);
+    map.top.image = ceiling;
+    return map;
+}
+
+void set_band_heights(VerticalPoints& points, const CeilingMap& map, double floor_z,
+                      double ceiling_low_z, double ceiling_z, const WallOptions& options) {
+    const auto band = wall_band(floor_z, ceiling_low_z, options);
+    points.band_z.resize(points.z.size());
+    for (std::size_t i = 0; i < points.z.size(); ++i) {
+        const double local = std::min(map.at(points.xy[i], ceiling_low_z), ceiling_z);
+        double z = points.z[i];
+        // Ceilings a few centimetres apart (noise, a plane fitted across two) keep the band.
+        if (std::abs(local - ceiling_low_z) > kSameCeiling) {
+            const auto own = wall_band(floor_z, local, options);
+            z = band.first +
+                (z - own.first) * (band.second - band.first) / (own.second - own.first);
+        }
+        points.band_z[i] = static_cast<float>(z);
+    }
+}
+
+double ceiling_along(const CeilingMap& map, const Vec2d& start, const Vec2d& end) {
+    const double length = (end - start).norm();
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / map.top.cell)));
+    double top = 0;
+    for (int k = 0; k <= steps; ++k) {
+        top = std::max(top, map.at(start + (end - start) * (static_cast<double>(k) / steps), 0));
+    }
+    return top;
+}
+
+}  // namespace floorscan::walls
