@@ -9,9 +9,10 @@
 namespace floorscan::walls {
 
 void CeilingMapOptions::validate() const {
-    if (!(cell_m > 0 && reach_m >= 0 && min_height_m > 0 && floor_band_m > 0)) {
-        throw UsageError("walls", "", "",
-                         "ceiling map: cell_m, min_height_m, floor_band_m > 0, reach_m >= 0");
+    if (!(cell_m > 0 && reach_m >= 0 && strip_m >= 0 && min_height_m > 0 && floor_band_m > 0)) {
+        throw UsageError(
+            "walls", "", "",
+            "ceiling map: cell_m, min_height_m, floor_band_m > 0; reach_m, strip_m >= 0");
     }
 }
 
@@ -53,10 +54,22 @@ CeilingMap ceiling_map(const FreeSpaceInput& input, double vertical_max_nz,
             h = std::max(h, p.z());
         }
     }
+    cv::Mat known = floor_seen & (highest.image > 0);
+    cv::Mat ceiling = cv::Mat::zeros(highest.rows(), highest.cols(), CV_32F);
+    highest.image.copyTo(ceiling, known);
+    // The undersides of door heads and beams are low strips over seen floor; a closing fills
+    // such narrow valleys from the ceiling on both sides (unknown cells take no part).
+    const int g = static_cast<int>(std::lround(options.strip_m / 2 / options.cell_m));
+    if (g > 0) {
+        const cv::Mat disc =
+            cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * g + 1, 2 * g + 1));
+        cv::dilate(ceiling, ceiling, disc);
+        ceiling.setTo(kNone, ~known);
+        cv::erode(ceiling, ceiling, disc);
+    }
+    ceiling.setTo(kNone, ~known);
     // The lowest ceiling within reach: a wall under two ceilings (a partition between a low and
     // a high room, a knee wall under a slope) reaches the lower one on both of its faces.
-    cv::Mat ceiling(highest.rows(), highest.cols(), CV_32F, cv::Scalar(kNone));
-    highest.image.copyTo(ceiling, floor_seen & (highest.image > 0));
     const int r = static_cast<int>(std::lround(options.reach_m / options.cell_m));
     if (r > 0) {
         cv::erode(ceiling, ceiling,

@@ -14,19 +14,21 @@ struct CeilingMapOptions {
     double reach_m = 0.3;        // m, a point takes the highest ceiling this close (in plan)
     double min_height_m = 0.8;   // m above the floor: lower tops are furniture, not ceilings
     double floor_band_m = 0.06;  // m, floor points lie this close to the floor height
+    double strip_m = 0.5;        // m, lower strips up to this wide are door heads and beams
     void validate() const;
 };
 
 struct CeilingMap {
-    Raster top;  // CV_32F, the highest ceiling within reach_m of each cell; 0 where none was seen
+    Raster top;  // CV_32F, the lowest ceiling within reach_m of each cell; 0 where none was seen
     // The local ceiling height over a plan point (m), or `fallback` where none was seen.
     double at(const Vec2d& point_in_plan, double fallback) const;
 };
 
 // Per cell, the highest non-vertical surface point of the storey (above min_height_m), counted
 // only where the floor under it was seen too: a ceiling is seen from the floor below it, and
-// stair treads and the tops of cupboards have no floor under them. The map then holds the
-// highest such ceiling within reach_m.
+// stair treads and the tops of cupboards have no floor under them. Lower strips up to strip_m
+// wide (door heads, beams) are filled from the ceiling beside them; the map then holds the lowest
+// ceiling within reach_m.
 CeilingMap ceiling_map(const FreeSpaceInput& input, double vertical_max_nz,
                        const CeilingMapOptions& options = {});
 
