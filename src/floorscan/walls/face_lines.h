@@ -67,4 +67,12 @@ std::vector<Candidate> merge_doubled(const std::vector<Candidate>& candidates,
 void split_along(const DirectionFrame& frame, const Candidate& candidate,
                  const WallOptions& options, std::vector<Face>& faces, Scatter& scatter);
 
+// Faces that are the fronts of soffits, wall cupboards and built-ins rather than walls: where the
+// wall behind such a front is seen below the band (a kitchen's splashback between worktop and
+// wall cupboards) over behind_share of its length, the face moves back onto that wall, unless a
+// face of the other side (a wall of the room behind) lies between. Faces that then coincide
+// merge. `faces` are the faces of the frame's direction.
+void move_fronts_to_walls(const DirectionFrame& frame, const WallOptions& options,
+                          std::vector<Face>& faces);
+
 }  // namespace floorscan::walls::detail

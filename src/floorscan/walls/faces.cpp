@@ -174,6 +174,7 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
         for (const auto& c : detail::merge_doubled(candidates, options)) {
             detail::split_along(frame, c, options, faces_of[di], scatter[di]);
         }
+        detail::move_fronts_to_walls(frame, options, faces_of[di]);
     }
     std::vector<Face> faces;
     for (auto& some : faces_of) faces.insert(faces.end(), some.begin(), some.end());

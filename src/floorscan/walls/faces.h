@@ -32,6 +32,12 @@ struct WallOptions {
     double default_thickness = 0.1;   // m, single faces: centre line offset by half of this
     double corner_join = 0.35;        // m, wall ends this close to another wall's line join it
     double min_above_floor_m = 0.05;  // vertical points start this far above the floor
+    // Fronts of soffits, wall cupboards and built-ins: a face with a parallel line of points
+    // behind_min_m..behind_max_m behind it, seen below the band along behind_share of it, is the
+    // front of something standing against that wall (see face_behind.cpp).
+    double behind_min_m = 0.25;
+    double behind_max_m = 0.8;
+    double behind_share = 0.5;
     double horizontal_cell_m = 0.05;  // cell of the floor/ceiling counts for sparse side tests
     // m, sampling spacing of the storey's vertical points; 0: measured (their median
     // nearest-neighbour distance). The scale-dependent lengths follow it (for_spacing).
