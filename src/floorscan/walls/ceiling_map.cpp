@@ -23,6 +23,19 @@ constexpr float kNone = 1e9f;
 // m, local ceilings closer than this to the storey's lowest one keep the storey's band.
 constexpr double kSameCeiling = 0.1;
 
+// m above the floor: a band under a low ceiling starts no lower (skirting, floor clutter).
+constexpr double kLowestBand = 0.3;
+
+// The band under a local ceiling. Under a ceiling lower than the storey's lowest (a slope down
+// to a knee wall) the band is the band height below it: the storey's guard against furniture
+// (band_min_above_floor) would leave no band under a knee wall.
+std::pair<double, double> local_band(double floor_z, double local, double ceiling_low_z,
+                                     const WallOptions& options) {
+    if (local >= ceiling_low_z) return wall_band(floor_z, local, options);
+    const double high = local - options.band_top_margin;
+    return {std::max(floor_z + kLowestBand, high - options.band_height), high};
+}
+
 }  // namespace
 
 double CeilingMap::at(const Vec2d& p, double fallback) const {
@@ -90,7 +103,7 @@ void set_band_heights(VerticalPoints& points, const CeilingMap& map, double floo
         double z = points.z[i];
         // Ceilings a few centimetres apart (noise, a plane fitted across two) keep the band.
         if (std::abs(local - ceiling_low_z) > kSameCeiling) {
-            const auto own = wall_band(floor_z, local, options);
+            const auto own = local_band(floor_z, local, ceiling_low_z, options);
             z = band.first +
                 (z - own.first) * (band.second - band.first) / (own.second - own.first);
         }
