@@ -14,7 +14,7 @@ struct CeilingMapOptions {
     double reach_m = 0.3;        // m, a point takes the highest ceiling this close (in plan)
     double min_height_m = 0.8;   // m above the floor: lower tops are furniture, not ceilings
     double floor_band_m = 0.06;  // m, floor points lie this close to the floor height
-    double strip_m = 0.4;        // m, lower strips up to this wide are door heads and beams
+    double strip_m = 0.5;        // m, lower strips up to this wide are door heads and beams
     void validate() const;
 };
 
