@@ -310,7 +310,13 @@ Candidate free_side(const DirectionFrame& frame, double u, const FaceInput& inpu
     auto [b, e] = range_of(frame.pts, u - d, u + d);
     int probes = 0;
     int side = side_from_image(frame, u, b, e, *input.free, options, probes);
-    if (side == 0 && input.horizontal) side = side_from_counts(frame, u, b, e, *input.horizontal);
+    // Seen on both sides just off the face: a free-standing piece, or a wall whose floor points
+    // spread past it by the sensor's noise (far, grazing floor). The floor or ceiling over a metre
+    // either side tells them apart: a noise fringe is a few centimetres deep.
+    if ((side == 0 || side == 2) && input.horizontal) {
+        const int deep = side_from_counts(frame, u, b, e, *input.horizontal);
+        if (deep != 0 || side == 0) side = deep;
+    }
     if (side == 2) side = 0;
     if (side == 0 && input.rays) {
         side = side_from_rays(frame, u, b, e, *input.rays);
