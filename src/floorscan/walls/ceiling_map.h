@@ -14,7 +14,8 @@ struct CeilingMapOptions {
     double reach_m = 0.3;        // m, a point takes the highest ceiling this close (in plan)
     double min_height_m = 0.8;   // m above the floor: lower tops are furniture, not ceilings
     double floor_band_m = 0.06;  // m, floor points lie this close to the floor height
-    double strip_m = 0.5;        // m, lower strips up to this wide are door heads and beams
+    double wall_above_m = 0.3;   // m, wall rising this far above a low surface: a door head
+    double strip_m = 0.5;        // m, lower strips this narrow inside seen ceiling are filled
     void validate() const;
 };
 
@@ -26,9 +27,10 @@ struct CeilingMap {
 
 // Per cell, the highest non-vertical surface point of the storey (above min_height_m), counted
 // only where the floor under it was seen too: a ceiling is seen from the floor below it, and
-// stair treads and the tops of cupboards have no floor under them. Lower strips up to strip_m
-// wide (door heads, beams) are filled from the ceiling beside them; the map then holds the lowest
-// ceiling within reach_m.
+// stair treads and the tops of cupboards have no floor under them; and not where wall rises
+// wall_above_m above it in its 3 x 3 cells (door heads, beams: a ceiling has nothing above it).
+// Lower strips up to strip_m wide inside the seen ceiling (an open door's leaf) are filled from
+// the ceiling beside them; the map then holds the lowest ceiling within reach_m.
 CeilingMap ceiling_map(const FreeSpaceInput& input, double vertical_max_nz,
                        const CeilingMapOptions& options = {});
 

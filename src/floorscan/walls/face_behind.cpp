@@ -84,9 +84,20 @@ bool blocked(const DirectionFrame& frame, const Span& f, double d, const std::ve
     return false;
 }
 
+// Whether a face of the same side lies at depth d behind the face, beside or along it.
+bool face_at(const DirectionFrame& frame, const Span& f, double d, const std::vector<Face>& faces,
+             double inlier) {
+    for (const Face& g : faces) {
+        const Span o = span_of(frame, g);
+        if (o.side != f.side || o.s1 <= f.s0 || o.s0 >= f.s1) continue;
+        if (std::abs(f.side * (f.u - o.u) - d) <= inlier) return true;
+    }
+    return false;
+}
+
 // The depth of the wall seen behind a face, or 0: the farthest line of points below the band
-// along behind_share of the face, not seen in the band (a wall's other face is) and not behind
-// a face of the other side.
+// along behind_share of the face, not seen in the band (a wall's other face is) unless as a face
+// of this side, and not behind a face of the other side.
 double wall_depth(const DirectionFrame& frame, const Span& f, const std::vector<Face>& faces,
                   const WallOptions& o) {
     const Behind pts = points_behind(frame, f, o);
@@ -95,7 +106,11 @@ double wall_depth(const DirectionFrame& frame, const Span& f, const std::vector<
         if (share_at(pts, f, d, false, o) < o.behind_share) continue;
         const double depth = refine_depth(pts, d, o.inlier_distance);
         if (share_at(pts, f, depth, false, o) < o.behind_share) continue;
-        if (share_at(pts, f, depth, true, o) >= 0.2) return 0;
+        // Seen in the band too: the other face of a wall, unless it is a face of this side (the
+        // wall seen above or beside the front).
+        if (share_at(pts, f, depth, true, o) >= 0.2 &&
+            !face_at(frame, f, depth, faces, o.inlier_distance))
+            return 0;
         return blocked(frame, f, depth, faces, o.inlier_distance) ? 0 : depth;
     }
     return 0;
