@@ -11,6 +11,9 @@ namespace floorscan::walls::detail {
 
 namespace {
 
+// m above the floor: a front whose points reach no lower along most of it hangs on the wall.
+constexpr double kFrontBottom = 1.0;
+
 // A face in the direction's frame: its free side (+1 along the frame's normal), offset and span.
 struct Span {
     int side = 1;
@@ -84,6 +87,21 @@ bool blocked(const DirectionFrame& frame, const Span& f, double d, const std::ve
     return false;
 }
 
+// Whether the face's own points reach below kFrontBottom over behind_share of it: a wall
+// does, seen past whatever stands in front of it; a soffit or a wall cupboard hangs above the
+// worktop.
+bool reaches_down(const DirectionFrame& frame, const Span& f, const WallOptions& o) {
+    const int bins = std::max(1, static_cast<int>((f.s1 - f.s0) / o.along_bin));
+    std::vector<bool> low(bins, false);
+    auto cmp = [](const Projected& p, double v) { return p.u < v; };
+    auto b = std::lower_bound(frame.pts.begin(), frame.pts.end(), f.u - o.inlier_distance, cmp);
+    for (auto it = b; it != frame.pts.end() && it->u <= f.u + o.inlier_distance; ++it) {
+        if (it->s < f.s0 || it->s > f.s1 || it->height > frame.floor_z + kFrontBottom) continue;
+        low[std::min(bins - 1, static_cast<int>((it->s - f.s0) / o.along_bin))] = true;
+    }
+    return std::count(low.begin(), low.end(), true) >= o.behind_share * bins;
+}
+
 // Whether a face of the same side lies at depth d behind the face, beside or along it.
 bool face_at(const DirectionFrame& frame, const Span& f, double d, const std::vector<Face>& faces,
              double inlier) {
@@ -100,6 +118,7 @@ bool face_at(const DirectionFrame& frame, const Span& f, double d, const std::ve
 // of this side, and not behind a face of the other side.
 double wall_depth(const DirectionFrame& frame, const Span& f, const std::vector<Face>& faces,
                   const WallOptions& o) {
+    if (reaches_down(frame, f, o)) return 0;
     const Behind pts = points_behind(frame, f, o);
     if (pts.depth.size() < 20) return 0;
     for (double d = o.behind_max_m; d >= o.behind_min_m; d -= o.offset_bin) {

@@ -269,7 +269,8 @@ DirectionFrame project_direction(const VerticalPoints& points, const Direction& 
     const std::vector<float>& z = points.band_z.empty() ? points.z : points.band_z;
     for (std::size_t i = 0; i < points.xy.size(); ++i) {
         if (angle_difference(points.angle[i], direction.angle) > tolerance_rad) continue;
-        frame.pts.push_back({frame.n.dot(points.xy[i]), frame.t.dot(points.xy[i]), z[i]});
+        frame.pts.push_back(
+            {frame.n.dot(points.xy[i]), frame.t.dot(points.xy[i]), z[i], points.z[i]});
     }
     std::sort(frame.pts.begin(), frame.pts.end(),
               [](const Projected& a, const Projected& b) { return a.u < b.u; });

@@ -14,7 +14,8 @@ namespace floorscan::walls::detail {
 // A vertical point in a direction's frame: u along the normal (the offset), s along the line.
 struct Projected {
     double u, s;
-    float z;  // in the band's frame (VerticalPoints::band_z)
+    float z;       // in the band's frame (VerticalPoints::band_z)
+    float height;  // z itself
 };
 
 // Heights of the wall band.
@@ -43,6 +44,7 @@ struct DirectionFrame {
     Vec2d n = Vec2d::UnitX(), t = Vec2d::UnitY();
     std::vector<Projected> pts;  // sorted by u
     Band band;
+    double floor_z = 0;
 };
 
 // The points whose normal lies within `tolerance_rad` of the direction, sorted by offset.

@@ -162,9 +162,10 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
 #pragma omp parallel for schedule(dynamic, 1)
     for (long dl = 0; dl < direction_count; ++dl) {
         const auto di = static_cast<std::size_t>(dl);
-        const detail::DirectionFrame frame =
+        detail::DirectionFrame frame =
             detail::project_direction(*input.points, (*input.directions)[di], static_cast<int>(di),
                                       tolerance, {band.first, band.second});
+        frame.floor_z = input.floor_z;
         if (frame.pts.size() < 20) continue;
         std::vector<detail::Candidate> candidates;
         for (double u : detail::offset_peaks(frame, options)) {
