@@ -26,6 +26,8 @@ constexpr double kSameCeiling = 0.1;
 // m, the deepest door head (the thickest wall) and the height step within one surface.
 constexpr double kHeadDepth = 0.5;
 constexpr double kSameSurface = 0.05;
+// Lower cells among the 5 x 5 around a lower ceiling cell for it to count.
+constexpr double kLowCells = 8;
 
 // m above the floor: a band under a low ceiling starts no lower (skirting, floor clutter).
 constexpr double kLowestBand = 0.3;
@@ -121,6 +123,11 @@ CeilingMap ceiling_map(const FreeSpaceInput& input, double vertical_max_nz,
     // lintel, the beam's sides) where nothing rises above a ceiling.
     cv::Mat seen = t.floor_seen & (t.highest.image > 0);
     cv::Mat known = seen & ~heads(t, options);
+    // A lower ceiling is a surface (a slope, a soffit's underside), not a lone cell whose
+    // highest point is furniture because the ceiling above it was sampled sparsely.
+    cv::Mat low = known & (t.highest.image < input.ceiling_low_z - kSameCeiling), around;
+    cv::boxFilter(low, around, CV_32F, cv::Size(5, 5), cv::Point(-1, -1), false);
+    known &= ~(low & (around < kLowCells * 255));
     cv::Mat ceiling = cv::Mat::zeros(t.highest.rows(), t.highest.cols(), CV_32F);
     t.highest.image.copyTo(ceiling, known);
     // Narrow low strips inside the seen ceiling (the top of an open door's leaf, thin door heads)
