@@ -31,14 +31,22 @@ constexpr double kLowCells = 8;
 
 // m above the floor: a band under a low ceiling starts no lower (skirting, floor clutter).
 constexpr double kLowestBand = 0.3;
+// m above the floor, the top of a door, and the narrowest band above it.
+constexpr double kDoorTop = 2.1;
+constexpr double kMinBand = 0.15;
 
-// The band under a local ceiling. Under a ceiling lower than the storey's lowest (a slope down
-// to a knee wall) the band is the band height below it: the storey's guard against furniture
-// (band_min_above_floor) would leave no band under a knee wall.
+// The band under a local ceiling. Under a ceiling lower than the storey's lowest and too low for
+// a door (a slope down to a knee wall) the band is the band height below it: the storey's guard
+// against furniture (band_min_above_floor) would leave no band under a knee wall.
 std::pair<double, double> local_band(double floor_z, double local, double ceiling_low_z,
                                      const WallOptions& options) {
-    if (local >= ceiling_low_z) return wall_band(floor_z, local, options);
     const double high = local - options.band_top_margin;
+    // Where a door fits under a lower ceiling (a bathroom's lowered ceiling, the upper part of
+    // a slope), the storey's band, above the doors, still meets the walls: it stays, so that
+    // door leaves and frames stay out of the band.
+    if (local >= ceiling_low_z || high >= floor_z + kDoorTop + kMinBand) {
+        return wall_band(floor_z, std::max(local, ceiling_low_z), options);
+    }
     return {std::max(floor_z + kLowestBand, high - options.band_height), high};
 }
 
