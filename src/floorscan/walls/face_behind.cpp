@@ -11,9 +11,6 @@ namespace floorscan::walls::detail {
 
 namespace {
 
-// m above the floor: a front whose points reach no lower along most of it hangs on the wall.
-constexpr double kFrontBottom = 1.0;
-
 // A face in the direction's frame: its free side (+1 along the frame's normal), offset and span.
 struct Span {
     int side = 1;
@@ -33,6 +30,7 @@ Span span_of(const DirectionFrame& frame, const Face& f) {
 // each lies in the band.
 struct Behind {
     std::vector<double> depth, s;
+    std::vector<float> height;
     std::vector<bool> in_band;
 };
 
@@ -48,6 +46,7 @@ Behind points_behind(const DirectionFrame& frame, const Span& f, const WallOptio
             continue;
         out.depth.push_back(d);
         out.s.push_back(it->s);
+        out.height.push_back(it->height);
         out.in_band.push_back(frame.band.contains(it->z));
     }
     return out;
@@ -87,19 +86,43 @@ bool blocked(const DirectionFrame& frame, const Span& f, double d, const std::ve
     return false;
 }
 
-// Whether the face's own points reach below kFrontBottom over behind_share of it: a wall
-// does, seen past whatever stands in front of it; a soffit or a wall cupboard hangs above the
-// worktop.
-bool reaches_down(const DirectionFrame& frame, const Span& f, const WallOptions& o) {
+// Share of the face's along-bins where the line at depth d is seen through it: points of the
+// line at a height (10 cm steps) where the face has none. A front leaves the wall seen below or
+// above it (a splashback under wall cupboards and a soffit); a wall hides what lies behind it at
+// every height it was seen at, and furniture in front of it hides both.
+double seen_through(const DirectionFrame& frame, const Span& f, const Behind& pts, double d,
+                    const WallOptions& o) {
     const int bins = std::max(1, static_cast<int>((f.s1 - f.s0) / o.along_bin));
-    std::vector<bool> low(bins, false);
+    constexpr int kRows = 40;  // 10 cm height cells up to 4 m above the floor
+    std::vector<std::uint8_t> front(static_cast<std::size_t>(bins) * kRows, 0), rear = front;
+    auto cell = [&](double s, float height) -> long {
+        const int row = static_cast<int>((height - frame.floor_z) / 0.1);
+        if (row < 0 || row >= kRows) return -1;
+        const int bin = std::min(bins - 1, static_cast<int>((s - f.s0) / o.along_bin));
+        return static_cast<long>(bin) * kRows + row;
+    };
     auto cmp = [](const Projected& p, double v) { return p.u < v; };
     auto b = std::lower_bound(frame.pts.begin(), frame.pts.end(), f.u - o.inlier_distance, cmp);
     for (auto it = b; it != frame.pts.end() && it->u <= f.u + o.inlier_distance; ++it) {
-        if (it->s < f.s0 || it->s > f.s1 || it->height > frame.floor_z + kFrontBottom) continue;
-        low[std::min(bins - 1, static_cast<int>((it->s - f.s0) / o.along_bin))] = true;
+        const long c = it->s < f.s0 || it->s > f.s1 ? -1 : cell(it->s, it->height);
+        if (c >= 0) front[static_cast<std::size_t>(c)] = 1;
     }
-    return std::count(low.begin(), low.end(), true) >= o.behind_share * bins;
+    for (std::size_t k = 0; k < pts.depth.size(); ++k) {
+        if (std::abs(pts.depth[k] - d) > o.inlier_distance) continue;
+        const long c = cell(pts.s[k], pts.height[k]);
+        if (c >= 0) rear[static_cast<std::size_t>(c)] = 1;
+    }
+    int through = 0;
+    for (int bin = 0; bin < bins; ++bin) {
+        for (int row = 0; row < kRows; ++row) {
+            const std::size_t c = static_cast<std::size_t>(bin) * kRows + row;
+            if (rear[c] && !front[c]) {
+                ++through;
+                break;
+            }
+        }
+    }
+    return static_cast<double>(through) / bins;
 }
 
 // Whether a face of the same side lies at depth d behind the face, beside or along it.
@@ -118,13 +141,13 @@ bool face_at(const DirectionFrame& frame, const Span& f, double d, const std::ve
 // of this side, and not behind a face of the other side.
 double wall_depth(const DirectionFrame& frame, const Span& f, const std::vector<Face>& faces,
                   const WallOptions& o) {
-    if (reaches_down(frame, f, o)) return 0;
     const Behind pts = points_behind(frame, f, o);
     if (pts.depth.size() < 20) return 0;
     for (double d = o.behind_max_m; d >= o.behind_min_m; d -= o.offset_bin) {
         if (share_at(pts, f, d, false, o) < o.behind_share) continue;
         const double depth = refine_depth(pts, d, o.inlier_distance);
         if (share_at(pts, f, depth, false, o) < o.behind_share) continue;
+        if (seen_through(frame, f, pts, depth, o) < o.behind_share) return 0;
         // Seen in the band too: the other face of a wall, unless it is a face of this side (the
         // wall seen above or beside the front).
         if (share_at(pts, f, depth, true, o) >= 0.2 &&
