@@ -22,9 +22,6 @@ std::pair<std::size_t, std::size_t> range_of(const std::vector<Projected>& pts, 
     return {static_cast<std::size_t>(b - pts.begin()), static_cast<std::size_t>(e - pts.begin())};
 }
 
-// m, the far probe of a face seen free on both sides just off it.
-constexpr double kFringeProbe = 0.2;
-
 bool free_at(const Raster& raster, const Vec2d& p) {
     cv::Point px = raster.pixel_of(p);
     return raster.contains(px.y, px.x) && raster.image.at<std::uint8_t>(px.y, px.x) != 0;
@@ -314,16 +311,6 @@ Candidate free_side(const DirectionFrame& frame, double u, const FaceInput& inpu
     auto [b, e] = range_of(frame.pts, u - d, u + d);
     int probes = 0;
     int side = side_from_image(frame, u, b, e, *input.free, options, probes);
-    if (side == 2 && options.side_close_cells > 0) {
-        // Seen on both sides just off the face: a free-standing piece, or a wall whose floor
-        // points spread past it by the sensor's noise (far, grazing floor). Farther off, a
-        // noise fringe a few centimetres deep is gone and the free side stands alone. (Sparse
-        // input has image cells of its spacing: no such fringe to tell from a cell.)
-        WallOptions far = options;
-        far.free_probe = std::max(kFringeProbe, 3 * options.free_probe);
-        const int beyond = side_from_image(frame, u, b, e, *input.free, far, probes);
-        if (beyond == 1 || beyond == -1) side = beyond;
-    }
     if (side == 0 && input.horizontal) side = side_from_counts(frame, u, b, e, *input.horizontal);
     if (side == 2) side = 0;
     if (side == 0 && input.rays) {
