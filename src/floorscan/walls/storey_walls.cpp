@@ -1,5 +1,7 @@
 #include "floorscan/walls/storey_walls.h"
 
+#include <algorithm>
+
 #include "floorscan/cloud/spacing.h"
 #include "floorscan/walls/ceiling_map.h"
 
@@ -23,7 +25,9 @@ namespace {
 void set_wall_tops(std::vector<WallFaces>& walls, const CeilingMap& ceilings,
                    const cloud::Storey& storey) {
     for (auto& w : walls) {
-        w.top_z = ceiling_along(ceilings, w.wall.start, w.wall.end);
+        // No higher than the storey's highest ceiling (the noise of a flat ceiling's points).
+        w.top_z =
+            std::min(ceiling_along(ceilings, w.wall.start, w.wall.end), storey.ceiling_high_z);
         if (w.top_z > 0 && w.top_z < storey.ceiling_low_z - 0.3) {
             w.wall.height_m = w.top_z - storey.floor_z;
         }
