@@ -32,6 +32,7 @@ void fields(V& v, cloud::NormalOptions& o) {
     v("radius_m", o.radius);
     v("min_neighbors", o.min_neighbors);
     v("sparse_k", o.sparse_k);
+    v("lattice_k", o.lattice_k);
     v("sparse_radius_m", o.sparse_radius);
     v("share_cube_m", o.share_cube);
 }
@@ -46,6 +47,8 @@ void fields(V& v, cloud::LevelOptions& o) {
     v("max_storey_height_m", o.max_storey_height);
     v("max_slab_thickness_m", o.max_slab_thickness);
     v("flat_ceiling_share", o.flat_ceiling_share);
+    v("usual_ceiling_min_m", o.usual_ceiling_min_m);
+    v("usual_ceiling_max_m", o.usual_ceiling_max_m);
 }
 
 template <typename V>
@@ -90,6 +93,8 @@ void fields(V& v, walls::WallOptions& o) {
     v("free_probe_m", o.free_probe);
     v("side_cell_m", o.side_cell);
     v("side_close_cells", o.side_close_cells);
+    v("side_floor_radius_m", o.side_floor_radius_m);
+    v("side_wall_radius_m", o.side_wall_radius_m);
     v("min_thickness_m", o.min_thickness);
     v("max_thickness_m", o.max_thickness);
     v("default_thickness_m", o.default_thickness);

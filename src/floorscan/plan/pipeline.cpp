@@ -61,12 +61,16 @@ void require_points(const PointCloud& cloud, const PlanOptions& options) {
     }
 }
 
-void log_levels(const cloud::LevelResult& levelled) {
+void report_levels(const cloud::LevelResult& levelled, const cloud::LevelOptions& options) {
     log::verbose(log::str("levelled by ", levelled.tilt_deg, " deg; ", levelled.storeys.size(),
                           " storey(s)"));
-    for (const auto& s : levelled.storeys) {
+    for (std::size_t k = 0; k < levelled.storeys.size(); ++k) {
+        const auto& s = levelled.storeys[k];
         log::verbose(log::str("  floor ", s.floor_z, " m, ceiling ", s.ceiling_z, " m (",
                               s.ceiling_low_z, " to ", s.ceiling_high_z, ")"));
+        if (auto why = cloud::unusual_ceiling(s, options); !why.empty()) {
+            log::warn(log::str("storey ", k + 1, " (floor at ", s.floor_z, " m): ", why));
+        }
     }
 }
 
@@ -75,9 +79,11 @@ void log_walls(std::size_t k, const walls::StoreyWalls& w) {
         "storey ", k + 1, ": ", 100 * w.rays.blocked_share,
         " % of the rays from the origin blocked: ",
         w.rays.single_viewpoint ? "a single-position scan" : "not a single-position scan"));
-    if (w.spacing_m > 0) {
-        log::verbose(
-            log::str("storey ", k + 1, ": vertical points ", 100 * w.spacing_m, " cm apart"));
+    if (w.spacing.band_m > 0) {
+        log::verbose(log::str("storey ", k + 1, ": wall band points ", 100 * w.spacing.band_m,
+                              " cm apart (pitch ", 100 * w.spacing.pitch_m,
+                              " cm), floor and ceiling points ", 100 * w.spacing.horizontal_m,
+                              " cm apart"));
     }
     std::string angles;
     for (const auto& d : w.directions) angles += log::str(" ", d.angle * 180 / M_PI);
@@ -137,7 +143,7 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     const auto levelled =
         run_step(steps, kLevel, [&] { return cloud::level_cloud(cloud, options.level); });
     debug.cloud("cloud_levelled.ply", cloud);
-    log_levels(levelled);
+    report_levels(levelled, options.level);
 
     const walls::PlanExtent extent = extent_of(cloud, options);
     // The input's origin in the levelled frame: where a single-position scanner stood.
@@ -164,7 +170,8 @@ model::FloorPlan plan_levelled(PointCloud& cloud, const PlanOptions& options, St
     run_step(steps, kOpenings, [&] {
         for (auto& s : storeys) {
             s.openings = rooms::find_openings(s.walls.walls, s.walls.faces, cloud, s.storey.floor_z,
-                                              s.storey.ceiling_low_z, options.openings);
+                                              s.storey.ceiling_low_z,
+                                              options.openings.for_spacing(s.walls.spacing));
         }
     });
 

@@ -42,16 +42,20 @@ Raster Raster::like(int type) const {
     return r;
 }
 
+bool is_floor_or_ceiling(const FreeSpaceInput& input, std::size_t i) {
+    const PointCloud& cloud = *input.cloud;
+    const double z = cloud.positions[i].z();
+    const bool floor = std::abs(z - input.floor_z) < 0.06;
+    const bool ceiling = z > input.ceiling_low_z - 0.15 && z < input.ceiling_high_z + 0.15;
+    return (floor || ceiling) && std::abs(cloud.normals[i].z()) >= 0.8f;
+}
+
 Raster horizontal_counts(const FreeSpaceInput& input, double cell) {
     Raster raster(input.min, input.max, cell, CV_32F);
     const PointCloud& cloud = *input.cloud;
-    const float min_nz = 0.8f;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
+        if (!is_floor_or_ceiling(input, i)) continue;
         const Vec3f& p = cloud.positions[i];
-        double z = p.z();
-        bool floor = std::abs(z - input.floor_z) < 0.06;
-        bool ceiling = z > input.ceiling_low_z - 0.15 && z < input.ceiling_high_z + 0.15;
-        if (!(floor || ceiling) || std::abs(cloud.normals[i].z()) < min_nz) continue;
         cv::Point px = raster.pixel_of(Vec2d(p.x(), p.y()));
         if (raster.contains(px.y, px.x)) raster.image.at<float>(px.y, px.x) += 1;
     }
@@ -67,6 +71,32 @@ Raster free_space(const FreeSpaceInput& input, double cell, int close_cells) {
             cv::MORPH_ELLIPSE, cv::Size(2 * close_cells + 1, 2 * close_cells + 1));
         cv::morphologyEx(raster.image, raster.image, cv::MORPH_CLOSE, kernel);
     }
+    return raster;
+}
+
+namespace {
+
+// Discs of `radius` (m) about the set cells of a binary image.
+void dilate_by(cv::Mat& image, double radius, double cell) {
+    const int r = static_cast<int>(std::lround(radius / cell));
+    if (r < 1) return;
+    cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
+    cv::dilate(image, image, kernel);
+}
+
+}  // namespace
+
+Raster sparse_free_space(const FreeSpaceInput& input, double cell, double floor_radius,
+                         const std::vector<Vec2d>& wall_xy, double wall_radius) {
+    Raster raster = free_space(input, cell, 0);
+    dilate_by(raster.image, floor_radius, cell);
+    cv::Mat wall = cv::Mat::zeros(raster.rows(), raster.cols(), CV_8U);
+    for (const Vec2d& p : wall_xy) {
+        const cv::Point px = raster.pixel_of(p);
+        if (raster.contains(px.y, px.x)) wall.at<std::uint8_t>(px.y, px.x) = 255;
+    }
+    dilate_by(wall, wall_radius, cell);
+    raster.image.setTo(0, wall);
     return raster;
 }
 
