@@ -14,7 +14,8 @@ namespace floorscan::walls::detail {
 // A vertical point in a direction's frame: u along the normal (the offset), s along the line.
 struct Projected {
     double u, s;
-    float z;
+    float z;       // in the band's frame (VerticalPoints::band_z)
+    float height;  // z itself
 };
 
 // Heights of the wall band.
@@ -43,6 +44,7 @@ struct DirectionFrame {
     Vec2d n = Vec2d::UnitX(), t = Vec2d::UnitY();
     std::vector<Projected> pts;  // sorted by u
     Band band;
+    double floor_z = 0;
 };
 
 // The points whose normal lies within `tolerance_rad` of the direction, sorted by offset.
@@ -66,5 +68,13 @@ std::vector<Candidate> merge_doubled(const std::vector<Candidate>& candidates,
 // inliers' scatter about each face is added to `scatter`.
 void split_along(const DirectionFrame& frame, const Candidate& candidate,
                  const WallOptions& options, std::vector<Face>& faces, Scatter& scatter);
+
+// Faces that are the fronts of soffits, wall cupboards and built-ins rather than walls: where the
+// wall behind such a front is seen below the band (a kitchen's splashback between worktop and
+// wall cupboards) over behind_share of its length, the face moves back onto that wall, unless a
+// face of the other side (a wall of the room behind) lies between. Faces that then coincide
+// merge. `faces` are the faces of the frame's direction.
+void move_fronts_to_walls(const DirectionFrame& frame, const WallOptions& options,
+                          std::vector<Face>& faces);
 
 }  // namespace floorscan::walls::detail

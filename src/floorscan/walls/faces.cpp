@@ -171,9 +171,10 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
 #pragma omp parallel for schedule(dynamic, 1)
     for (long dl = 0; dl < direction_count; ++dl) {
         const auto di = static_cast<std::size_t>(dl);
-        const detail::DirectionFrame frame =
+        detail::DirectionFrame frame =
             detail::project_direction(*input.points, (*input.directions)[di], static_cast<int>(di),
                                       tolerance, {band.first, band.second});
+        frame.floor_z = input.floor_z;
         if (frame.pts.size() < 20) continue;
         std::vector<detail::Candidate> candidates;
         for (double u : detail::offset_peaks(frame, options)) {
@@ -183,6 +184,7 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
         for (const auto& c : detail::merge_doubled(candidates, options)) {
             detail::split_along(frame, c, options, faces_of[di], scatter[di]);
         }
+        detail::move_fronts_to_walls(frame, options, faces_of[di]);
     }
     std::vector<Face> faces;
     for (auto& some : faces_of) faces.insert(faces.end(), some.begin(), some.end());

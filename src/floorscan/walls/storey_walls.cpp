@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "floorscan/cloud/spacing.h"
+#include "floorscan/walls/ceiling_map.h"
 
 namespace floorscan::walls {
 
@@ -60,6 +61,24 @@ SampleSpacing storey_spacing(const VerticalPoints& points, const FreeSpaceInput&
     return out;
 }
 
+namespace {
+
+// Each wall's top from the ceiling over it; walls clearly lower than the storey (knee walls under
+// a sloped roof) take that height.
+void set_wall_tops(std::vector<WallFaces>& walls, const CeilingMap& ceilings,
+                   const cloud::Storey& storey) {
+    for (auto& w : walls) {
+        // No higher than the storey's highest ceiling (the noise of a flat ceiling's points).
+        w.top_z =
+            std::min(ceiling_along(ceilings, w.wall.start, w.wall.end), storey.ceiling_high_z);
+        if (w.top_z > 0 && w.top_z < storey.ceiling_low_z - 0.3) {
+            w.wall.height_m = w.top_z - storey.floor_z;
+        }
+    }
+}
+
+}  // namespace
+
 FreeSpaceInput storey_input(const PointCloud& levelled, const cloud::Storey& storey,
                             const PlanExtent& extent) {
     return {&levelled,  storey.floor_z, storey.ceiling_low_z, storey.ceiling_high_z,
@@ -70,9 +89,8 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
                                 const PlanExtent& extent, const Vec3d& viewpoint,
                                 const WallOptions& given, double ray_cell_m) {
     StoreyWalls out;
-    const VerticalPoints points =
-        vertical_points(levelled, storey.floor_z + given.min_above_floor_m, storey.ceiling_high_z,
-                        given.vertical_max_nz);
+    VerticalPoints points = vertical_points(levelled, storey.floor_z + given.min_above_floor_m,
+                                            storey.ceiling_high_z, given.vertical_max_nz);
     const FreeSpaceInput input = storey_input(levelled, storey, extent);
     out.rays = ray_free_space(input, viewpoint, ray_cell_m, given.rays);
     // The samples of a single-position scan thin out with range, so no one spacing describes
@@ -88,6 +106,9 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
         out.spacing = storey_spacing(points, input, given);
     }
     const WallOptions options = given.for_spacing(out.spacing);
+    const CeilingMap ceilings = ceiling_map(input, options.vertical_max_nz);
+    set_band_heights(points, ceilings, storey.floor_z, storey.ceiling_low_z, storey.ceiling_z,
+                     options);
     out.directions = dominant_directions(points, options);
     out.side_free = side_image(points, input, options);
     const Raster horizontal = horizontal_counts(input, options.horizontal_cell_m);
@@ -100,6 +121,7 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
                     storey.ceiling_low_z};
     out.faces = detect_faces(faces, options, &out.directions);
     out.walls = build_walls(out.faces, storey.ceiling_z - storey.floor_z, options);
+    set_wall_tops(out.walls, ceilings, storey);
     return out;
 }
 
