@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "floorscan/core/error.h"
+#include "floorscan/sensor/json_file.h"
 
 namespace floorscan::sensor {
 
@@ -137,14 +138,7 @@ std::vector<CompareRow> compare_sensors(const std::vector<std::string>& files,
     if (files.empty()) throw UsageError("sensor", "", "", "give at least one metrics.json");
     std::vector<CompareRow> rows;
     for (const auto& f : files) {
-        std::ifstream in(f);
-        if (!in) throw InputError("sensor", f, "", "cannot open file");
-        nlohmann::json j;
-        try {
-            in >> j;
-        } catch (const nlohmann::json::exception& e) {
-            throw FormatError("sensor", f, "", std::string("bad JSON: ") + e.what());
-        }
+        nlohmann::json j = read_json_file(f);
         rows.push_back(summarize_metrics(j, f, t));
     }
     std::stable_sort(rows.begin(), rows.end(), [](const CompareRow& a, const CompareRow& b) {

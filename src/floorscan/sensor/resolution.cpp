@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "floorscan/core/error.h"
+#include "floorscan/sensor/json_file.h"
 
 namespace floorscan::sensor {
 
@@ -66,14 +66,7 @@ std::vector<float> values_in(const std::vector<float>& img, int w, int h, const 
 }  // namespace
 
 ResolutionSpec read_resolution_spec(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw InputError("sensor", path, "", "cannot open file");
-    nlohmann::json j;
-    try {
-        in >> j;
-    } catch (const nlohmann::json::exception& e) {
-        throw FormatError("sensor", path, "", std::string("bad JSON: ") + e.what());
-    }
+    nlohmann::json j = read_json_file(path);
     ResolutionSpec spec;
     spec.source = path;
     if (!j.is_object() || !j.contains("regions") || !j["regions"].is_array() ||

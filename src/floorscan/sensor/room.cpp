@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include "floorscan/core/error.h"
+#include "floorscan/sensor/json_file.h"
 
 namespace floorscan::sensor {
 
@@ -65,14 +65,7 @@ nlohmann::json room_json(const RoomResult& r) {
 }
 
 RoomResult read_room_json(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw InputError("sensor", path, "", "cannot open file");
-    nlohmann::json j;
-    try {
-        in >> j;
-    } catch (const nlohmann::json::exception& e) {
-        throw FormatError("sensor", path, "", std::string("bad JSON: ") + e.what());
-    }
+    nlohmann::json j = read_json_file(path);
     if (!j.is_object() || j.value("schema", "") != "floorscan.sensor-room/1") {
         throw FormatError("sensor", path, "",
                           "not a floorscan.sensor-room/1 file (sensor room -o)");
