@@ -47,6 +47,27 @@ std::pair<double, double> LevelLayouter::along_axis(int axis, const Vec2& a, con
     return {a.dot(u), b.dot(u)};
 }
 
+// `rows` candidate placements of a dimension of a to b, their lines parallel to it on `side`,
+// the first `first_row_pt` off it and the others a row further each.
+std::vector<DimensionRequest> LevelLayouter::offset_rows(const Vec2& a, const Vec2& b,
+                                                         const Vec2& side, double first_row_pt,
+                                                         int rows, DimensionKind kind) const {
+    std::vector<DimensionRequest> out;
+    for (int row = 0; row < rows; ++row) {
+        DimensionRequest r;
+        r.from = a;
+        r.to = b;
+        double offset = pt_to_m(first_row_pt + row * kRowPt);
+        r.line_from = a + side * offset;
+        r.line_to = b + side * offset;
+        r.text_side = side;
+        r.value_m = (b - a).norm();
+        r.kind = kind;
+        out.push_back(r);
+    }
+    return out;
+}
+
 bool LevelLayouter::span_is_new(int axis, double lo, double hi) const {
     if (lo > hi) std::swap(lo, hi);
     for (const auto& s : spans_) {
@@ -281,19 +302,7 @@ void LevelLayouter::place_oblique_wall_dimensions() {
             Vec2 d = w.n * s;
             Vec2 fa = w.a - w.u * w.extend_a + d * (w.thickness / 2);
             Vec2 fb = w.b + w.u * w.extend_b + d * (w.thickness / 2);
-            std::vector<DimensionRequest> rows;
-            for (int row = 0; row < 3; ++row) {
-                DimensionRequest r;
-                r.from = fa;
-                r.to = fb;
-                double offset = pt_to_m(kFirstRowPt + row * kRowPt);
-                r.line_from = fa + d * offset;
-                r.line_to = fb + d * offset;
-                r.text_side = d;
-                r.value_m = (fb - fa).norm();
-                r.kind = DimensionKind::kWall;
-                rows.push_back(r);
-            }
+            auto rows = offset_rows(fa, fb, d, kFirstRowPt, 3, DimensionKind::kWall);
             if (!place_single(rows)) {
                 out_.dropped.push_back("wall dimension " + format_length(rows[0].value_m, "m"));
             }
@@ -330,20 +339,8 @@ void LevelLayouter::place_interior_dimensions() {
             auto [lo, hi] = along_axis(axis, a, b);
             if (axis >= 0 && !span_is_new(axis, lo, hi)) continue;
             Vec2 inward(-u.y(), u.x());  // the polygon is counter-clockwise
-            std::vector<DimensionRequest> rows;
-            for (int row = 0; row < 2; ++row) {
-                DimensionRequest r;
-                r.from = a;
-                r.to = b;
-                double offset = pt_to_m(kInteriorRowPt + row * kRowPt);
-                r.line_from = a + inward * offset;
-                r.line_to = b + inward * offset;
-                r.text_side = inward;
-                r.value_m = length;
-                r.kind = DimensionKind::kInterior;
-                r.inside = &out_.rooms[k].polygon;
-                rows.push_back(r);
-            }
+            auto rows = offset_rows(a, b, inward, kInteriorRowPt, 2, DimensionKind::kInterior);
+            for (auto& r : rows) r.inside = &out_.rooms[k].polygon;
             if (place_single(rows) && axis >= 0) add_span(axis, lo, hi);
         }
     }

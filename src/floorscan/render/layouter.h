@@ -100,6 +100,9 @@ private:
     bool chain_shapes(const SideAxes& side, double depth, ChainSpans& spans, DimensionKind kind,
                       std::vector<DimensionShape>& shapes);
     void merge_span(ChainSpans& spans, std::size_t i);
+    std::vector<DimensionRequest> offset_rows(const Vec2& a, const Vec2& b, const Vec2& side,
+                                              double first_row_pt, int rows,
+                                              DimensionKind kind) const;
     bool place_single(const std::vector<DimensionRequest>& rows);
     DimensionShape shape_of(const DimensionRequest& request) const;
     std::vector<TextBlock> text_candidates(const DimensionRequest& request,

@@ -8,6 +8,7 @@
 
 #include "floorscan/core/error.h"
 #include "floorscan/sensor/json_file.h"
+#include "floorscan/sensor/number_text.h"
 
 namespace floorscan::sensor {
 
@@ -16,13 +17,6 @@ double get(const nlohmann::json& j, const char* key) {
     if (!j.is_object()) return NAN;
     auto it = j.find(key);
     return it != j.end() && it->is_number() ? it->get<double>() : NAN;
-}
-
-std::string fmt(double v, int decimals = 1) {
-    if (!std::isfinite(v)) return "NA";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
 }
 
 Polynomial noise_model_from(const nlohmann::json& m) {
@@ -48,12 +42,12 @@ Polynomial noise_model_from(const nlohmann::json& m) {
 std::string test_cell(const TestResult& t) {
     if (!t.measured) return "NA";
     int dec = t.key == "usable_range" ? 0 : 1;
-    return fmt(t.value, dec) + " " + (t.pass ? "PASS" : "FAIL");
+    return number_text(t.value, dec) + " " + (t.pass ? "PASS" : "FAIL");
 }
 
 std::string limit_text(const TestResult& t) {
     int dec = t.key == "usable_range" ? 0 : 1;
-    return std::string(t.upper ? "<= " : ">= ") + fmt(t.limit, dec) + " " + t.unit;
+    return std::string(t.upper ? "<= " : ">= ") + number_text(t.limit, dec) + " " + t.unit;
 }
 }  // namespace
 
@@ -159,15 +153,15 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, const Threshol
     out << "## Ranking\n\n| rank | sensor | distances (mm) | sigma 1 m (mm) | sigma 3 m (mm) | "
            "total miss | verdict |\n|---|---|---|---|---|---|---|\n";
     auto sigma = [](double v, double ci) {
-        return fmt(v, 2) + (std::isfinite(ci) ? " +- " + fmt(ci, 2) : "");
+        return number_text(v, 2) + (std::isfinite(ci) ? " +- " + number_text(ci, 2) : "");
     };
     for (const auto& r : rows) {
-        out << "| " << r.rank << " | " << r.sensor << " | " << fmt(r.min_distance_mm, 0) << "-"
-            << fmt(r.max_distance_mm, 0) << " (" << r.distances << ") | "
+        out << "| " << r.rank << " | " << r.sensor << " | " << number_text(r.min_distance_mm, 0)
+            << "-" << number_text(r.max_distance_mm, 0) << " (" << r.distances << ") | "
             << sigma(r.sigma_at_1m_mm, r.sigma_ci_1m_mm) << " | "
             << sigma(r.sigma_at_3m_mm, r.sigma_ci_3m_mm) << " | "
-            << fmt(100 * r.summary.total_miss, 0) << " % | " << (r.summary.pass ? "PASS" : "FAIL")
-            << " |\n";
+            << number_text(100 * r.summary.total_miss, 0) << " % | "
+            << (r.summary.pass ? "PASS" : "FAIL") << " |\n";
     }
     out << "\n## Summary of all tests (the dissertation's Table 5.12)\n\n| test | threshold |";
     for (const auto& r : rows) out << " " << r.sensor << " |";
@@ -183,13 +177,13 @@ std::string compare_markdown(const std::vector<CompareRow>& rows, const Threshol
     out << "| verdict | all measured tests pass |";
     for (const auto& r : rows) out << " " << (r.summary.pass ? "PASS" : "FAIL") << " |";
     out << "\n\nWall tests (noise, accuracy, fill, plane RMS) take the worst distance up to "
-        << fmt(t.min_range_mm, 0)
+        << number_text(t.min_range_mm, 0)
         << " mm. Ranking: sensors passing every measured test first, then by the total miss (the "
            "sum over failed tests of |value - threshold| / threshold), then fewer failed tests, "
            "the longer usable range and the smaller sigma at 3 m. NA: not measured.\n\n";
     for (const auto& r : rows) {
         out << r.rank << ". " << r.sensor << ": " << (r.summary.pass ? "PASS" : "FAIL")
-            << " (total miss " << fmt(100 * r.summary.total_miss, 0) << " %) - "
+            << " (total miss " << number_text(100 * r.summary.total_miss, 0) << " %) - "
             << r.summary.explanation << "\n";
     }
     return out.str();

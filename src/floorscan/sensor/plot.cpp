@@ -341,26 +341,12 @@ Color palette(std::size_t i) {
 
 Series make_series(const std::string& name, const std::vector<double>& x,
                    const std::vector<double>& y, bool line, bool markers, bool dashed, int color) {
-    Series s;
-    s.name = name;
-    s.x = x;
-    s.y = y;
-    s.line = line;
-    s.markers = markers;
-    s.dashed = dashed;
-    s.color = color;
-    return s;
+    return Series{name, x, y, line, markers, dashed, color, std::nullopt};
 }
 
 LineChart make_line_chart(const std::string& title, const std::string& x_label,
                           const std::string& y_label, bool y_from_zero, double y_cap) {
-    LineChart c;
-    c.title = title;
-    c.x_label = x_label;
-    c.y_label = y_label;
-    c.y_from_zero = y_from_zero;
-    c.y_cap = y_cap;
-    return c;
+    return LineChart{title, x_label, y_label, {}, y_from_zero, y_cap};
 }
 
 std::vector<Color> sequential_colors(std::size_t n) {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "floorscan/core/atomic_file.h"
+#include "floorscan/sensor/number_text.h"
 #include "floorscan/sensor/report_parts.h"
 
 namespace floorscan::sensor {
@@ -21,28 +22,30 @@ void write_csv_tables(const SensorReport& r, const std::string& out_dir) {
     for (const char* l : range_bin_labels()) bins << "," << l;
     bins << "\n";
     const bool diss = r.method == Method::kDissertation;
-    auto px = [](double v) { return v >= 0 ? cell(v, 4) : std::string("NA"); };
+    auto px = [](double v) { return v >= 0 ? number_text(v, 4) : std::string("NA"); };
     for (const auto& d : r.distances) {
         const double z = d.distance_mm / 1000;
-        acc << d.distance_mm << "," << cell(d.mean_depth_mm, 3) << ","
-            << cell(d.mean_depth_clean_mm, 3) << "," << cell(d.offset_pct, 4) << ","
-            << cell(d.offset_clean_pct, 4) << "," << cell(d.systematic_error_mm, 3) << ","
-            << cell(d.z_accuracy_mm, 3) << "," << cell(d.z_accuracy_pct, 4) << ","
-            << cell(d.dqt.z_accuracy_pct, 4) << "," << cell(d.fill_rate_pct, 3) << ","
-            << cell(d.zero_pixels_pct, 3) << "," << cell(d.tilt_deg, 3) << ","
-            << cell(d.depth_unit_mm, 3) << "\n";
-        noise << d.distance_mm << "," << cell(d.avg_range_mm, 3) << ","
-              << cell(d.avg_range_clean_mm, 3) << "," << cell(d.noisy_pixels_pct, 3) << ","
-              << cell(d.temporal_std_mm, 3) << "," << cell(d.temporal_std_all_mm, 3) << ","
-              << cell(d.flying_pixels_pct, 3) << "," << cell(d.random_error_mm, 3) << ","
-              << cell(d.temporal_noise_pct, 4) << "," << cell(d.plane_fit_rms_mm, 3) << ","
-              << cell(d.plane_fit_rms_pct, 4) << "," << cell(d.dqt.plane_fit_rms_mm, 3) << ","
-              << px(d.subpixel_rms_px) << "," << px(d.dqt.subpixel_rms_px) << ","
-              << cell(d.quantization_step_mm, 3) << "," << cell(r.noise_model(z), 3) << ","
-              << cell(r.noise_model.ci95(z), 3) << "\n";
+        acc << d.distance_mm << "," << number_text(d.mean_depth_mm, 3) << ","
+            << number_text(d.mean_depth_clean_mm, 3) << "," << number_text(d.offset_pct, 4) << ","
+            << number_text(d.offset_clean_pct, 4) << "," << number_text(d.systematic_error_mm, 3)
+            << "," << number_text(d.z_accuracy_mm, 3) << "," << number_text(d.z_accuracy_pct, 4)
+            << "," << number_text(d.dqt.z_accuracy_pct, 4) << "," << number_text(d.fill_rate_pct, 3)
+            << "," << number_text(d.zero_pixels_pct, 3) << "," << number_text(d.tilt_deg, 3) << ","
+            << number_text(d.depth_unit_mm, 3) << "\n";
+        noise << d.distance_mm << "," << number_text(d.avg_range_mm, 3) << ","
+              << number_text(d.avg_range_clean_mm, 3) << "," << number_text(d.noisy_pixels_pct, 3)
+              << "," << number_text(d.temporal_std_mm, 3) << ","
+              << number_text(d.temporal_std_all_mm, 3) << "," << number_text(d.flying_pixels_pct, 3)
+              << "," << number_text(d.random_error_mm, 3) << ","
+              << number_text(d.temporal_noise_pct, 4) << "," << number_text(d.plane_fit_rms_mm, 3)
+              << "," << number_text(d.plane_fit_rms_pct, 4) << ","
+              << number_text(d.dqt.plane_fit_rms_mm, 3) << "," << px(d.subpixel_rms_px) << ","
+              << px(d.dqt.subpixel_rms_px) << "," << number_text(d.quantization_step_mm, 3) << ","
+              << number_text(r.noise_model(z), 3) << "," << number_text(r.noise_model.ci95(z), 3)
+              << "\n";
         bins << d.distance_mm;
         for (double b : diss ? d.dissertation.range_bins_pct : d.range_bins_pct) {
-            bins << "," << cell(b, 3);
+            bins << "," << number_text(b, 3);
         }
         bins << "\n";
     }
@@ -61,8 +64,8 @@ void write_report(const SensorReport& r, const AnalysisOptions& o, const std::st
     d.title("Depth sensor report: " + r.sensor);
     d.text(std::to_string(r.distances.size()) + " distances" +
            (r.distances.empty() ? ""
-                                : ", " + cell(r.distances.front().distance_mm, 0) + " to " +
-                                      cell(r.distances.back().distance_mm, 0) + " mm") +
+                                : ", " + number_text(r.distances.front().distance_mm, 0) + " to " +
+                                      number_text(r.distances.back().distance_mm, 0) + " mm") +
            "; method " + method_name(r.method) +
            (diss ? " (the dissertation's definitions, its Tables 5.3-5.12)" : "") + ".");
     d.list(r.warnings, true);

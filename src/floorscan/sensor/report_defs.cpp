@@ -1,12 +1,13 @@
 // The definitions section of a sensor report: every column with its % base, and under the
 // dissertation method the differences from the default definitions.
+#include "floorscan/sensor/number_text.h"
 #include "floorscan/sensor/report_parts.h"
 
 namespace floorscan::sensor {
 
 namespace {
 std::vector<std::vector<std::string>> definitions(const AnalysisOptions& o, bool diss) {
-    const std::string noisy = cell(o.noisy_range_mm, 0);
+    const std::string noisy = number_text(o.noisy_range_mm, 0);
     const std::string base = diss ? "% of all pixels" : "% of pixels with >= 2 valid samples";
     return {
         {"zero px", "zero (invalid) samples", "% of pixels x frames"},
@@ -32,7 +33,7 @@ std::vector<std::vector<std::string>> definitions(const AnalysisOptions& o, bool
         {"plane RMS",
          "RMS of the perpendicular distances to the plane fitted (orthogonal least "
          "squares) to the ROI points after trimming " +
-             cell(100 * o.trim_fraction, 1) + " % of depths at each end",
+             number_text(100 * o.trim_fraction, 1) + " % of depths at each end",
          "mm; % of GT"},
         {"Z accuracy",
          "median over the ROI of the signed offset along z from the GT plane (the "
@@ -53,7 +54,7 @@ std::vector<std::vector<std::string>> definitions(const AnalysisOptions& o, bool
         {"flying px",
          "ROI pixels with a sample further from their mean than n Gaussian samples "
          "of the ROI's median std would stray (false-alarm rate " +
-             cell(o.flying_false_alarm, 4) + ")",
+             number_text(o.flying_false_alarm, 4) + ")",
          "% of ROI pixels with >= 2 samples"},
         {"temporal noise", "median over ROI pixels of std / mean", "% of the pixel's mean"},
         {"systematic error", "mean of the ROI's per-pixel means (flying pixels left out) - GT",
@@ -89,11 +90,12 @@ void add_definitions(doc::Document& d, const SensorReport& r, const AnalysisOpti
     d.text(
         "GT: the tape-measured distance from the sensor to the wall along the optical axis. "
         "Method: " +
-        std::string(method_name(r.method)) + ". Intrinsics: fx " + cell(r.intrinsics.fx, 1) +
-        ", fy " + cell(r.intrinsics.fy, 1) + ", cx " + cell(r.intrinsics.cx, 1) + ", cy " +
-        cell(r.intrinsics.cy, 1) + " px" +
-        (r.intrinsics.baseline_mm > 0 ? ", baseline " + cell(r.intrinsics.baseline_mm, 2) + " mm"
-                                      : "") +
+        std::string(method_name(r.method)) + ". Intrinsics: fx " + number_text(r.intrinsics.fx, 1) +
+        ", fy " + number_text(r.intrinsics.fy, 1) + ", cx " + number_text(r.intrinsics.cx, 1) +
+        ", cy " + number_text(r.intrinsics.cy, 1) + " px" +
+        (r.intrinsics.baseline_mm > 0
+             ? ", baseline " + number_text(r.intrinsics.baseline_mm, 2) + " mm"
+             : "") +
         " (" + r.intrinsics_source + "). Sources: docs/sensor-metrics.md.");
     doc::Table t{"definitions", {"quantity", "definition", "unit or % base"}, definitions(o, diss)};
     d.table(t);

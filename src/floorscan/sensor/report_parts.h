@@ -31,7 +31,4 @@ void add_definitions(doc::Document& d, const SensorReport& r, const AnalysisOpti
 void add_resolution_tables(doc::Document& d, const ResolutionRun& run, bool split);
 void add_room_tables(doc::Document& d, const RoomResult& room, bool split);
 
-// Shared cell formatting: "NA" for NaN.
-std::string cell(double v, int decimals);
-
 }  // namespace floorscan::sensor

@@ -2,19 +2,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "floorscan/sensor/number_text.h"
 #include "floorscan/sensor/plot.h"
 #include "floorscan/sensor/report_parts.h"
 
 namespace floorscan::sensor {
 
 namespace {
-std::string fmt(double v, int decimals) {
-    if (!std::isfinite(v)) return "NA";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
-}
-
 // Block-averages an image to at most 320 columns for heat maps (NaN-aware).
 plot::HeatMap heat(const std::vector<float>& img, int w, int h, const std::string& title,
                    const std::string& label, double lo = 0, double hi = 0) {
@@ -74,8 +68,9 @@ void line_plots(const SensorReport& r, const AnalysisOptions& o, const std::stri
     auto rc = plot::make_line_chart(r.sensor + ": per-pixel temporal range", "true distance (mm)",
                                     "average range max - min (mm)", true);
     rc.series.push_back(plot::make_series("all pixels", c.x, c.range));
-    rc.series.push_back(plot::make_series(
-        "without noisy pixels (> " + fmt(o.noisy_range_mm, 0) + " mm)", c.x, c.range_clean));
+    rc.series.push_back(
+        plot::make_series("without noisy pixels (> " + number_text(o.noisy_range_mm, 0) + " mm)",
+                          c.x, c.range_clean));
     out.push_back({"Average per-pixel range against distance",
                    plot::save(rc, dir + "range_vs_distance"), "range_vs_distance"});
     auto ac = plot::make_line_chart(r.sensor + ": accuracy offset", "true distance (mm)",
@@ -111,8 +106,9 @@ void model_plot(const SensorReport& r, const std::string& dir, std::vector<Figur
     const Polynomial& m = r.noise_model;
     nc.series.push_back(plot::make_series("random error (temporal std, flying pixels left out)",
                                           c.x, c.sigma, false, true, false, 0));
-    nc.series.push_back(plot::make_series("fit " + fmt(m.c[0], 3) + " + " + fmt(m.c[1], 3) +
-                                              " z + " + fmt(m.c[2], 3) + " z^2 (z in m)",
+    nc.series.push_back(plot::make_series("fit " + number_text(m.c[0], 3) + " + " +
+                                              number_text(m.c[1], 3) + " z + " +
+                                              number_text(m.c[2], 3) + " z^2 (z in m)",
                                           fx, fsig, true, false, false, 0));
     if (m.dof > 0) {
         nc.series.push_back(
@@ -139,7 +135,7 @@ void bins_plot(const SensorReport& r, const std::string& dir, std::vector<Figure
     for (std::size_t i = 0; i < r.distances.size(); ++i) {
         const auto& d = r.distances[i];
         plot::Series s;
-        s.name = fmt(d.distance_mm, 0) + " mm";
+        s.name = number_text(d.distance_mm, 0) + " mm";
         const auto& bins = diss ? d.dissertation.range_bins_pct : d.range_bins_pct;
         s.y.assign(bins.begin(), bins.end());
         s.rgb = colors[i];
@@ -153,7 +149,7 @@ void heat_maps(const SensorReport& r, const std::string& dir, std::vector<Figure
     for (std::size_t i = 0; i < n; ++i) {
         const auto& d = r.distances[i];
         if (d.mean_image.empty()) continue;
-        const std::string tag = fmt(d.distance_mm, 0);
+        const std::string tag = number_text(d.distance_mm, 0);
         const std::string at = r.sensor + " at " + tag + " mm: ";
         // Heat maps of every distance go to files; the page shows up to four of them.
         const bool show = n <= 4 || i == 0 || i == n - 1 || i == n / 3 || i == 2 * n / 3;

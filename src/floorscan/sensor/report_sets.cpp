@@ -1,20 +1,21 @@
 // The per-distance tables: ours (default method) or the dissertation's Tables 5.3-5.11.
 #include <cmath>
 
+#include "floorscan/sensor/number_text.h"
 #include "floorscan/sensor/report_parts.h"
 
 namespace floorscan::sensor {
 
 namespace {
-std::string unit_cell(double u) { return u > 0 ? cell(u, 3) : "continuous"; }
+std::string unit_cell(double u) { return u > 0 ? number_text(u, 3) : "continuous"; }
 
 doc::Table bins_table(const SensorReport& r, bool diss) {
     doc::Table t{"bins", {"distance (mm)"}, {}};
     for (const char* l : range_bin_labels()) t.head.push_back(std::string(l) + " mm");
     for (const auto& d : r.distances) {
-        std::vector<std::string> row{cell(d.distance_mm, 0)};
+        std::vector<std::string> row{number_text(d.distance_mm, 0)};
         const auto& bins = diss ? d.dissertation.range_bins_pct : d.range_bins_pct;
-        for (double b : bins) row.push_back(cell(b, 2));
+        for (double b : bins) row.push_back(number_text(b, 2));
         t.rows.push_back(row);
     }
     return t;
@@ -27,11 +28,12 @@ doc::Table set_table(const SensorReport& r) {
                   "offset (%)", "clean offset (%)", "avg range (mm)", "clean range (mm)"},
                  {}};
     for (const auto& d : r.distances) {
-        t.rows.push_back(
-            {cell(d.distance_mm, 0), std::to_string(d.frames), unit_cell(d.depth_unit_mm),
-             cell(d.zero_pixels_pct, 2), cell(d.never_valid_pct, 2), cell(d.noisy_pixels_pct, 2),
-             cell(d.mean_depth_mm, 1), cell(d.mean_depth_clean_mm, 1), cell(d.offset_pct, 3),
-             cell(d.offset_clean_pct, 3), cell(d.avg_range_mm, 2), cell(d.avg_range_clean_mm, 2)});
+        t.rows.push_back({number_text(d.distance_mm, 0), std::to_string(d.frames),
+                          unit_cell(d.depth_unit_mm), number_text(d.zero_pixels_pct, 2),
+                          number_text(d.never_valid_pct, 2), number_text(d.noisy_pixels_pct, 2),
+                          number_text(d.mean_depth_mm, 1), number_text(d.mean_depth_clean_mm, 1),
+                          number_text(d.offset_pct, 3), number_text(d.offset_clean_pct, 3),
+                          number_text(d.avg_range_mm, 2), number_text(d.avg_range_clean_mm, 2)});
     }
     return t;
 }
@@ -44,13 +46,15 @@ doc::Table noise_table(const SensorReport& r) {
          "fill (%)", "plane RMS (mm)", "Z accuracy (%)", "subpixel RMS (px)", "tilt (deg)"},
         {}};
     for (const auto& d : r.distances) {
-        t.rows.push_back(
-            {cell(d.distance_mm, 0), cell(d.random_error_mm, 3), cell(d.temporal_std_all_mm, 3),
-             cell(d.temporal_std_median_mm, 3), cell(d.flying_pixels_pct, 2),
-             cell(d.temporal_noise_pct, 3), cell(d.systematic_error_mm, 2),
-             cell(d.quantization_step_mm, 2), cell(d.fill_rate_pct, 1), cell(d.plane_fit_rms_mm, 2),
-             cell(d.z_accuracy_pct, 3), d.subpixel_rms_px >= 0 ? cell(d.subpixel_rms_px, 4) : "NA",
-             cell(d.tilt_deg, 2)});
+        t.rows.push_back({number_text(d.distance_mm, 0), number_text(d.random_error_mm, 3),
+                          number_text(d.temporal_std_all_mm, 3),
+                          number_text(d.temporal_std_median_mm, 3),
+                          number_text(d.flying_pixels_pct, 2), number_text(d.temporal_noise_pct, 3),
+                          number_text(d.systematic_error_mm, 2),
+                          number_text(d.quantization_step_mm, 2), number_text(d.fill_rate_pct, 1),
+                          number_text(d.plane_fit_rms_mm, 2), number_text(d.z_accuracy_pct, 3),
+                          d.subpixel_rms_px >= 0 ? number_text(d.subpixel_rms_px, 4) : "NA",
+                          number_text(d.tilt_deg, 2)});
     }
     return t;
 }
@@ -63,18 +67,19 @@ doc::Table dqt_table(const SensorReport& r) {
          "subpixel RMS, ours (px)", "subpixel RMS, DQT (px)"},
         {}};
     for (const auto& d : r.distances) {
-        auto px = [](double v) { return v >= 0 ? cell(v, 4) : std::string("NA"); };
-        t.rows.push_back({cell(d.distance_mm, 0), cell(d.z_accuracy_pct, 3),
-                          cell(d.dqt.z_accuracy_pct, 3), cell(d.plane_fit_rms_mm, 3),
-                          cell(d.dqt.plane_fit_rms_mm, 3), cell(d.plane_fit_rms_pct, 4),
-                          cell(d.dqt.plane_fit_rms_pct, 4), px(d.subpixel_rms_px),
+        auto px = [](double v) { return v >= 0 ? number_text(v, 4) : std::string("NA"); };
+        t.rows.push_back({number_text(d.distance_mm, 0), number_text(d.z_accuracy_pct, 3),
+                          number_text(d.dqt.z_accuracy_pct, 3), number_text(d.plane_fit_rms_mm, 3),
+                          number_text(d.dqt.plane_fit_rms_mm, 3),
+                          number_text(d.plane_fit_rms_pct, 4),
+                          number_text(d.dqt.plane_fit_rms_pct, 4), px(d.subpixel_rms_px),
                           px(d.dqt.subpixel_rms_px)});
     }
     return t;
 }
 
 void wall_tests_dissertation(doc::Document& d, const SensorReport& r, const AnalysisOptions& o) {
-    const std::string noisy = cell(o.noisy_range_mm, 0);
+    const std::string noisy = number_text(o.noisy_range_mm, 0);
     d.section("Tables 5.3-5.6: the wall tests per distance");
     d.text(
         "The dissertation's definitions: every frame's zero samples enter the per-pixel mean "
@@ -92,12 +97,14 @@ void wall_tests_dissertation(doc::Document& d, const SensorReport& r, const Anal
                    {}};
     for (const auto& x : r.distances) {
         const DissertationSet& s = x.dissertation;
-        zero.rows.push_back({cell(x.distance_mm, 0), std::to_string(x.frames),
-                             cell(x.zero_pixels_pct, 2), cell(x.never_valid_pct, 2)});
-        noise.rows.push_back({cell(x.distance_mm, 0), cell(s.noisy_pixels_pct, 2),
-                              cell(s.avg_range_mm, 2), cell(s.avg_range_clean_mm, 2)});
-        off.rows.push_back({cell(x.distance_mm, 0), cell(s.mean_depth_mm, 1), cell(s.offset_pct, 3),
-                            cell(s.mean_depth_clean_mm, 1), cell(s.offset_clean_pct, 3)});
+        zero.rows.push_back({number_text(x.distance_mm, 0), std::to_string(x.frames),
+                             number_text(x.zero_pixels_pct, 2), number_text(x.never_valid_pct, 2)});
+        noise.rows.push_back({number_text(x.distance_mm, 0), number_text(s.noisy_pixels_pct, 2),
+                              number_text(s.avg_range_mm, 2),
+                              number_text(s.avg_range_clean_mm, 2)});
+        off.rows.push_back({number_text(x.distance_mm, 0), number_text(s.mean_depth_mm, 1),
+                            number_text(s.offset_pct, 3), number_text(s.mean_depth_clean_mm, 1),
+                            number_text(s.offset_clean_pct, 3)});
     }
     d.table(zero);
     d.subsection("Per-pixel range bins (% of all pixels)");
@@ -115,7 +122,7 @@ void add_default_tables(doc::Document& d, const SensorReport& r, const AnalysisO
         "The dissertation's set over the whole image, zero samples left out: per-pixel means "
         "over valid samples, ranges (max - min) over pixels with >= 2 valid samples; noisy: "
         "range > " +
-        cell(o.noisy_range_mm, 0) +
+        number_text(o.noisy_range_mm, 0) +
         " mm, % of pixels with >= 2 samples; clean: "
         "without noisy pixels; offset = (mean depth - GT) / GT.");
     d.table(set_table(r));

@@ -2,21 +2,16 @@
 #include <cmath>
 #include <cstdio>
 
+#include "floorscan/sensor/number_text.h"
 #include "floorscan/sensor/report_parts.h"
 
 namespace floorscan::sensor {
 
-std::string cell(double v, int decimals) {
-    if (!std::isfinite(v)) return "NA";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
-}
-
 namespace {
 std::string how_measured(const TestResult& t, const SensorReport& r) {
     const bool diss = r.method == Method::kDissertation;
-    const std::string upto = ", distances up to " + cell(r.thresholds.min_range_mm, 0) + " mm";
+    const std::string upto =
+        ", distances up to " + number_text(r.thresholds.min_range_mm, 0) + " mm";
     if (t.key == "noise") {
         return std::string(
                    "largest share of pixels whose per-pixel range exceeds the noisy "
@@ -40,12 +35,12 @@ std::string how_measured(const TestResult& t, const SensorReport& r) {
 }
 
 std::string value_text(const TestResult& t) {
-    return cell(t.value, t.key == "usable_range" ? 0 : 2) + " " + t.unit;
+    return number_text(t.value, t.key == "usable_range" ? 0 : 2) + " " + t.unit;
 }
 
 std::string limit_text(const TestResult& t) {
-    return std::string(t.upper ? "<= " : ">= ") + cell(t.limit, t.key == "usable_range" ? 0 : 1) +
-           " " + t.unit;
+    return std::string(t.upper ? "<= " : ">= ") +
+           number_text(t.limit, t.key == "usable_range" ? 0 : 1) + " " + t.unit;
 }
 
 std::string verdict_text(const TestResult& t) {
@@ -60,7 +55,7 @@ doc::Table summary_table(const SensorReport& r) {
     }
     t.rows.push_back({"sensor verdict", "", "all measured tests pass",
                       r.summary.pass ? "PASS" : "FAIL",
-                      "total miss " + cell(100 * r.summary.total_miss, 0) + " %", ""});
+                      "total miss " + number_text(100 * r.summary.total_miss, 0) + " %", ""});
     return t;
 }
 
@@ -73,8 +68,9 @@ doc::Table distance_verdicts(const SensorReport& r) {
     }
     t.head.push_back("verdict");
     for (const auto& v : r.summary.distances) {
-        std::vector<std::string> row{cell(v.distance_mm, 0)};
-        for (const auto& x : v.tests) row.push_back(cell(x.value, 2) + " " + verdict_text(x));
+        std::vector<std::string> row{number_text(v.distance_mm, 0)};
+        for (const auto& x : v.tests)
+            row.push_back(number_text(x.value, 2) + " " + verdict_text(x));
         row.push_back(v.pass ? "PASS" : "FAIL");
         t.rows.push_back(row);
     }
@@ -85,16 +81,19 @@ std::string noise_model_text(const SensorReport& r) {
     const Polynomial& m = r.noise_model;
     auto at = [&](double z) {
         double ci = m.ci95(z);
-        return cell(m(z), 2) + (std::isfinite(ci) ? " +- " + cell(ci, 2) : "") + " mm";
+        return number_text(m(z), 2) + (std::isfinite(ci) ? " +- " + number_text(ci, 2) : "") +
+               " mm";
     };
-    return "Noise model (random error, flying pixels left out): sigma(z) = " + cell(m.c[0], 4) +
-           " + " + cell(m.c[1], 4) + " z + " + cell(m.c[2], 4) + " z^2 mm, z in m; " + at(1.0) +
-           " at 1 m, " + at(3.0) + " at 3 m" +
+    return "Noise model (random error, flying pixels left out): sigma(z) = " +
+           number_text(m.c[0], 4) + " + " + number_text(m.c[1], 4) + " z + " +
+           number_text(m.c[2], 4) + " z^2 mm, z in m; " + at(1.0) + " at 1 m, " + at(3.0) +
+           " at 3 m" +
            (m.dof > 0
                 ? " (95 % confidence interval, " + std::to_string(m.dof) + " degrees of freedom)"
                 : " (no confidence interval: as many coefficients as distances)") +
-           ". Bias model: " + cell(r.bias_model.c[0], 4) + " + " + cell(r.bias_model.c[1], 4) +
-           " z + " + cell(r.bias_model.c[2], 4) + " z^2 mm.";
+           ". Bias model: " + number_text(r.bias_model.c[0], 4) + " + " +
+           number_text(r.bias_model.c[1], 4) + " z + " + number_text(r.bias_model.c[2], 4) +
+           " z^2 mm.";
 }
 }  // namespace
 
@@ -109,17 +108,19 @@ void add_summary_section(doc::Document& d, const SensorReport& r) {
     d.text(
         "Each distance passes when its noise, accuracy, fill rate and plane-fit RMS all meet "
         "their thresholds; the usable range is the longest run of passing distances" +
-        std::string(r.summary.usable_max_mm > 0 ? ": " + cell(r.summary.usable_min_mm, 0) + " to " +
-                                                      cell(r.summary.usable_max_mm, 0) + " mm."
-                                                : ": none of the measured distances."));
+        std::string(r.summary.usable_max_mm > 0
+                        ? ": " + number_text(r.summary.usable_min_mm, 0) + " to " +
+                              number_text(r.summary.usable_max_mm, 0) + " mm."
+                        : ": none of the measured distances."));
     d.table(distance_verdicts(r));
 }
 
 void add_resolution_tables(doc::Document& d, const ResolutionRun& run, bool split) {
     const auto& res = run.result;
-    d.text("Scene " + run.scene + " at " + cell(run.distance_mm, 0) + " mm, " +
-           std::to_string(run.frames) + " frames; wall reference " + cell(res.wall_depth_mm, 1) +
-           " mm (" + (res.wall_from_region ? "median of the wall region" : "tape distance") +
+    d.text("Scene " + run.scene + " at " + number_text(run.distance_mm, 0) + " mm, " +
+           std::to_string(run.frames) + " frames; wall reference " +
+           number_text(res.wall_depth_mm, 1) + " mm (" +
+           (res.wall_from_region ? "median of the wall region" : "tape distance") +
            "). Measured offset = wall reference - median of the region's per-pixel means; error "
            "= measured - true, also as % of the object's true distance (wall - offset). NA: no "
            "valid pixel in the region.");
@@ -131,19 +132,21 @@ void add_resolution_tables(doc::Document& d, const ResolutionRun& run, bool spli
                     "error (% of distance)", "valid (%)"},
                    {}};
     for (const auto& x : res.regions) {
-        offsets.rows.push_back({x.label, cell(x.true_offset_mm, 1), cell(x.measured_offset_mm, 2),
-                                cell(x.valid_pct, 1)});
-        errors.rows.push_back({x.label, cell(x.error_mm, 2)});
-        pct.rows.push_back({x.label, cell(x.true_distance_mm, 0), cell(x.error_pct, 3)});
-        all.rows.push_back({x.label, cell(x.true_offset_mm, 1), cell(x.measured_offset_mm, 2),
-                            cell(x.error_mm, 2), cell(x.error_pct, 3), cell(x.valid_pct, 1)});
+        offsets.rows.push_back({x.label, number_text(x.true_offset_mm, 1),
+                                number_text(x.measured_offset_mm, 2), number_text(x.valid_pct, 1)});
+        errors.rows.push_back({x.label, number_text(x.error_mm, 2)});
+        pct.rows.push_back(
+            {x.label, number_text(x.true_distance_mm, 0), number_text(x.error_pct, 3)});
+        all.rows.push_back({x.label, number_text(x.true_offset_mm, 1),
+                            number_text(x.measured_offset_mm, 2), number_text(x.error_mm, 2),
+                            number_text(x.error_pct, 3), number_text(x.valid_pct, 1)});
     }
-    const std::string mean = "average |error| " + cell(res.mean_abs_error_mm, 2) + " mm (" +
-                             cell(res.mean_abs_error_pct, 3) + " % of distance) over " +
+    const std::string mean = "average |error| " + number_text(res.mean_abs_error_mm, 2) + " mm (" +
+                             number_text(res.mean_abs_error_pct, 3) + " % of distance) over " +
                              std::to_string(res.regions.size() - res.missing) + " of " +
                              std::to_string(res.regions.size()) + " objects";
-    errors.rows.push_back({"average |error|", cell(res.mean_abs_error_mm, 2)});
-    pct.rows.push_back({"average |error|", "", cell(res.mean_abs_error_pct, 3)});
+    errors.rows.push_back({"average |error|", number_text(res.mean_abs_error_mm, 2)});
+    pct.rows.push_back({"average |error|", "", number_text(res.mean_abs_error_pct, 3)});
     if (!split) {
         d.table(all);
         d.text("The " + mean + ".");
@@ -167,10 +170,10 @@ void add_room_tables(doc::Document& d, const RoomResult& room, bool split) {
         "", {"dimension", "modelled (m)", "tape (m)", "error (m)", "error (% of tape)"}, {}};
     for (const auto& x : room.check.dims) {
         if (!x.compared) continue;
-        dims.rows.push_back({x.name, cell(x.modelled_m, 3), cell(x.tape_m, 3)});
-        errs.rows.push_back({x.name, cell(x.error_m, 3), cell(x.error_pct, 2)});
-        all.rows.push_back({x.name, cell(x.modelled_m, 3), cell(x.tape_m, 3), cell(x.error_m, 3),
-                            cell(x.error_pct, 2)});
+        dims.rows.push_back({x.name, number_text(x.modelled_m, 3), number_text(x.tape_m, 3)});
+        errs.rows.push_back({x.name, number_text(x.error_m, 3), number_text(x.error_pct, 2)});
+        all.rows.push_back({x.name, number_text(x.modelled_m, 3), number_text(x.tape_m, 3),
+                            number_text(x.error_m, 3), number_text(x.error_pct, 2)});
     }
     if (!split) {
         d.table(all);

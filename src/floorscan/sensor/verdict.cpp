@@ -5,17 +5,11 @@
 #include <cstdio>
 
 #include "floorscan/core/error.h"
+#include "floorscan/sensor/number_text.h"
 
 namespace floorscan::sensor {
 
 namespace {
-std::string num(double v, int decimals) {
-    if (!std::isfinite(v)) return "NA";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
-}
-
 // Fills measured/pass/miss of a test whose value and limit are set.
 void score(TestResult& t) {
     t.measured = std::isfinite(t.value);
@@ -28,13 +22,7 @@ void score(TestResult& t) {
 
 TestResult make(const char* key, const char* name, double value, double limit, bool upper,
                 const char* unit) {
-    TestResult t;
-    t.key = key;
-    t.name = name;
-    t.value = value;
-    t.limit = limit;
-    t.upper = upper;
-    t.unit = unit;
+    TestResult t{key, name, value, limit, upper, unit, false, false, 0.0, ""};
     score(t);
     return t;
 }
@@ -56,7 +44,7 @@ TestResult worst_of(const std::vector<const DistanceVerdict*>& range, std::size_
         bool worse = t.upper ? t.value > worst.value : t.value < worst.value;
         if (!any || worse) {
             worst = t;
-            worst.detail = "worst at " + num(v->distance_mm, 0) + " mm";
+            worst.detail = "worst at " + number_text(v->distance_mm, 0) + " mm";
             any = true;
         }
     }
@@ -95,8 +83,8 @@ TestResult resolution_test(const std::optional<ResolutionFacts>& r, const Thresh
     }
     out.measured = true;
     out.detail = "mean |error| of " + std::to_string(r->regions - r->missing) + " objects, " +
-                 num(r->mean_abs_error_pct, 2) + " % of distance, wall at " +
-                 num(r->distance_mm, 0) + " mm";
+                 number_text(r->mean_abs_error_pct, 2) + " % of distance, wall at " +
+                 number_text(r->distance_mm, 0) + " mm";
     if (r->missing > 0) {
         out.pass = false;
         out.miss += r->regions > 0 ? static_cast<double>(r->missing) / r->regions : 1.0;
@@ -115,10 +103,10 @@ std::string explain(const Summary& s) {
         }
         if (t.pass) continue;
         const int dec = t.key == "usable_range" ? 0 : 1;
-        fails += (fails.empty() ? "" : "; ") + t.name + " " + num(t.value, dec) + " " + t.unit +
-                 (t.detail.empty() || t.key == "resolution" ? "" : " (" + t.detail + ")") +
-                 (t.upper ? ", limit " : ", needs ") + num(t.limit, dec) + " " + t.unit +
-                 ": misses by " + num(100 * t.miss, 0) + " %";
+        fails += (fails.empty() ? "" : "; ") + t.name + " " + number_text(t.value, dec) + " " +
+                 t.unit + (t.detail.empty() || t.key == "resolution" ? "" : " (" + t.detail + ")") +
+                 (t.upper ? ", limit " : ", needs ") + number_text(t.limit, dec) + " " + t.unit +
+                 ": misses by " + number_text(100 * t.miss, 0) + " %";
     }
     std::string out = fails.empty() ? "meets every threshold" : fails;
     if (!na.empty()) out += " (not measured: " + na + ")";
@@ -160,15 +148,16 @@ Summary summarize_sensor(const SensorFacts& f, const Thresholds& t) {
     for (std::size_t k = 0; k < 4 && !range.empty(); ++k) s.tests.push_back(worst_of(range, k));
     TestResult usable =
         make("usable_range", "usable range", s.usable_max_mm, t.min_range_mm, false, "mm");
-    usable.detail = s.usable_max_mm > 0 ? "from " + num(s.usable_min_mm, 0) + " to " +
-                                              num(s.usable_max_mm, 0) + " mm"
+    usable.detail = s.usable_max_mm > 0 ? "from " + number_text(s.usable_min_mm, 0) + " to " +
+                                              number_text(s.usable_max_mm, 0) + " mm"
                                         : "no distance passes the four wall tests";
     s.tests.push_back(usable);
     s.tests.push_back(resolution_test(f.resolution, t));
     TestResult room = make("room", "room modelling", f.room ? f.room->max_abs_error_pct : NAN,
                            t.max_room_error_pct, true, "%");
-    room.detail = f.room ? "largest |dimension error| " + num(f.room->max_abs_error_m * 100, 1) +
-                               " cm (room " + f.room->room + ")"
+    room.detail = f.room ? "largest |dimension error| " +
+                               number_text(f.room->max_abs_error_m * 100, 1) + " cm (room " +
+                               f.room->room + ")"
                          : "not measured (no room result)";
     s.tests.push_back(room);
     for (const auto& r : s.tests) {

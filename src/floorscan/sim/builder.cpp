@@ -52,54 +52,44 @@ void LevelBuilder::room(const std::string& name, const std::vector<Vec2>& outlin
     level_.rooms.push_back(r);
 }
 
-void LevelBuilder::door(const std::string& wall_id, const Vec2& at_point, double width, bool open,
-                        const Vec2& toward) {
-    const LayoutWall& w = find(wall_id);
+LayoutOpening& LevelBuilder::add_opening(OpeningKind kind, const char* id_prefix,
+                                         const std::string& wall_id, const Vec2& at_point,
+                                         double width, double bottom, double top) {
     LayoutOpening o;
-    o.id = "d" + std::to_string(level_.openings.size());
-    o.kind = OpeningKind::kDoor;
+    o.id = id_prefix + std::to_string(level_.openings.size());
+    o.kind = kind;
     o.wall = wall_id;
-    o.at = along(w, at_point);
-    o.width = width;
-    o.bottom = 0;
-    o.top = 2.05;
-    o.open = open;
-    o.leaf_side = side(w, toward);
-    level_.openings.push_back(o);
-    // Keep a swing zone clear on both sides of the doorway.
-    Vec2 d = (w.end - w.start).normalized();
-    Vec2 c = w.start + o.at * d;
-    occupied_.push_back({rect(c, d, width / 2 + 0.15, 1.1), 0, o.top});
-}
-
-void LevelBuilder::window(const std::string& wall_id, const Vec2& at_point, double width,
-                          double bottom, double top) {
-    const LayoutWall& w = find(wall_id);
-    LayoutOpening o;
-    o.id = "win" + std::to_string(level_.openings.size());
-    o.kind = OpeningKind::kWindow;
-    o.wall = wall_id;
-    o.at = along(w, at_point);
+    o.at = along(find(wall_id), at_point);
     o.width = width;
     o.bottom = bottom;
     o.top = top;
     level_.openings.push_back(o);
+    return level_.openings.back();
+}
+
+// Keeps a swing zone clear on both sides of a doorway.
+void LevelBuilder::keep_clear(const LayoutOpening& o) {
+    const LayoutWall& w = find(o.wall);
+    Vec2 d = (w.end - w.start).normalized();
+    occupied_.push_back({rect(w.start + o.at * d, d, o.width / 2 + 0.15, 1.1), 0, o.top});
+}
+
+void LevelBuilder::door(const std::string& wall_id, const Vec2& at_point, double width, bool open,
+                        const Vec2& toward) {
+    LayoutOpening& o = add_opening(OpeningKind::kDoor, "d", wall_id, at_point, width, 0, 2.05);
+    o.open = open;
+    o.leaf_side = side(find(wall_id), toward);
+    keep_clear(o);
+}
+
+void LevelBuilder::window(const std::string& wall_id, const Vec2& at_point, double width,
+                          double bottom, double top) {
+    add_opening(OpeningKind::kWindow, "win", wall_id, at_point, width, bottom, top);
 }
 
 void LevelBuilder::opening(const std::string& wall_id, const Vec2& at_point, double width,
                            double top) {
-    const LayoutWall& w = find(wall_id);
-    LayoutOpening o;
-    o.id = "op" + std::to_string(level_.openings.size());
-    o.kind = OpeningKind::kOpening;
-    o.wall = wall_id;
-    o.at = along(w, at_point);
-    o.width = width;
-    o.bottom = 0;
-    o.top = top;
-    level_.openings.push_back(o);
-    Vec2 d = (w.end - w.start).normalized();
-    occupied_.push_back({rect(w.start + o.at * d, d, width / 2 + 0.15, 1.1), 0, top});
+    keep_clear(add_opening(OpeningKind::kOpening, "op", wall_id, at_point, width, 0, top));
 }
 
 bool LevelBuilder::against(FurnitureKind kind, const Eigen::Vector3d& size,
@@ -174,6 +164,19 @@ std::vector<std::string> box_room(LevelBuilder& b, const std::string& name, doub
                                  b.wall(c3, c0, t)};
     b.room(name, {c0, c1, c2, c3});
     return ids;
+}
+
+BoxRoomLevel::BoxRoomLevel(const std::string& room, double w, double d, double t, double ceiling_z)
+    : level(make_level("Ground floor", 0, ceiling_z)),
+      b(level),
+      ids(box_room(b, room, w, d, t)),
+      inside(w / 2, d / 2) {}
+
+Layout BoxRoomLevel::layout(const std::string& name) const {
+    Layout out;
+    out.name = name;
+    out.levels.push_back(level);
+    return out;
 }
 
 }  // namespace floorscan::sim

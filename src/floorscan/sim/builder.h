@@ -65,6 +65,9 @@ public:
     LayoutLevel& level() { return level_; }
 
 private:
+    LayoutOpening& add_opening(OpeningKind kind, const char* id_prefix, const std::string& wall_id,
+                               const Vec2& at_point, double width, double bottom, double top);
+    void keep_clear(const LayoutOpening& o);
     static double along(const LayoutWall& w, const Vec2& p);
     static double side(const LayoutWall& w, const Vec2& p);
     bool claim(const Quad& footprint, const LayoutFurniture& f);
@@ -85,5 +88,20 @@ LayoutLevel make_level(const std::string& name, double floor_z, double ceiling_z
 // (bottom, right, top, left, counter-clockwise).
 std::vector<std::string> box_room(LevelBuilder& b, const std::string& name, double w, double d,
                                   double t);
+
+// A ground floor holding one box room (`box_room`) under a ceiling at `ceiling_z`: the start of
+// every one-room scene. The builder refers to the level, so the whole is built in place.
+struct BoxRoomLevel {
+    BoxRoomLevel(const std::string& room, double w, double d, double t, double ceiling_z);
+    BoxRoomLevel(const BoxRoomLevel&) = delete;
+    BoxRoomLevel& operator=(const BoxRoomLevel&) = delete;
+    // A layout named `name` whose only level is this one.
+    Layout layout(const std::string& name = "") const;
+
+    LayoutLevel level;
+    LevelBuilder b;
+    std::vector<std::string> ids;  // the walls: bottom, right, top, left
+    Vec2 inside;                   // the room's centre
+};
 
 }  // namespace floorscan::sim

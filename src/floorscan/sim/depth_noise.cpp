@@ -14,59 +14,16 @@ constexpr double kD435SubpixelPx = 0.08;
 constexpr double kD435FocalPx = 424.0;
 constexpr double kD435BaselineM = 0.050;
 
-NoiseModel make(SensorKind kind) {
-    NoiseModel m;
-    m.kind = kind;
-    switch (kind) {
-        case SensorKind::kIdeal:
-            m.name = "ideal";
-            break;
-        case SensorKind::kKinectV1:
-            m.name = "kinect_v1";
-            m.min_range_m = 0.5;
-            m.max_range_m = 4.5;
-            m.dropout = 0.01;
-            m.focal_px = 580.0;
-            break;
-        case SensorKind::kKinectV2:
-            m.name = "kinect_v2";
-            m.min_range_m = 0.5;
-            m.max_range_m = 4.5;
-            m.dropout = 0.005;
-            m.width_px = 512;
-            m.height_px = 424;
-            m.focal_px = 365.0;
-            break;
-        case SensorKind::kRealsenseD435:
-            m.name = "realsense_d435";
-            m.min_range_m = 0.2;
-            m.max_range_m = 6.0;
-            m.dropout = 0.02;
-            m.width_px = 848;
-            m.focal_px = kD435FocalPx;
-            break;
-        case SensorKind::kTls:
-            m.name = "tls";
-            m.min_range_m = 0.5;
-            m.max_range_m = 60.0;
-            m.frame_rate_hz = 1.0;
-            break;
-        case SensorKind::kPhoneLidar:
-            m.name = "phone_lidar";
-            m.min_range_m = 0.25;
-            m.max_range_m = 5.0;
-            m.width_px = 256;
-            m.height_px = 192;
-            m.focal_px = 212.0;
-            m.frame_rate_hz = 60.0;
-            break;
-    }
-    return m;
-}
-
-const NoiseModel kModels[] = {make(SensorKind::kIdeal),    make(SensorKind::kKinectV1),
-                              make(SensorKind::kKinectV2), make(SensorKind::kRealsenseD435),
-                              make(SensorKind::kTls),      make(SensorKind::kPhoneLidar)};
+// Working range, share of missing returns, frame rate and depth image of each sensor (the noise
+// formulas are in NoiseModel::sigma_m); fields in NoiseModel's order.
+const NoiseModel kModels[] = {
+    // kind, name, min m, max m, dropout, frames/s, width px, height px, focal px
+    {SensorKind::kIdeal, "ideal", 0.0, 1e9, 0.0, 30.0, 640, 480, 580.0},
+    {SensorKind::kKinectV1, "kinect_v1", 0.5, 4.5, 0.01, 30.0, 640, 480, 580.0},
+    {SensorKind::kKinectV2, "kinect_v2", 0.5, 4.5, 0.005, 30.0, 512, 424, 365.0},
+    {SensorKind::kRealsenseD435, "realsense_d435", 0.2, 6.0, 0.02, 30.0, 848, 480, kD435FocalPx},
+    {SensorKind::kTls, "tls", 0.5, 60.0, 0.0, 1.0, 640, 480, 580.0},
+    {SensorKind::kPhoneLidar, "phone_lidar", 0.25, 5.0, 0.0, 60.0, 256, 192, 212.0}};
 }  // namespace
 
 double NoiseModel::sigma_m(double z) const {

@@ -85,10 +85,11 @@ Layout family_layout(const std::string& name, const FamilyOptions& options) {
                      "unknown family \"" + name + "\" (known: " + known + ")");
 }
 
-void turn_and_move(Layout& layout, Dice& dice) {
+Layout turned_and_moved(Layout layout, Dice& dice) {
     double angle = dice.uniform(0, 360);
     Vec2 shift(dice.uniform(-20, 20), dice.uniform(-20, 20));
     transform_layout(layout, angle, shift);
+    return layout;
 }
 
 Vec2 along_wall(const Vec2& a, const Vec2& b, double at) { return a + at * (b - a).normalized(); }

@@ -41,8 +41,9 @@ Layout stairs_family(Dice& dice);
 Layout double_height_family(Dice& dice);
 Layout single_room_family(Dice& dice);
 
-// Shared by the families: a random turn about the origin and a shift of up to 20 m.
-void turn_and_move(Layout& layout, Dice& dice);
+// Shared by the families: the layout turned by a random angle about the origin and shifted by up
+// to 20 m.
+Layout turned_and_moved(Layout layout, Dice& dice);
 // The point `at` metres from `a` toward `b`.
 Vec2 along_wall(const Vec2& a, const Vec2& b, double at);
 // Places a free-standing item at a random centre within `box` (tries a few times); false when no

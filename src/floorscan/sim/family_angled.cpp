@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "floorscan/core/geometry.h"
 #include "floorscan/model/floor_plan.h"
@@ -172,8 +173,7 @@ Layout angled_family(Dice& d) {
         b.free_standing(FurnitureKind::kTable, {1.0, 0.7, 0.75}, c, d.uniform(0, 90));
     }
     layout.levels.push_back(level);
-    turn_and_move(layout, d);
-    return layout;
+    return turned_and_moved(std::move(layout), d);
 }
 
 }  // namespace floorscan::sim

@@ -189,26 +189,21 @@ Layout corridor_apartment(const ApartmentSpec& s) {
 }
 
 Layout single_room_preset(const std::string& name, double w, double d, bool furnish) {
-    Layout layout;
-    layout.name = name;
-    LayoutLevel level = make_level("Ground floor", 0, 2.6);
-    LevelBuilder b(level);
     double t = 0.15;
-    auto ids = box_room(b, "Room", w, d, t);
-    Vec2 inside(w / 2, d / 2);
-    b.door(ids[0], Vec2(std::min(1.0, w / 3), -t / 2), 0.85, false, inside);
-    b.window(ids[2], Vec2(w / 2, d + t / 2), std::min(1.4, w - 1.0));
-    if (w > 4) b.window(ids[1], Vec2(w + t / 2, d / 2), std::min(1.2, d - 1.0));
+    BoxRoomLevel scene("Room", w, d, t, 2.6);
+    LevelBuilder& b = scene.b;
+    b.door(scene.ids[0], Vec2(std::min(1.0, w / 3), -t / 2), 0.85, false, scene.inside);
+    b.window(scene.ids[2], Vec2(w / 2, d + t / 2), std::min(1.4, w - 1.0));
+    if (w > 4) b.window(scene.ids[1], Vec2(w + t / 2, d / 2), std::min(1.2, d - 1.0));
     if (furnish) {
         b.free_standing(FurnitureKind::kTable, {1.2, 0.8, 0.75}, Vec2(w / 2, d / 2), 0);
-        b.against(FurnitureKind::kCupboard, {1.0, 0.55, 1.9}, ids[3], Vec2(-t / 2, d * 0.7),
-                  inside);
+        b.against(FurnitureKind::kCupboard, {1.0, 0.55, 1.9}, scene.ids[3], Vec2(-t / 2, d * 0.7),
+                  scene.inside);
         if (w > 5)
-            b.against(FurnitureKind::kSofa, {2.0, 0.9, 0.85}, ids[2], Vec2(w * 0.25, d + t / 2),
-                      inside);
+            b.against(FurnitureKind::kSofa, {2.0, 0.9, 0.85}, scene.ids[2],
+                      Vec2(w * 0.25, d + t / 2), scene.inside);
     }
-    layout.levels.push_back(level);
-    return layout;
+    return scene.layout(name);
 }
 
 void RandomApartmentOptions::validate() const {

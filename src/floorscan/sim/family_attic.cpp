@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "floorscan/sim/families.h"
 
@@ -79,8 +80,7 @@ Layout attic_family(Dice& d) {
               {0.7 * xs, dd + h}, inside);
     b.free_standing(FurnitureKind::kBed, {1.4, 2.0, 0.5}, {0.5 * xs, dd / 2}, 90);
     layout.levels.push_back(level);
-    turn_and_move(layout, d);
-    return layout;
+    return turned_and_moved(std::move(layout), d);
 }
 
 }  // namespace floorscan::sim

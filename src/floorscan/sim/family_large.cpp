@@ -45,18 +45,15 @@ void side_rooms(LevelBuilder& b, Dice& d, const std::string& hall_top, double le
 Layout hall_family(Dice& d) {
     double length = d.uniform(20, 30), w = d.uniform(8, 14), t = thickness(d, 0.2, 0.35);
     double h = d.uniform(3.0, 4.5);
-    Layout layout;
-    LayoutLevel level = make_level("Ground floor", 0, h);
-    LevelBuilder b(level);
-    auto ids = box_room(b, "Hall", length, w, t);
-    Vec2 inside(length / 2, w / 2);
-    b.door(ids[3], {-t / 2, w / 2}, 1.2, d.chance(0.5), inside);
-    b.door(ids[1], {length + t / 2, d.uniform(0.3, 0.7) * w}, 1.0, false, inside);
+    BoxRoomLevel scene("Hall", length, w, t, h);
+    LevelBuilder& b = scene.b;
+    b.door(scene.ids[3], {-t / 2, w / 2}, 1.2, d.chance(0.5), scene.inside);
+    b.door(scene.ids[1], {length + t / 2, d.uniform(0.3, 0.7) * w}, 1.0, false, scene.inside);
     double door_x = d.uniform(0.3, 0.7) * length;
-    b.door(ids[0], {door_x, -t / 2}, 1.0, false, inside);
+    b.door(scene.ids[0], {door_x, -t / 2}, 1.0, false, scene.inside);
     for (double x = 2.5; x < length - 2; x += d.uniform(3.5, 5)) {
         if (std::abs(x - door_x) < 1.8) continue;
-        b.window(ids[0], {x, -t / 2}, d.uniform(1.2, 1.8), 1.0, std::min(2.4, h - 0.4));
+        b.window(scene.ids[0], {x, -t / 2}, d.uniform(1.2, 1.8), 1.0, std::min(2.4, h - 0.4));
     }
     if (d.chance(0.6)) {
         int rows = d.integer(1, 2);
@@ -67,15 +64,14 @@ Layout hall_family(Dice& d) {
                 b.free_standing(FurnitureKind::kBox, {s, s, h}, {x, y}, 0);
         }
     }
-    if (d.chance(0.6)) side_rooms(b, d, ids[2], length, w, t);
+    if (d.chance(0.6)) side_rooms(b, d, scene.ids[2], length, w, t);
     for (int k = 0; k < 6; ++k) {
         Eigen::AlignedBox2d box(Vec2(1.5, 1.5), Vec2(length - 1.5, w - 1.5));
         place_somewhere(b, d, FurnitureKind::kTable, {1.6, 0.8, 0.75}, box, 90);
     }
-    b.against(FurnitureKind::kShelf, {1.2, 0.4, 2.0}, ids[2], {length - 2.5, w + t / 2}, inside);
-    layout.levels.push_back(level);
-    turn_and_move(layout, d);
-    return layout;
+    b.against(FurnitureKind::kShelf, {1.2, 0.4, 2.0}, scene.ids[2], {length - 2.5, w + t / 2},
+              scene.inside);
+    return turned_and_moved(scene.layout(), d);
 }
 
 // Offices on both sides of a long corridor: `rooms` of them (10-16 when 0).
@@ -94,9 +90,7 @@ Layout offices_family(Dice& d, int rooms) {
     s.t_int = thickness(d, 0.1, 0.15);
     s.height = d.uniform(2.6, 3.2);
     s.seed = d.next();
-    Layout layout = corridor_apartment(s);
-    turn_and_move(layout, d);
-    return layout;
+    return turned_and_moved(corridor_apartment(s), d);
 }
 
 }  // namespace floorscan::sim

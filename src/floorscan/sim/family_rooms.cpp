@@ -65,15 +65,12 @@ Eigen::AlignedBox2d inner_box(double w, double d, double margin) {
 Layout open_plan_family(Dice& d) {
     double w = d.uniform(7, 11), dd = d.uniform(5, 8), t = thickness(d, 0.15, 0.3);
     double h = d.uniform(2.5, 2.9);
-    Layout layout;
-    LayoutLevel level = make_level("Ground floor", 0, h);
-    LevelBuilder b(level);
-    auto ids = box_room(b, "Living space", w, dd, t);
-    Vec2 inside(w / 2, dd / 2);
-    entrance(b, d, ids, w, t, inside);
-    b.window(ids[2], {d.uniform(0.2, 0.4) * w, dd + t / 2}, d.uniform(1.0, 1.6));
-    b.window(ids[2], {d.uniform(0.6, 0.8) * w, dd + t / 2}, d.uniform(1.0, 1.6));
-    b.window(ids[1], {w + t / 2, dd / 2}, d.uniform(0.9, 1.4));
+    BoxRoomLevel scene("Living space", w, dd, t, h);
+    LevelBuilder& b = scene.b;
+    entrance(b, d, scene.ids, w, t, scene.inside);
+    b.window(scene.ids[2], {d.uniform(0.2, 0.4) * w, dd + t / 2}, d.uniform(1.0, 1.6));
+    b.window(scene.ids[2], {d.uniform(0.6, 0.8) * w, dd + t / 2}, d.uniform(1.0, 1.6));
+    b.window(scene.ids[1], {w + t / 2, dd / 2}, d.uniform(0.9, 1.4));
     // At least one thing that must not split the room.
     int kinds = 0;
     while (kinds == 0) {
@@ -90,24 +87,21 @@ Layout open_plan_family(Dice& d) {
                                      inner_box(w, dd, 1.5), 8);
         }
     }
-    b.against(FurnitureKind::kSofa, {2.2, 0.9, 0.85}, ids[2], {0.5 * w, dd + t / 2}, inside);
-    b.against(FurnitureKind::kShelf, {1.0, 0.35, 1.9}, ids[3], {-t / 2, 0.6 * dd}, inside);
+    b.against(FurnitureKind::kSofa, {2.2, 0.9, 0.85}, scene.ids[2], {0.5 * w, dd + t / 2},
+              scene.inside);
+    b.against(FurnitureKind::kShelf, {1.0, 0.35, 1.9}, scene.ids[3], {-t / 2, 0.6 * dd},
+              scene.inside);
     place_somewhere(b, d, FurnitureKind::kTable, {1.4, 0.9, 0.75}, inner_box(w, dd, 1.0), 20);
-    layout.levels.push_back(level);
-    turn_and_move(layout, d);
-    return layout;
+    return turned_and_moved(scene.layout(), d);
 }
 
 Layout soffit_family(Dice& d) {
     double w = d.uniform(3.2, 5.5), dd = d.uniform(2.8, 4.5), t = thickness(d, 0.12, 0.25);
     double h = d.uniform(2.4, 2.75);
-    Layout layout;
-    LayoutLevel level = make_level("Ground floor", 0, h);
-    LevelBuilder b(level);
-    auto ids = box_room(b, "Kitchen", w, dd, t);
-    Vec2 inside(w / 2, dd / 2);
-    entrance(b, d, ids, w, t, inside);
-    b.window(ids[2], {w / 2, dd + t / 2}, std::min(1.4, w - 1.2), 1.05, 2.1);
+    BoxRoomLevel scene("Kitchen", w, dd, t, h);
+    LevelBuilder& b = scene.b;
+    entrance(b, d, scene.ids, w, t, scene.inside);
+    b.window(scene.ids[2], {w / 2, dd + t / 2}, std::min(1.4, w - 1.2), 1.05, 2.1);
     double soffit_h = d.uniform(0.25, 0.45);
     double soffit_z = h - soffit_h;
     // The kitchen run on the left and sometimes the right wall: worktop, wall cupboards up to
@@ -117,10 +111,11 @@ Layout soffit_family(Dice& d) {
         Vec2 mid(side == 3 ? -t / 2 : w + t / 2, dd / 2);
         double run = dd - t - 0.01;
         double depth = d.uniform(0.35, 0.6);
-        b.against(FurnitureKind::kCupboard, {run, 0.6, 0.9}, ids[side], mid, inside);
-        b.against(FurnitureKind::kCupboard, {run, 0.35, soffit_z - 1.45}, ids[side], mid, inside,
-                  1.45);
-        b.against(FurnitureKind::kBox, {run, depth, soffit_h}, ids[side], mid, inside, soffit_z);
+        b.against(FurnitureKind::kCupboard, {run, 0.6, 0.9}, scene.ids[side], mid, scene.inside);
+        b.against(FurnitureKind::kCupboard, {run, 0.35, soffit_z - 1.45}, scene.ids[side], mid,
+                  scene.inside, 1.45);
+        b.against(FurnitureKind::kBox, {run, depth, soffit_h}, scene.ids[side], mid, scene.inside,
+                  soffit_z);
     }
     // A bulkhead beam across the room, wall to wall.
     double beam_h = d.uniform(0.2, 0.35);
@@ -129,21 +124,16 @@ Layout soffit_family(Dice& d) {
     if (w > 4.2) {
         place_somewhere(b, d, FurnitureKind::kTable, {1.0, 0.8, 0.75}, inner_box(w, dd, 1.3), 10);
     }
-    layout.levels.push_back(level);
-    turn_and_move(layout, d);
-    return layout;
+    return turned_and_moved(scene.layout(), d);
 }
 
 Layout built_ins_family(Dice& d) {
     double w = d.uniform(3.5, 6), dd = d.uniform(3.0, 5), t = thickness(d, 0.12, 0.28);
     double h = d.uniform(2.4, 2.8);
-    Layout layout;
-    LayoutLevel level = make_level("Ground floor", 0, h);
-    LevelBuilder b(level);
-    auto ids = box_room(b, d.chance(0.5) ? "Bedroom" : "Kitchen", w, dd, t);
-    Vec2 inside(w / 2, dd / 2);
-    entrance(b, d, ids, w, t, inside);
-    b.window(ids[2], {w / 2, dd + t / 2}, std::min(1.4, w - 1.4));
+    BoxRoomLevel scene(d.chance(0.5) ? "Bedroom" : "Kitchen", w, dd, t, h);
+    LevelBuilder& b = scene.b;
+    entrance(b, d, scene.ids, w, t, scene.inside);
+    b.window(scene.ids[2], {w / 2, dd + t / 2}, std::min(1.4, w - 1.4));
     // Runs of tall units on the left wall, sometimes the right one too: up to near the ceiling
     // (the wall seen only beside them) or with the wall seen above.
     for (int side : {3, 1}) {
@@ -155,31 +145,26 @@ Layout built_ins_family(Dice& d) {
         double x = side == 3 ? -t / 2 : w + t / 2;
         while (run > 0.4) {
             double unit = std::min(run, d.uniform(0.5, 1.2));
-            b.against(FurnitureKind::kCupboard, {unit, depth, height}, ids[side], {x, y + unit / 2},
-                      inside);
+            b.against(FurnitureKind::kCupboard, {unit, depth, height}, scene.ids[side],
+                      {x, y + unit / 2}, scene.inside);
             y += unit;
             run -= unit;
         }
     }
     place_somewhere(b, d, FurnitureKind::kTable, {1.2, 0.8, 0.75}, inner_box(w, dd, 1.2), 10);
-    layout.levels.push_back(level);
-    turn_and_move(layout, d);
-    return layout;
+    return turned_and_moved(scene.layout(), d);
 }
 
 Layout single_room_family(Dice& d) {
     double w = d.uniform(3, 6), dd = d.uniform(3, 5), t = thickness(d, 0.1, 0.25);
     double h = d.uniform(2.4, 2.8);
-    Layout layout;
-    LayoutLevel level = make_level("Ground floor", 0, h);
-    LevelBuilder b(level);
-    auto ids = box_room(b, "Room", w, dd, t);
-    Vec2 inside(w / 2, dd / 2);
+    BoxRoomLevel scene("Room", w, dd, t, h);
+    LevelBuilder& b = scene.b;
     double half = t / 2;
     // The open door in the bottom wall; beyond it an unscanned corridor, or nothing.
     double door_x = d.uniform(0.7, w - 0.7 - 0.9) + t / 2;
-    Vec2 swing = d.chance(0.5) ? inside : Vec2(door_x, -2.0);
-    b.door(ids[0], {door_x, -half}, d.uniform(0.8, 0.95), true, swing);
+    Vec2 swing = d.chance(0.5) ? scene.inside : Vec2(door_x, -2.0);
+    b.door(scene.ids[0], {door_x, -half}, d.uniform(0.8, 0.95), true, swing);
     if (d.chance(0.6)) {
         double depth = d.uniform(1.2, 2.0) + t;
         Vec2 c0(-half, -half), c1(w + half, -half);
@@ -190,7 +175,7 @@ Layout single_room_family(Dice& d) {
         b.room("Corridor", {f0, f1, c1, c0});
         b.level().rooms.back().scanned = false;
     }
-    if (w > 3.6) b.window(ids[2], {0.25 * w + 0.5, dd + half}, 1.0);
+    if (w > 3.6) b.window(scene.ids[2], {0.25 * w + 0.5, dd + half}, 1.0);
     // Closed doors: leaves in their frames, on the left, right or top wall.
     int closed = d.integer(1, 2);
     std::vector<int> walls{3, 1, 2};
@@ -200,23 +185,23 @@ Layout single_room_family(Dice& d) {
         double len = vertical ? dd : w;
         double at = d.uniform(0.3, 0.7) * len;
         Vec2 p = side == 3 ? Vec2(-half, at) : side == 1 ? Vec2(w + half, at) : Vec2(at, dd + half);
-        Vec2 toward = d.chance(0.5) ? inside : 2 * p - inside;
-        const LayoutWall& wall = b.find(ids[side]);
+        Vec2 toward = d.chance(0.5) ? scene.inside : 2 * p - scene.inside;
+        const LayoutWall& wall = b.find(scene.ids[side]);
         double along = (p - wall.start).norm();
         double width = d.uniform(0.75, 0.9);
         bool clear = true;
         for (const auto& o : b.level().openings) {
-            if (o.wall == ids[side] && std::abs(o.at - along) < width + 0.2) clear = false;
+            if (o.wall == scene.ids[side] && std::abs(o.at - along) < width + 0.2) clear = false;
         }
         if (clear && along - width / 2 > t + 0.05 &&
             along + width / 2 < (wall.end - wall.start).norm() - t)
-            b.door(ids[side], p, width, false, toward);
+            b.door(scene.ids[side], p, width, false, toward);
     }
-    b.against(FurnitureKind::kBed, {1.4, 2.0, 0.5}, ids[2], {0.75 * w, dd + half}, inside);
-    b.against(FurnitureKind::kCupboard, {1.0, 0.6, 2.0}, ids[3], {-half, 0.25 * dd}, inside);
-    layout.levels.push_back(level);
-    turn_and_move(layout, d);
-    return layout;
+    b.against(FurnitureKind::kBed, {1.4, 2.0, 0.5}, scene.ids[2], {0.75 * w, dd + half},
+              scene.inside);
+    b.against(FurnitureKind::kCupboard, {1.0, 0.6, 2.0}, scene.ids[3], {-half, 0.25 * dd},
+              scene.inside);
+    return turned_and_moved(scene.layout(), d);
 }
 
 }  // namespace floorscan::sim

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "floorscan/sim/families.h"
 
@@ -77,8 +78,7 @@ Layout stairs_family(Dice& d) {
                   {split + 1, dd / 2});
         layout.levels.push_back(level);
     }
-    turn_and_move(layout, d);
-    return layout;
+    return turned_and_moved(std::move(layout), d);
 }
 
 // A living room two storeys high beside two storeys of one room each; the upper room is a gallery
@@ -131,8 +131,7 @@ Layout double_height_family(Dice& d) {
         b.window(right, {w + half, dd / 2}, 1.0);
     }
     layout.levels.push_back(upper);
-    turn_and_move(layout, d);
-    return layout;
+    return turned_and_moved(std::move(layout), d);
 }
 
 }  // namespace floorscan::sim

@@ -96,13 +96,11 @@ Layout two_storey() {
 }
 
 Layout cluttered_room() {
-    Layout layout;
-    layout.name = "cluttered-room";
-    LayoutLevel level = make_level("Ground floor", 0, 2.6);
-    LevelBuilder b(level);
     double w = 5.0, d = 4.0, t = 0.15;
-    auto ids = box_room(b, "Room", w, d, t);
-    Vec2 in(w / 2, d / 2);
+    BoxRoomLevel scene("Room", w, d, t, 2.6);
+    LevelBuilder& b = scene.b;
+    const auto& ids = scene.ids;
+    const Vec2 in = scene.inside;
     b.door(ids[0], {0.7, -t / 2}, 0.85, true, in);
     b.window(ids[2], {3.4, d + t / 2}, 1.2, 1.0, 2.1);
     b.against(FurnitureKind::kShelf, {1.0, 0.35, 1.9}, ids[0], {2.1, -t / 2}, in);
@@ -114,22 +112,16 @@ Layout cluttered_room() {
     b.against(FurnitureKind::kCupboard, {1.4, 0.6, 1.1}, ids[3], {-t / 2, 2.4}, in);
     b.against(FurnitureKind::kBox, {0.5, 0.5, 0.7}, ids[3], {-t / 2, 3.6}, in);
     b.free_standing(FurnitureKind::kTable, {1.0, 0.7, 0.75}, {1.6, 1.9}, 8);
-    layout.levels.push_back(level);
-    return layout;
+    return scene.layout("cluttered-room");
 }
 
 Layout corridor_preset() {
-    Layout layout;
-    layout.name = "corridor";
-    LayoutLevel level = make_level("Ground floor", 0, 2.7);
-    LevelBuilder b(level);
-    auto ids = box_room(b, "Corridor", 10.0, 1.6, 0.2);
-    Vec2 in(5, 0.8);
-    for (double x : {1.5, 4.5, 7.5}) b.door(ids[0], {x, -0.1}, 0.9, false, in);
-    for (double x : {3.0, 6.0, 9.0}) b.door(ids[2], {x, 1.7}, 0.9, false, in);
-    b.window(ids[1], {10.1, 0.8}, 0.8);
-    layout.levels.push_back(level);
-    return layout;
+    BoxRoomLevel scene("Corridor", 10.0, 1.6, 0.2, 2.7);
+    const auto& ids = scene.ids;
+    for (double x : {1.5, 4.5, 7.5}) scene.b.door(ids[0], {x, -0.1}, 0.9, false, scene.inside);
+    for (double x : {3.0, 6.0, 9.0}) scene.b.door(ids[2], {x, 1.7}, 0.9, false, scene.inside);
+    scene.b.window(ids[1], {10.1, 0.8}, 0.8);
+    return scene.layout("corridor");
 }
 
 Layout sloped_ceiling() {
