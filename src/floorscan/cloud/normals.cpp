@@ -35,13 +35,13 @@ void NormalOptions::validate() const {
 namespace {
 
 // Sums of the offsets q and of their products; the covariance is symmetric, so only its six
-// distinct products are accumulated (the same values as the full outer product).
-struct Moments {
-    double sx = 0, sy = 0, sz = 0;
-    double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
-    int count = 0;
-    void add(const Eigen::Vector3d& q) { add(q.x(), q.y(), q.z()); }
-    void add(double x, double y, double z) {
+// distinct products are accumulated (the same values as the full outer product). T is double, or
+// float lanes summed under a mask.
+template <typename T>
+struct ProductSums {
+    T sx{}, sy{}, sz{};
+    T xx{}, xy{}, xz{}, yy{}, yz{}, zz{};
+    void add(T x, T y, T z) {
         sx += x;
         sy += y;
         sz += z;
@@ -51,6 +51,13 @@ struct Moments {
         yy += y * y;
         yz += y * z;
         zz += z * z;
+    }
+};
+
+struct Moments : ProductSums<double> {
+    int count = 0;
+    void add(const Eigen::Vector3d& q) {
+        ProductSums<double>::add(q.x(), q.y(), q.z());
         ++count;
     }
     Vec3f normal() const {
@@ -93,7 +100,7 @@ double lanes(F4 v) {
 Moments masked_moments(const float* x, const float* y, const float* z, std::size_t padded,
                        const Vec3f& p, float radius2) {
     const F4 px = F4{} + p.x(), py = F4{} + p.y(), pz = F4{} + p.z(), r2 = F4{} + radius2;
-    F4 sx{}, sy{}, sz{}, xx{}, xy{}, xz{}, yy{}, yz{}, zz{};
+    ProductSums<F4> s;
     I4 count{};
     for (std::size_t k = 0; k < padded; k += 4) {
         F4 dx = load4(x + k) - px, dy = load4(y + k) - py, dz = load4(z + k) - pz;
@@ -104,26 +111,18 @@ Moments masked_moments(const float* x, const float* y, const float* z, std::size
         dy = masked(dy, in);
         dz = masked(dz, in);
         count -= in;
-        sx += dx;
-        sy += dy;
-        sz += dz;
-        xx += dx * dx;
-        xy += dx * dy;
-        xz += dx * dz;
-        yy += dy * dy;
-        yz += dy * dz;
-        zz += dz * dz;
+        s.add(dx, dy, dz);
     }
     Moments m;
-    m.sx = lanes(sx);
-    m.sy = lanes(sy);
-    m.sz = lanes(sz);
-    m.xx = lanes(xx);
-    m.xy = lanes(xy);
-    m.xz = lanes(xz);
-    m.yy = lanes(yy);
-    m.yz = lanes(yz);
-    m.zz = lanes(zz);
+    m.sx = lanes(s.sx);
+    m.sy = lanes(s.sy);
+    m.sz = lanes(s.sz);
+    m.xx = lanes(s.xx);
+    m.xy = lanes(s.xy);
+    m.xz = lanes(s.xz);
+    m.yy = lanes(s.yy);
+    m.yz = lanes(s.yz);
+    m.zz = lanes(s.zz);
     m.count = count[0] + count[1] + count[2] + count[3];
     return m;
 }

@@ -17,30 +17,18 @@ inline std::uint16_t byteswap(std::uint16_t v) { return __builtin_bswap16(v); }
 inline std::uint32_t byteswap(std::uint32_t v) { return __builtin_bswap32(v); }
 inline std::uint64_t byteswap(std::uint64_t v) { return __builtin_bswap64(v); }
 
+// The unsigned integer of N bytes (1, 2, 4 or 8).
 template <std::size_t N>
-struct UintOfSize;
-template <>
-struct UintOfSize<1> {
-    using type = std::uint8_t;
-};
-template <>
-struct UintOfSize<2> {
-    using type = std::uint16_t;
-};
-template <>
-struct UintOfSize<4> {
-    using type = std::uint32_t;
-};
-template <>
-struct UintOfSize<8> {
-    using type = std::uint64_t;
-};
+using UintOfSize = std::conditional_t<
+    N == 1, std::uint8_t,
+    std::conditional_t<N == 2, std::uint16_t,
+                       std::conditional_t<N == 4, std::uint32_t, std::uint64_t>>>;
 
 // Reads a T from possibly unaligned memory; `swap` reverses its bytes (big-endian data).
 template <typename T>
 inline T load(const char* p, bool swap) {
     static_assert(std::is_trivially_copyable_v<T>);
-    using U = typename UintOfSize<sizeof(T)>::type;
+    using U = UintOfSize<sizeof(T)>;
     U u;
     std::memcpy(&u, p, sizeof u);
     if constexpr (sizeof(T) > 1) {
@@ -64,7 +52,7 @@ public:
     template <typename T>
     void put(T value) {
         static_assert(std::is_trivially_copyable_v<T>);
-        using U = typename UintOfSize<sizeof(T)>::type;
+        using U = UintOfSize<sizeof(T)>;
         U u;
         std::memcpy(&u, &value, sizeof u);
         if constexpr (sizeof(T) > 1) {
