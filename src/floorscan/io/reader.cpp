@@ -362,79 +362,70 @@ Format detect_format(const std::string& path) {
     return f;
 }
 
-FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions& options) {
-    options.validate();
-    check_input_file(path);
-    FileInfo info;
-    info.path = path;
-    bool gzip = false;
-    {
-        std::string head = detail::read_head(path, 4, &gzip);
-        (void)head;
-    }
-    info.format = detect_format(path);
+namespace {
+
+// The readers that seek in their file: a gzipped one is inflated to a temporary file first (the
+// others read gzip as a stream).
+bool reads_inflated_copy(Format f) {
+    return f == Format::kPly || f == Format::kPcd || f == Format::kLas || f == Format::kLaz ||
+           f == Format::kE57;
+}
+
+// Reads `file` with the reader of info.format; `gzip` tells the streaming readers to inflate.
+void read_by_format(const std::string& file, bool gzip, PointSink& sink, const ReadOptions& options,
+                    FileInfo& info) {
     switch (info.format) {
         case Format::kPly:
+            return detail::read_ply(file, sink, options, info);
         case Format::kPcd:
+            return detail::read_pcd(file, sink, options, info);
         case Format::kLas:
         case Format::kLaz:  // read_las decodes the LASzip-compressed points
-            if (gzip) {
-                TempInflated temp(path);
-                try {
-                    if (info.format == Format::kPly)
-                        detail::read_ply(temp.path(), sink, options, info);
-                    else if (info.format == Format::kPcd)
-                        detail::read_pcd(temp.path(), sink, options, info);
-                    else
-                        detail::read_las(temp.path(), sink, options, info);
-                } catch (const InputError&) {
-                    rethrow_for(path);
-                }
-                info.path = path;
-                info.gzip = true;
-                break;
-            }
-            if (info.format == Format::kPly)
-                detail::read_ply(path, sink, options, info);
-            else if (info.format == Format::kPcd)
-                detail::read_pcd(path, sink, options, info);
-            else
-                detail::read_las(path, sink, options, info);
-            break;
+            return detail::read_las(file, sink, options, info);
         case Format::kObj:
-            detail::read_obj(path, sink, options, info);
-            break;
+            return detail::read_obj(file, sink, options, info);
         case Format::kXyz:
-            detail::read_xyz(path, sink, options, info);
-            break;
+            return detail::read_xyz(file, sink, options, info);
         case Format::kGltf:
         case Format::kGlb:
         case Format::kFbx:
         case Format::kStl:
         case Format::kDae:
         case Format::k3ds:
-            read_mesh_file(path, gzip, sink, options, info);
-            break;
+            return read_mesh_file(file, gzip, sink, options, info);
         case Format::kE57:
-            if (gzip) {
-                TempInflated temp(path);
-                try {
-                    detail::read_e57(temp.path(), sink, options, info);
-                } catch (const InputError&) {
-                    rethrow_for(path);
-                }
-                info.path = path;
-                info.gzip = true;
-                break;
-            }
-            detail::read_e57(path, sink, options, info);
-            break;
+            return detail::read_e57(file, sink, options, info);
         case Format::kUnknown:
-            throw FormatError("io", path, at_byte(0),
-                              "unrecognised file format (expected PLY, PCD, OBJ, LAS, E57, LAZ, "
-                              "glTF/GLB, FBX, STL, COLLADA, 3DS or a text point list, optionally "
-                              "gzipped)");
+            break;
     }
+    throw FormatError("io", file, at_byte(0),
+                      "unrecognised file format (expected PLY, PCD, OBJ, LAS, E57, LAZ, "
+                      "glTF/GLB, FBX, STL, COLLADA, 3DS or a text point list, optionally "
+                      "gzipped)");
+}
+
+}  // namespace
+
+FileInfo read_points(const std::string& path, PointSink& sink, const ReadOptions& options) {
+    options.validate();
+    check_input_file(path);
+    FileInfo info;
+    info.path = path;
+    bool gzip = false;
+    detail::read_head(path, 4, &gzip);
+    info.format = detect_format(path);
+    if (!gzip || !reads_inflated_copy(info.format)) {
+        read_by_format(path, gzip, sink, options, info);
+        return info;
+    }
+    TempInflated temp(path);
+    try {
+        read_by_format(temp.path(), false, sink, options, info);
+    } catch (const InputError&) {
+        rethrow_for(path);
+    }
+    info.path = path;
+    info.gzip = true;
     return info;
 }
 
