@@ -1,7 +1,5 @@
 #include "floorscan/io/e57_pages.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
@@ -10,6 +8,7 @@
 #include <cstring>
 
 #include "floorscan/core/error.h"
+#include "floorscan/io/mapped_file.h"
 
 namespace floorscan::io::e57 {
 
@@ -79,15 +78,7 @@ std::uint32_t crc32c(const void* data, std::size_t n) {
 }
 
 PagedFile::PagedFile(const std::string& path) : path_(path) {
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0)
-        throw InputError("io", path, "", std::string("cannot open file: ") + std::strerror(errno));
-    struct stat st {};
-    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
-        ::close(fd_);
-        throw InputError("io", path, "", "not a regular file");
-    }
-    size_ = static_cast<std::uint64_t>(st.st_size);
+    fd_ = open_regular_file(path, size_);
 }
 
 PagedFile::~PagedFile() {

@@ -12,7 +12,7 @@
 
 namespace floorscan::io {
 
-MappedFile::MappedFile(const std::string& path) : path_(path) {
+int open_regular_file(const std::string& path, std::uint64_t& size) {
     int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0)
         throw InputError("io", path, "", std::string("cannot open file: ") + std::strerror(errno));
@@ -21,7 +21,14 @@ MappedFile::MappedFile(const std::string& path) : path_(path) {
         ::close(fd);
         throw InputError("io", path, "", "not a regular file");
     }
-    size_ = static_cast<std::size_t>(st.st_size);
+    size = static_cast<std::uint64_t>(st.st_size);
+    return fd;
+}
+
+MappedFile::MappedFile(const std::string& path) : path_(path) {
+    std::uint64_t bytes = 0;
+    int fd = open_regular_file(path, bytes);
+    size_ = static_cast<std::size_t>(bytes);
     if (size_ > 0) {
         void* p = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
         if (p == MAP_FAILED) {

@@ -1,9 +1,15 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace floorscan::io {
+
+// Opens a regular file read-only and returns its descriptor (the caller closes it) and, in `size`,
+// its size in bytes. Throws InputError naming the file when it cannot be opened or is no regular
+// file.
+int open_regular_file(const std::string& path, std::uint64_t& size);
 
 // A read-only memory map of a whole file (the fastest way to parse large binary scans, and the
 // input is never modified). Throws InputError naming the file when it cannot be opened.

@@ -117,6 +117,14 @@ private:
         if (chunk_.positions.size() >= options_.chunk_points) flush();
     }
 
+    // Throws for the face corner at `start` (its first 20 characters quoted).
+    [[noreturn]] void bad_corner(const char* start, const char* end, std::uint64_t line_no,
+                                 const std::string& expected) const {
+        const auto shown = static_cast<std::size_t>(std::min<std::ptrdiff_t>(end - start, 20));
+        throw FormatError("io", path_, at_line(line_no),
+                          "bad face corner \"" + std::string(start, shown) + "\"" + expected);
+    }
+
     void face(const char* s, const char* end, std::uint64_t line_no) {
         corners_.clear();
         const auto count = static_cast<long long>(mesh_.vertices.size());
@@ -131,22 +139,13 @@ private:
             while (s < end && *s >= '0' && *s <= '9' && s - digits < 12)
                 index = index * 10 + (*s++ - '0');
             if (s == digits || index == 0) {
-                throw FormatError(
-                    "io", path_, at_line(line_no),
-                    "bad face corner \"" +
-                        std::string(start, static_cast<std::size_t>(
-                                               std::min<std::ptrdiff_t>(end - start, 20))) +
-                        "\" (expected v, v/vt, v//vn or v/vt/vn with v != 0)");
+                bad_corner(start, end, line_no,
+                           " (expected v, v/vt, v//vn or v/vt/vn with v != 0)");
             }
             // The texture and normal references are not needed.
             while (s < end && !is_blank(*s)) {
                 if (*s != '/' && *s != '-' && (*s < '0' || *s > '9')) {
-                    throw FormatError(
-                        "io", path_, at_line(line_no),
-                        "bad face corner \"" +
-                            std::string(start, static_cast<std::size_t>(
-                                                   std::min<std::ptrdiff_t>(end - start, 20))) +
-                            "\"");
+                    bad_corner(start, end, line_no, "");
                 }
                 ++s;
             }
