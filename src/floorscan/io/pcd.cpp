@@ -22,19 +22,11 @@ namespace {
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "PCD binary data is little-endian");
 
-enum Role : std::uint8_t { kNone, kX, kY, kZ, kNx, kNy, kNz, kRgb, kIntensity, kRoles };
-
+// PCD colour is one packed 4-byte field; separate channels are not read.
 Role role_of(const PcdField& f) {
-    const std::string n = lower(f.name);
-    if (n == "x") return kX;
-    if (n == "y") return kY;
-    if (n == "z") return kZ;
-    if (n == "normal_x" || n == "nx") return kNx;
-    if (n == "normal_y" || n == "ny") return kNy;
-    if (n == "normal_z" || n == "nz") return kNz;
-    if ((n == "rgb" || n == "rgba") && f.size == 4) return kRgb;
-    if (n == "intensity") return kIntensity;
-    return kNone;
+    const Role r = role_of_name(f.name);
+    if (r == kRgb) return f.size == 4 ? kRgb : kNone;
+    return r == kRed || r == kGreen || r == kBlue ? kNone : r;
 }
 
 // An integer of `size` bytes at p (little-endian), as double: the type of each size is given,
@@ -442,7 +434,7 @@ private:
     }
 
     PcdHeader header_;
-    int field_of_[kRoles] = {-1, -1, -1, -1, -1, -1, -1, -1, -1};
+    std::array<int, kRoles> field_of_ = no_fields();
     std::vector<Role> role_of_field_;
     Attributes attributes_;
     Eigen::Isometry3d transform_ = Eigen::Isometry3d::Identity();

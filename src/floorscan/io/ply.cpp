@@ -18,35 +18,10 @@ namespace {
 
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the readers assume a little-endian host");
 
-// What a vertex property means to us.
-enum Role : std::uint8_t {
-    kNone,
-    kX,
-    kY,
-    kZ,
-    kNx,
-    kNy,
-    kNz,
-    kRed,
-    kGreen,
-    kBlue,
-    kIntensity,
-    kRoles
-};
-
+// PLY colours are separate channels: a packed "rgb" property is not read.
 Role role_of(const std::string& name) {
-    const std::string n = lower(name);
-    if (n == "x") return kX;
-    if (n == "y") return kY;
-    if (n == "z") return kZ;
-    if (n == "nx" || n == "normal_x") return kNx;
-    if (n == "ny" || n == "normal_y") return kNy;
-    if (n == "nz" || n == "normal_z") return kNz;
-    if (n == "red" || n == "diffuse_red") return kRed;
-    if (n == "green" || n == "diffuse_green") return kGreen;
-    if (n == "blue" || n == "diffuse_blue") return kBlue;
-    if (n == "intensity" || n == "scalar_intensity") return kIntensity;
-    return kNone;
+    const Role r = role_of_name(name);
+    return r == kRgb ? kNone : r;
 }
 
 // Colour channels: 8-bit as is, 16-bit scaled down, floats as 0..1.
@@ -491,7 +466,7 @@ private:
     std::size_t face_index_ = kNoElement;
     std::size_t face_prop_ = 0;
     std::vector<Role> roles_;  // per vertex property
-    int role_prop_[kRoles] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
+    std::array<int, kRoles> role_prop_ = no_fields();
     PlyType color_type_[3] = {PlyType::kUint8, PlyType::kUint8, PlyType::kUint8};
     bool xyz_double_ = false;
     bool origin_set_ = false;

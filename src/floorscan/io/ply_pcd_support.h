@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -368,6 +369,48 @@ void read_mapped(Format format, const std::string& path, PointSink& sink,
 inline std::string lower(std::string s) {
     for (char& c : s) c = static_cast<char>((c >= 'A' && c <= 'Z') ? c + 32 : c);
     return s;
+}
+
+// What a point field (a PLY vertex property, a PCD field) means to the readers; kRgb is PCD's
+// packed colour.
+enum Role : std::uint8_t {
+    kNone,
+    kX,
+    kY,
+    kZ,
+    kNx,
+    kNy,
+    kNz,
+    kRed,
+    kGreen,
+    kBlue,
+    kRgb,
+    kIntensity,
+    kRoles
+};
+
+// The role of a field by its name, in any case (the names the common writers use).
+inline Role role_of_name(const std::string& name) {
+    const std::string n = lower(name);
+    if (n == "x") return kX;
+    if (n == "y") return kY;
+    if (n == "z") return kZ;
+    if (n == "nx" || n == "normal_x") return kNx;
+    if (n == "ny" || n == "normal_y") return kNy;
+    if (n == "nz" || n == "normal_z") return kNz;
+    if (n == "red" || n == "diffuse_red") return kRed;
+    if (n == "green" || n == "diffuse_green") return kGreen;
+    if (n == "blue" || n == "diffuse_blue") return kBlue;
+    if (n == "rgb" || n == "rgba") return kRgb;
+    if (n == "intensity" || n == "scalar_intensity") return kIntensity;
+    return kNone;
+}
+
+// The field index of each role, -1 for none.
+inline std::array<int, kRoles> no_fields() {
+    std::array<int, kRoles> a{};
+    a.fill(-1);
+    return a;
 }
 
 }  // namespace floorscan::io::detail
