@@ -79,6 +79,8 @@ void fields(V& v, walls::WallOptions& o) {
     v("band_top_margin_m", o.band_top_margin);
     v("band_min_above_floor_m", o.band_min_above_floor);
     v("band_max_above_floor_m", o.band_max_above_floor_m);
+    v("band_min_seen_share", o.band_min_seen_share);
+    v("band_moved_seen_share", o.band_moved_seen_share);
     v("direction_bin_deg", o.direction_bin_deg);
     v("direction_tolerance_deg", o.direction_tolerance_deg);
     v("min_direction_share", o.min_direction_share);

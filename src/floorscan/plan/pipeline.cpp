@@ -85,6 +85,10 @@ void log_walls(std::size_t k, const walls::StoreyWalls& w) {
                               " cm), floor and ceiling points ", 100 * w.spacing.horizontal_m,
                               " cm apart"));
     }
+    if (w.band_moved) {
+        log::verbose(log::str("storey ", k + 1, ": wall band extended down: ", w.band_low_z, " to ",
+                              w.band_high_z, " m, where the walls were seen"));
+    }
     std::string angles;
     for (const auto& d : w.directions) angles += log::str(" ", d.angle * 180 / M_PI);
     log::verbose(log::str("storey ", k + 1, ": directions (deg)", angles, "; ", w.faces.size(),

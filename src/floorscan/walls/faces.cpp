@@ -16,6 +16,10 @@ void WallOptions::validate() const {
     if (!(band_top_margin >= 0)) bad("band_top_margin must be >= 0");
     if (!(band_max_above_floor_m > band_min_above_floor))
         bad("band_max_above_floor_m must be above band_min_above_floor");
+    if (!(band_min_seen_share >= 0 && band_min_seen_share <= band_moved_seen_share &&
+          band_moved_seen_share <= 1)) {
+        bad("need 0 <= band_min_seen_share <= band_moved_seen_share <= 1");
+    }
     if (!(direction_bin_deg > 0 && direction_bin_deg <= 5))
         bad("direction_bin_deg must be in (0, 5]");
     if (!(direction_tolerance_deg > 0 && direction_tolerance_deg < 45)) {

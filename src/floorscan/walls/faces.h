@@ -20,6 +20,11 @@ struct WallOptions {
     double band_top_margin = 0.06;        // m, gap between band and ceiling (ceiling corner noise)
     double band_min_above_floor = 1.4;    // m, the band never reaches lower (furniture)
     double band_max_above_floor_m = 3.4;  // m, nor higher (tall rooms)
+    // Where the band under the ceiling holds fewer wall points per height than this share of the
+    // best-seen window of the band's height (no lower than band_min_above_floor), the band reaches
+    // down over the highest window holding band_moved_seen_share of that (see seen_band_low).
+    double band_min_seen_share = 0.3;
+    double band_moved_seen_share = 0.6;
     double direction_bin_deg = 0.5;
     double direction_tolerance_deg = 8;  // a point belongs to a direction within this angle
     double min_direction_share = 0.03;   // of the vertical points, for a dominant direction

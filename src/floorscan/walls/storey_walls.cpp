@@ -1,6 +1,8 @@
 #include "floorscan/walls/storey_walls.h"
 
 #include <algorithm>
+#include <cmath>
+#include <tuple>
 
 #include "floorscan/cloud/spacing.h"
 #include "floorscan/walls/ceiling_map.h"
@@ -61,6 +63,35 @@ SampleSpacing storey_spacing(const VerticalPoints& points, const FreeSpaceInput&
     return out;
 }
 
+double seen_band_low(const VerticalPoints& points, double floor_z, double ceiling_low_z,
+                     const WallOptions& options) {
+    constexpr double kBinM = 0.1;
+    const auto band = wall_band(floor_z, ceiling_low_z, options);
+    const double lowest = floor_z + options.band_min_above_floor;
+    const int bins = static_cast<int>((band.second - lowest) / kBinM);
+    const int window =
+        std::max(1, static_cast<int>(std::lround((band.second - band.first) / kBinM)));
+    if (bins <= window) return band.first;  // no room to reach down
+    const double base = band.second - bins * kBinM;
+    std::vector<double> count(static_cast<std::size_t>(bins), 0.0);
+    for (float z : points.band_z) {
+        const int b = static_cast<int>(std::floor((z - base) / kBinM));
+        if (b >= 0 && b < bins) count[static_cast<std::size_t>(b)] += 1;
+    }
+    // Points per bin of the window whose top bin ends at bin `top`.
+    auto seen = [&](int top) {
+        double sum = 0;
+        for (int b = top - window; b < top; ++b) sum += count[static_cast<std::size_t>(b)];
+        return sum / window;
+    };
+    double best = 0;
+    for (int top = window; top <= bins; ++top) best = std::max(best, seen(top));
+    if (!(best > 0) || seen(bins) >= options.band_min_seen_share * best) return band.first;
+    int top = bins;
+    while (top > window && seen(top) < options.band_moved_seen_share * best) --top;
+    return base + (top - window) * kBinM;
+}
+
 namespace {
 
 // Each wall's top from the ceiling over it; walls clearly lower than the storey (knee walls under
@@ -75,6 +106,26 @@ void set_wall_tops(std::vector<WallFaces>& walls, const CeilingMap& ceilings,
             w.wall.height_m = w.top_z - storey.floor_z;
         }
     }
+}
+
+// The options with the wall band reaching down to where the walls were seen (seen_band_low), the
+// points' band heights set for it, and the band recorded in `out`.
+WallOptions seen_band(VerticalPoints& points, const CeilingMap& ceilings,
+                      const cloud::Storey& storey, const WallOptions& given, StoreyWalls& out) {
+    set_band_heights(points, ceilings, storey.floor_z, storey.ceiling_low_z, storey.ceiling_z,
+                     given);
+    WallOptions banded = given;
+    const double low = seen_band_low(points, storey.floor_z, storey.ceiling_low_z, given);
+    const auto band = wall_band(storey.floor_z, storey.ceiling_low_z, given);
+    if (low < band.first - 1e-9) {
+        banded.band_height = band.second - low;
+        set_band_heights(points, ceilings, storey.floor_z, storey.ceiling_low_z, storey.ceiling_z,
+                         banded);
+        out.band_moved = true;
+    }
+    std::tie(out.band_low_z, out.band_high_z) =
+        wall_band(storey.floor_z, storey.ceiling_low_z, banded);
+    return banded;
 }
 
 }  // namespace
@@ -99,16 +150,15 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
     // Each scale follows the points it is measured on: the band's for the faces' coverage, the
     // floor's and ceiling's for the free-space image (a sensor that sees the upper walls
     // obliquely samples them several times more sparsely than the floor).
-    if (given.point_spacing_m > 0) {
-        const double h = given.point_spacing_m;
+    const CeilingMap ceilings = ceiling_map(input, given.vertical_max_nz);
+    const WallOptions banded = seen_band(points, ceilings, storey, given, out);
+    if (banded.point_spacing_m > 0) {
+        const double h = banded.point_spacing_m;
         out.spacing = {h, h, h};
     } else if (!out.rays.single_viewpoint) {
-        out.spacing = storey_spacing(points, input, given);
+        out.spacing = storey_spacing(points, input, banded);
     }
-    const WallOptions options = given.for_spacing(out.spacing);
-    const CeilingMap ceilings = ceiling_map(input, options.vertical_max_nz);
-    set_band_heights(points, ceilings, storey.floor_z, storey.ceiling_low_z, storey.ceiling_z,
-                     options);
+    const WallOptions options = banded.for_spacing(out.spacing);
     out.directions = dominant_directions(points, options);
     out.side_free = side_image(points, input, options);
     const Raster horizontal = horizontal_counts(input, options.horizontal_cell_m);

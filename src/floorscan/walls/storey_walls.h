@@ -23,6 +23,8 @@ struct StoreyWalls {
     RayFreeSpace rays;      // free space swept by a single-position scan's rays, when it is one
     Raster side_free;       // the free-space image the faces' sides were probed in
     SampleSpacing spacing;  // what the scales followed; zeros: not measured (dense scales)
+    double band_low_z = 0, band_high_z = 0;  // the wall band the faces were found in
+    bool band_moved = false;  // reaching down to where the walls were seen (seen_band_low)
 };
 
 // The sampling spacing of points on surfaces (m): the larger of cloud::surface_spacing and the
@@ -35,6 +37,15 @@ Raster side_image(const VerticalPoints& points, const FreeSpaceInput& input,
 // The spacing of a storey's band points and of its floor and ceiling points.
 SampleSpacing storey_spacing(const VerticalPoints& points, const FreeSpaceInput& input,
                              const WallOptions& options);
+
+// The bottom of the wall band (z, m) reaching down to where the walls were seen: the storey's band
+// (wall_band) when it holds at least options.band_min_seen_share of the wall points per height of
+// the best-seen window of the band's height above band_min_above_floor, else the bottom of the
+// highest window holding band_moved_seen_share of them. A short-range sensor carried through a
+// tall hall sees the upper walls only from afar; the band then spans from there to its top under
+// the ceiling (above windows seen below it). Heights are the points' band_z (set_band_heights).
+double seen_band_low(const VerticalPoints& points, double floor_z, double ceiling_low_z,
+                     const WallOptions& options);
 
 // The vertical points within the wall band [z_lo, z_hi], and the floor and ceiling points that
 // the free-space images count (horizontal_counts), as 3D positions.
