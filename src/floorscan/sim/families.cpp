@@ -87,7 +87,11 @@ Layout family_layout(const std::string& name, const FamilyOptions& options) {
 
 Layout turned_and_moved(Layout layout, Dice& dice) {
     double angle = dice.uniform(0, 360);
-    Vec2 shift(dice.uniform(-20, 20), dice.uniform(-20, 20));
+    // One draw per statement: the order of a call's arguments is unspecified, and the same seed
+    // must draw the same layout whatever the compiler.
+    const double shift_y = dice.uniform(-20, 20);
+    const double shift_x = dice.uniform(-20, 20);
+    const Vec2 shift(shift_x, shift_y);
     transform_layout(layout, angle, shift);
     return layout;
 }
@@ -97,8 +101,9 @@ Vec2 along_wall(const Vec2& a, const Vec2& b, double at) { return a + at * (b - 
 bool place_somewhere(LevelBuilder& b, Dice& dice, FurnitureKind kind, const Eigen::Vector3d& size,
                      const Eigen::AlignedBox2d& box, double max_rotation_deg) {
     for (int attempt = 0; attempt < 12; ++attempt) {
-        Vec2 c(dice.uniform(box.min().x(), box.max().x()),
-               dice.uniform(box.min().y(), box.max().y()));
+        const double y = dice.uniform(box.min().y(), box.max().y());
+        const double x = dice.uniform(box.min().x(), box.max().x());
+        const Vec2 c(x, y);
         double r = dice.uniform(-max_rotation_deg, max_rotation_deg);
         if (b.free_standing(kind, size, c, r)) return true;
     }

@@ -18,8 +18,10 @@ double thickness(Dice& d, double lo, double hi) {
 // A closed or (to nowhere) open entrance door in the bottom wall, near its start.
 void entrance(LevelBuilder& b, Dice& d, const std::vector<std::string>& ids, double w, double t,
               const Vec2& inside) {
-    b.door(ids[0], {d.uniform(0.6, std::min(2.2, 0.3 * w)) + t, -t / 2}, d.uniform(0.8, 0.95),
-           d.chance(0.4), inside);
+    const bool open = d.chance(0.4);
+    const double width = d.uniform(0.8, 0.95);
+    const double x = d.uniform(0.6, std::min(2.2, 0.3 * w)) + t;
+    b.door(ids[0], {x, -t / 2}, width, open, inside);
 }
 
 // A partition stub from the bottom or top wall into the room, full height.
@@ -68,8 +70,10 @@ Layout open_plan_family(Dice& d) {
     BoxRoomLevel scene("Living space", w, dd, t, h);
     LevelBuilder& b = scene.b;
     entrance(b, d, scene.ids, w, t, scene.inside);
-    b.window(scene.ids[2], {d.uniform(0.2, 0.4) * w, dd + t / 2}, d.uniform(1.0, 1.6));
-    b.window(scene.ids[2], {d.uniform(0.6, 0.8) * w, dd + t / 2}, d.uniform(1.0, 1.6));
+    const double left_width = d.uniform(1.0, 1.6);
+    b.window(scene.ids[2], {d.uniform(0.2, 0.4) * w, dd + t / 2}, left_width);
+    const double right_width = d.uniform(1.0, 1.6);
+    b.window(scene.ids[2], {d.uniform(0.6, 0.8) * w, dd + t / 2}, right_width);
     b.window(scene.ids[1], {w + t / 2, dd / 2}, d.uniform(0.9, 1.4));
     // At least one thing that must not split the room.
     int kinds = 0;
@@ -119,8 +123,10 @@ Layout soffit_family(Dice& d) {
     }
     // A bulkhead beam across the room, wall to wall.
     double beam_h = d.uniform(0.2, 0.35);
-    b.free_standing(FurnitureKind::kBox, {w - 0.01, d.uniform(0.25, 0.5), beam_h},
-                    {w / 2, d.uniform(0.35, 0.65) * dd}, 0, h - beam_h);
+    const double beam_y = d.uniform(0.35, 0.65) * dd;
+    const double beam_depth = d.uniform(0.25, 0.5);
+    b.free_standing(FurnitureKind::kBox, {w - 0.01, beam_depth, beam_h}, {w / 2, beam_y}, 0,
+                    h - beam_h);
     if (w > 4.2) {
         place_somewhere(b, d, FurnitureKind::kTable, {1.0, 0.8, 0.75}, inner_box(w, dd, 1.3), 10);
     }
