@@ -4,11 +4,12 @@
 JOBS ?= $(shell nproc)
 BUILD ?= build/release
 ASAN_BUILD ?= build/asan
-FUZZ_SECONDS ?= 20
+# Wall seconds of the whole fuzz run (every target, as many at once as there are cores).
+FUZZ_SECONDS ?= 60
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps test-deps build demo test unit slow release-tests asan-configure asan fuzz bench \
-        format clean
+.PHONY: all deps test-deps build demo test unit slow release-tests asan-configure asan fuzz tidy \
+        bench format clean
 
 all: build
 
@@ -56,9 +57,15 @@ fuzz: asan-configure
 	@cmake --build $(ASAN_BUILD) -j $(JOBS) --target fuzzers
 	@scripts/run-fuzzers.sh $(ASAN_BUILD)/fuzz $(FUZZ_SECONDS)
 
+# clang-tidy-14 with the checks of .clang-tidy on src/ and apps/, every warning an error; it reads
+# the sanitizer tree's compile_commands.json, so only its configuration is needed.
+tidy: asan-configure
+	@JOBS=$(JOBS) scripts/tidy.sh $(ASAN_BUILD)
+
 # Every suite, each in one of two builds: the whole-scan suites in Release (GCC), every other
-# test and the fuzzers under ASan+UBSan (clang). `make unit` runs them all in Release.
-test: slow asan fuzz
+# test and the fuzzers under ASan+UBSan (clang), then clang-tidy. `make unit` runs the tests in
+# Release.
+test: slow asan fuzz tidy
 	@echo "make test: all suites passed"
 
 bench:

@@ -10,6 +10,15 @@ function(floorscan_warnings target)
     endif()
 endfunction()
 
+# A test binary: in the sanitizer tree its own sources are compiled at -O0, where they take half
+# the time of -O1; the work they test runs in the libraries and the binary, still at -O1.
+function(floorscan_test_target target)
+    floorscan_warnings(${target})
+    if(FLOORSCAN_SANITIZE)
+        target_compile_options(${target} PRIVATE -O0)
+    endif()
+endfunction()
+
 function(floorscan_stage name)
     cmake_parse_arguments(S "" "" "DEPS;LIBS;TEST_LIBS" ${ARGN})
     file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
@@ -37,7 +46,7 @@ function(floorscan_stage name)
         add_executable(${lib}_tests ${tests})
         target_link_libraries(${lib}_tests PRIVATE ${lib} floorscan_test_support ${S_TEST_LIBS}
                               GTest::gtest_main)
-        floorscan_warnings(${lib}_tests)
+        floorscan_test_target(${lib}_tests)
         gtest_discover_tests(${lib}_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                              DISCOVERY_MODE PRE_TEST PROPERTIES LABELS ${name})
     endif()

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Runs every libFuzzer target in DIR for SECONDS each, seeded from fuzz/corpus/<target>/, as many
-# at once as there are cores (each target runs on one). A crash, leak or sanitizer report fails
-# the run; the reproducer is left in DIR/../crashes/.
+# Runs every libFuzzer target in DIR, seeded from fuzz/corpus/<target>/, as many at once as there
+# are cores (a target runs on one), within about TOTAL seconds of wall time for the whole set:
+# each target gets TOTAL x jobs / targets seconds (at least 5). A crash, leak or sanitizer report
+# fails the run; the reproducer is left in DIR/../crashes/.
+#   scripts/run-fuzzers.sh DIR [TOTAL]        e.g. TOTAL=3600 for a longer hunt
 set -euo pipefail
 dir=$1
-seconds=${2:-30}
+total=${2:-60}
 jobs=${FUZZ_JOBS:-$(nproc)}
 root=$(cd "$(dirname "$0")/.." && pwd)
 crashes="$dir/../crashes"
@@ -41,6 +43,9 @@ targets=()
 for target in "$dir"/*_fuzz; do
     [ -x "$target" ] && targets+=("$target")
 done
+[ ${#targets[@]} -gt 0 ] || { echo "fuzz: no *_fuzz target in $dir"; exit 1; }
+seconds=$((total * jobs / ${#targets[@]}))
+[ "$seconds" -ge 5 ] || seconds=5
 for target in "${targets[@]}"; do
     while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
     rm -f "$dir/$(basename "$target").status"

@@ -9,7 +9,7 @@ build=(cmake g++ make pkg-config libeigen3-dev libnanoflann-dev libopencv-core-d
        liblzf-dev liblz4-dev zlib1g-dev libpng-dev libfreenect-dev libpugixml-dev libassimp-dev
        libjs-three)
 test=(python3 librecad libgtest-dev libbenchmark-dev clang libclang-rt-14-dev libomp-dev
-      clang-format-14 libfreenect-bin chromium)
+      clang-format-14 clang-tidy-14 libfreenect-bin chromium)
 
 want=("${build[@]}")
 [ "${1:-}" = "--test" ] && want+=("${test[@]}")

@@ -17,7 +17,7 @@ if(cli_tests)
     target_link_libraries(floorscan_cli_tests PRIVATE floorscan_test_support floorscan_model
                           floorscan_io GTest::gtest_main)
     add_dependencies(floorscan_cli_tests floorscan)
-    floorscan_warnings(floorscan_cli_tests)
+    floorscan_test_target(floorscan_cli_tests)
     gtest_discover_tests(floorscan_cli_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli)
 endif()
@@ -25,7 +25,7 @@ add_executable(floorscan_slow_cli_tests ${slow_cli_tests})
 target_link_libraries(floorscan_slow_cli_tests PRIVATE floorscan_test_support floorscan_model
                       floorscan_io floorscan_eval GTest::gtest_main)
 add_dependencies(floorscan_slow_cli_tests floorscan)
-floorscan_warnings(floorscan_slow_cli_tests)
+floorscan_test_target(floorscan_slow_cli_tests)
 gtest_discover_tests(floorscan_slow_cli_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                      DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "slow;cli;real" TIMEOUT 600)
 

@@ -92,4 +92,14 @@ int main_impl(int argc, char** argv) {
 
 }  // namespace floorscan::app
 
-int main(int argc, char** argv) { return floorscan::app::main_impl(argc, argv); }
+// main_impl reports every error of a command; this catches what its set-up could throw.
+int main(int argc, char** argv) {
+    try {
+        return floorscan::app::main_impl(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "floorscan: internal error: %s\n", e.what());
+    } catch (...) {
+        std::fprintf(stderr, "floorscan: internal error\n");
+    }
+    return 1;
+}

@@ -171,7 +171,7 @@ Extent2 dense_extent(const PointCloud& cloud, const ExtentOptions& options) {
 }
 
 Extent2 raster_extent(const PointCloud& cloud, const ExtentOptions& options, double finest_cell_m) {
-    const Extent2 extent = dense_extent(cloud, options);
+    Extent2 extent = dense_extent(cloud, options);
     const Vec2d size = extent.max - extent.min;
     if (extent.points_outside > 0) {
         log::verbose(log::str(extent.points_outside,

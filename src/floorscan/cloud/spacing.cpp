@@ -29,7 +29,7 @@ std::vector<Vec3f> crop_cells(const std::vector<Vec3f>& points, std::size_t budg
         c = c.cwiseMax(0).cwiseMin(kCells - 1);
         return (c.x() * kCells + c.y()) * kCells + c.z();
     };
-    std::vector<std::size_t> count(kCells * kCells * kCells, 0);
+    std::vector<std::size_t> count(std::size_t{kCells} * kCells * kCells, 0);
     for (const auto& p : points) {
         if (p.allFinite()) ++count[static_cast<std::size_t>(cell_of(p))];
     }

@@ -325,7 +325,8 @@ std::vector<bool> stacked_steps(const std::vector<Vec3d>& points_txy,
             for (int side : {-1, 1}) {
                 for (int dx = -kReach; dx <= kReach && !out[i]; ++dx) {
                     for (int dy = -kReach; dy <= kReach && !out[i]; ++dy) {
-                        out[i] = occupied.count(key(c[0] + side * rise, c[1] + dx, c[2] + dy)) > 0;
+                        out[i] = occupied.count(key(c[0] + static_cast<long long>(side) * rise,
+                                                    c[1] + dx, c[2] + dy)) > 0;
                     }
                 }
             }

@@ -52,6 +52,7 @@ std::vector<double> wall_planes(const std::vector<WallPoint>& points) {
     std::sort(peaks.rbegin(), peaks.rend());
     if (peaks.size() > kMaxPlanes) peaks.resize(kMaxPlanes);
     std::vector<double> out;
+    out.reserve(peaks.size());
     for (const auto& [window, bin] : peaks) out.push_back(static_cast<double>(bin) * 0.02);
     return out;
 }

@@ -61,7 +61,7 @@ std::vector<NormalMode> normal_modes(const std::vector<Vec3f>& normals_in, std::
     }
     std::vector<NormalMode> modes;
     if (normals.empty()) return modes;
-    std::vector<double> cells(6 * kFaceCells * kFaceCells, 0.0);
+    std::vector<double> cells(std::size_t{6} * kFaceCells * kFaceCells, 0.0);
     std::vector<Vec3d> sums(cells.size(), Vec3d::Zero());
     for (const auto& n : normals) {
         for (const Vec3f& d : {n, Vec3f(-n)}) {

@@ -3,7 +3,7 @@
 namespace floorscan {
 
 std::string base64_encode(std::string_view in) {
-    static const char* kAlphabet =
+    static constexpr char kAlphabet[] =
         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     out.reserve((in.size() + 2) / 3 * 4);
