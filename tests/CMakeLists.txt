@@ -18,8 +18,10 @@ if(cli_tests)
                           floorscan_io GTest::gtest_main)
     add_dependencies(floorscan_cli_tests floorscan)
     floorscan_test_target(floorscan_cli_tests)
+    # COST: the longest tests are here; ctest starts them first when it has no timings of its
+    # own (a fresh tree), so that no long test runs alone at the end.
     gtest_discover_tests(floorscan_cli_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli)
+                         DISCOVERY_MODE PRE_TEST PROPERTIES LABELS cli COST 10)
 endif()
 add_executable(floorscan_slow_cli_tests ${slow_cli_tests})
 target_link_libraries(floorscan_slow_cli_tests PRIVATE floorscan_test_support floorscan_model
@@ -65,5 +67,5 @@ set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 LABELS "slow
 # README's real scans when ../shared/data is there (bench/drawing/run.sh, BENCHMARKS.md).
 add_test(NAME drawing_check
          COMMAND ${PROJECT_SOURCE_DIR}/bench/drawing/run.sh $<TARGET_FILE:floorscan>)
-set_tests_properties(drawing_check PROPERTIES LABELS "slow;drawing" TIMEOUT 2400
+set_tests_properties(drawing_check PROPERTIES LABELS "slow;drawing" TIMEOUT 2400 COST 100
                      ENVIRONMENT "OUT=${CMAKE_BINARY_DIR}/drawing-check;FRESH=1")

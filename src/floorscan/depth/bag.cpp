@@ -280,7 +280,7 @@ DepthFrame decode_image(const Message& m, const BagRecording& rec, const std::st
     for (std::uint32_t y = 0; y < height; ++y) {
         const unsigned char* row = u + static_cast<std::size_t>(y) * step;
         float* out = frame.mm.data() + static_cast<std::size_t>(y) * width;
-        for (std::uint32_t x = 0; x < width; ++x) {
+        for (std::size_t x = 0; x < width; ++x) {
             if (item == 2) {
                 unsigned v =
                     big ? (row[2 * x] << 8) | row[2 * x + 1] : row[2 * x] | (row[2 * x + 1] << 8);

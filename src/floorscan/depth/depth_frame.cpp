@@ -32,8 +32,8 @@ bool all_multiples(const std::vector<float>& values, double unit) {
 }  // namespace
 
 double detect_depth_unit(const DepthFrame& frame, double hint_mm) {
-    static const double kGeneric[] = {1.0,  0.5,   0.25, 0.2,  0.125, 0.1,
-                                      0.05, 0.025, 0.02, 0.01, 0.005, 0.001};
+    static constexpr double kGeneric[] = {1.0,  0.5,   0.25, 0.2,  0.125, 0.1,
+                                          0.05, 0.025, 0.02, 0.01, 0.005, 0.001};
     if (hint_mm > 0 && std::isfinite(hint_mm)) {
         double u = hint_mm;
         for (int k = 0; k < 4; ++k, u /= 10) {

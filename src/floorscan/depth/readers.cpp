@@ -31,8 +31,8 @@ void check_size(const std::string& path, long long width, long long height) {
 // fraction, at most 15 digits (exact in a double). Returns nullptr for anything else (signs,
 // exponents, nan), which std::from_chars then handles. `*decimals` gets the fraction's digits.
 const char* parse_plain_decimal(const char* p, const char* end, double* out, int* decimals) {
-    static const double kPow10[] = {1,   1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                    1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+    static constexpr double kPow10[] = {1,   1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                        1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
     std::uint64_t mantissa = 0;
     int digits = 0, fraction = 0;
     while (p < end && *p >= '0' && *p <= '9') {

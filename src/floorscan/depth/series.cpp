@@ -124,7 +124,8 @@ ManifestRow manifest_csv_row(const std::vector<std::string>& header,
         } else if (!v.empty()) {
             auto n = parse_number(v);
             if (!n)
-                throw FormatError("depth", path, where, key + " is not a number: \"" + v + "\"");
+                throw FormatError("depth", path, where,
+                                  std::string(key).append(" is not a number: \"").append(v) + '"');
             if (key == "distance_mm") r.distance_mm = *n;
             if (key == "fx") r.intrinsics.fx = *n;
             if (key == "fy") r.intrinsics.fy = *n;

@@ -211,7 +211,7 @@ double median(std::vector<double> values) {
 // plan by the median displacement from each GT corner and wall end to its nearest plan feature
 // (within a gate shrinking from 0.3 to 0.1 m), so that the features that agree decide the offset;
 // the shift is kept only if more GT features then have a plan feature within 5 cm.
-Rigid2 refine_translation(const std::vector<LevelPair>& levels, Rigid2 t) {
+Rigid2 refine_translation(const std::vector<LevelPair>& levels, const Rigid2& t) {
     constexpr double kGates[] = {0.3, 0.25, 0.2, 0.15, 0.1, 0.1, 0.1};
     constexpr double kClose = 0.05;
     std::vector<std::vector<Vec2>> plan_points, gt_points;

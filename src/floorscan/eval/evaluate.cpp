@@ -405,6 +405,7 @@ Rigid2 fitted(const model::FloorPlan& plan, const model::FloorPlan& gt, double* 
     // Before the fit only relative floor heights are comparable.
     const auto pairs = match_levels(plan, gt, lowest_floor(plan), lowest_floor(gt));
     std::vector<LevelPair> level_pairs;
+    level_pairs.reserve(pairs.size());
     for (const auto& [i, j] : pairs) level_pairs.push_back({&plan.levels[i], &gt.levels[j]});
     return fit_gt_from_plan(level_pairs, score);
 }
