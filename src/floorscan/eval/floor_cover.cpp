@@ -75,6 +75,7 @@ FloorAreas floor_areas(const std::vector<Polygon>& gt_rooms, const std::vector<P
     add_rings(holes, kHole, &edges, &group_of);
     add_rings(plan_rooms, kPlan, &edges, &group_of);
     std::vector<double> xs;
+    xs.reserve(edges.size());
     for (const auto& e : edges) xs.push_back(e.p.x());
     const double inf = std::numeric_limits<double>::infinity();
     edge_crossings(edges, -inf, inf, &xs);

@@ -117,6 +117,7 @@ std::vector<PolygonMatch> match_polygons(const std::vector<const std::vector<Vec
     if (a.empty() || b.empty()) return out;
     auto boxes = [](const std::vector<const std::vector<Vec2>*>& polys) {
         std::vector<Box> bx;
+        bx.reserve(polys.size());
         for (const auto* p : polys) {
             bx.push_back(p->size() >= 3 ? box_of(*p) : Box{Vec2::Constant(1), Vec2::Zero()});
         }
