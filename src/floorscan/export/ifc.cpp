@@ -111,11 +111,12 @@ private:
                       {enumeration("AREA"), kUnset, ref(centre), real(x_size), real(y_size)});
         return extrusion(profile, z, depth);
     }
-    int shape(int context, const char* identifier, const char* type, std::vector<int> items) {
+    int shape(int context, const char* identifier, const char* type,
+              const std::vector<int>& items) {
         return file_.add("IFCSHAPEREPRESENTATION",
                          {ref(context), text(identifier), text(type), refs(items)});
     }
-    int product_shape(std::vector<int> representations) {
+    int product_shape(const std::vector<int>& representations) {
         return file_.add("IFCPRODUCTDEFINITIONSHAPE", {kUnset, kUnset, refs(representations)});
     }
     void aggregate(const std::string& key, int whole, const std::vector<int>& parts) {
@@ -367,6 +368,7 @@ std::vector<int> IfcWriter::spaces(std::size_t li, int storey_placement) {
         }
         if (model::polygon_area(polygon) < 0) std::reverse(polygon.begin(), polygon.end());
         std::vector<int> points;
+        points.reserve(polygon.size() + 1);
         for (const auto& p : polygon) points.push_back(point(p));
         points.push_back(points.front());  // IfcPolyline closes by repeating its first point
         const double area = std::abs(model::polygon_area(polygon));

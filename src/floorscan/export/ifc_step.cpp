@@ -175,7 +175,7 @@ std::string ifc_guid(const std::string& key) {
     std::uint64_t lo = mix(fnv1a(key, 0x84222325cbf29ce4ull) ^ hi);
     hi = (hi & ~0xF000ull) | 0x8000ull;
     lo = (lo & 0x3FFFFFFFFFFFFFFFull) | 0x8000000000000000ull;
-    static const char* const kDigits =
+    static constexpr const char* kDigits =
         "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz_$";
     unsigned __int128 v = (static_cast<unsigned __int128>(hi) << 64) | lo;
     std::string out(22, '0');

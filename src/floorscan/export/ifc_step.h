@@ -25,8 +25,8 @@ private:
 };
 
 // Attribute values (ISO 10303-21, 6.4).
-inline const char* kUnset = "$";    // an optional attribute left out
-inline const char* kDerived = "*";  // an attribute a subtype derives
+inline constexpr const char* kUnset = "$";    // an optional attribute left out
+inline constexpr const char* kDerived = "*";  // an attribute a subtype derives
 std::string ref(int id);
 std::string refs(const std::vector<int>& ids);
 std::string real(double value);  // always with a decimal point: "2.", "0.15", "1.E-05"

@@ -263,6 +263,7 @@ void E57Reader::read_scan(std::size_t index) {
     }
     // The fields this reader uses, each decoded into its column; the others are never read.
     std::vector<std::pair<int, std::size_t>> wanted;
+    wanted.reserve(11);  // xyz, state, intensity, colours, normals
     for (int k = 0; k < 3; ++k) wanted.emplace_back(map.coord[k], k);
     if (map.state >= 0) wanted.emplace_back(map.state, 3);
     if (attributes_.intensities) wanted.emplace_back(map.intensity, 4);

@@ -46,7 +46,7 @@ std::string real(double v) {
 }
 
 void add_float_field(std::vector<OutField>& fields, const std::string& name,
-                     std::function<float(std::size_t)> value, std::size_t n) {
+                     const std::function<float(std::size_t)>& value, std::size_t n) {
     OutField f;
     f.name = name;
     f.type = "Float";
@@ -88,7 +88,7 @@ void add_scaled_field(std::vector<OutField>& fields, const std::string& name, co
 
 std::vector<OutField> fields_of(const PointCloud& c, const E57WriteOptions& options) {
     std::vector<OutField> fields;
-    static const char* const kAxes[3] = {"cartesianX", "cartesianY", "cartesianZ"};
+    static constexpr const char* kAxes[3] = {"cartesianX", "cartesianY", "cartesianZ"};
     for (int k = 0; k < 3; ++k) {
         if (options.coordinates == E57Coordinates::kScaledInteger) {
             add_scaled_field(fields, kAxes[k], c, k, options.scale_m);
@@ -101,7 +101,7 @@ std::vector<OutField> fields_of(const PointCloud& c, const E57WriteOptions& opti
         add_float_field(
             fields, "intensity", [&c](std::size_t i) { return c.intensities[i]; }, c.size());
     }
-    static const char* const kColors[3] = {"colorRed", "colorGreen", "colorBlue"};
+    static constexpr const char* kColors[3] = {"colorRed", "colorGreen", "colorBlue"};
     for (int k = 0; k < 3 && c.has_colors(); ++k) {
         OutField f;
         f.name = kColors[k];
@@ -111,7 +111,7 @@ std::vector<OutField> fields_of(const PointCloud& c, const E57WriteOptions& opti
         f.raw = [&c, k](std::size_t i) { return std::uint64_t{c.colors[i][k]}; };
         fields.push_back(std::move(f));
     }
-    static const char* const kNormals[3] = {"nor:normalX", "nor:normalY", "nor:normalZ"};
+    static constexpr const char* kNormals[3] = {"nor:normalX", "nor:normalY", "nor:normalZ"};
     for (int k = 0; k < 3 && c.has_normals(); ++k) {
         add_float_field(
             fields, kNormals[k], [&c, k](std::size_t i) { return c.normals[i][k]; }, c.size());
@@ -125,7 +125,7 @@ std::size_t records_per_packet(const std::vector<OutField>& fields) {
     std::size_t bits = 0;
     for (const auto& f : fields) bits += f.bits;
     const std::size_t payload = kMaxPacket - 4 - kDataPacketHeader - 2 * fields.size();
-    if (bits == 0) return 64 * 1024;
+    if (bits == 0) return std::size_t{64} * 1024;
     return std::max<std::size_t>(64, payload * 8 / bits / 64 * 64);
 }
 
@@ -333,7 +333,7 @@ void write_e57(const std::string& path, const std::vector<E57ScanToWrite>& scans
     const std::uint64_t xml_physical = e57::logical_to_physical(w.logical_position());
     w.write(xml.data(), xml.size());
     char header[e57::kFileHeaderSize] = {};
-    std::memcpy(header, "ASTM-E57", 8);
+    std::copy_n("ASTM-E57", 8, header);  // the signature, without a NUL
     const std::uint32_t major = 1, minor = 0;
     const std::uint64_t physical_length = w.final_physical_length(), xml_length = xml.size();
     const std::uint64_t page_size = e57::kPageSize;

@@ -146,8 +146,10 @@ void parse_pose(const XmlContext& ctx, const pugi::xml_node& pose, ScanHeader& s
 
 void parse_color_limits(const XmlContext& ctx, const pugi::xml_node& limits, ScanHeader& scan) {
     if (!limits) return;
-    static const char* const kMin[3] = {"colorRedMinimum", "colorGreenMinimum", "colorBlueMinimum"};
-    static const char* const kMax[3] = {"colorRedMaximum", "colorGreenMaximum", "colorBlueMaximum"};
+    static constexpr const char* kMin[3] = {"colorRedMinimum", "colorGreenMinimum",
+                                            "colorBlueMinimum"};
+    static constexpr const char* kMax[3] = {"colorRedMaximum", "colorGreenMaximum",
+                                            "colorBlueMaximum"};
     for (int c = 0; c < 3; ++c) {
         scan.color_minimum[c] = ctx.value(limits.child(kMin[c]));
         scan.color_maximum[c] = ctx.value(limits.child(kMax[c]));

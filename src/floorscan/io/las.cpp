@@ -181,8 +181,8 @@ void LasPointBuilder::add(const RecordBlock& block) {
         // Float positions about a rounded origin keep georeferenced coordinates precise.
         Vec3d origin = Vec3d::Zero();
         for (int k = 0; k < 3; ++k) {
-            double first =
-                get<std::int32_t>(block.data, 4 * k) * header_.scale[k] + header_.offset[k];
+            double first = get<std::int32_t>(block.data, std::size_t{4} * k) * header_.scale[k] +
+                           header_.offset[k];
             if (std::abs(first) > kOriginThreshold) origin[k] = std::round(first / 1000.0) * 1000.0;
         }
         shift_ = header_.offset - origin;
@@ -232,7 +232,7 @@ void LasPointBuilder::decide_colour_depth(const RecordBlock& block) {
     for (std::size_t i = 0; i < probe && !sixteen_bit_; ++i) {
         const char* r = block.data + i * block.stride + block.rgb_offset;
         for (int c = 0; c < 3; ++c)
-            sixteen_bit_ = sixteen_bit_ || get<std::uint16_t>(r, 2 * c) > 255;
+            sixteen_bit_ = sixteen_bit_ || get<std::uint16_t>(r, std::size_t{2} * c) > 255;
     }
     depth_known_ = true;
 }

@@ -25,10 +25,10 @@ T get(const char* base, std::size_t offset) {
 }
 
 const char* item_name(std::uint16_t type) {
-    static const char* const kNames[] = {"BYTE",     "SHORT",        "INT",     "LONG",
-                                         "FLOAT",    "DOUBLE",       "POINT10", "GPSTIME11",
-                                         "RGB12",    "WAVEPACKET13", "POINT14", "RGB14",
-                                         "RGBNIR14", "WAVEPACKET14", "BYTE14"};
+    static constexpr const char* kNames[] = {"BYTE",     "SHORT",        "INT",     "LONG",
+                                             "FLOAT",    "DOUBLE",       "POINT10", "GPSTIME11",
+                                             "RGB12",    "WAVEPACKET13", "POINT14", "RGB14",
+                                             "RGBNIR14", "WAVEPACKET14", "BYTE14"};
     return type < 15 ? kNames[type] : "unknown";
 }
 
@@ -75,7 +75,7 @@ std::string layout_items(const std::vector<Item>& items, std::uint16_t compresso
         ++i;
     }
     if (i < items.size()) return "unexpected item " + item_text(items[i]);
-    static const std::uint16_t kSizes[15] = {0, 2, 4, 8, 4, 8, 20, 8, 6, 29, 30, 6, 8, 29, 0};
+    static constexpr std::uint16_t kSizes[15] = {0, 2, 4, 8, 4, 8, 20, 8, 6, 29, 30, 6, 8, 29, 0};
     for (const Item& it : items) {
         if (it.version != version) {
             const bool old = it.version < version && !layout.layered;
@@ -92,10 +92,10 @@ std::string layout_items(const std::vector<Item>& items, std::uint16_t compresso
 
 // The items of each point data format: formats 0-5 as compressor 2, 6-10 as compressor 3.
 std::string check_format(const laz::PointLayout& layout, int format) {
-    static const bool kGps[11] = {false, true, false, true, true, true,
-                                  true,  true, true,  true, true};
-    static const bool kRgb[11] = {false, false, true, true,  false, true,
-                                  false, true,  true, false, true};
+    static constexpr bool kGps[11] = {false, true, false, true, true, true,
+                                      true,  true, true,  true, true};
+    static constexpr bool kRgb[11] = {false, false, true, true,  false, true,
+                                      false, true,  true, false, true};
     const bool layered_format = format >= 6;
     if (layout.layered != layered_format) {
         return std::string(layout.layered ? "POINT14" : "POINT10") + " items for point format " +
@@ -141,7 +141,7 @@ std::pair<std::size_t, std::size_t> find_vlr(const std::string& path, const char
                               "VLR " + std::to_string(v + 1) + " of " + std::to_string(length) +
                                   " bytes runs into the point data");
         }
-        if (std::strncmp(d + pos + 2, "laszip encoded", 16) == 0 &&
+        if (std::memcmp(d + pos + 2, "laszip encoded", 15) == 0 &&
             get<std::uint16_t>(d, pos + 18) == kLaszipRecord) {
             return {payload, length};
         }

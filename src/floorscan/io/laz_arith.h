@@ -77,7 +77,7 @@ private:
     void update();
     std::uint32_t* distribution() { return data_.data(); }
     std::uint32_t* counts() { return data_.data() + symbols_; }
-    std::uint32_t* table() { return data_.data() + 2 * symbols_; }
+    std::uint32_t* table() { return data_.data() + std::size_t{2} * symbols_; }
     std::vector<std::uint32_t> data_;  // distribution, counts, decoder table
     std::uint32_t symbols_ = 0, last_symbol_ = 0, table_size_ = 0, table_shift_ = 0;
     std::uint32_t total_count_ = 0, update_cycle_ = 0, symbols_until_update_ = 0;

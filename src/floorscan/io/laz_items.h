@@ -48,7 +48,7 @@ public:
     void init(const std::uint8_t* raw) {
         reset_models();
         for (int c = 0; c < 3; ++c) {
-            last[c] = static_cast<std::uint16_t>(raw[2 * c] | (raw[2 * c + 1] << 8));
+            last[c] = static_cast<std::uint16_t>(raw[std::size_t{2} * c] | (raw[2 * c + 1] << 8));
         }
     }
     void reset_models() {

@@ -132,14 +132,14 @@ private:
     void open_layers(const std::uint8_t* begin, const std::uint8_t* end,
                      std::uint64_t file_offset) {
         const std::uint8_t* sizes = begin + layout_.point_size + 4;
-        const std::uint8_t* data = sizes + 4 * layers_;
+        const std::uint8_t* data = sizes + std::size_t{4} * layers_;
         auto offset = [&](const std::uint8_t* p) { return file_offset + (p - begin); };
         const std::uint8_t* layer[kPoint14Layers + 2];
         std::uint32_t size[kPoint14Layers + 2];
         for (int i = 0; i < layers_; ++i) {
-            const std::uint32_t s = load_le<std::uint32_t>(sizes + 4 * i);
+            const std::uint32_t s = load_le<std::uint32_t>(sizes + std::size_t{4} * i);
             if (static_cast<std::uint64_t>(end - data) < s) {
-                throw DecodeError(offset(sizes + 4 * i),
+                throw DecodeError(offset(sizes + std::size_t{4} * i),
                                   "layer " + std::to_string(i) + " of " + std::to_string(s) +
                                       " bytes runs past the end of its chunk");
             }

@@ -286,7 +286,8 @@ private:
         r.z = load_le<std::int32_t>(raw + 8);
         r.intensity = load_le<std::uint16_t>(raw + 12);
         for (int c = 0; c < 3; ++c) {
-            r.rgb[c] = layout_.rgb ? load_le<std::uint16_t>(raw + rgb_offset_ + 2 * c) : 0;
+            r.rgb[c] =
+                layout_.rgb ? load_le<std::uint16_t>(raw + rgb_offset_ + std::size_t{2} * c) : 0;
         }
     }
 

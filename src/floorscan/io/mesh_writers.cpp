@@ -30,7 +30,7 @@ void put_float(std::string& out, float f) {
 }
 
 std::string base64(const std::string& bytes) {
-    static const char* const kAlphabet =
+    static constexpr const char* kAlphabet =
         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
     out.reserve((bytes.size() + 2) / 3 * 4);

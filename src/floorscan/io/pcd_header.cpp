@@ -145,7 +145,7 @@ private:
 
     void read_data(const std::vector<std::string_view>& t) {
         if (t.size() != 2) fail("expected \"DATA ascii|binary|binary_compressed\"");
-        static const std::pair<const char*, PcdData> kEncodings[] = {
+        static constexpr std::pair<const char*, PcdData> kEncodings[] = {
             {"ascii", PcdData::kAscii},
             {"binary", PcdData::kBinary},
             {"binary_compressed", PcdData::kBinaryCompressed}};

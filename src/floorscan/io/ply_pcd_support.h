@@ -46,7 +46,7 @@ inline float to_float(double v) {
 inline std::uint8_t clamp_u8(double v) {
     if (!(v > 0)) return 0;
     if (v >= 255) return 255;
-    return static_cast<std::uint8_t>(v + 0.5);
+    return static_cast<std::uint8_t>(std::lround(v));
 }
 
 // Collects points into chunks of options.chunk_points and hands each full chunk to the sink.

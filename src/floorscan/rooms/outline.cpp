@@ -62,7 +62,7 @@ constexpr double kNearSide = 0.3;
 // The line one raster edge a -> b (the room on its left) snaps to: the nearest face within the
 // snap distance that faces into the room and overlaps the edge, else a wall direction within 5°,
 // else the edge itself.
-Line snap_edge(Vec2d a, Vec2d b, const std::vector<Face>& faces,
+Line snap_edge(const Vec2d& a, const Vec2d& b, const std::vector<Face>& faces,
                const std::vector<walls::Direction>& directions, const RoomOptions& options) {
     const double snap_sin = std::sin(options.snap_angle_deg * M_PI / 180);
     Vec2d dir = (b - a).normalized();
@@ -168,7 +168,8 @@ std::vector<Vec2d> regularise(const std::vector<Vec2d>& outline, const std::vect
                               const RoomOptions& options) {
     std::vector<SnappedEdge> edges;
     for (std::size_t i = 0; i < outline.size(); ++i) {
-        Vec2d a = outline[i], b = outline[(i + 1) % outline.size()];
+        const Vec2d& a = outline[i];
+        const Vec2d& b = outline[(i + 1) % outline.size()];
         if ((b - a).norm() < 1e-9) continue;
         edges.push_back({snap_edge(a, b, faces, directions, options), a, b});
     }

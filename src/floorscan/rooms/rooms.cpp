@@ -245,6 +245,7 @@ std::vector<Vec2d> raster_outline(const cv::Mat& mask, const Raster& raster) {
     if (contour.empty()) return {};
     cv::approxPolyDP(contour, approx, 1.5, true);
     std::vector<Vec2d> outline;
+    outline.reserve(approx.size());
     for (const auto& p : approx) outline.push_back(raster.center_of(p.y, p.x));
     if (outline.size() >= 3 && model::polygon_area(outline) < 0)
         std::reverse(outline.begin(), outline.end());
