@@ -47,11 +47,12 @@ asan-configure: test-deps
 	    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DFLOORSCAN_SANITIZE=ON \
 	    -DFLOORSCAN_FUZZ=ON -DFLOORSCAN_BUILD_TESTS=ON >/dev/null
 
-# Every test but the "slow" ones under ASan+UBSan.
+# Every test but the "slow" ones under ASan+UBSan; the longest takes about 1.5 min, so a test that
+# hangs fails after 10 instead of ctest's default 25.
 asan: asan-configure
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	    FLOORSCAN_SANITIZED=1 ctest --output-on-failure -j $(JOBS) -LE slow
+	    FLOORSCAN_SANITIZED=1 ctest --output-on-failure -j $(JOBS) -LE slow --timeout 600
 
 fuzz: asan-configure
 	@cmake --build $(ASAN_BUILD) -j $(JOBS) --target fuzzers

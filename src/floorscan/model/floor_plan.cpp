@@ -101,8 +101,8 @@ double number_or(const json& j, const char* key, double fallback, const std::str
 // An optional array: empty when absent or null.
 const json& array_or_empty(const json& j, const char* key, const std::string& source,
                            const std::string& where) {
-    static const json kEmpty = json::array();
-    if (!j.contains(key) || j.at(key).is_null()) return kEmpty;
+    static const json empty = json::array();
+    if (!j.contains(key) || j.at(key).is_null()) return empty;
     const json& v = j.at(key);
     if (!v.is_array()) missing(source, key_path(where, key), "expected an array");
     return v;
@@ -314,7 +314,8 @@ FloorPlan plan_from_json(const json& j, const std::string& source) {
             }
         }
     }
-    static const char* kKnown[] = {"schema", "units", "input", "frame", "levels", "stats"};
+    static constexpr const char* kKnown[] = {"schema", "units",  "input",
+                                             "frame",  "levels", "stats"};
     for (const auto& [key, value] : j.items()) {
         if (std::find(std::begin(kKnown), std::end(kKnown), key) == std::end(kKnown))
             plan.extra[key] = value;

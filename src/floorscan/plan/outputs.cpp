@@ -228,9 +228,7 @@ public:
         for (auto it = steps_.rbegin(); it != steps_.rend(); ++it) {
             const fs::path target = out_dir_ / it->name;
             const fs::path backup = staging_ / kBackup / it->name;
-            if (it->removed) {
-                ::rename(backup.c_str(), target.c_str());
-            } else if (it->done && it->had_old) {
+            if (it->removed || (it->done && it->had_old)) {
                 ::rename(backup.c_str(), target.c_str());
             } else if (it->done) {
                 ::unlink(target.c_str());

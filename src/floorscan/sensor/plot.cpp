@@ -239,8 +239,8 @@ std::string pct_text(double v) {
 // The colour bar; a triangle at each end where pixels were clipped, with their share.
 void draw_color_bar(Canvas& c, const HeatMap& map, const ColorRange& r) {
     double bx = kWidth - 130, by = 70, bh = kHeight - 150;
-    std::vector<unsigned char> bar(256 * 3);
-    for (int i = 0; i < 256; ++i) {
+    std::vector<unsigned char> bar(std::size_t{256} * 3);
+    for (std::size_t i = 0; i < 256; ++i) {
         Color col = colormap(1.0 - i / 255.0);
         bar[3 * i] = static_cast<unsigned char>(col.r * 255);
         bar[3 * i + 1] = static_cast<unsigned char>(col.g * 255);

@@ -71,6 +71,8 @@ void add_definitions(doc::Document& d, const SensorReport& r, const AnalysisOpti
     const bool diss = r.method == Method::kDissertation;
     if (diss) {
         d.section("Differences from the default definitions");
+        // Each item is one sentence split over literals, not a missing comma.
+        // NOLINTBEGIN(bugprone-suspicious-missing-comma)
         d.list(
             {"Zero samples: the dissertation's per-pixel mean and range take them as depth 0 "
              "(a pixel with one dropout has a range equal to its maximum and counts as noisy); "
@@ -84,6 +86,7 @@ void add_definitions(doc::Document& d, const SensorReport& r, const AnalysisOpti
              "Kept in both: the range (not the mean depth) is compared with the noisy "
              "threshold, and ranges are not capped at 3 m (the two bugs of the "
              "dissertation's script)."});
+        // NOLINTEND(bugprone-suspicious-missing-comma)
     }
     d.section("Definitions");
     d.text(

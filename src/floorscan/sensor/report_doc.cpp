@@ -63,7 +63,7 @@ void html_table(std::ostringstream& out, const Table& t) {
     out << "</table>\n";
 }
 
-const char* kStyle =
+constexpr const char* kStyle =
     "body{font-family:DejaVu Sans,Arial,sans-serif;margin:2em;max-width:1400px}"
     "table{border-collapse:collapse;font-size:13px;margin:1em 0}td,th{border:1px solid #bbb;"
     "padding:3px 6px;text-align:right}td:first-child,th:first-child{text-align:left}"

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "floorscan/core/log.h"
 #include "floorscan/sensor/plot.h"
 #include "floorscan/sensor/report_parts.h"
 
@@ -36,7 +37,8 @@ plot::HeatMap heat(const std::vector<float>& img, int w, int h, const std::strin
             int n = 0;
             for (int dy = 0; dy < f; ++dy) {
                 for (int dx = 0; dx < f; ++dx) {
-                    float v = img[static_cast<std::size_t>(y * f + dy) * w + x * f + dx];
+                    float v = img[static_cast<std::size_t>(y * f + dy) * w +
+                                  static_cast<std::size_t>(x * f + dx)];
                     if (std::isfinite(v)) s += v, ++n;
                 }
             }
@@ -161,12 +163,12 @@ void heat_maps(const SensorReport& r, const std::string& dir, std::vector<Figure
         auto h2 = heat(d.range_image, d.width, d.height, at + "range", "range max - min (mm)");
         auto h3 = heat(d.valid_image, d.width, d.height, at + "validity",
                        "valid frames (% of frames)", 0, 100);
-        Figure f1{"Mean depth at " + tag + " mm", plot::save(h1, dir + "heatmap_mean_" + tag),
-                  "heatmap_mean_" + tag};
-        Figure f2{"Range at " + tag + " mm", plot::save(h2, dir + "heatmap_range_" + tag),
+        Figure f1{"Mean depth at " + tag + " mm",
+                  plot::save(h1, log::str(dir, "heatmap_mean_", tag)), "heatmap_mean_" + tag};
+        Figure f2{"Range at " + tag + " mm", plot::save(h2, log::str(dir, "heatmap_range_", tag)),
                   "heatmap_range_" + tag};
-        Figure f3{"Validity at " + tag + " mm", plot::save(h3, dir + "heatmap_valid_" + tag),
-                  "heatmap_valid_" + tag};
+        Figure f3{"Validity at " + tag + " mm",
+                  plot::save(h3, log::str(dir, "heatmap_valid_", tag)), "heatmap_valid_" + tag};
         if (show) out.insert(out.end(), {f1, f2, f3});
     }
 }

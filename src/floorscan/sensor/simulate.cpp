@@ -202,7 +202,7 @@ void write_scene(const std::string& out_dir, const sim::NoiseModel& model, int w
                 }
             }
         }
-        write(scene + "/" + token + "_" + distance_token(d) + "_" + std::to_string(i) + ext, f);
+        write(log::str(scene, "/", token, "_", distance_token(d), "_", i, ext), f);
     }
     write_file_atomic(scene + "/regions.json", regions.dump(2) + "\n");
     write.files.push_back(scene + "/regions.json");
@@ -261,8 +261,8 @@ std::vector<std::string> simulate_recording(const std::string& out_dir,
             auto f = wall_frame(model, width, height, focal, d, options,
                                 options.seed * 1000003ULL + di * 10007ULL + i);
             std::string n = std::to_string(i);
-            n = std::string(std::max(0, frame_digits - static_cast<int>(n.size())), '0') + n;
-            write(out_dir + "/" + token + "_" + distance_token(d) + "_" + n + ext, f);
+            n.insert(0, std::max(0, frame_digits - static_cast<int>(n.size())), '0');
+            write(log::str(out_dir, "/", token, "_", distance_token(d), "_", n, ext), f);
         }
     }
     if (truth["distances"].empty()) {

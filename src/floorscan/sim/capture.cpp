@@ -117,8 +117,8 @@ Rgb8 surface_color(const Triangle& t) {
         case SurfaceKind::kStair:
             return {176, 150, 120};
         case SurfaceKind::kFurniture: {
-            static const Rgb8 kPalette[] = {{90, 110, 160},  {170, 80, 70},  {200, 170, 90},
-                                            {100, 150, 110}, {130, 90, 140}, {90, 90, 90}};
+            static constexpr Rgb8 kPalette[] = {{90, 110, 160},  {170, 80, 70},  {200, 170, 90},
+                                                {100, 150, 110}, {130, 90, 140}, {90, 90, 90}};
             return kPalette[t.object % 6];
         }
     }

@@ -16,7 +16,7 @@ struct Entry {
 };
 
 const std::vector<Entry>& entries() {
-    static const std::vector<Entry> kEntries = {
+    static const std::vector<Entry> entries = {
         {"open-plan",
          "one large living space with a partition stub, an island, a column or a half-height "
          "wall (one room)",
@@ -48,7 +48,7 @@ const std::vector<Entry>& entries() {
              return random_apartment(r);
          }},
     };
-    return kEntries;
+    return entries;
 }
 
 std::uint64_t name_hash(const std::string& name) {

@@ -20,8 +20,10 @@ bool random_outline(Dice& d, std::vector<Vec2>* out) {
     int n = d.integer(5, 7);
     double rx = d.uniform(3.5, 6), ry = d.uniform(3, 5);
     std::vector<double> angles;
+    angles.reserve(n);
     for (int i = 0; i < n; ++i) angles.push_back(2 * kPi * (i + d.uniform(-0.3, 0.3)) / n);
     std::vector<Vec2> poly;
+    poly.reserve(angles.size());
     for (double a : angles) poly.emplace_back(rx * std::cos(a), ry * std::sin(a));
     bool oblique = false;
     for (int i = 0; i < n; ++i) {

@@ -75,8 +75,8 @@ public:
         return out;
     }
     const json& array(const char* key) const {
-        static const json kEmpty = json::array();
-        if (!has(key)) return kEmpty;
+        static const json empty = json::array();
+        if (!has(key)) return empty;
         if (!at(key).is_array()) fail("expected an array", key);
         return at(key);
     }

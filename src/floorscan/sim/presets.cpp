@@ -165,7 +165,7 @@ struct Entry {
 };
 
 const std::vector<Entry>& entries() {
-    static const std::vector<Entry> kEntries = {
+    static const std::vector<Entry> entries = {
         {"room-small", "one 3.0 x 2.5 m room, a closed door, a window",
          [] { return single_room_preset("room-small", 3.0, 2.5, false); }},
         {"room-medium", "one 4.2 x 3.6 m room with a table and a cupboard",
@@ -207,7 +207,7 @@ const std::vector<Entry>& entries() {
          "the bundled sample: 4 rooms, corridor, furniture, Kinect v1, drift, 1.5 M points",
          demo_apartment},
     };
-    return kEntries;
+    return entries;
 }
 
 }  // namespace
