@@ -232,8 +232,9 @@ Layout random_apartment(const RandomApartmentOptions& options) {
     s.top_depth = pick(3.4, 4.6);
     s.bottom_depth = pick(2.8, 4.0);
     s.height = pick(2.45, 2.9);
-    static const char* kKinds[] = {"living", "bedroom", "kitchen", "study", "bedroom"};
-    static const char* kNames[] = {"Living room", "Bedroom", "Kitchen", "Study", "Bedroom"};
+    static constexpr const char* kKinds[] = {"living", "bedroom", "kitchen", "study", "bedroom"};
+    static constexpr const char* kNames[] = {"Living room", "Bedroom", "Kitchen", "Study",
+                                             "Bedroom"};
     int others = options.rooms - 1;
     if (options.rooms == 1) {
         Layout layout = single_room_preset(s.name, pick(2.8, 6.5), pick(2.5, 5.0), options.furnish);

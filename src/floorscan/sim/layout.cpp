@@ -64,7 +64,7 @@ std::string metres(double v) {
 
 FurnitureKind furniture_kind(const Reader& r) {
     std::string t = r.text("type", "box");
-    static const std::pair<const char*, FurnitureKind> kKinds[] = {
+    static constexpr std::pair<const char*, FurnitureKind> kKinds[] = {
         {"box", FurnitureKind::kBox},     {"table", FurnitureKind::kTable},
         {"shelf", FurnitureKind::kShelf}, {"cupboard", FurnitureKind::kCupboard},
         {"sofa", FurnitureKind::kSofa},   {"bed", FurnitureKind::kBed}};

@@ -36,11 +36,11 @@ Eigen::Matrix3d rotation_z(double deg) {
 
 // The file's up as a unit vector: an axis name or "X,Y,Z". False when it is neither.
 bool parse_up(const std::string& up, Eigen::Vector3d* v) {
-    static const std::pair<const char*, Eigen::Vector3d> kAxes[] = {
+    static const std::pair<const char*, Eigen::Vector3d> axes[] = {
         {"+x", Eigen::Vector3d::UnitX()}, {"-x", -Eigen::Vector3d::UnitX()},
         {"+y", Eigen::Vector3d::UnitY()}, {"-y", -Eigen::Vector3d::UnitY()},
         {"+z", Eigen::Vector3d::UnitZ()}, {"-z", -Eigen::Vector3d::UnitZ()}};
-    for (const auto& [name, axis] : kAxes) {
+    for (const auto& [name, axis] : axes) {
         if (up == name) {
             *v = axis;
             return true;
