@@ -31,6 +31,7 @@
 // process and never frees it; LeakSanitizer would fail every sanitized run that draws text. The
 // runtime asks every binary for these suppressions; defining them here covers the app and the
 // tests alike, and only fontconfig's own allocations are excused.
+// NOLINTNEXTLINE(bugprone-reserved-identifier,readability-identifier-naming): the runtime's name
 extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
 #endif
 
@@ -81,6 +82,7 @@ void write_png(const std::vector<const LevelLayout*>& layouts, const std::string
                const RenderOptions& options, const DrawLayers& layers,
                const ScanUnderlay* underlay) {
     std::vector<LevelLayout> copies;
+    copies.reserve(layouts.size());
     for (const auto* l : layouts) copies.push_back(*l);
     Sheet sheet = arrange(copies);
     double scale = png_scale(layouts, sheet, options, path);
@@ -176,6 +178,7 @@ void write_drawings(const PlanDrawing& drawing, const model::FloorPlan& plan,
     const std::string base = (std::filesystem::path(out_dir) / "plan").string();
     const auto& levels = drawing.levels;
     std::vector<const LevelLayout*> all;
+    all.reserve(levels.size());
     for (const auto& l : levels) all.push_back(&l);
     const std::string svg =
         options.write_svg || options.write_viewer ? svg_document(drawing, underlay) : "";

@@ -375,7 +375,7 @@ SimulateResult simulate_to_folder(const Layout& layout, const SimulateOptions& o
 
     model::FloorPlan gt = ground_truth(layout, scene);
     gt.frame = file_to_world(out);
-    gt.input = gt_input(input, layout, options, result);
+    gt.input = gt_input(std::move(input), layout, options, result);
     gt.points_in = result.points;
     gt.points_used = result.points;
     nlohmann::json stops = nlohmann::json::array();
