@@ -15,15 +15,15 @@ namespace floorscan::render {
 namespace resources {
 // cmake/EmbedFiles.cmake writes these from libjs-three and render/viewer/.
 extern const unsigned char kThreeJs[];
-extern const std::size_t kThreeJs_size;
+extern const std::size_t kThreeJsSize;
 extern const unsigned char kOrbitControlsJs[];
-extern const std::size_t kOrbitControlsJs_size;
+extern const std::size_t kOrbitControlsJsSize;
 extern const unsigned char kViewerHtml[];
-extern const std::size_t kViewerHtml_size;
+extern const std::size_t kViewerHtmlSize;
 extern const unsigned char kViewerCss[];
-extern const std::size_t kViewerCss_size;
+extern const std::size_t kViewerCssSize;
 extern const unsigned char kViewerJs[];
-extern const std::size_t kViewerJs_size;
+extern const std::size_t kViewerJsSize;
 }  // namespace resources
 
 namespace {
@@ -108,9 +108,9 @@ std::string viewer_html(const PlanDrawing& drawing, const model::FloorPlan& plan
     std::string title = "floorscan plan";
     for (const auto& l : drawing.levels) title += " \u2013 " + l.title;
     const std::string data = page_data(drawing, plan, underlay, options);
-    std::string_view page = resource(resources::kViewerHtml, resources::kViewerHtml_size);
+    std::string_view page = resource(resources::kViewerHtml, resources::kViewerHtmlSize);
     std::string out;
-    out.reserve(page.size() + svg.size() + data.size() + resources::kThreeJs_size + 100000);
+    out.reserve(page.size() + svg.size() + data.size() + resources::kThreeJsSize + 100000);
     // One pass over the template: @NAME@ marks where a part goes.
     for (std::size_t at = 0; at < page.size();) {
         std::size_t start = page.find('@', at);
@@ -126,17 +126,17 @@ std::string viewer_html(const PlanDrawing& drawing, const model::FloorPlan& plan
         } else if (name == "GENERATOR") {
             out += std::string("floorscan ") + kVersion;
         } else if (name == "CSS") {
-            out.append(resource(resources::kViewerCss, resources::kViewerCss_size));
+            out.append(resource(resources::kViewerCss, resources::kViewerCssSize));
         } else if (name == "SVG") {
             out += svg;
         } else if (name == "DATA") {
             out += data;
         } else if (name == "THREE") {
-            out.append(resource(resources::kThreeJs, resources::kThreeJs_size));
+            out.append(resource(resources::kThreeJs, resources::kThreeJsSize));
         } else if (name == "ORBIT") {
-            out.append(resource(resources::kOrbitControlsJs, resources::kOrbitControlsJs_size));
+            out.append(resource(resources::kOrbitControlsJs, resources::kOrbitControlsJsSize));
         } else if (name == "VIEWER") {
-            out.append(resource(resources::kViewerJs, resources::kViewerJs_size));
+            out.append(resource(resources::kViewerJs, resources::kViewerJsSize));
         } else {
             out += '@';
             at = start + 1;

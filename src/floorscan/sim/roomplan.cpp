@@ -237,7 +237,8 @@ void LevelBuilder::walls_and_rooms(LayoutLevel& level) {
     int gap_count = 0;
     for (const auto& e : graph.edges()) {
         LayoutWall w;
-        const Vec2 a = nodes[e.a], b = nodes[e.b];
+        const Vec2& a = nodes[e.a];
+        const Vec2& b = nodes[e.b];
         w.start = a;
         w.end = b;
         w.id = e.source >= 0 ? "w" + std::to_string(level.walls.size() + 1)
