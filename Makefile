@@ -4,11 +4,12 @@
 JOBS ?= $(shell nproc)
 BUILD ?= build/release
 ASAN_BUILD ?= build/asan
-FUZZ_SECONDS ?= 20
+# Wall seconds of the whole fuzz run (every target, as many at once as there are cores).
+FUZZ_SECONDS ?= 60
 DEMO_OUT ?= out/demo
 
-.PHONY: all deps test-deps build demo test unit slow release-tests asan-configure asan fuzz bench \
-        format clean
+.PHONY: all deps test-deps build demo test unit slow release-tests asan-configure asan fuzz tidy \
+        bench format clean
 
 all: build
 
@@ -46,19 +47,26 @@ asan-configure: test-deps
 	    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DFLOORSCAN_SANITIZE=ON \
 	    -DFLOORSCAN_FUZZ=ON -DFLOORSCAN_BUILD_TESTS=ON >/dev/null
 
-# Every test but the "slow" ones under ASan+UBSan.
+# Every test but the "slow" ones under ASan+UBSan; the longest takes about 1.5 min, so a test that
+# hangs fails after 10 instead of ctest's default 25.
 asan: asan-configure
 	@cmake --build $(ASAN_BUILD) -j $(JOBS)
 	@cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	    FLOORSCAN_SANITIZED=1 ctest --output-on-failure -j $(JOBS) -LE slow
+	    FLOORSCAN_SANITIZED=1 ctest --output-on-failure -j $(JOBS) -LE slow --timeout 600
 
 fuzz: asan-configure
 	@cmake --build $(ASAN_BUILD) -j $(JOBS) --target fuzzers
 	@scripts/run-fuzzers.sh $(ASAN_BUILD)/fuzz $(FUZZ_SECONDS)
 
+# clang-tidy-14 with the checks of .clang-tidy on src/ and apps/, every warning an error; it reads
+# the sanitizer tree's compile_commands.json, so only its configuration is needed.
+tidy: asan-configure
+	@JOBS=$(JOBS) scripts/tidy.sh $(ASAN_BUILD)
+
 # Every suite, each in one of two builds: the whole-scan suites in Release (GCC), every other
-# test and the fuzzers under ASan+UBSan (clang). `make unit` runs them all in Release.
-test: slow asan fuzz
+# test and the fuzzers under ASan+UBSan (clang), then clang-tidy. `make unit` runs the tests in
+# Release.
+test: slow asan fuzz tidy
 	@echo "make test: all suites passed"
 
 bench:
