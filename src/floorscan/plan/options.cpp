@@ -150,6 +150,12 @@ void fields(V& v, rooms::OpeningOptions& o) {
     v("door_run_slack_m", o.door_run_slack_m);
     v("min_lintel_m", o.min_lintel_m);
     v("lintel_search_below_m", o.lintel_search_below_m);
+    v("min_level_head_share", o.min_level_head_share);
+    v("head_tolerance_m", o.head_tolerance_m);
+    v("floor_band_m", o.floor_band_m);
+    v("floor_front_m", o.floor_front_m);
+    v("min_floor_share", o.min_floor_share);
+    v("floor_bin_m", o.floor_bin_m);
     v("recess_m", o.recess_m);
     v("max_recess_m", o.max_recess_m);
     v("leaf_column_share", o.leaf_column_share);

@@ -1,5 +1,6 @@
 // Doors in a wall's image: door gaps (open doors and lintel-less openings) and closed doors, a
 // leaf recessed behind the face (docs/plan-algorithm.md step 7).
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -100,20 +101,86 @@ void classify_door_columns(const WallImage& image, const OpeningOptions& options
     }
 }
 
+// The columns of a door [left, right] at least edge_inset_m inside its edges.
+std::pair<int, int> inner_columns(const WallImage& image, const OpeningOptions& options,
+                                  double left, double right) {
+    return {image.col_of(left + options.edge_inset_m),
+            image.col_of(right - options.edge_inset_m - image.cell)};
+}
+
+// Whether a gap's head is level: at least min_level_head_share of its inner columns have their
+// head within head_tolerance_m (or 1.5 cells) of the gap's head, by their first blocked row
+// (`tops`, from column c0) or their first solid one (`solid_tops`, two rows blocked: a stray
+// point does not lower it, a sparsely seen lintel's holes do not raise the other), the gap's
+// head being the median of either. The profile of a stair's flight beside or behind a wall
+// rises and falls instead.
+bool level_head(const WallImage& image, const OpeningOptions& options, int c0,
+                const std::vector<double>& tops, const std::vector<double>& solid_tops, double left,
+                double right) {
+    const auto [i0, i1] = inner_columns(image, options, left, right);
+    const int first = std::max(i0, c0);
+    const int last = std::min(i1, c0 + static_cast<int>(tops.size()) - 1);
+    if (last < first) return false;
+    const std::vector<double> inner(tops.begin() + (first - c0), tops.begin() + (last - c0 + 1));
+    const std::vector<double> inner_solid(solid_tops.begin() + (first - c0),
+                                          solid_tops.begin() + (last - c0 + 1));
+    const double tolerance = std::max(options.head_tolerance_m, 1.5 * image.cell);
+    for (double head : {median(inner), median(inner_solid)}) {
+        std::size_t level = 0;
+        for (std::size_t i = 0; i < inner.size(); ++i) {
+            level += std::abs(inner[i] - head) <= tolerance ||
+                     std::abs(inner_solid[i] - head) <= tolerance;
+        }
+        if (level >= options.min_level_head_share * static_cast<double>(inner.size())) return true;
+    }
+    return false;
+}
+
+// Whether floor is seen in front of a gap (either face, up to floor_front_m from it) in
+// min_floor_share of its stretches floor_bin_m wide: a doorway is walked through. Under a
+// stair's flight behind a wall, or under a desk below a window whose wall is unseen, the floor
+// is hidden.
+bool floor_in_front(const WallImage& image, const OpeningOptions& options, double left,
+                    double right) {
+    const auto [i0, i1] = inner_columns(image, options, left, right);
+    const int per_bin =
+        std::max(1, static_cast<int>(std::lround(options.floor_bin_m / image.cell)));
+    int bins = 0, floor_bins = 0;
+    for (int c = i0; c <= i1; c += per_bin) {
+        bool floor = false;
+        for (int k = c; k < std::min(i1 + 1, c + per_bin); ++k) {
+            floor =
+                floor || image.face[0].n_floor[k] > 0 || (image.b && image.face[1].n_floor[k] > 0);
+        }
+        ++bins;
+        floor_bins += floor;
+    }
+    return floor_bins >= options.min_floor_share * bins;
+}
+
 // An open door (or a lintel-less opening) over the gap columns c0..c1: its head is the lowest
-// observed row from below min_door_height_m up, its edges and head measured at the face.
+// observed row from below min_door_height_m up, its edges and head measured at the face; the
+// head is level and reaches min_door_height_m (within a cell), and floor is seen in front.
 std::optional<Found> open_door(const WallImage& image, const OpeningOptions& options,
                                const DoorColumns& dc, int c0, int c1) {
     const double run_l = image.s_of_col(c0), run_r = image.s_of_col(c1 + 1);
-    std::vector<double> tops;
+    std::vector<double> tops, solid_tops;
+    const int r_search = image.row_of(options.min_door_height_m - options.lintel_search_below_m);
     for (int k = c0; k <= c1; ++k) {
-        int r = image.row_of(options.min_door_height_m - options.lintel_search_below_m);
+        int r = r_search;
         while (r < image.rows && !image.blocks(k, r)) ++r;
         tops.push_back(r < image.rows ? r * image.cell : image.height);
+        // The head of solid face (two rows blocked): a stray point does not lower it.
+        r = r_search;
+        while (r + 1 < image.rows && !(image.blocks(k, r) && image.blocks(k, r + 1))) ++r;
+        solid_tops.push_back(r + 1 < image.rows ? r * image.cell : image.height);
     }
     Found door;
     door.top = median(tops);
     gap_edges(image, options, run_l, run_r, dc.z0, dc.z1, door.left, door.right);
+    if (!level_head(image, options, c0, tops, solid_tops, door.left, door.right) ||
+        !floor_in_front(image, options, door.left, door.right))
+        return {};
     const bool lintel = door.top < image.height - options.min_lintel_m;
     if (lintel) {
         double unused = 0;
@@ -123,6 +190,7 @@ std::optional<Found> open_door(const WallImage& image, const OpeningOptions& opt
     }
     const double width = door.right - door.left;
     if (width < options.min_door_width_m || width > options.max_door_width_m) return {};
+    if (door.top < options.min_door_height_m - image.cell) return {};
     door.type = door.top < image.height - options.min_lintel_m ? model::OpeningType::kDoor
                                                                : model::OpeningType::kOpening;
     return door;

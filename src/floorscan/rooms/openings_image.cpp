@@ -73,11 +73,13 @@ bool occupancy_image(const walls::WallFaces& wf, const std::vector<walls::Face>&
     for (auto& f : image.face) {
         f.n_near.assign(image.cells(), 0);
         f.n_front.assign(image.cells(), 0);
+        f.n_floor.assign(image.cols, 0);
     }
     for (std::size_t i = 0; i < levelled.size(); ++i) {
         const Vec3f& p = levelled.positions[i];
         double zr = p.z() - floor_z;
-        if (zr < options.floor_clearance_m || zr >= height) continue;
+        const double floor_band = std::max(options.floor_band_m, options.floor_clearance_m);
+        if (zr < -floor_band || zr >= height) continue;
         Vec2d xy(p.x(), p.y());
         double s = t.dot(xy);
         if (s < image.s0 || s > image.s1) continue;
@@ -86,6 +88,9 @@ bool occupancy_image(const walls::WallFaces& wf, const std::vector<walls::Face>&
         // Each point belongs to the nearer face, so points inside a thin wall count once.
         int k = b && std::abs(db) < std::abs(da) ? 1 : 0;
         double d = k ? db : da;
+        if (zr < floor_band && d > options.face_distance_m && d <= options.floor_front_m)
+            ++image.face[k].n_floor[image.col_of(s)];
+        if (zr < options.floor_clearance_m) continue;
         std::size_t idx = image.at(image.col_of(s), image.row_of(zr));
         FaceImage& f = image.face[k];
         if (d >= -back && d <= options.face_distance_m) {

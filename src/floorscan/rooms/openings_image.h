@@ -22,6 +22,7 @@ struct FaceImage {
     bool present = false;
     std::vector<Near> near;  // sorted by s
     std::vector<std::uint32_t> n_near, n_front;
+    std::vector<std::uint32_t> n_floor;  // per column, floor points in front of the face
     std::vector<std::uint8_t> obs, hid;
     std::vector<std::uint8_t> deep;  // observed cells whose points lie mostly deeper than
                                      // max_recess_m behind the face: seen through an opening

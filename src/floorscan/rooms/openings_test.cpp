@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
 
 #include "floorscan/cloud/level.h"
@@ -169,6 +170,61 @@ TEST(Openings, ClosedDoorIsARecessedLeafUnderALintel) {
         EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
         EXPECT_NEAR(doors[0].top_m, 2.05, 0.05);
         EXPECT_EQ(of_type(found, model::OpeningType::kWindow).size(), 0u);
+    }
+}
+
+// A door gap in the wall y = 0 of the room at x = 1.5, 0.9 m wide, its head at `head` (the
+// opening cut to 2.45 m and face points added above the head).
+PointCloud door_under(const std::function<double(double)>& head, cloud::SyntheticScene& scene) {
+    cloud::SyntheticOpening gap = door_at(1.5, 0.9);
+    gap.top = 2.45;
+    scene.openings.push_back(gap);
+    PointCloud scan = cloud::make_synthetic_scan(scene);
+    std::mt19937 rng(scene.seed + 7);
+    std::uniform_real_distribution<double> unit(0, 1);
+    const double x0 = 1.05, area = 0.9 * gap.top;
+    const auto n = static_cast<std::size_t>(area / (scene.spacing * scene.spacing));
+    for (std::size_t k = 0; k < n; ++k) {
+        const double x = x0 + 0.9 * unit(rng), z = gap.top * unit(rng);
+        if (z >= head(x)) scan.positions.emplace_back(x, 0.0, scene.floor_z + z);
+    }
+    return scan;
+}
+
+TEST(Openings, AGapUnderARisingHeadIsNoDoor) {
+    // A stair's flight behind a wall: the gap's head rises with its pitch (0.7, 35 degrees)
+    // from 1.85 m. With a level head at 2.05 m the same gap is a door.
+    auto scene = room(0.003);
+    auto rising = door_under([](double x) { return 1.85 + 0.7 * (x - 1.05); }, scene);
+    EXPECT_EQ(of_type(openings_of(rising), model::OpeningType::kDoor).size(), 0u);
+    scene = room(0.003);
+    auto level = door_under([](double) { return 2.05; }, scene);
+    auto doors = of_type(openings_of(level), model::OpeningType::kDoor);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_NEAR(doors[0].center.x(), 1.5, 0.03);
+    EXPECT_NEAR(doors[0].top_m, 2.05, 0.05);
+}
+
+TEST(Openings, AGapWithoutFloorInFrontIsNoDoor) {
+    // The floor in front of a door gap (to 0.7 m) unseen, as under a stair's flight or a desk:
+    // no door; with the floor unseen in front of the gap's left third only, a door.
+    for (double keep_from_x : {10.0, 1.35}) {
+        SCOPED_TRACE(keep_from_x);
+        auto scene = room(0.003);
+        scene.openings.push_back(door_at(1.5, 0.9));
+        PointCloud scan = cloud::make_synthetic_scan(scene);
+        PointCloud kept;
+        for (const Vec3f& p : scan.positions) {
+            const bool hidden_floor = std::abs(p.z() - scene.floor_z) < 0.01 && p.x() > 0.9 &&
+                                      p.x() < std::min(2.1, keep_from_x) && p.y() > 0 &&
+                                      p.y() < 0.7;
+            if (!hidden_floor) kept.positions.push_back(p);
+        }
+        auto doors = of_type(openings_of(kept), model::OpeningType::kDoor);
+        ASSERT_EQ(doors.size(), keep_from_x < 2 ? 1u : 0u);
+        if (!doors.empty()) {
+            EXPECT_NEAR(doors[0].center.x(), 1.5, 0.03);
+        }
     }
 }
 
