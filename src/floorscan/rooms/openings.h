@@ -49,8 +49,9 @@ struct OpeningOptions {
     double min_level_head_share = 0.6;
     double head_tolerance_m = 0.1;
     // A doorway is walked through: floor (points this close to it) is seen up to this far in
-    // front of it, in this share of its stretches this wide (not so under a stair's flight or
-    // a desk below a window whose wall below is unseen).
+    // front of it (or through a face alone, to twice this behind it) in this share of its
+    // stretches this wide; without it (under a stair's flight, or a sparse scan's unseen floor)
+    // the head must be level by its first blocked and its first solid rows alike.
     double floor_band_m = 0.05;
     double floor_front_m = 0.6;
     double min_floor_share = 0.5;
@@ -106,10 +107,10 @@ struct OpeningOptions {
 // line fitted to the face's own column medians, so a slightly misfitted face plane does not
 // read as a recess.
 // - An open door: a gap from the floor to at least min_door_height_m under a level lintel (no
-//   lintel: an opening), with floor seen in front of it. Its edges are the median over height rows
-//   of the last face point before the gap on each side, corrected by the mean sample spacing; the
-//   widest of the two faces counts (a leaf standing in the doorway only narrows it on its own
-//   side).
+//   lintel: an opening; strictly level where no floor is seen in front of it). Its edges are the
+//   median over height rows of the last face point before the gap on each side, corrected by the
+//   mean sample spacing; the widest of the two faces counts (a leaf standing in the doorway only
+//   narrows it on its own side).
 // - A closed door: a region min..max_door_width_m wide from the floor to a top between
 //   min_door_height_m and max_door_height_m whose points lie a consistent recess_m..max_recess_m
 //   behind the face, with flush face on both sides and above. Its edges and top are least-squares

@@ -112,11 +112,12 @@ std::pair<int, int> inner_columns(const WallImage& image, const OpeningOptions& 
 // head within head_tolerance_m (or 1.5 cells) of the gap's head, by their first blocked row
 // (`tops`, from column c0) or their first solid one (`solid_tops`, two rows blocked: a stray
 // point does not lower it, a sparsely seen lintel's holes do not raise the other), the gap's
-// head being the median of either. The profile of a stair's flight beside or behind a wall
+// head being the median of either. When `strict`, both heads of a column must lie there (the
+// median of the first blocked rows). The profile of a stair's flight beside or behind a wall
 // rises and falls instead.
 bool level_head(const WallImage& image, const OpeningOptions& options, int c0,
                 const std::vector<double>& tops, const std::vector<double>& solid_tops, double left,
-                double right) {
+                double right, bool strict) {
     const auto [i0, i1] = inner_columns(image, options, left, right);
     const int first = std::max(i0, c0);
     const int last = std::min(i1, c0 + static_cast<int>(tops.size()) - 1);
@@ -125,11 +126,14 @@ bool level_head(const WallImage& image, const OpeningOptions& options, int c0,
     const std::vector<double> inner_solid(solid_tops.begin() + (first - c0),
                                           solid_tops.begin() + (last - c0 + 1));
     const double tolerance = std::max(options.head_tolerance_m, 1.5 * image.cell);
-    for (double head : {median(inner), median(inner_solid)}) {
+    std::vector<double> heads{median(inner)};
+    if (!strict) heads.push_back(median(inner_solid));
+    for (double head : heads) {
         std::size_t level = 0;
         for (std::size_t i = 0; i < inner.size(); ++i) {
-            level += std::abs(inner[i] - head) <= tolerance ||
-                     std::abs(inner_solid[i] - head) <= tolerance;
+            const bool first_level = std::abs(inner[i] - head) <= tolerance;
+            const bool solid_level = std::abs(inner_solid[i] - head) <= tolerance;
+            level += strict ? first_level && solid_level : first_level || solid_level;
         }
         if (level >= options.min_level_head_share * static_cast<double>(inner.size())) return true;
     }
@@ -160,7 +164,8 @@ bool floor_in_front(const WallImage& image, const OpeningOptions& options, doubl
 
 // An open door (or a lintel-less opening) over the gap columns c0..c1: its head is the lowest
 // observed row from below min_door_height_m up, its edges and head measured at the face; the
-// head is level and reaches min_door_height_m (within a cell), and floor is seen in front.
+// head is level (strictly so without floor seen in front) and reaches min_door_height_m (within
+// a cell).
 std::optional<Found> open_door(const WallImage& image, const OpeningOptions& options,
                                const DoorColumns& dc, int c0, int c1) {
     const double run_l = image.s_of_col(c0), run_r = image.s_of_col(c1 + 1);
@@ -178,9 +183,10 @@ std::optional<Found> open_door(const WallImage& image, const OpeningOptions& opt
     Found door;
     door.top = median(tops);
     gap_edges(image, options, run_l, run_r, dc.z0, dc.z1, door.left, door.right);
-    if (!level_head(image, options, c0, tops, solid_tops, door.left, door.right) ||
-        !floor_in_front(image, options, door.left, door.right))
-        return {};
+    // Without floor seen in front (a sparse scan may miss it) the head must be level by both of
+    // its measures.
+    const bool floor = floor_in_front(image, options, door.left, door.right);
+    if (!level_head(image, options, c0, tops, solid_tops, door.left, door.right, !floor)) return {};
     const bool lintel = door.top < image.height - options.min_lintel_m;
     if (lintel) {
         double unused = 0;

@@ -88,8 +88,11 @@ bool occupancy_image(const walls::WallFaces& wf, const std::vector<walls::Face>&
         // Each point belongs to the nearer face, so points inside a thin wall count once.
         int k = b && std::abs(db) < std::abs(da) ? 1 : 0;
         double d = k ? db : da;
-        if (zr < floor_band && d > options.face_distance_m && d <= options.floor_front_m)
-            ++image.face[k].n_floor[image.col_of(s)];
+        // Floor in front of a face, or (a face alone) seen through it: up to floor_front_m past
+        // a wall as thick again.
+        const bool in_front = d > options.face_distance_m && d <= options.floor_front_m;
+        const bool through = !b && d < -back && d >= -2 * options.floor_front_m;
+        if (zr < floor_band && (in_front || through)) ++image.face[k].n_floor[image.col_of(s)];
         if (zr < options.floor_clearance_m) continue;
         std::size_t idx = image.at(image.col_of(s), image.row_of(zr));
         FaceImage& f = image.face[k];

@@ -205,23 +205,29 @@ TEST(Openings, AGapUnderARisingHeadIsNoDoor) {
     EXPECT_NEAR(doors[0].top_m, 2.05, 0.05);
 }
 
-TEST(Openings, AGapWithoutFloorInFrontIsNoDoor) {
-    // The floor in front of a door gap (to 0.7 m) unseen, as under a stair's flight or a desk:
-    // no door; with the floor unseen in front of the gap's left third only, a door.
-    for (double keep_from_x : {10.0, 1.35}) {
-        SCOPED_TRACE(keep_from_x);
+TEST(Openings, AGapWithoutFloorInFrontNeedsAClearHead) {
+    // A door gap whose head (2.05 m) has stray points under it in most columns (a noisy sensor):
+    // a door while the floor in front is seen, even with its left third unseen (a chair's
+    // foot); with the floor in front (to 0.7 m) unseen, as under a stair's flight, the head is
+    // not clear enough for a door.
+    for (double hidden_to_x : {0.0, 1.35, 2.1}) {
+        SCOPED_TRACE(hidden_to_x);
         auto scene = room(0.003);
         scene.openings.push_back(door_at(1.5, 0.9));
         PointCloud scan = cloud::make_synthetic_scan(scene);
         PointCloud kept;
         for (const Vec3f& p : scan.positions) {
             const bool hidden_floor = std::abs(p.z() - scene.floor_z) < 0.01 && p.x() > 0.9 &&
-                                      p.x() < std::min(2.1, keep_from_x) && p.y() > 0 &&
-                                      p.y() < 0.7;
+                                      p.x() < hidden_to_x && p.y() > 0 && p.y() < 0.7;
             if (!hidden_floor) kept.positions.push_back(p);
         }
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> unit(0, 1);
+        for (int k = 0; k < 60; ++k) {
+            kept.positions.emplace_back(1.1 + 0.8 * unit(rng), 0.0, 1.82 + 0.15 * unit(rng));
+        }
         auto doors = of_type(openings_of(kept), model::OpeningType::kDoor);
-        ASSERT_EQ(doors.size(), keep_from_x < 2 ? 1u : 0u);
+        ASSERT_EQ(doors.size(), hidden_to_x < 2 ? 1u : 0u);
         if (!doors.empty()) {
             EXPECT_NEAR(doors[0].center.x(), 1.5, 0.03);
         }
