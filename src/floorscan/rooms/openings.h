@@ -44,18 +44,17 @@ struct OpeningOptions {
     double min_lintel_m = 0.1;             // a head this far below the ceiling has a lintel
     double lintel_search_below_m = 0.2;    // a lintel's underside is searched from this below
                                            // min_door_height_m
-    // An open door's head is level (a stair's profile behind a wall is not): this share of its
-    // columns have their head this close (or 1.5 cells) to the door's.
-    double min_level_head_share = 0.6;
-    double head_tolerance_m = 0.1;
     // A doorway is walked through: floor (points this close to it) is seen up to this far in
     // front of it (or through a face alone, to twice this behind it) in this share of its
     // stretches this wide; without it (under a stair's flight, or a sparse scan's unseen floor)
-    // the head must be level by its first blocked and its first solid rows alike.
+    // its head must be level: this share of its columns have their first blocked and their
+    // first solid rows this close (or 1.5 cells) to the door's head.
     double floor_band_m = 0.05;
     double floor_front_m = 0.6;
     double min_floor_share = 0.5;
     double floor_bin_m = 0.15;
+    double min_level_head_share = 0.6;
+    double head_tolerance_m = 0.1;
     // Closed doors: a leaf recessed by a consistent depth, flush face around it.
     double recess_m = 0.015;            // a closed door's leaf lies at least this far behind the
                                         // face ...
@@ -107,7 +106,7 @@ struct OpeningOptions {
 // line fitted to the face's own column medians, so a slightly misfitted face plane does not
 // read as a recess.
 // - An open door: a gap from the floor to at least min_door_height_m under a level lintel (no
-//   lintel: an opening; strictly level where no floor is seen in front of it). Its edges are the
+//   lintel: an opening), with floor seen in front of it or else a level head. Its edges are the
 //   median over height rows of the last face point before the gap on each side, corrected by the
 //   mean sample spacing; the widest of the two faces counts (a leaf standing in the doorway only
 //   narrows it on its own side).

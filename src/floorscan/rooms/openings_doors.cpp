@@ -72,9 +72,13 @@ void classify_door_columns(const WallImage& image, const OpeningOptions& options
         for (int r = dc.r0; r < dc.r1; ++r) {
             // Through a door of a wall seen from both sides the other room shows up in front of
             // the far face, so only an empty gap in both faces counts there; a wall seen from one
-            // side needs its gap not hidden by furniture.
-            blocked += image.blocks(c, r) || (!image.b && fa.hid[image.at(c, r)]);
-            hidden += fa.hid[image.at(c, r)];
+            // side needs its gap not hidden by furniture, which hides rows next to each other
+            // (a hidden cell alone is a stray point in front).
+            const bool hid =
+                fa.hid[image.at(c, r)] && ((r > dc.r0 && fa.hid[image.at(c, r - 1)]) ||
+                                           (r + 1 < dc.r1 && fa.hid[image.at(c, r + 1)]));
+            blocked += image.blocks(c, r) || (!image.b && hid);
+            hidden += hid;
             seen[0] += fa.obs[image.at(c, r)];
             if (image.b) seen[1] += image.face[1].obs[image.at(c, r)];
         }
@@ -108,36 +112,26 @@ std::pair<int, int> inner_columns(const WallImage& image, const OpeningOptions& 
             image.col_of(right - options.edge_inset_m - image.cell)};
 }
 
-// Whether a gap's head is level: at least min_level_head_share of its inner columns have their
-// head within head_tolerance_m (or 1.5 cells) of the gap's head, by their first blocked row
-// (`tops`, from column c0) or their first solid one (`solid_tops`, two rows blocked: a stray
-// point does not lower it, a sparsely seen lintel's holes do not raise the other), the gap's
-// head being the median of either. When `strict`, both heads of a column must lie there (the
-// median of the first blocked rows). The profile of a stair's flight beside or behind a wall
-// rises and falls instead.
+// Whether a gap's head is level: at least min_level_head_share of its inner columns (heads
+// `tops` from column c0: the first blocked row; `solid_tops`: the first of two blocked rows) have
+// both heads within head_tolerance_m (or 1.5 cells) of the median first blocked row. The
+// profile of a stair's flight beside or behind a wall rises and falls instead.
 bool level_head(const WallImage& image, const OpeningOptions& options, int c0,
                 const std::vector<double>& tops, const std::vector<double>& solid_tops, double left,
-                double right, bool strict) {
+                double right) {
     const auto [i0, i1] = inner_columns(image, options, left, right);
     const int first = std::max(i0, c0);
     const int last = std::min(i1, c0 + static_cast<int>(tops.size()) - 1);
     if (last < first) return false;
     const std::vector<double> inner(tops.begin() + (first - c0), tops.begin() + (last - c0 + 1));
-    const std::vector<double> inner_solid(solid_tops.begin() + (first - c0),
-                                          solid_tops.begin() + (last - c0 + 1));
+    const double head = median(inner);
     const double tolerance = std::max(options.head_tolerance_m, 1.5 * image.cell);
-    std::vector<double> heads{median(inner)};
-    if (!strict) heads.push_back(median(inner_solid));
-    for (double head : heads) {
-        std::size_t level = 0;
-        for (std::size_t i = 0; i < inner.size(); ++i) {
-            const bool first_level = std::abs(inner[i] - head) <= tolerance;
-            const bool solid_level = std::abs(inner_solid[i] - head) <= tolerance;
-            level += strict ? first_level && solid_level : first_level || solid_level;
-        }
-        if (level >= options.min_level_head_share * static_cast<double>(inner.size())) return true;
+    int level = 0;
+    for (int i = first; i <= last; ++i) {
+        level += std::abs(tops[i - c0] - head) <= tolerance &&
+                 std::abs(solid_tops[i - c0] - head) <= tolerance;
     }
-    return false;
+    return level >= options.min_level_head_share * static_cast<double>(inner.size());
 }
 
 // Whether floor is seen in front of a gap (either face, up to floor_front_m from it) in
@@ -164,8 +158,8 @@ bool floor_in_front(const WallImage& image, const OpeningOptions& options, doubl
 
 // An open door (or a lintel-less opening) over the gap columns c0..c1: its head is the lowest
 // observed row from below min_door_height_m up, its edges and head measured at the face; the
-// head is level (strictly so without floor seen in front) and reaches min_door_height_m (within
-// a cell).
+// head reaches min_door_height_m (within a cell), and floor is seen in front or the head is
+// level.
 std::optional<Found> open_door(const WallImage& image, const OpeningOptions& options,
                                const DoorColumns& dc, int c0, int c1) {
     const double run_l = image.s_of_col(c0), run_r = image.s_of_col(c1 + 1);
@@ -183,10 +177,11 @@ std::optional<Found> open_door(const WallImage& image, const OpeningOptions& opt
     Found door;
     door.top = median(tops);
     gap_edges(image, options, run_l, run_r, dc.z0, dc.z1, door.left, door.right);
-    // Without floor seen in front (a sparse scan may miss it) the head must be level by both of
-    // its measures.
-    const bool floor = floor_in_front(image, options, door.left, door.right);
-    if (!level_head(image, options, c0, tops, solid_tops, door.left, door.right, !floor)) return {};
+    // Without floor seen in front (a stair's flight hides it, or a sparse scan missed it) the
+    // head must be level by both of its measures; with it, a sparsely seen lintel may have holes.
+    if (!floor_in_front(image, options, door.left, door.right) &&
+        !level_head(image, options, c0, tops, solid_tops, door.left, door.right))
+        return {};
     const bool lintel = door.top < image.height - options.min_lintel_m;
     if (lintel) {
         double unused = 0;

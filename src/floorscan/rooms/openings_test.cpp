@@ -191,14 +191,28 @@ PointCloud door_under(const std::function<double(double)>& head, cloud::Syntheti
     return scan;
 }
 
+// The cloud without its floor points in front of the wall y = 0 from x0 to x1, up to 0.7 m.
+PointCloud without_floor(const PointCloud& scan, double floor_z, double x0, double x1) {
+    PointCloud kept;
+    for (const Vec3f& p : scan.positions) {
+        const bool hidden = std::abs(p.z() - floor_z) < 0.01 && p.x() > x0 && p.x() < x1 &&
+                            p.y() > 0 && p.y() < 0.7;
+        if (!hidden) kept.positions.push_back(p);
+    }
+    return kept;
+}
+
 TEST(Openings, AGapUnderARisingHeadIsNoDoor) {
-    // A stair's flight behind a wall: the gap's head rises with its pitch (0.7, 35 degrees)
-    // from 1.85 m. With a level head at 2.05 m the same gap is a door.
+    // A stair's flight behind a wall, the floor in front of the gap unseen: the gap's head rises
+    // with its pitch (0.7, 35 degrees) from 1.85 m. With a level head at 2.05 m the same gap is
+    // a door.
     auto scene = room(0.003);
     auto rising = door_under([](double x) { return 1.85 + 0.7 * (x - 1.05); }, scene);
+    rising = without_floor(rising, scene.floor_z, 0.9, 2.1);
     EXPECT_EQ(of_type(openings_of(rising), model::OpeningType::kDoor).size(), 0u);
     scene = room(0.003);
-    auto level = door_under([](double) { return 2.05; }, scene);
+    auto level =
+        without_floor(door_under([](double) { return 2.05; }, scene), scene.floor_z, 0.9, 2.1);
     auto doors = of_type(openings_of(level), model::OpeningType::kDoor);
     ASSERT_EQ(doors.size(), 1u);
     EXPECT_NEAR(doors[0].center.x(), 1.5, 0.03);
@@ -214,13 +228,8 @@ TEST(Openings, AGapWithoutFloorInFrontNeedsAClearHead) {
         SCOPED_TRACE(hidden_to_x);
         auto scene = room(0.003);
         scene.openings.push_back(door_at(1.5, 0.9));
-        PointCloud scan = cloud::make_synthetic_scan(scene);
-        PointCloud kept;
-        for (const Vec3f& p : scan.positions) {
-            const bool hidden_floor = std::abs(p.z() - scene.floor_z) < 0.01 && p.x() > 0.9 &&
-                                      p.x() < hidden_to_x && p.y() > 0 && p.y() < 0.7;
-            if (!hidden_floor) kept.positions.push_back(p);
-        }
+        PointCloud kept =
+            without_floor(cloud::make_synthetic_scan(scene), scene.floor_z, 0.9, hidden_to_x);
         std::mt19937 rng(5);
         std::uniform_real_distribution<double> unit(0, 1);
         for (int k = 0; k < 60; ++k) {
