@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
 
 #include "floorscan/cloud/level.h"
@@ -169,6 +170,76 @@ TEST(Openings, ClosedDoorIsARecessedLeafUnderALintel) {
         EXPECT_NEAR(doors[0].width_m, 0.85, 0.03);
         EXPECT_NEAR(doors[0].top_m, 2.05, 0.05);
         EXPECT_EQ(of_type(found, model::OpeningType::kWindow).size(), 0u);
+    }
+}
+
+// A door gap in the wall y = 0 of the room at x = 1.5, 0.9 m wide, its head at `head` (the
+// opening cut to 2.45 m and face points added above the head).
+PointCloud door_under(const std::function<double(double)>& head, cloud::SyntheticScene& scene) {
+    cloud::SyntheticOpening gap = door_at(1.5, 0.9);
+    gap.top = 2.45;
+    scene.openings.push_back(gap);
+    PointCloud scan = cloud::make_synthetic_scan(scene);
+    std::mt19937 rng(scene.seed + 7);
+    std::uniform_real_distribution<double> unit(0, 1);
+    const double x0 = 1.05, area = 0.9 * gap.top;
+    const auto n = static_cast<std::size_t>(area / (scene.spacing * scene.spacing));
+    for (std::size_t k = 0; k < n; ++k) {
+        const double x = x0 + 0.9 * unit(rng), z = gap.top * unit(rng);
+        if (z >= head(x)) scan.positions.emplace_back(x, 0.0, scene.floor_z + z);
+    }
+    return scan;
+}
+
+// The cloud without its floor points in front of the wall y = 0 from x0 to x1, up to 0.7 m.
+PointCloud without_floor(const PointCloud& scan, double floor_z, double x0, double x1) {
+    PointCloud kept;
+    for (const Vec3f& p : scan.positions) {
+        const bool hidden = std::abs(p.z() - floor_z) < 0.01 && p.x() > x0 && p.x() < x1 &&
+                            p.y() > 0 && p.y() < 0.7;
+        if (!hidden) kept.positions.push_back(p);
+    }
+    return kept;
+}
+
+TEST(Openings, AGapUnderARisingHeadIsNoDoor) {
+    // A stair's flight behind a wall, the floor in front of the gap unseen: the gap's head rises
+    // with its pitch (0.7, 35 degrees) from 1.85 m. With a level head at 2.05 m the same gap is
+    // a door.
+    auto scene = room(0.003);
+    auto rising = door_under([](double x) { return 1.85 + 0.7 * (x - 1.05); }, scene);
+    rising = without_floor(rising, scene.floor_z, 0.9, 2.1);
+    EXPECT_EQ(of_type(openings_of(rising), model::OpeningType::kDoor).size(), 0u);
+    scene = room(0.003);
+    auto level =
+        without_floor(door_under([](double) { return 2.05; }, scene), scene.floor_z, 0.9, 2.1);
+    auto doors = of_type(openings_of(level), model::OpeningType::kDoor);
+    ASSERT_EQ(doors.size(), 1u);
+    EXPECT_NEAR(doors[0].center.x(), 1.5, 0.03);
+    EXPECT_NEAR(doors[0].top_m, 2.05, 0.05);
+}
+
+TEST(Openings, AGapWithoutFloorInFrontNeedsAClearHead) {
+    // A door gap whose head (2.05 m) has stray points under it in most columns (a noisy sensor):
+    // a door while the floor in front is seen, even with its left third unseen (a chair's
+    // foot); with the floor in front (to 0.7 m) unseen, as under a stair's flight, the head is
+    // not clear enough for a door.
+    for (double hidden_to_x : {0.0, 1.35, 2.1}) {
+        SCOPED_TRACE(hidden_to_x);
+        auto scene = room(0.003);
+        scene.openings.push_back(door_at(1.5, 0.9));
+        PointCloud kept =
+            without_floor(cloud::make_synthetic_scan(scene), scene.floor_z, 0.9, hidden_to_x);
+        std::mt19937 rng(5);
+        std::uniform_real_distribution<double> unit(0, 1);
+        for (int k = 0; k < 60; ++k) {
+            kept.positions.emplace_back(1.1 + 0.8 * unit(rng), 0.0, 1.82 + 0.15 * unit(rng));
+        }
+        auto doors = of_type(openings_of(kept), model::OpeningType::kDoor);
+        ASSERT_EQ(doors.size(), hidden_to_x < 2 ? 1u : 0u);
+        if (!doors.empty()) {
+            EXPECT_NEAR(doors[0].center.x(), 1.5, 0.03);
+        }
     }
 }
 
