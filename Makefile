@@ -9,7 +9,7 @@ FUZZ_SECONDS ?= 60
 DEMO_OUT ?= out/demo
 
 .PHONY: all deps test-deps build demo test unit slow release-tests asan-configure asan fuzz tidy \
-        bench format clean
+        tidy-naming bench format clean
 
 all: build
 
@@ -63,10 +63,17 @@ fuzz: asan-configure
 tidy: asan-configure
 	@JOBS=$(JOBS) scripts/tidy.sh $(ASAN_BUILD)
 
+# The part of tidy that make test runs: the naming, function-size and override rules (the
+# bugprone and performance checks analyse every included Eigen and OpenCV header and take three
+# times as long).
+TIDY_NAMING = -*,readability-identifier-naming,readability-function-size,modernize-use-override
+tidy-naming: asan-configure
+	@JOBS=$(JOBS) TIDY_CHECKS='$(TIDY_NAMING)' scripts/tidy.sh $(ASAN_BUILD)
+
 # Every suite, each in one of two builds: the whole-scan suites in Release (GCC), every other
-# test and the fuzzers under ASan+UBSan (clang), then clang-tidy. `make unit` runs the tests in
-# Release.
-test: slow asan fuzz tidy
+# test and the fuzzers under ASan+UBSan (clang), then clang-tidy's naming rules. `make unit` runs
+# the tests in Release.
+test: slow asan fuzz tidy-naming
 	@echo "make test: all suites passed"
 
 bench:

@@ -4,12 +4,14 @@
 # make tidy uses the sanitizer tree's compile_commands.json). Warnings in the project's own
 # headers count too; any warning fails the run.
 #   scripts/tidy.sh BUILD [FILE...]
+# TIDY_CHECKS, when set, replaces .clang-tidy's list of checks (its options still apply).
 set -euo pipefail
 build=$(cd "${1:?usage: scripts/tidy.sh BUILD [FILE...]}" && pwd)
 shift
 root=$(cd "$(dirname "$0")/.." && pwd)
 jobs=${JOBS:-$(nproc)}
 tidy=${CLANG_TIDY:-clang-tidy-14}
+checks=${TIDY_CHECKS:-}
 [ -f "$build/compile_commands.json" ] || { echo "tidy: no $build/compile_commands.json"; exit 1; }
 cd "$root"
 if [ $# -gt 0 ]; then
@@ -21,11 +23,11 @@ logs=$(mktemp -d)
 trap 'rm -rf "$logs"' EXIT
 
 # One file: its diagnostics in LOGS/<n>.log, kept only when clang-tidy failed.
-export tidy build root logs
+export tidy build root logs checks
 tidy_one() {
     local log
     log="$logs/$(echo "$1" | tr / _).log"
-    if "$tidy" -p "$build" --quiet --warnings-as-errors='*' \
+    if "$tidy" -p "$build" --quiet --warnings-as-errors='*' ${checks:+--checks="$checks"} \
             --header-filter="^$root/(src|apps)/" "$root/$1" >"$log" 2>&1; then
         rm -f "$log"
     fi

@@ -434,15 +434,12 @@ Cue door_cue(const PointCloud& sample, const Vec3d& u, const std::vector<NormalM
     return cue;
 }
 
-// Doorways are taller than wide and stand on a floor: across a wrong axis the same gaps are
-// wider than tall and no door. Close calls between axes go to the one whose walls have doorways:
-// 0.8 m of them doubles an axis' score (a tilted apartment's coarse mesh whose rooms are about as
-// wide as tall scores the wrong axis 1.8 times the right one on its planes alone).
+// Doorways are taller than wide and stand on a floor: across a wrong axis the same gaps are wider
+// than tall and no door. 0.8 m of them doubles an axis' score (a wrong axis can score 1.8 times).
 void weigh_doorways(const PointCloud& sample, const std::vector<NormalMode>& modes,
                     std::vector<AxisReading>& readings) {
-    constexpr std::size_t kContenders = 3;
-    constexpr double kClose = 0.5;                    // of the best score: a contender
-    constexpr double kBonus = 1.0, kFullDoors = 0.8;  // score factor up to 1 + kBonus, at 0.8 m
+    constexpr std::size_t kContenders = 3;  // within kClose of the best score
+    constexpr double kClose = 0.5, kBonus = 1.0, kFullDoors = 0.8;  // factor 1 + kBonus at 0.8 m
     const double best = readings.empty() ? 0.0 : readings.front().score;
     for (std::size_t i = 0; i < std::min(kContenders, readings.size()); ++i) {
         AxisReading& r = readings[i];
