@@ -44,12 +44,15 @@ double refine_peak(const DirectionFrame& frame, double u, double d) {
     return u;
 }
 
-// Free-space cells just off the face, on both sides, at up to 400 of its points.
+// side_from_counts' answer when both sides hold about as much floor or ceiling.
+constexpr int kBothSides = 3;
+
+// Free-space cells just off the face, on both sides, at up to 400 of its points: +1 or -1, 0 when
+// hardly anything is seen, 2 when neither side wins.
 int side_from_image(const DirectionFrame& frame, double u, std::size_t b, std::size_t e,
-                    const Raster& free, const WallOptions& options, int& probes) {
+                    const Raster& free, const WallOptions& options) {
     const std::size_t stride = std::max<std::size_t>(1, (e - b) / 400);
-    int plus = 0, minus = 0;
-    probes = 0;
+    int plus = 0, minus = 0, probes = 0;
     for (std::size_t k = b; k < e; k += stride) {
         Vec2d on_face = u * frame.n + frame.pts[k].s * frame.t;
         plus += free_at(free, on_face + options.free_probe * frame.n);
@@ -80,6 +83,8 @@ int side_from_counts(const DirectionFrame& frame, double u, std::size_t b, std::
     }
     if (front > 2 * behind && front > 5) return 1;
     if (behind > 2 * front && behind > 5) return -1;
+    if (std::min(front, behind) > 5 && std::min(front, behind) >= 0.5 * std::max(front, behind))
+        return kBothSides;
     return 0;
 }
 
@@ -239,7 +244,7 @@ void emit_face(const DirectionFrame& frame, const Candidate& c, std::size_t b, s
     Face f;
     f.direction = frame.index;
     f.normal = c.side * frame.n;
-    f.offset = c.side * fit.u;
+    f.offset = c.side * fit.u + c.shift;
     f.band_coverage = static_cast<double>(covered) / (span * sup.zbins);
     f.observed_fraction = static_cast<double>(observed) / span;
     f.inliers = fit.count;
@@ -309,16 +314,39 @@ Candidate free_side(const DirectionFrame& frame, double u, const FaceInput& inpu
     const double d = options.inlier_distance;
     Candidate c{u, 0, u - d, u + d, false};
     auto [b, e] = range_of(frame.pts, u - d, u + d);
-    int probes = 0;
-    int side = side_from_image(frame, u, b, e, *input.free, options, probes);
+    int side = side_from_image(frame, u, b, e, *input.free, options);
     if (side == 0 && input.horizontal) side = side_from_counts(frame, u, b, e, *input.horizontal);
-    if (side == 2) side = 0;
+    if (side == 2 || side == kBothSides) side = 0;
     if (side == 0 && input.rays) {
         side = side_from_rays(frame, u, b, e, *input.rays);
         c.by_rays = side != 0;
     }
     c.side = side;
     return c;
+}
+
+std::vector<Candidate> free_sides(const DirectionFrame& frame, const std::vector<double>& peaks,
+                                  std::size_t i, const FaceInput& input,
+                                  const WallOptions& options) {
+    const double u = peaks[i], d = options.inlier_distance;
+    const auto [b, e] = range_of(frame.pts, u - d, u + d);
+    // A face of a resolved wall has its other face's line within max_thickness.
+    bool alone = true;
+    for (std::size_t k = 0; k < peaks.size(); ++k) {
+        if (k != i && std::abs(peaks[k] - u) <= options.max_thickness) alone = false;
+    }
+    // The floor, not the ceiling, tells: the ceiling is seen over built-ins too.
+    if (alone && input.floor) {
+        const int seen = side_from_image(frame, u, b, e, *input.free, options);
+        if (seen != 1 && seen != -1 &&
+            side_from_counts(frame, u, b, e, *input.floor) == kBothSides) {
+            const double shift = 0.5 * options.default_thickness;
+            return {{u, 1, u - d, u + d, false, shift}, {u, -1, u - d, u + d, false, shift}};
+        }
+    }
+    const Candidate c = free_side(frame, u, input, options);
+    if (c.side == 0) return {};
+    return {c};
 }
 
 std::vector<Candidate> merge_doubled(const std::vector<Candidate>& candidates,

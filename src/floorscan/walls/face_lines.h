@@ -36,6 +36,9 @@ struct Candidate {
     int side = 0;           // +1: the free side is along the direction's normal, -1: against it
     double lo = 0, hi = 0;  // inlier offset range
     bool by_rays = false;   // free side known only from the rays of a single-position scan
+    // m, the face lies this far off the fitted line towards its free side: the two faces of a
+    // wall thinner than the sampling resolves share one line of samples (free_sides)
+    double shift = 0;
 };
 
 // What the steps of one direction share.
@@ -58,6 +61,15 @@ std::vector<double> offset_peaks(const DirectionFrame& frame, const WallOptions&
 // free-space image, then the floor/ceiling counts, then the rays.
 Candidate free_side(const DirectionFrame& frame, double u, const FaceInput& input,
                     const WallOptions& options);
+
+// The candidates of the line at offset peaks[i]: the one of free_side, or, when no other peak
+// lies within max_thickness and the free-space image (or, where it saw nothing next to the line,
+// the floor/ceiling counts) shows free floor on both sides (a wall thinner than the sampling
+// resolves: its two faces' samples form one line), the two faces of that wall, each half
+// default_thickness off the line on its own side. None when no side is free.
+std::vector<Candidate> free_sides(const DirectionFrame& frame, const std::vector<double>& peaks,
+                                  std::size_t i, const FaceInput& input,
+                                  const WallOptions& options);
 
 // Doubled faces (SLAM drift): same side, closer than merge_distance, as one candidate.
 std::vector<Candidate> merge_doubled(const std::vector<Candidate>& candidates,

@@ -177,9 +177,10 @@ std::vector<Face> detect_once(const FaceInput& input, const WallOptions& options
         frame.floor_z = input.floor_z;
         if (frame.pts.size() < 20) continue;
         std::vector<detail::Candidate> candidates;
-        for (double u : detail::offset_peaks(frame, options)) {
-            detail::Candidate c = detail::free_side(frame, u, input, options);
-            if (c.side != 0) candidates.push_back(c);
+        const std::vector<double> peaks = detail::offset_peaks(frame, options);
+        for (std::size_t i = 0; i < peaks.size(); ++i) {
+            for (const auto& c : detail::free_sides(frame, peaks, i, input, options))
+                candidates.push_back(c);
         }
         for (const auto& c : detail::merge_doubled(candidates, options)) {
             detail::split_along(frame, c, options, faces_of[di], scatter[di]);

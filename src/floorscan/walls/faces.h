@@ -112,6 +112,7 @@ struct FaceInput {
     const std::vector<Direction>* directions = nullptr;
     const Raster* free = nullptr;        // free space at options.side_cell
     const Raster* horizontal = nullptr;  // floor/ceiling point counts (coarser), or null
+    const Raster* floor = nullptr;       // floor point counts alone (the same cells), or null
     const Raster* rays = nullptr;  // free space swept by a single-position scan's rays, or null
     double floor_z = 0;
     double ceiling_low_z = 0;

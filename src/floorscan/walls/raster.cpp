@@ -50,11 +50,17 @@ bool is_floor_or_ceiling(const FreeSpaceInput& input, std::size_t i) {
     return (floor || ceiling) && std::abs(cloud.normals[i].z()) >= 0.8f;
 }
 
-Raster horizontal_counts(const FreeSpaceInput& input, double cell) {
+bool is_floor(const FreeSpaceInput& input, std::size_t i) {
+    const PointCloud& cloud = *input.cloud;
+    return std::abs(cloud.positions[i].z() - input.floor_z) < 0.06 &&
+           std::abs(cloud.normals[i].z()) >= 0.8f;
+}
+
+Raster horizontal_counts(const FreeSpaceInput& input, double cell, bool floor_only) {
     Raster raster(input.min, input.max, cell, CV_32F);
     const PointCloud& cloud = *input.cloud;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
-        if (!is_floor_or_ceiling(input, i)) continue;
+        if (floor_only ? !is_floor(input, i) : !is_floor_or_ceiling(input, i)) continue;
         const Vec3f& p = cloud.positions[i];
         cv::Point px = raster.pixel_of(Vec2d(p.x(), p.y()));
         if (raster.contains(px.y, px.x)) raster.image.at<float>(px.y, px.x) += 1;

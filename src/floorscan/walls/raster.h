@@ -49,8 +49,11 @@ Raster sparse_free_space(const FreeSpaceInput& input, double cell, double floor_
 // Whether point i of the input's cloud is floor or ceiling evidence: horizontal (|n.z| >= 0.8)
 // within 6 cm of the floor or 15 cm of the ceiling's range.
 bool is_floor_or_ceiling(const FreeSpaceInput& input, std::size_t i);
-// The number of those floor and ceiling points per cell (CV_32F).
-Raster horizontal_counts(const FreeSpaceInput& input, double cell);
+// Whether it is floor evidence alone: horizontal within 6 cm of the floor.
+bool is_floor(const FreeSpaceInput& input, std::size_t i);
+// The number of those floor and ceiling points per cell (CV_32F); of the floor points alone
+// when `floor_only`.
+Raster horizontal_counts(const FreeSpaceInput& input, double cell, bool floor_only = false);
 
 // Free space swept by the laser rays of a scan taken from one position: the segment from the
 // viewpoint to each point of the storey is empty, so its plan projection is free up to a short

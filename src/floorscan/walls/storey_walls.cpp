@@ -112,13 +112,11 @@ StoreyWalls detect_storey_walls(const PointCloud& levelled, const cloud::Storey&
     out.directions = dominant_directions(points, options);
     out.side_free = side_image(points, input, options);
     const Raster horizontal = horizontal_counts(input, options.horizontal_cell_m);
-    FaceInput faces{&points,
-                    &out.directions,
-                    &out.side_free,
-                    &horizontal,
-                    out.rays.single_viewpoint ? &out.rays.free : nullptr,
-                    storey.floor_z,
-                    storey.ceiling_low_z};
+    const Raster floor = horizontal_counts(input, options.horizontal_cell_m, true);
+    FaceInput faces{&points,        &out.directions,
+                    &out.side_free, &horizontal,
+                    &floor,         out.rays.single_viewpoint ? &out.rays.free : nullptr,
+                    storey.floor_z, storey.ceiling_low_z};
     out.faces = detect_faces(faces, options, &out.directions);
     out.walls = build_walls(out.faces, storey.ceiling_z - storey.floor_z, options);
     set_wall_tops(out.walls, ceilings, storey);
