@@ -110,6 +110,7 @@ void fields(V& v, rooms::RoomOptions& o) {
     v("cell_m", o.cell);
     v("free_close_cells", o.free_close_cells);
     v("wall_extension_m", o.wall_extension);
+    v("max_unseen_gap_m", o.max_unseen_gap_m);
     v("wall_pixels", o.wall_pixels);
     v("min_area_m2", o.min_area);
     v("min_wall_contact", o.min_wall_contact);

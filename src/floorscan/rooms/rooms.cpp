@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "floorscan/core/error.h"
+#include "floorscan/rooms/barriers.h"
 #include "floorscan/rooms/outline.h"
 
 namespace floorscan::rooms {
@@ -40,132 +41,17 @@ void RoomOptions::validate() const {
     if (!(open_side_reach >= 0 && open_side_clip > 0))
         bad("open_side_reach >= 0 and open_side_clip > 0");
     if (!(ceiling_search_above_m >= 0)) bad("ceiling_search_above_m must be >= 0");
+    if (!(max_unseen_gap_m >= 0 && max_unseen_gap_m <= 10))
+        bad("max_unseen_gap_m must be in [0, 10] m");
 }
 
 namespace {
 
-// A face's end moves this far at most to close a doorway: along its line to the next face on the
-// same line (a wall with a doorway, an opening without a lintel), or across to a face it points
-// at (a doorway between a wall's end and the wall across). Farther gaps are open plan.
-constexpr double kMaxCollinearGap = 1.6;  // m
-constexpr double kMaxCrossingGap = 1.1;   // m
-constexpr double kSameLine = 0.13;        // m, offsets of one wall line (both faces of a wall)
 // Leftover floor smaller than this (m2, or this share of the room beside it) joins that room.
 constexpr double kMaxSliver = 1.5;
 constexpr double kMaxSliverShare = 0.15;
-
-// How far face `f` may be drawn past its end: into walls and outside (convex corners, faces
-// stopping short of the corner), but not on into open floor (reflex corners, open ends).
-double extension(const Face& f, double s_end, double sign, const Raster& free,
-                 const RoomOptions& options) {
-    auto is_free = [&](const Vec2d& p) {
-        const cv::Point px = free.pixel_of(p);
-        return free.contains(px.y, px.x) && free.image.at<std::uint8_t>(px.y, px.x) != 0;
-    };
-    const double probe = 1.5 * free.cell, step = 0.5 * free.cell;
-    double e = 0;
-    for (; e < options.wall_extension; e += step) {
-        const Vec2d q = f.at(s_end + sign * (e + step));
-        if (is_free(q + probe * f.normal) && is_free(q - probe * f.normal)) break;
-    }
-    return e;
-}
-
-// The faces drawn over their supported length and extensions (CV_8U, 255 on walls).
-cv::Mat draw_faces(const std::vector<Face>& faces, const Raster& free, const RoomOptions& options) {
-    cv::Mat walls = cv::Mat::zeros(free.rows(), free.cols(), CV_8U);
-    for (const auto& f : faces) {
-        const Vec2d a = f.at(f.s_min - extension(f, f.s_min, -1, free, options));
-        const Vec2d b = f.at(f.s_max + extension(f, f.s_max, 1, free, options));
-        cv::line(walls, free.pixel_of(a), free.pixel_of(b), cv::Scalar(255), options.wall_pixels,
-                 cv::LINE_8);
-    }
-    return walls;
-}
-
-// The nearest doorway-sized gap ahead of face f's end at `s_end` (outward `sign`): the point the
-// gap closes onto, or nothing.
-std::optional<Vec2d> doorway_from(const Face& f, double s_end, double sign,
-                                  const std::vector<Face>& faces) {
-    const Vec2d end = f.at(s_end), out = sign * f.tangent();
-    double best = std::numeric_limits<double>::infinity();
-    std::optional<Vec2d> target;
-    for (const Face& g : faces) {
-        if (&g == &f) continue;
-        const double along = std::abs(f.normal.dot(g.normal));
-        if (along > std::cos(5 * M_PI / 180)) {
-            // On the same wall line: the gap to g's nearer end.
-            if (std::abs(f.normal.dot(g.start()) - f.offset) > kSameLine) continue;
-            const double a = out.dot(g.start() - end), b = out.dot(g.end() - end);
-            const double gap = std::min(a, b);
-            if (gap > 0.05 && gap <= kMaxCollinearGap && gap < best) {
-                best = gap;
-                target = end + gap * out;
-            }
-        } else if (along < std::cos(30 * M_PI / 180)) {
-            // Across: where the line ahead of the end meets g within its extent.
-            const double den = g.normal.dot(out);
-            if (std::abs(den) < 1e-9) continue;
-            const double t = (g.offset - g.normal.dot(end)) / den;
-            const Vec2d hit = end + t * out;
-            const double s = g.s_of(hit);
-            if (t > 0.05 && t <= kMaxCrossingGap && t < best && s >= g.s_min - 0.1 &&
-                s <= g.s_max + 0.1) {
-                best = t;
-                target = hit;
-            }
-        }
-    }
-    return target;
-}
-
-// The free run (m) through `p` along `dir` until a wall on either side, counted up to `cap`.
-double free_run(const Vec2d& p, const Vec2d& dir, const cv::Mat& walls, const Raster& raster,
-                double cap) {
-    const double step = 0.5 * raster.cell;
-    double run = 0;
-    for (double sign : {-1.0, 1.0}) {
-        for (double t = step; run < cap; t += step) {
-            const cv::Point px = raster.pixel_of(p + sign * t * dir);
-            if (!raster.contains(px.y, px.x) || walls.at<std::uint8_t>(px.y, px.x)) break;
-            run += step;
-        }
-    }
-    return run;
-}
-
-// A doorway narrows the floor: beside it the space is wider than the gap on both sides. Where one
-// side is no wider (the arm of an L-shaped corridor past a wall's end), the gap is the passage
-// going on, not a doorway between two rooms.
-bool narrows(const Vec2d& a, const Vec2d& b, const cv::Mat& walls, const Raster& raster) {
-    constexpr double kBeside = 0.5, kWider = 0.15;  // m
-    const double gap = (b - a).norm();
-    if (!(gap > 0)) return false;
-    const Vec2d dir = (b - a) / gap, normal(-dir.y(), dir.x()), mid = 0.5 * (a + b);
-    for (double side : {-1.0, 1.0}) {
-        const double cap = gap + 2 * kWider;
-        if (free_run(mid + side * kBeside * normal, dir, walls, raster, cap) <= gap + kWider)
-            return false;
-    }
-    return true;
-}
-
-// Doorway closures (CV_8U, 255): segments across the doorway-sized gaps ahead of the faces'
-// ends, so that rooms joined by a doorway without a seen lintel stay apart.
-cv::Mat draw_closures(const std::vector<Face>& faces, const cv::Mat& walls, const Raster& free,
-                      const RoomOptions& options) {
-    cv::Mat closures = cv::Mat::zeros(free.rows(), free.cols(), CV_8U);
-    for (const Face& f : faces) {
-        for (double sign : {-1.0, 1.0}) {
-            const double s_end = sign < 0 ? f.s_min : f.s_max;
-            const auto target = doorway_from(f, s_end, sign, faces);
-            if (!target || !narrows(f.at(s_end), *target, walls, free)) continue;
-            cv::line(closures, free.pixel_of(f.at(s_end)), free.pixel_of(*target), cv::Scalar(255),
-                     options.wall_pixels, cv::LINE_8);
-        }
-    }
-    return closures;
-}
+// m, floor open to a room over more than this (wider than a doorway) is part of its space.
+constexpr double kMinPassage = 1.6;
 
 // Cells near a 0.5 m neighbourhood that is nearly all free: real single-position scans also
 // see floor beyond the walls (through openings, at grazing angles) as sparse scan rings, and
@@ -418,6 +304,69 @@ void complete_coverage(cv::Mat& labels, const cv::Mat& floor, std::size_t rooms,
     }
 }
 
+// Per leftover piece of `pieces` (labels 1..n - 1), the number of its cells beside each room.
+std::vector<std::vector<int>> piece_contact(const cv::Mat& pieces, int n, const cv::Mat& labels,
+                                            std::size_t rooms) {
+    std::vector<std::vector<int>> contact(n, std::vector<int>(rooms + 1, 0));
+    for (int r = 1; r + 1 < labels.rows; ++r) {
+        for (int c = 1; c + 1 < labels.cols; ++c) {
+            const int k = pieces.at<int>(r, c);
+            if (k == 0) continue;
+            int beside = 0;
+            for (const auto& d :
+                 {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
+                const int l = labels.at<int>(r + d.y, c + d.x);
+                if (l > 0) beside = l;
+            }
+            if (beside > 0) ++contact[k][static_cast<std::size_t>(beside)];
+        }
+    }
+    return contact;
+}
+
+// Solidly seen floor (solid_floor) still in no room after complete_coverage: a piece open to a
+// room over more than a doorway's width is part of that room's space (an open space's rectangle
+// stopped at a stub or at the edge of its main body), which then follows its cells; a piece that
+// is not, and is large enough, is a room of its own (its walls seen in part only). Floor seen
+// only sparsely (through a doorway, a void's far ceiling) stays out, and so does a
+// single-position scan's leftover floor: what it glimpsed through openings.
+void absorb_leftover(std::vector<Candidate>& rooms, cv::Mat& labels, const cv::Mat& walls,
+                     const cv::Mat& barriers, const Raster& free, const std::vector<Face>& faces,
+                     const std::vector<walls::Direction>& directions, const RoomOptions& options) {
+    const double cell_area = free.cell * free.cell;
+    cv::Mat pieces;
+    const int n = cv::connectedComponents(solid_floor(free) & (barriers == 0) & (labels == 0),
+                                          pieces, 4, CV_32S);
+    const auto contact = piece_contact(pieces, n, labels, rooms.size());
+    for (int k = 1; k < n; ++k) {
+        const cv::Mat piece = pieces == k;
+        const double area = cv::countNonZero(piece) * cell_area;
+        if (area < options.min_area) continue;
+        const auto& beside = contact[static_cast<std::size_t>(k)];
+        const auto best = std::max_element(beside.begin() + 1, beside.end());
+        if (best != beside.end() && *best * free.cell > kMinPassage) {
+            const auto room = static_cast<std::size_t>(best - beside.begin());
+            labels.setTo(static_cast<int>(room), piece);
+            rooms[room - 1].open = false;  // its polygon follows its cells (fit_polygons)
+            continue;
+        }
+        if (area < 2 * options.min_area) continue;
+        // On its own it needs walls along a good part of its outline.
+        if (wall_contact(largest_contour(piece), walls) < 0.5 * options.min_wall_contact) continue;
+        Candidate c;
+        c.mask = piece;
+        c.raster_area = area;
+        c.open = true;
+        c.polygon = polygon_of(piece, true, area, free, faces, directions, options);
+        if (c.polygon.size() < 3) continue;
+        rooms.push_back(std::move(c));
+        const int label = static_cast<int>(rooms.size());
+        labels.setTo(label, piece);
+        labels.setTo(label, polygon_cells(rooms.back().polygon, free) & (barriers == 0) &
+                                (labels == 0) & (free.image != 0));
+    }
+}
+
 // Each room's polygon again from its claimed cells where they differ from it (a neighbour took
 // part of it, slivers joined it), then any polygon that still overlaps an earlier one by more
 // than a cell's width replaced by its cells' raster outline.
@@ -491,7 +440,12 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
         candidates_of(space, walls, free_space, faces, directions, options, viewpoint);
     cv::Mat labels = claim_cells(rooms, free_space, walls);
     const double cell_area = free_space.cell * free_space.cell;
-    complete_coverage(labels, (free_space.image != 0) & (walls == 0), rooms.size(), cell_area);
+    const cv::Mat floor = (free_space.image != 0) & (walls == 0);
+    complete_coverage(labels, floor, rooms.size(), cell_area);
+    if (!viewpoint) {
+        absorb_leftover(rooms, labels, walls, barriers, free_space, faces, directions, options);
+        complete_coverage(labels, floor, rooms.size(), cell_area);
+    }
     fit_polygons(rooms, labels, free_space, faces, directions, options);
 
     std::vector<std::pair<model::Room, int>> found;

@@ -10,9 +10,12 @@
 namespace floorscan::rooms {
 
 struct RoomOptions {
-    double cell = 0.05;               // m, raster cell for the free-space segmentation
-    int free_close_cells = 2;         // closing of the floor/ceiling evidence (sparse scans)
-    double wall_extension = 0.2;      // m, faces are drawn this much longer to close corners
+    double cell = 0.05;           // m, raster cell for the free-space segmentation
+    int free_close_cells = 2;     // closing of the floor/ceiling evidence (sparse scans)
+    double wall_extension = 0.2;  // m, faces are drawn this much longer to close corners
+    // m, a longer gap between faces closes up to this where the floor is not seen on both sides
+    // of it (the wall was not found there: windows, a coarse mesh, a sparse far wall)
+    double max_unseen_gap_m = 2.5;
     int wall_pixels = 2;              // drawn face thickness in cells
     double min_area = 1.0;            // m2, smaller spaces are dropped
     double min_wall_contact = 0.4;    // share of a room's outline along drawn walls
