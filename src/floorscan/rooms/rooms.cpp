@@ -304,6 +304,25 @@ void complete_coverage(cv::Mat& labels, const cv::Mat& floor, std::size_t rooms,
     }
 }
 
+// The share of a contour's points just in front of a face (on its free side, within three cells):
+// the walls that face into the space it outlines, not those it lies behind.
+double facing_contact(const std::vector<cv::Point>& contour, const std::vector<Face>& faces,
+                      const Raster& raster) {
+    int facing = 0;
+    for (const auto& px : contour) {
+        const Vec2d p = raster.center_of(px.y, px.x);
+        for (const Face& f : faces) {
+            const double d = f.normal.dot(p) - f.offset, s = f.s_of(p);
+            if (d >= -0.5 * raster.cell && d <= 3 * raster.cell && s >= f.s_min - 0.2 &&
+                s <= f.s_max + 0.2) {
+                ++facing;
+                break;
+            }
+        }
+    }
+    return contour.empty() ? 0.0 : facing / static_cast<double>(contour.size());
+}
+
 // Per leftover piece of `pieces` (labels 1..n - 1), the number of its cells beside each room.
 std::vector<std::vector<int>> piece_contact(const cv::Mat& pieces, int n, const cv::Mat& labels,
                                             std::size_t rooms) {
@@ -330,14 +349,16 @@ std::vector<std::vector<int>> piece_contact(const cv::Mat& pieces, int n, const 
 // is not, and is large enough, is a room of its own (its walls seen in part only). Floor seen
 // only sparsely (through a doorway, a void's far ceiling) stays out, and so does a
 // single-position scan's leftover floor: what it glimpsed through openings.
-void absorb_leftover(std::vector<Candidate>& rooms, cv::Mat& labels, const cv::Mat& walls,
-                     const cv::Mat& barriers, const Raster& free, const std::vector<Face>& faces,
+void absorb_leftover(std::vector<Candidate>& rooms, cv::Mat& labels, const cv::Mat& barriers,
+                     const Raster& free, const std::vector<Face>& faces,
                      const std::vector<walls::Direction>& directions, const RoomOptions& options) {
     const double cell_area = free.cell * free.cell;
     cv::Mat pieces;
     const int n = cv::connectedComponents(solid_floor(free) & (barriers == 0) & (labels == 0),
                                           pieces, 4, CV_32S);
     const auto contact = piece_contact(pieces, n, labels, rooms.size());
+    // Three faces or more: walls around some space, not a single wall beside a floor.
+    const bool alone = rooms.empty() && faces.size() >= 3;
     for (int k = 1; k < n; ++k) {
         const cv::Mat piece = pieces == k;
         const double area = cv::countNonZero(piece) * cell_area;
@@ -351,8 +372,11 @@ void absorb_leftover(std::vector<Candidate>& rooms, cv::Mat& labels, const cv::M
             continue;
         }
         if (area < 2 * options.min_area) continue;
-        // On its own it needs walls along a good part of its outline.
-        if (wall_contact(largest_contour(piece), walls) < 0.5 * options.min_wall_contact) continue;
+        // On its own it needs walls along a good part of its outline, unless the walls closed no
+        // room at all (a hall whose walls were seen in fragments): then the seen floor is the room.
+        if (!alone &&
+            facing_contact(largest_contour(piece), faces, free) < 0.5 * options.min_wall_contact)
+            continue;
         Candidate c;
         c.mask = piece;
         c.raster_area = area;
@@ -443,7 +467,7 @@ RoomSegmentation segment_rooms(const std::vector<Face>& faces,
     const cv::Mat floor = (free_space.image != 0) & (walls == 0);
     complete_coverage(labels, floor, rooms.size(), cell_area);
     if (!viewpoint) {
-        absorb_leftover(rooms, labels, walls, barriers, free_space, faces, directions, options);
+        absorb_leftover(rooms, labels, barriers, free_space, faces, directions, options);
         complete_coverage(labels, floor, rooms.size(), cell_area);
     }
     fit_polygons(rooms, labels, free_space, faces, directions, options);
