@@ -9,6 +9,7 @@
 #include "floorscan/core/error.h"
 #include "floorscan/io/writers.h"
 #include "floorscan/plan/outputs.h"
+#include "floorscan/sim/coarse.h"
 #include "support/test_support.h"
 
 namespace floorscan::plan {
@@ -128,6 +129,26 @@ TEST(Pipeline, TwoRoomsWithADoorAreSeparatedByAThickWall) {
         EXPECT_NEAR(o.top_m, 2.05, 0.1);
     }
     EXPECT_EQ(doors, 1);
+}
+
+TEST(Pipeline, VoxelMapWithAWallThinnerThanItsVoxelsGivesBothRooms) {
+    // Rooms 3.99 x 3 and 2.95 x 3 m either side of a 6 cm partition, as the centres of 8 cm
+    // occupancy voxels, rotated: both faces of the partition fall in one column of voxels.
+    SyntheticScene scene;
+    scene.rooms = {cloud::rectangle(0.02, 0.02, 4.01, 3.02),
+                   cloud::rectangle(4.07, 0.02, 7.02, 3.02)};
+    PointCloud voxels = sim::occupancy_voxels(cloud::make_synthetic_scan(scene), 0.08);
+    const Eigen::Matrix3f turn =
+        Eigen::AngleAxisf(static_cast<float>(17 * M_PI / 180), Eigen::Vector3f::UnitZ())
+            .toRotationMatrix();
+    for (auto& p : voxels.positions) p = turn * p;
+    model::FloorPlan plan = plan_from_cloud(voxels, quiet_options());
+    ASSERT_EQ(plan.levels.size(), 1u);
+    const auto& rooms = plan.levels[0].rooms;
+    ASSERT_EQ(rooms.size(), 2u);
+    // Voxel centres quantise each face by up to half a voxel: 4 cm along 3 m walls.
+    EXPECT_NEAR(rooms[0].area_m2, 3.99 * 3, 0.35);
+    EXPECT_NEAR(rooms[1].area_m2, 2.95 * 3, 0.35);
 }
 
 TEST(Pipeline, ClutterBelowTheBandIsIgnored) {

@@ -391,6 +391,13 @@ void absorb_leftover(std::vector<Candidate>& rooms, cv::Mat& labels, const cv::M
     }
 }
 
+// Whether two cell masks share more than a cell's width of rounding.
+bool overlaps(const cv::Mat& a, const cv::Mat& b) {
+    cv::Mat shared = a & b;
+    cv::erode(shared, shared, cv::Mat());
+    return cv::countNonZero(shared) > 0;
+}
+
 // Each room's polygon again from its claimed cells where they differ from it (a neighbour took
 // part of it, slivers joined it), then any polygon that still overlaps an earlier one by more
 // than a cell's width replaced by its cells' raster outline.
@@ -422,10 +429,17 @@ void fit_polygons(std::vector<Candidate>& rooms, const cv::Mat& labels, const Ra
             }
         }
         cv::Mat mine = drawn;
-        cv::Mat shared = mine & covered;
-        cv::erode(shared, shared, cv::Mat());  // a cell's width of rounding is no overlap
-        if (cv::countNonZero(shared) > 0) {
-            std::vector<Vec2d> outline = raster_outline(room.mask, free);
+        // Still overlapping after the raster outline (its approximation cuts corners by up to
+        // 1.5 cells where two rooms' cells meet without a wall between): the outline of the cells
+        // two cells clear of the rooms before it.
+        for (int attempt = 0; attempt < 2 && overlaps(mine, covered); ++attempt) {
+            cv::Mat cells = room.mask;
+            if (attempt == 1) {
+                cv::Mat near;
+                cv::dilate(covered, near, cv::Mat(), cv::Point(-1, -1), 2);
+                cells = room.mask & ~near;
+            }
+            std::vector<Vec2d> outline = raster_outline(cells, free);
             if (outline.size() >= 3) room.polygon = outline;
             mine = polygon_cells(room.polygon, free);
         }

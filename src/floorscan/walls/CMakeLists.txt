@@ -1,1 +1,2 @@
-floorscan_stage(walls DEPS core cloud model LIBS OpenMP::OpenMP_CXX opencv::imgproc)
+floorscan_stage(walls DEPS core cloud model LIBS OpenMP::OpenMP_CXX opencv::imgproc
+                TEST_LIBS floorscan_sim)

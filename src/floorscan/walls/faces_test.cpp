@@ -2,14 +2,13 @@
 
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
-#include <set>
 
 #include "floorscan/cloud/level.h"
 #include "floorscan/cloud/normals.h"
 #include "floorscan/cloud/synthetic.h"
 #include "floorscan/cloud/voxel.h"
+#include "floorscan/sim/coarse.h"
 #include "floorscan/walls/storey_walls.h"
 
 namespace floorscan::walls {
@@ -220,22 +219,6 @@ TEST(Faces, SparseRotatedRoomsGiveTheirWalls) {
     EXPECT_TRUE(partition);
 }
 
-// The scan as an occupancy-voxel map: each point replaced by the centre of its `pitch` voxel,
-// one point per voxel (8 cm voxels of a mapping robot or headset).
-PointCloud voxel_centres(const PointCloud& scan, double pitch) {
-    std::set<std::array<long, 3>> seen;
-    PointCloud out;
-    for (const Vec3f& p : scan.positions) {
-        std::array<long, 3> key;
-        for (int k = 0; k < 3; ++k) key[k] = std::lround(std::floor(p[k] / pitch));
-        if (!seen.insert(key).second) continue;
-        out.positions.emplace_back(static_cast<float>((key[0] + 0.5) * pitch),
-                                   static_cast<float>((key[1] + 0.5) * pitch),
-                                   static_cast<float>((key[2] + 0.5) * pitch));
-    }
-    return out;
-}
-
 TEST(Faces, WallThinnerThanTheVoxelsGivesAFaceOnEachSide) {
     // Two rooms 3.99 x 3 and 2.95 x 3 m with a 6 cm partition at x = 4.01 .. 4.07, as 8 cm
     // voxel centres: the partition's two faces fall in one column of voxels (4.0 .. 4.08), with
@@ -244,7 +227,7 @@ TEST(Faces, WallThinnerThanTheVoxelsGivesAFaceOnEachSide) {
     cloud::SyntheticScene scene;
     scene.rooms = {cloud::rectangle(0.02, 0.02, 4.01, 3.02),
                    cloud::rectangle(4.07, 0.02, 7.02, 3.02)};
-    Detected d = detect(voxel_centres(cloud::make_synthetic_scan(scene), 0.08));
+    Detected d = detect(sim::occupancy_voxels(cloud::make_synthetic_scan(scene), 0.08));
     int east = 0, west = 0;
     for (const auto& f : d.faces) {
         if (std::abs(f.normal.x()) < 0.999 || f.length() < 2.0) continue;
@@ -264,7 +247,7 @@ TEST(Faces, TallUnitsAgainstAWallStayOneSided) {
     cloud::SyntheticScene scene;
     scene.rooms = {cloud::rectangle(0, 0, 4, 3)};
     scene.boxes = {{Vec2d(0, 0.2), Vec2d(0.6, 2.8), 2.3}, {Vec2d(0.7, 0.3), Vec2d(1.6, 2.7), 0.45}};
-    Detected d = detect(voxel_centres(cloud::make_synthetic_scan(scene), 0.08));
+    Detected d = detect(sim::occupancy_voxels(cloud::make_synthetic_scan(scene), 0.08));
     for (const auto& f : d.faces) {
         const double x = f.offset * f.normal.x();
         EXPECT_FALSE(f.normal.x() < -0.999 && std::abs(x - 0.6) < 0.1) << x;
