@@ -59,6 +59,25 @@ std::vector<Vec2d> clean_polygon(std::vector<Vec2d> poly) {
 constexpr double kBlockMargin = 0.05;
 constexpr double kNearSide = 0.3;
 
+// How much of [lo, hi] along `face` the faces on its line (same side, within 5 cm: one wall's
+// face found in pieces between windows or gaps of a coarse mesh) cover, each reaching 0.3 m past
+// its ends.
+double line_overlap(const std::vector<Face>& faces, const Face& face, double lo, double hi) {
+    std::vector<std::pair<double, double>> spans;
+    for (const Face& g : faces) {
+        if (g.normal.dot(face.normal) < 0.999 || std::abs(g.offset - face.offset) > 0.05) continue;
+        const double a = std::max(lo, g.s_min - 0.3), b = std::min(hi, g.s_max + 0.3);
+        if (b > a) spans.emplace_back(a, b);
+    }
+    std::sort(spans.begin(), spans.end());
+    double covered = 0, reach = lo;
+    for (const auto& [a, b] : spans) {
+        covered += std::max(0.0, b - std::max(a, reach));
+        reach = std::max(reach, b);
+    }
+    return covered;
+}
+
 // The line one raster edge a -> b (the room on its left) snaps to: the nearest face within the
 // snap distance that faces into the room and overlaps the edge, else a wall direction within 5°,
 // else the edge itself.
@@ -79,8 +98,7 @@ Line snap_edge(Vec2d a, Vec2d b, const std::vector<Face>& faces,
         if (dist < -0.05 || dist > best) continue;
         double sa = face.s_of(a), sb = face.s_of(b);
         double lo = std::min(sa, sb), hi = std::max(sa, sb);
-        double ov = std::min(hi, face.s_max + 0.3) - std::max(lo, face.s_min - 0.3);
-        if (ov < 0.5 * (hi - lo)) continue;
+        if (line_overlap(faces, face, lo, hi) < 0.5 * (hi - lo)) continue;
         best = dist;
         line.face = static_cast<int>(f);
     }
