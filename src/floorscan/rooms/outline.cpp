@@ -90,17 +90,25 @@ Line snap_edge(Vec2d a, Vec2d b, const std::vector<Face>& faces,
     Line line;
     line.point = mid;
     line.dir = dir;
-    double best = options.snap_distance;
-    for (std::size_t f = 0; f < faces.size(); ++f) {
-        const Face& face = faces[f];
-        if (std::abs(dir.dot(face.normal)) > snap_sin || face.normal.dot(left) < 0.9) continue;
-        double dist = face.normal.dot(mid) - face.offset;  // > 0: ahead of the face, inside
-        if (dist < -0.05 || dist > best) continue;
-        double sa = face.s_of(a), sb = face.s_of(b);
-        double lo = std::min(sa, sb), hi = std::max(sa, sb);
-        if (line_overlap(faces, face, lo, hi) < 0.5 * (hi - lo)) continue;
-        best = dist;
-        line.face = static_cast<int>(f);
+    // A face that runs along half of the edge by itself first; else one of the faces of a wall
+    // line found in pieces that together do (not a short doubled face beside a long one).
+    for (const bool pieces : {false, true}) {
+        double best = options.snap_distance;
+        for (std::size_t f = 0; f < faces.size(); ++f) {
+            const Face& face = faces[f];
+            if (std::abs(dir.dot(face.normal)) > snap_sin || face.normal.dot(left) < 0.9) continue;
+            double dist = face.normal.dot(mid) - face.offset;  // > 0: ahead of the face, inside
+            if (dist < -0.05 || dist > best) continue;
+            double sa = face.s_of(a), sb = face.s_of(b);
+            double lo = std::min(sa, sb), hi = std::max(sa, sb);
+            const double ov = pieces
+                                  ? line_overlap(faces, face, lo, hi)
+                                  : std::min(hi, face.s_max + 0.3) - std::max(lo, face.s_min - 0.3);
+            if (ov < 0.5 * (hi - lo)) continue;
+            best = dist;
+            line.face = static_cast<int>(f);
+        }
+        if (line.face >= 0) break;
     }
     if (line.face >= 0) {
         const Face& face = faces[static_cast<std::size_t>(line.face)];
