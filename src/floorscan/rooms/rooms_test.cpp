@@ -216,6 +216,21 @@ TEST(Rooms, HallWithFragmentsOfWallsIsItsSeenFloor) {
     EXPECT_GT(covered_share(seg, free), 0.97);
 }
 
+// A 6 x 4 m room whose north wall was found as three 1.5 m faces between windows: no face runs
+// along half of the north edge by itself, together they do, and the edge snaps to their line.
+TEST(Rooms, WallFoundInPiecesStillHoldsTheOutline) {
+    std::vector<Face> faces = {
+        face({0, 0}, {6, 0}, {0, 1}),        face({6, 0}, {6, 4}, {-1, 0}),
+        face({0, 0}, {0, 4}, {1, 0}),        face({0, 4}, {1.5, 4}, {0, -1}),
+        face({2.25, 4}, {3.75, 4}, {0, -1}), face({4.5, 4}, {6, 4}, {0, -1})};
+    Raster free = empty_free();
+    fill(free, 0.15, 0.15, 5.85, 3.8);
+    RoomSegmentation seg = segment_rooms(faces, kAxes, free, RoomOptions{});
+    ASSERT_EQ(seg.rooms.size(), 1u);
+    EXPECT_NEAR(seg.rooms[0].width_m, 4.0, 0.01);
+    EXPECT_NEAR(seg.rooms[0].length_m, 6.0, 0.01);
+}
+
 TEST(Rooms, OptionsAreValidated) {
     RoomOptions options;
     options.open_side_clip = 0;
