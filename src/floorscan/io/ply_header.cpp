@@ -10,7 +10,7 @@ namespace floorscan::io::detail {
 namespace {
 
 bool parse_type(std::string_view name, PlyType& out) {
-    static const std::pair<const char*, PlyType> kTypes[] = {
+    static constexpr std::pair<const char*, PlyType> kTypes[] = {
         {"char", PlyType::kInt8},      {"int8", PlyType::kInt8},
         {"uchar", PlyType::kUint8},    {"uint8", PlyType::kUint8},
         {"short", PlyType::kInt16},    {"int16", PlyType::kInt16},
@@ -57,7 +57,7 @@ PlyHeader parse_ply_header(const std::string& path, const char* data, std::size_
         } else if (key == "format") {
             if (have_format) fail("second format line");
             if (tokens.size() != 3) fail("expected \"format <encoding> 1.0\"");
-            static const std::pair<const char*, PlyEncodingKind> kEncodings[] = {
+            static constexpr std::pair<const char*, PlyEncodingKind> kEncodings[] = {
                 {"ascii", PlyEncodingKind::kAscii},
                 {"binary_little_endian", PlyEncodingKind::kBinaryLittleEndian},
                 {"binary_big_endian", PlyEncodingKind::kBinaryBigEndian}};

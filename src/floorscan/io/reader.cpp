@@ -150,8 +150,8 @@ Format detect_text_mesh(std::string_view head, const std::string& ext) {
 // writes "# .PCD v0.7", other writers begin at VERSION or FIELDS): the first line that is not
 // blank or a comment is text and starts with a keyword.
 bool starts_like_pcd(std::string_view head) {
-    static const char* const kKeys[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE",      "TYPE",
-                                        "COUNT",   "WIDTH",  "HEIGHT",  "VIEWPOINT", "POINTS"};
+    static constexpr const char* kKeys[] = {"VERSION", "FIELDS", "COLUMNS", "SIZE",      "TYPE",
+                                            "COUNT",   "WIDTH",  "HEIGHT",  "VIEWPOINT", "POINTS"};
     std::size_t pos = 0;
     const std::size_t limit = std::min<std::size_t>(head.size(), 4096);
     while (pos < limit) {
@@ -195,8 +195,8 @@ Format detect_content(std::string_view head, const std::string& ext, std::uint64
     }
     if (Format mesh = detect_text_mesh(head, ext); mesh != Format::kUnknown) return mesh;
     if (!looks_like_text(head.substr(0, 4096))) return Format::kUnknown;
-    static const char* const kObjKeys[] = {"v", "vn", "vt", "vp",     "f",     "o",
-                                           "g", "s",  "l",  "mtllib", "usemtl"};
+    static constexpr const char* kObjKeys[] = {"v", "vn", "vt", "vp",     "f",     "o",
+                                               "g", "s",  "l",  "mtllib", "usemtl"};
     auto words = first_words(head, '#', 8);
     bool obj = !words.empty();
     for (auto w : words) {
