@@ -100,10 +100,18 @@ TEST(PlanCli, NoWallsGivesAClearErrorAndNoOutputs) {
     EXPECT_FALSE(std::filesystem::exists(dir + "/out/plan.json"));
 }
 
-// Every number of plan.json's levels (walls, rooms, openings, dimensions), depth first.
+// Every number of plan.json's levels (walls, rooms, openings, dimensions), depth first, but for
+// the rooms' outlines: where a room ends at the seen floor (an open side) its outline follows the
+// floor's raster cells, which the two files' voxel grids shift; the rooms' areas, widths and
+// lengths stay.
 void level_numbers(const nlohmann::json& j, std::vector<double>& out) {
     if (j.is_number()) out.push_back(j.get<double>());
-    if (j.is_array() || j.is_object()) {
+    if (j.is_object()) {
+        for (const auto& [key, v] : j.items()) {
+            if (key != "polygon" && key != "perimeter_m") level_numbers(v, out);
+        }
+    }
+    if (j.is_array()) {
         for (const auto& v : j) level_numbers(v, out);
     }
 }
