@@ -10,13 +10,11 @@ function(floorscan_warnings target)
     endif()
 endfunction()
 
-# A test binary: in the sanitizer tree its own sources are compiled at -O0, where they take half
-# the time of -O1; the work they test runs in the libraries and the binary, still at -O1.
+# A test binary. Its sources stay at the tree's optimisation: at -O0 the header templates they
+# instantiate (Eigen, nanoflann, the standard library) can replace the libraries' -O1 copies at
+# link time, and the suite under ASan ran 1.5 times as long (some tests 10-15 times).
 function(floorscan_test_target target)
     floorscan_warnings(${target})
-    if(FLOORSCAN_SANITIZE)
-        target_compile_options(${target} PRIVATE -O0)
-    endif()
 endfunction()
 
 function(floorscan_stage name)
