@@ -10,6 +10,7 @@
 #include "floorscan/cloud/voxel.h"
 #include "floorscan/sim/coarse.h"
 #include "floorscan/walls/storey_walls.h"
+#include "floorscan/walls/walls_step_test_support.h"
 
 namespace floorscan::walls {
 namespace {
@@ -20,14 +21,9 @@ struct Detected {
     std::vector<WallFaces> walls;
 };
 
-// The pipeline's walls step on a scan: voxel grid, normals, levelling, then the storey's walls.
+// The pipeline's walls step on a scan.
 Detected detect(const PointCloud& scan) {
-    PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
-    cloud::estimate_normals(cloud);
-    auto storey = cloud::level_cloud(cloud).storeys.at(0);
-    Bounds3 b = bounds_of(cloud);
-    StoreyWalls found = detect_storey_walls(cloud, storey, {b.min.head<2>(), b.max.head<2>()},
-                                            -cloud.origin, WallOptions{}, 0.05);
+    StoreyWalls found = testing::walls_step(scan);
     return {found.directions, found.faces, found.walls};
 }
 

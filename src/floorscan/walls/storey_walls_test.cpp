@@ -4,10 +4,8 @@
 
 #include <random>
 
-#include "floorscan/cloud/level.h"
-#include "floorscan/cloud/normals.h"
 #include "floorscan/cloud/synthetic.h"
-#include "floorscan/cloud/voxel.h"
+#include "floorscan/walls/walls_step_test_support.h"
 
 namespace floorscan::walls {
 namespace {
@@ -70,12 +68,7 @@ TEST(SeenBand, FindsTheWallsOfATallHallSeenOnlyLow) {
         if (z > 2.4 && z < 3.5 && u(rng) > 0.03) continue;
         scan.push_back_from(full, i);
     }
-    PointCloud cloud = cloud::voxel_downsample(scan, 0.015);
-    cloud::estimate_normals(cloud);
-    auto storey = cloud::level_cloud(cloud).storeys.at(0);
-    Bounds3 b = bounds_of(cloud);
-    StoreyWalls found = detect_storey_walls(cloud, storey, {b.min.head<2>(), b.max.head<2>()},
-                                            -cloud.origin, WallOptions{}, 0.05);
+    const StoreyWalls found = testing::walls_step(scan);
     EXPECT_TRUE(found.band_moved);
     EXPECT_LE(found.band_low_z, 2.05);  // 60 % of the best window: from 2.0 m
     EXPECT_GE(found.band_low_z, 1.4 - 1e-9);
